@@ -6,7 +6,10 @@ find_package(nlohmann_json REQUIRED)
 
 add_library(seal_scenarios STATIC
   src/image_io.cpp
-  src/sample.cpp)
+  src/sample.cpp
+  src/spd.cpp
+  src/spd_json.cpp
+  src/spd_writer.cpp)
 add_library(seal::scenarios ALIAS seal_scenarios)
 target_include_directories(seal_scenarios PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(seal_scenarios

@@ -1,0 +1,647 @@
+// V2X-Seq-SPD records, reader and checker (spd.hpp).
+#include "seal/scenarios/spd.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <limits>
+#include <set>
+#include <sstream>
+
+#include <opencv2/core.hpp>
+#include <opencv2/imgcodecs.hpp>
+
+#include "seal/scenarios/image_io.hpp"
+#include "spd_json.hpp"
+
+namespace seal::scenarios {
+namespace fs = std::filesystem;
+using detail::json;
+using seal::metrics::Box2;
+using seal::metrics::ObstacleClass;
+using seal::metrics::Pose2;
+
+SpdError::SpdError(fs::path file, std::string field, const std::string& message)
+    : std::runtime_error(file.string() + (field.empty() ? "" : ": " + field) + ": " + message),
+      file_(std::move(file)),
+      field_(std::move(field)) {}
+
+const char* side_folder(Side side) { return side == Side::kVehicle ? "vehicle-side" : "infrastructure-side"; }
+const char* side_short(Side side) { return side == Side::kVehicle ? "vehicle" : "infrastructure"; }
+
+std::array<double, 3> RigidTransform::apply(const std::array<double, 3>& p) const {
+  const auto& r = rotation;
+  return {r[0] * p[0] + r[1] * p[1] + r[2] * p[2] + translation[0],
+          r[3] * p[0] + r[4] * p[1] + r[5] * p[2] + translation[1],
+          r[6] * p[0] + r[7] * p[1] + r[8] * p[2] + translation[2]};
+}
+
+RigidTransform RigidTransform::compose(const RigidTransform& o) const {
+  RigidTransform out;
+  for (int a = 0; a < 3; ++a)
+    for (int b = 0; b < 3; ++b) {
+      double s = 0;
+      for (int k = 0; k < 3; ++k) s += rotation[a * 3 + k] * o.rotation[k * 3 + b];
+      out.rotation[a * 3 + b] = s;
+    }
+  const auto t = apply(o.translation);
+  out.translation = t;
+  return out;
+}
+
+RigidTransform RigidTransform::inverse() const {
+  RigidTransform out;
+  for (int a = 0; a < 3; ++a)
+    for (int b = 0; b < 3; ++b) out.rotation[a * 3 + b] = rotation[b * 3 + a];
+  for (int a = 0; a < 3; ++a) {
+    double s = 0;
+    for (int k = 0; k < 3; ++k) s += out.rotation[a * 3 + k] * translation[k];
+    out.translation[a] = -s;
+  }
+  return out;
+}
+
+double RigidTransform::yaw() const { return std::atan2(rotation[3], rotation[0]); }
+
+RigidTransform RigidTransform::from_yaw(double yaw, double x, double y, double z) {
+  RigidTransform t;
+  const double c = std::cos(yaw), s = std::sin(yaw);
+  t.rotation = {c, -s, 0, s, c, 0, 0, 0, 1};
+  t.translation = {x, y, z};
+  return t;
+}
+
+RigidTransform SpdFrame::sensor_pose_world() const {
+  return side == Side::kVehicle ? sensor_to_world.compose(lidar_to_novatel) : sensor_to_world;
+}
+
+std::optional<ObstacleClass> obstacle_class_of(const std::string& type) {
+  std::string t;
+  for (char ch : type) t.push_back(static_cast<char>(std::tolower(static_cast<unsigned char>(ch))));
+  if (t == "car") return ObstacleClass::kCar;
+  if (t == "truck") return ObstacleClass::kTruck;
+  if (t == "bus") return ObstacleClass::kBus;
+  if (t == "van") return ObstacleClass::kVan;
+  if (t == "cyclist" || t == "motorcyclist" || t == "tricyclist" || t == "barrowlist")
+    return ObstacleClass::kCyclist;
+  if (t == "pedestrian") return ObstacleClass::kPedestrian;
+  return std::nullopt;
+}
+
+const char* dair_type_name(ObstacleClass cls) {
+  switch (cls) {
+    case ObstacleClass::kCar: return "Car";
+    case ObstacleClass::kTruck: return "Truck";
+    case ObstacleClass::kBus: return "Bus";
+    case ObstacleClass::kVan: return "Van";
+    case ObstacleClass::kCyclist: return "Cyclist";
+    case ObstacleClass::kPedestrian: return "Pedestrian";
+  }
+  return "Car";
+}
+
+std::string format_frame_id(long n) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%06ld", n);
+  return buf;
+}
+
+std::string format_sequence_id(long n) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%04ld", n);
+  return buf;
+}
+
+namespace {
+
+// Path of a data_info key: the dataset's value (kept in extra) or the default layout.
+std::string frame_rel_path(const SpdFrame& f, const std::string& key, const std::string& fallback) {
+  auto it = f.extra.find(key);
+  if (it != f.extra.end()) return json::parse(it->second).get<std::string>();
+  return fallback;
+}
+
+std::vector<SpdFrame> read_index(const fs::path& root, Side side) {
+  const fs::path file = root / side_folder(side) / "data_info.json";
+  const json j = detail::read_json_file(file);
+  if (!j.is_array()) throw SpdError(file, "", "expected a list of frames");
+  std::vector<SpdFrame> out;
+  out.reserve(j.size());
+  std::set<std::string> ids;
+  for (std::size_t i = 0; i < j.size(); ++i) {
+    out.push_back(detail::parse_frame_info(j[i], side, file, i));
+    if (!ids.insert(out.back().frame_id).second) {
+      throw SpdError(file, "[" + std::to_string(i) + "].frame_id", "duplicate frame id " + out.back().frame_id);
+    }
+  }
+  std::stable_sort(out.begin(), out.end(), [](const SpdFrame& a, const SpdFrame& b) {
+    if (a.sequence_id != b.sequence_id) return a.sequence_id < b.sequence_id;
+    return a.image_timestamp_us < b.image_timestamp_us;
+  });
+  return out;
+}
+
+// 2D pose of a frame (sensor frame projected on the ground).
+Pose2 pose_of(const RigidTransform& t) { return {t.translation[0], t.translation[1], t.yaw()}; }
+
+double wrap(double a) {
+  while (a > M_PI) a -= 2 * M_PI;
+  while (a < -M_PI) a += 2 * M_PI;
+  return a;
+}
+
+// Pose b expressed in the frame of pose a.
+Pose2 relative(const Pose2& a, const Pose2& b) {
+  const double c = std::cos(a.yaw), s = std::sin(a.yaw);
+  const double dx = b.x - a.x, dy = b.y - a.y;
+  return {c * dx + s * dy, -s * dx + c * dy, wrap(b.yaw - a.yaw)};
+}
+
+struct WorldBox {
+  Box2 box;  // world frame
+  std::string track_id;
+};
+
+// Labels of a frame -> world boxes (vehicle world frame; infra gets the system error offset).
+std::vector<WorldBox> world_boxes(const SpdFrame& f, bool camera, double dx, double dy) {
+  std::vector<WorldBox> out;
+  const RigidTransform pose = f.sensor_pose_world();
+  const double yaw0 = pose.yaw();
+  for (const auto& l : camera ? f.camera_labels : f.lidar_labels) {
+    const auto cls = obstacle_class_of(l.type);
+    if (!cls) continue;
+    const auto p = pose.apply({l.x, l.y, l.z});
+    WorldBox w;
+    w.box = {p[0] + (f.side == Side::kInfrastructure ? dx : 0.0), p[1] + (f.side == Side::kInfrastructure ? dy : 0.0),
+             l.l, l.w, wrap(l.rotation + yaw0), *cls};
+    w.track_id = l.track_id;
+    out.push_back(w);
+  }
+  return out;
+}
+
+Box2 to_ego(const Pose2& ego, const Box2& b) {
+  const Pose2 p = relative(ego, {b.x, b.y, b.yaw});
+  Box2 o = b;
+  o.x = p.x;
+  o.y = p.y;
+  o.yaw = p.yaw;
+  return o;
+}
+
+// Union of two box sets; a box of `extra` within 1.0 m of a same-family box already present
+// is the same object seen from both sides.
+void merge_into(std::vector<WorldBox>& base, const std::vector<WorldBox>& extra) {
+  const std::size_t n = base.size();
+  for (const auto& e : extra) {
+    bool dup = false;
+    for (std::size_t i = 0; i < n && !dup; ++i) {
+      const bool same_family = (base[i].box.cls == ObstacleClass::kPedestrian) == (e.box.cls == ObstacleClass::kPedestrian);
+      dup = same_family && std::hypot(base[i].box.x - e.box.x, base[i].box.y - e.box.y) < 1.0;
+    }
+    if (!dup) base.push_back(e);
+  }
+}
+
+std::string templated_description(const std::vector<Box2>& boxes, double speed, bool infra) {
+  int vehicles = 0, peds = 0, cyclists = 0;
+  double nearest = std::numeric_limits<double>::infinity();
+  const Box2* near_box = nullptr;
+  for (const auto& b : boxes) {
+    const double d = std::hypot(b.x, b.y);
+    if (d > kRelevantRange) continue;
+    if (b.cls == ObstacleClass::kPedestrian) ++peds;
+    else if (b.cls == ObstacleClass::kCyclist) ++cyclists;
+    else ++vehicles;
+    if (d < nearest) {
+      nearest = d;
+      near_box = &b;
+    }
+  }
+  std::ostringstream os;
+  os.precision(0);
+  os << std::fixed;
+  if (infra) os << "Roadside view: ";
+  else os << "Ego driving at " << speed * 3.6 << " km/h. ";
+  os << vehicles << " vehicles, " << cyclists << " cyclists and " << peds << " pedestrians within "
+     << kRelevantRange << " m.";
+  if (near_box) {
+    os << " Nearest " << dair_type_name(near_box->cls) << " " << nearest << " m "
+       << (near_box->x >= 0 ? "ahead" : "behind") << (near_box->y > 1.5 ? " on the left" : near_box->y < -1.5 ? " on the right" : "")
+       << ".";
+  }
+  return os.str();
+}
+
+}  // namespace
+
+SpdReader::SpdReader(fs::path root, ReaderOptions options) : root_(std::move(root)), options_(std::move(options)) {
+  if (!fs::is_directory(root_)) throw SpdError(root_, "", "dataset root is not a directory");
+  vehicle_ = read_index(root_, Side::kVehicle);
+  infra_ = read_index(root_, Side::kInfrastructure);
+  for (std::size_t i = 0; i < vehicle_.size(); ++i) vehicle_by_id_[vehicle_[i].frame_id] = i;
+  for (std::size_t i = 0; i < infra_.size(); ++i) infra_by_id_[infra_[i].frame_id] = i;
+  const fs::path coop_file = root_ / "cooperative" / "data_info.json";
+  const json cj = detail::read_json_file(coop_file);
+  if (!cj.is_array()) throw SpdError(coop_file, "", "expected a list of frame pairs");
+  for (std::size_t i = 0; i < cj.size(); ++i) {
+    coop_.push_back(detail::parse_coop(cj[i], coop_file, i));
+    const auto& c = coop_.back();
+    if (!vehicle_by_id_.count(c.vehicle_frame))
+      throw SpdError(coop_file, "[" + std::to_string(i) + "].vehicle_frame", "unknown vehicle frame " + c.vehicle_frame);
+    if (!infra_by_id_.count(c.infrastructure_frame))
+      throw SpdError(coop_file, "[" + std::to_string(i) + "].infrastructure_frame",
+                     "unknown infrastructure frame " + c.infrastructure_frame);
+  }
+  const fs::path seq_file = root_ / "seal" / "sequences.json";
+  if (options_.use_sidecar && fs::exists(seq_file)) {
+    sidecar_sequences_ = detail::parse_sequences(detail::read_json_file(seq_file), seq_file);
+  }
+}
+
+const std::vector<SpdFrame>& SpdReader::index(Side side) const {
+  return side == Side::kVehicle ? vehicle_ : infra_;
+}
+
+SpdFrame SpdReader::read_frame(Side side, const std::string& frame_id, bool with_image) const {
+  const auto& by_id = side == Side::kVehicle ? vehicle_by_id_ : infra_by_id_;
+  const auto it = by_id.find(frame_id);
+  const fs::path info_file = root_ / side_folder(side) / "data_info.json";
+  if (it == by_id.end()) throw SpdError(info_file, "frame_id", "no frame " + frame_id);
+  SpdFrame f = index(side)[it->second];
+  const fs::path base = root_ / side_folder(side);
+  const auto path_of = [&](const std::string& key, const std::string& fallback) {
+    return base / frame_rel_path(f, key, fallback);
+  };
+  {
+    const fs::path p = path_of("calib_camera_intrinsic_path", detail::calib_path(side, "camera_intrinsic", frame_id));
+    f.intrinsic = detail::parse_intrinsic(detail::read_json_file(p), p);
+  }
+  auto read_tf = [&](const std::string& key, const char* kind) {
+    const fs::path p = path_of(key, detail::calib_path(side, kind, frame_id));
+    RigidTransform t = detail::parse_transform(detail::read_json_file(p), p);
+    const std::string problem = detail::rotation_problem(t);
+    if (!problem.empty()) throw SpdError(p, "rotation", problem);
+    return t;
+  };
+  if (side == Side::kVehicle) {
+    f.sensor_to_camera = read_tf("calib_lidar_to_camera_path", "lidar_to_camera");
+    f.lidar_to_novatel = read_tf("calib_lidar_to_novatel_path", "lidar_to_novatel");
+    f.sensor_to_world = read_tf("calib_novatel_to_world_path", "novatel_to_world");
+  } else {
+    f.sensor_to_camera = read_tf("calib_virtuallidar_to_camera_path", "virtuallidar_to_camera");
+    f.sensor_to_world = read_tf("calib_virtuallidar_to_world_path", "virtuallidar_to_world");
+  }
+  {
+    const fs::path p = path_of("label_camera_std_path", detail::label_path(side, true, frame_id));
+    f.camera_labels = detail::parse_labels(detail::read_json_file(p), p);
+  }
+  {
+    const fs::path p = path_of("label_lidar_std_path", detail::label_path(side, false, frame_id));
+    f.lidar_labels = detail::parse_labels(detail::read_json_file(p), p);
+  }
+  if (with_image) {
+    const fs::path p = base / f.image_path;
+    auto bytes = read_file_bytes(p);
+    if (!bytes) throw SpdError(p, "image_path", "image missing or unreadable");
+    f.image_bytes = std::move(*bytes);
+  }
+  return f;
+}
+
+std::optional<SidecarFrame> SpdReader::read_sidecar_frame(const std::string& vehicle_frame_id) const {
+  const fs::path p = root_ / "seal" / "frames" / (vehicle_frame_id + ".json");
+  if (!fs::exists(p)) return std::nullopt;
+  SidecarFrame f = detail::parse_sidecar_frame(detail::read_json_file(p), p);
+  if (f.vehicle_frame_id != vehicle_frame_id)
+    throw SpdError(p, "vehicle_frame_id", "does not match the file name (" + f.vehicle_frame_id + ")");
+  return f;
+}
+
+std::optional<std::string> SpdReader::read_infra_description(const std::string& infra_frame_id) const {
+  const fs::path p = root_ / "seal" / "infra_frames" / (infra_frame_id + ".json");
+  if (!fs::exists(p)) return std::nullopt;
+  return detail::get_string(detail::read_json_file(p), "description", p, "");
+}
+
+std::vector<Sample> SpdReader::load_samples(LoadReport* report_out) const {
+  LoadReport report;
+  std::vector<Sample> samples;
+  const std::int64_t tol_us = static_cast<std::int64_t>(options_.match_tolerance_ms * 1000.0);
+  const std::set<std::string> filter(options_.sequences.begin(), options_.sequences.end());
+
+  // Vehicle sequence -> infrastructure sequence and system error offset (most common pairing).
+  std::map<std::string, std::map<std::string, int>> seq_votes;
+  std::map<std::string, std::pair<double, double>> offsets;
+  for (const auto& c : coop_) {
+    const std::string vs = c.vehicle_sequence.empty() ? vehicle_[vehicle_by_id_.at(c.vehicle_frame)].sequence_id
+                                                      : c.vehicle_sequence;
+    const std::string is = c.infrastructure_sequence.empty()
+                               ? infra_[infra_by_id_.at(c.infrastructure_frame)].sequence_id
+                               : c.infrastructure_sequence;
+    ++seq_votes[vs][is];
+    offsets[c.vehicle_frame] = {c.delta_x, c.delta_y};
+  }
+  std::map<std::string, std::vector<std::size_t>> infra_by_seq;
+  for (std::size_t i = 0; i < infra_.size(); ++i) infra_by_seq[infra_[i].sequence_id].push_back(i);
+
+  // Parsed frames, cached for the label-based path.
+  std::map<std::string, SpdFrame> vcache, icache;
+  auto vframe = [&](const std::string& id) -> const SpdFrame& {
+    auto it = vcache.find(id);
+    if (it == vcache.end()) it = vcache.emplace(id, read_frame(Side::kVehicle, id, false)).first;
+    return it->second;
+  };
+  auto iframe = [&](const std::string& id) -> const SpdFrame& {
+    auto it = icache.find(id);
+    if (it == icache.end()) it = icache.emplace(id, read_frame(Side::kInfrastructure, id, false)).first;
+    return it->second;
+  };
+
+  std::size_t start = 0;
+  while (start < vehicle_.size()) {
+    std::size_t end = start;
+    while (end < vehicle_.size() && vehicle_[end].sequence_id == vehicle_[start].sequence_id) ++end;
+    const std::string seq = vehicle_[start].sequence_id;
+    if (!filter.empty() && !filter.count(seq)) {
+      start = end;
+      continue;
+    }
+    // Infra candidates for this sequence.
+    std::vector<std::size_t> cands;
+    if (auto it = seq_votes.find(seq); it != seq_votes.end()) {
+      const auto best = std::max_element(it->second.begin(), it->second.end(),
+                                         [](const auto& a, const auto& b) { return a.second < b.second; });
+      cands = infra_by_seq[best->first];
+    } else {
+      for (std::size_t i = 0; i < infra_.size(); ++i) cands.push_back(i);
+    }
+    auto match_infra = [&](std::int64_t t, double* nearest_ms) -> std::optional<std::size_t> {
+      std::optional<std::size_t> best;
+      std::int64_t bd = std::numeric_limits<std::int64_t>::max();
+      for (std::size_t i : cands) {
+        const std::int64_t d = std::llabs(infra_[i].image_timestamp_us - t);
+        if (d < bd) {
+          bd = d;
+          best = i;
+        }
+      }
+      if (nearest_ms) *nearest_ms = best ? static_cast<double>(bd) / 1000.0 : -1.0;
+      if (best && bd <= tol_us) return best;
+      return std::nullopt;
+    };
+    // Vehicle frame nearest to t within 50 ms.
+    auto at_time = [&](std::int64_t t) -> std::optional<std::size_t> {
+      std::optional<std::size_t> best;
+      std::int64_t bd = 50000;
+      for (std::size_t i = start; i < end; ++i) {
+        const std::int64_t d = std::llabs(vehicle_[i].image_timestamp_us - t);
+        if (d <= bd) {
+          bd = d;
+          best = i;
+        }
+      }
+      return best;
+    };
+    const SidecarSequence* sseq = nullptr;
+    if (auto it = sidecar_sequences_.find(seq); it != sidecar_sequences_.end()) sseq = &it->second;
+
+    for (std::size_t i = start; i < end; ++i) {
+      const SpdFrame& vi = vehicle_[i];
+      ++report.vehicle_frames;
+      std::optional<SidecarFrame> side = options_.use_sidecar ? read_sidecar_frame(vi.frame_id) : std::nullopt;
+      Sample s;
+      s.sequence_id = seq;
+      s.vehicle_frame_id = vi.frame_id;
+      s.vehicle_timestamp_us = vi.image_timestamp_us;
+      s.vehicle_image = root_ / side_folder(Side::kVehicle) / vi.image_path;
+      if (sseq) {
+        s.scenario_label = sseq->scenario_label;
+        s.weather_preset = sseq->weather_preset;
+        s.intention = sseq->intention;
+      }
+      double nearest_ms = -1;
+      const auto inf = match_infra(vi.image_timestamp_us, &nearest_ms);
+      if (inf) {
+        s.infra_frame_id = infra_[*inf].frame_id;
+        s.infra_timestamp_us = infra_[*inf].image_timestamp_us;
+        s.infra_image = root_ / side_folder(Side::kInfrastructure) / infra_[*inf].image_path;
+      } else {
+        report.unmatched.push_back({seq, vi.frame_id, vi.image_timestamp_us, nearest_ms});
+        if (options_.drop_unmatched) continue;
+      }
+      const auto off_it = offsets.find(vi.frame_id);
+      const double dx = off_it != offsets.end() ? off_it->second.first : 0.0;
+      const double dy = off_it != offsets.end() ? off_it->second.second : 0.0;
+
+      // Boxes at a vehicle frame index (both sides merged), world frame.
+      auto boxes_at = [&](std::size_t vidx, bool camera) {
+        const SpdFrame& vf = vframe(vehicle_[vidx].frame_id);
+        std::vector<WorldBox> w = world_boxes(vf, camera, 0, 0);
+        if (const auto ii = match_infra(vehicle_[vidx].image_timestamp_us, nullptr)) {
+          merge_into(w, world_boxes(iframe(infra_[*ii].frame_id), camera, dx, dy));
+        }
+        return w;
+      };
+
+      bool have_future = false;
+      if (side && side->future && side->future_obstacles) {
+        s.future = *side->future;
+        for (std::size_t k = 0; k < s.future.size(); ++k)
+          for (const auto& t : (*side->future_obstacles)[k]) s.future_obstacles[k].push_back(t.box);
+        s.future_from_sidecar = true;
+        have_future = true;
+        ++report.sidecar_futures;
+      }
+      const Pose2 ego = pose_of(vframe(vi.frame_id).sensor_pose_world());
+      if (!have_future) {
+        std::array<std::size_t, seal::metrics::kNumWaypoints> idx{};
+        bool ok = true;
+        for (std::size_t k = 0; k < idx.size() && ok; ++k) {
+          const auto j = at_time(vi.image_timestamp_us + static_cast<std::int64_t>((k + 1) * 500000));
+          ok = j.has_value();
+          if (ok) idx[k] = *j;
+        }
+        if (!ok) {
+          ++report.without_future;
+          continue;
+        }
+        for (std::size_t k = 0; k < idx.size(); ++k) {
+          s.future[k] = relative(ego, pose_of(vframe(vehicle_[idx[k]].frame_id).sensor_pose_world()));
+          for (const auto& w : boxes_at(idx[k], false)) s.future_obstacles[k].push_back(to_ego(ego, w.box));
+        }
+      }
+      if (side) {
+        s.ego_speed = side->ego_speed;
+        s.ego_accel = side->ego_accel;
+        s.ego_yaw_rate = side->ego_yaw_rate;
+        s.history = side->history;
+        if (static_cast<int>(s.history.size()) > options_.history_steps)
+          s.history.erase(s.history.begin(), s.history.end() - options_.history_steps);
+        s.description = side->description;
+        s.infra_description = side->infra_description;
+        if (!side->intention.empty()) s.intention = side->intention;
+      } else {
+        // Finite differences over neighbouring frames.
+        auto pose_idx = [&](std::size_t j) { return pose_of(vframe(vehicle_[j].frame_id).sensor_pose_world()); };
+        const std::size_t a = i > start ? i - 1 : i, b = i + 1 < end ? i + 1 : i;
+        if (b > a) {
+          const double dt = static_cast<double>(vehicle_[b].image_timestamp_us - vehicle_[a].image_timestamp_us) / 1e6;
+          const Pose2 pa = relative(ego, pose_idx(a)), pb = relative(ego, pose_idx(b));
+          s.ego_speed = std::hypot(pb.x - pa.x, pb.y - pa.y) / dt;
+          s.ego_yaw_rate = wrap(pb.yaw - pa.yaw) / dt;
+          s.ego_accel = 0.0;
+          if (a < i && b > i) {
+            const double dt1 = static_cast<double>(vi.image_timestamp_us - vehicle_[a].image_timestamp_us) / 1e6;
+            const double dt2 = static_cast<double>(vehicle_[b].image_timestamp_us - vi.image_timestamp_us) / 1e6;
+            const double v1 = std::hypot(pa.x, pa.y) / dt1, v2 = std::hypot(pb.x, pb.y) / dt2;
+            s.ego_accel = (v2 - v1) / (0.5 * (dt1 + dt2));
+          }
+        }
+        for (int k = options_.history_steps; k >= 1; --k) {
+          if (const auto j = at_time(vi.image_timestamp_us - static_cast<std::int64_t>(k) * 500000))
+            s.history.push_back(relative(ego, pose_idx(*j)));
+        }
+      }
+      // Obstacles now and visibility statistics need the labels of this frame.
+      {
+        const SpdFrame& vf = vframe(vi.frame_id);
+        const Pose2 ego_now = pose_of(vf.sensor_pose_world());
+        for (const auto& w : boxes_at(i, false)) s.obstacles_now.push_back(to_ego(ego_now, w.box));
+        if (side && side->infra_only_agents >= 0) {
+          s.infra_only_agents = side->infra_only_agents;
+        } else if (inf) {
+          const auto vcam = world_boxes(vf, true, 0, 0);
+          const auto icam = world_boxes(iframe(infra_[*inf].frame_id), true, dx, dy);
+          for (const auto& ib : icam) {
+            if (std::hypot(ib.box.x - ego_now.x, ib.box.y - ego_now.y) > kRelevantRange) continue;
+            bool seen = false;
+            for (const auto& vb : vcam) seen = seen || std::hypot(vb.box.x - ib.box.x, vb.box.y - ib.box.y) < 1.5;
+            if (!seen) ++s.infra_only_agents;
+          }
+        }
+        if (s.description.empty()) s.description = templated_description(s.obstacles_now, s.ego_speed, false);
+      }
+      if (s.infra_description.empty() && inf) {
+        if (auto d = options_.use_sidecar ? read_infra_description(s.infra_frame_id) : std::nullopt) {
+          s.infra_description = *d;
+        } else {
+          const SpdFrame& vf = vframe(vi.frame_id);
+          const Pose2 ego_now = pose_of(vf.sensor_pose_world());
+          std::vector<Box2> ib;
+          for (const auto& w : world_boxes(iframe(s.infra_frame_id), false, dx, dy)) ib.push_back(to_ego(ego_now, w.box));
+          s.infra_description = templated_description(ib, s.ego_speed, true);
+        }
+      }
+      for (std::size_t k = 0; k < s.future.size() && !s.gt_collides; ++k) {
+        const Box2 egob = seal::metrics::ego_box(s.future[k]);
+        for (const auto& b : s.future_obstacles[k]) {
+          if (b.cls == ObstacleClass::kPedestrian) continue;
+          if (seal::metrics::boxes_overlap(egob, b)) {
+            s.gt_collides = true;
+            break;
+          }
+        }
+      }
+      samples.push_back(std::move(s));
+    }
+    start = end;
+  }
+  report.samples = samples.size();
+  if (report_out) *report_out = std::move(report);
+  return samples;
+}
+
+std::vector<Sample> load_samples(const fs::path& root, const ReaderOptions& options, LoadReport* report) {
+  return SpdReader(root, options).load_samples(report);
+}
+
+std::optional<DepthMap> read_depth(const fs::path& root, Side side, const std::string& frame_id) {
+  const fs::path p = root / "seal" / "depth" / side_short(side) / (frame_id + ".png");
+  if (!fs::exists(p)) return std::nullopt;
+  const cv::Mat m = cv::imread(p.string(), cv::IMREAD_UNCHANGED);
+  if (m.empty() || m.type() != CV_16UC1) throw SpdError(p, "", "expected a 16-bit single-channel PNG");
+  DepthMap d;
+  d.width = m.cols;
+  d.height = m.rows;
+  d.cm.resize(static_cast<std::size_t>(m.cols) * m.rows);
+  for (int r = 0; r < m.rows; ++r) std::copy_n(m.ptr<std::uint16_t>(r), m.cols, d.cm.data() + static_cast<std::size_t>(r) * m.cols);
+  return d;
+}
+
+std::optional<SemanticMap> read_semantic(const fs::path& root, Side side, const std::string& frame_id) {
+  const fs::path p = root / "seal" / "semantic" / side_short(side) / (frame_id + ".png");
+  if (!fs::exists(p)) return std::nullopt;
+  const cv::Mat m = cv::imread(p.string(), cv::IMREAD_UNCHANGED);
+  if (m.empty() || m.type() != CV_8UC1) throw SpdError(p, "", "expected an 8-bit single-channel PNG");
+  SemanticMap s;
+  s.width = m.cols;
+  s.height = m.rows;
+  s.ids.resize(static_cast<std::size_t>(m.cols) * m.rows);
+  for (int r = 0; r < m.rows; ++r) std::copy_n(m.ptr<std::uint8_t>(r), m.cols, s.ids.data() + static_cast<std::size_t>(r) * m.cols);
+  return s;
+}
+
+CheckReport check_dataset(const fs::path& root, const ReaderOptions& options) {
+  CheckReport rep;
+  std::unique_ptr<SpdReader> reader;
+  try {
+    reader = std::make_unique<SpdReader>(root, options);
+  } catch (const SpdError& e) {
+    rep.errors.push_back(e.what());
+    return rep;
+  }
+  rep.vehicle_frames = reader->index(Side::kVehicle).size();
+  rep.infra_frames = reader->index(Side::kInfrastructure).size();
+  rep.coop_pairs = reader->cooperative().size();
+  for (Side side : {Side::kVehicle, Side::kInfrastructure}) {
+    for (const auto& entry : reader->index(side)) {
+      try {
+        const SpdFrame f = reader->read_frame(side, entry.frame_id, false);
+        const fs::path img = root / side_folder(side) / f.image_path;
+        std::vector<std::uint8_t> head(65536);
+        std::ifstream in(img, std::ios::binary);
+        if (!in) throw SpdError(img, "image_path", "image missing");
+        in.read(reinterpret_cast<char*>(head.data()), static_cast<std::streamsize>(head.size()));
+        head.resize(static_cast<std::size_t>(in.gcount()));
+        const auto h = probe_image(head);
+        if (!h) throw SpdError(img, "image", "not a JPEG/PNG or corrupt header");
+        if ((f.intrinsic.width > 0 && f.intrinsic.width != h->width) ||
+            (f.intrinsic.height > 0 && f.intrinsic.height != h->height)) {
+          throw SpdError(img, "calib_camera_intrinsic.width/height",
+                         "image is " + std::to_string(h->width) + "x" + std::to_string(h->height) +
+                             " but the intrinsic says " + std::to_string(f.intrinsic.width) + "x" +
+                             std::to_string(f.intrinsic.height));
+        }
+        const double cx = f.intrinsic.cam_K[2], cy = f.intrinsic.cam_K[5];
+        if (cx <= 0 || cy <= 0 || cx >= h->width || cy >= h->height) {
+          throw SpdError(root / side_folder(side) / detail::calib_path(side, "camera_intrinsic", f.frame_id), "cam_K",
+                         "principal point outside the image");
+        }
+      } catch (const SpdError& e) {
+        rep.errors.push_back(e.what());
+      }
+    }
+  }
+  for (const auto& entry : reader->index(Side::kVehicle)) {
+    try {
+      if (reader->read_sidecar_frame(entry.frame_id)) ++rep.sidecar_frames;
+    } catch (const SpdError& e) {
+      rep.errors.push_back(e.what());
+    }
+  }
+  if (rep.errors.empty()) {
+    try {
+      LoadReport lr;
+      const auto samples = reader->load_samples(&lr);
+      rep.samples = samples.size();
+      rep.unmatched = lr.unmatched.size();
+    } catch (const SpdError& e) {
+      rep.errors.push_back(e.what());
+    }
+  }
+  return rep;
+}
+
+}  // namespace seal::scenarios
