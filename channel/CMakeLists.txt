@@ -1,0 +1,25 @@
+# seal::channel — link impairment model and the Fast DDS transport that applies it (issue 3).
+#
+# link_model / link_profile / channel_stats / random / bandwidth_model are plain C++ (no DDS);
+# shim_transport is the Fast DDS adapter. The shipped profiles live in channel/profiles and are
+# found through SEAL_CHANNEL_PROFILES_DIR.
+find_package(fastrtps REQUIRED)
+find_package(yaml-cpp REQUIRED)
+find_package(nlohmann_json REQUIRED)
+find_package(Threads REQUIRED)
+
+add_library(seal_channel STATIC
+  src/random.cpp
+  src/link_profile.cpp
+  src/channel_stats.cpp
+  src/link_model.cpp
+  src/shim_transport.cpp)
+add_library(seal::channel ALIAS seal_channel)
+target_include_directories(seal_channel PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(seal_channel
+  PUBLIC fastrtps
+  PRIVATE yaml-cpp nlohmann_json::nlohmann_json Threads::Threads)
+target_compile_definitions(seal_channel PRIVATE
+  SEAL_CHANNEL_PROFILES_DIR="${CMAKE_CURRENT_SOURCE_DIR}/profiles")
+set_target_properties(seal_channel PROPERTIES POSITION_INDEPENDENT_CODE ON)
+seal_set_warnings(seal_channel)
