@@ -1,0 +1,34 @@
+# User entry points. `make` builds into build/ (Release); `make test` and `make demo` install
+# missing Debian packages first (deploy/install-deps.sh), so both work on a fresh Debian 12 host.
+BUILD_DIR ?= build
+JOBS ?= $(shell nproc)
+CTEST_ARGS ?=
+
+.PHONY: all build deps configure test demo clean format
+
+all: build
+
+deps:
+	./deploy/install-deps.sh
+
+$(BUILD_DIR)/CMakeCache.txt:
+	cmake -S . -B $(BUILD_DIR) -DCMAKE_BUILD_TYPE=Release
+
+configure: $(BUILD_DIR)/CMakeCache.txt
+
+build: configure
+	cmake --build $(BUILD_DIR) -j $(JOBS)
+
+test: deps
+	$(MAKE) build
+	cd $(BUILD_DIR) && ctest --output-on-failure -j $(JOBS) $(CTEST_ARGS)
+
+demo: deps
+	$(MAKE) build
+	./tools/demo.sh $(BUILD_DIR)
+
+format:
+	git ls-files '*.hpp' '*.cpp' '*.h' | xargs clang-format -i
+
+clean:
+	rm -rf $(BUILD_DIR)

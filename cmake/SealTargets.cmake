@@ -1,0 +1,29 @@
+# Helpers shared by every SEAL-V2X component.
+#
+# seal_set_warnings(<target>) turns on the project's warning set for a target the project owns
+# (never for generated code, which is compiled with warnings off).
+function(seal_set_warnings target)
+  target_compile_options(${target} PRIVATE
+    $<$<CXX_COMPILER_ID:GNU,Clang>:-Wall -Wextra -Wpedantic -Wshadow=local -Wnon-virtual-dtor
+      -Wcast-align -Wnull-dereference -Wimplicit-fallthrough>)
+  if(SEAL_WERROR)
+    target_compile_options(${target} PRIVATE $<$<CXX_COMPILER_ID:GNU,Clang>:-Werror>)
+  endif()
+endfunction()
+
+# seal_add_test(NAME <name> SOURCES <src...> LIBS <libs...> LABELS <labels...> [TIMEOUT s])
+# builds one GoogleTest executable linked against the component targets (never recompiling their
+# sources) and registers it with ctest under the given labels.
+function(seal_add_test)
+  cmake_parse_arguments(T "" "NAME;TIMEOUT" "SOURCES;LIBS;LABELS" ${ARGN})
+  add_executable(${T_NAME} ${T_SOURCES})
+  target_link_libraries(${T_NAME} PRIVATE ${T_LIBS} GTest::gtest GTest::gtest_main)
+  seal_set_warnings(${T_NAME})
+  set_target_properties(${T_NAME} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
+  if(NOT T_TIMEOUT)
+    set(T_TIMEOUT 300)
+  endif()
+  add_test(NAME ${T_NAME} COMMAND ${T_NAME})
+  set_tests_properties(${T_NAME} PROPERTIES LABELS "${T_LABELS}" TIMEOUT ${T_TIMEOUT}
+    ENVIRONMENT "SEAL_SOURCE_DIR=${PROJECT_SOURCE_DIR};SEAL_BIN_DIR=${CMAKE_BINARY_DIR}/bin")
+endfunction()

@@ -1,0 +1,40 @@
+#!/usr/bin/env bash
+# Installs the Debian 12 packages SEAL-V2X needs to build, test and run.
+# Idempotent: packages already installed are skipped; `apt-get update` runs once,
+# only when something is missing. As non-root it prints the command instead.
+set -euo pipefail
+
+packages=(
+  build-essential cmake pkg-config git
+  libfastrtps-dev libfastcdr-dev fastddsgen fastdds-tools
+  cyclonedds-dev cyclonedds-tools
+  libtorch-dev libopenblas0-openmp
+  libopencv-dev libeigen3-dev libboost-dev libyaml-cpp-dev
+  libgtest-dev libgmock-dev libbenchmark-dev libcli11-dev libspdlog-dev
+  nlohmann-json3-dev libssl-dev openssl
+  gnuplot-nox iproute2
+)
+
+missing=()
+for p in "${packages[@]}"; do
+  if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed"; then
+    missing+=("$p")
+  fi
+done
+
+if [ ${#missing[@]} -eq 0 ]; then
+  echo "install-deps: all ${#packages[@]} packages present"
+  exit 0
+fi
+
+cmd="apt-get install -y --no-install-recommends ${missing[*]}"
+if [ "$(id -u)" -ne 0 ]; then
+  echo "install-deps: missing packages: ${missing[*]}"
+  echo "install-deps: run as root:  apt-get update && $cmd"
+  exit 1
+fi
+
+echo "install-deps: installing ${#missing[@]} packages: ${missing[*]}"
+export DEBIAN_FRONTEND=noninteractive
+apt-get update
+$cmd

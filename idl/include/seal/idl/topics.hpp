@@ -1,0 +1,53 @@
+// Topic names and type aliases of the SEAL-V2X wire protocol.
+//
+// Topic names follow the ROS 2 convention ("rt/" prefix + ROS name), so `ros2 topic echo
+// /seal/infra/camera` would see the RSU's frames. Names are constants: agents, tools and tests
+// must use these, never string literals.
+#pragma once
+
+#include <string_view>
+
+#include "seal_msgs/seal_msgsPubSubTypes.h"
+
+namespace seal::idl {
+
+namespace msg = ::seal_msgs::msg::dds_;
+using Time = ::builtin_interfaces::msg::dds_::Time_;
+using Header = ::std_msgs::msg::dds_::Header_;
+
+using CameraFrame = msg::CameraFrame_;
+using CameraFramePubSubType = msg::CameraFrame_PubSubType;
+using DetectedObject = msg::DetectedObject_;
+using SceneDescriptor = msg::SceneDescriptor_;
+using SceneDescriptorPubSubType = msg::SceneDescriptor_PubSubType;
+using VisualTokens = msg::VisualTokens_;
+using VisualTokensPubSubType = msg::VisualTokens_PubSubType;
+using EgoState = msg::EgoState_;
+using EgoStatePubSubType = msg::EgoState_PubSubType;
+using PlannedTrajectory = msg::PlannedTrajectory_;
+using PlannedTrajectoryPubSubType = msg::PlannedTrajectory_PubSubType;
+using RunControl = msg::RunControl_;
+using RunControlPubSubType = msg::RunControl_PubSubType;
+
+namespace topics {
+inline constexpr std::string_view kInfraCamera = "rt/seal/infra/camera";
+inline constexpr std::string_view kInfraDescriptor = "rt/seal/infra/descriptor";
+inline constexpr std::string_view kInfraTokens = "rt/seal/infra/visual_tokens";
+inline constexpr std::string_view kEgoState = "rt/seal/vehicle/ego_state";
+inline constexpr std::string_view kTrajectory = "rt/seal/vehicle/planned_trajectory";
+inline constexpr std::string_view kRunControl = "rt/seal/run_control";
+// seal-ping and the loopback tests.
+inline constexpr std::string_view kPing = "rt/seal/ping";
+inline constexpr std::string_view kPong = "rt/seal/pong";
+}  // namespace topics
+
+// Codes carried in RunControl_::command.
+enum class RunCommand : unsigned char { kReady = 0, kStart = 1, kStop = 2, kFinished = 3 };
+
+// Codes carried in PlannedTrajectory_::status.
+enum class PlanStatus : unsigned char { kPlanned = 0, kFallbackLastValid = 1, kFallbackStop = 2 };
+
+// Scenario labels (CameraFrame / SceneDescriptor / model).
+enum class ScenarioLabel : unsigned char { kNormal = 0, kSnow = 1, kFog = 2 };
+
+}  // namespace seal::idl

@@ -1,0 +1,9 @@
+# seal::metrics — planning metrics (L2, collision) and the results format; plain C++.
+find_package(nlohmann_json REQUIRED)
+add_library(seal_metrics STATIC
+  src/planning.cpp
+  src/summary.cpp)
+add_library(seal::metrics ALIAS seal_metrics)
+target_include_directories(seal_metrics PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(seal_metrics PUBLIC nlohmann_json::nlohmann_json)
+seal_set_warnings(seal_metrics)

@@ -1,0 +1,10 @@
+# ctest suites, one folder per component. Labels: unit, dds, e2e, multihost.
+add_subdirectory(model)
+if(SEAL_MODEL_ONLY)
+  return()
+endif()
+add_subdirectory(dds)
+add_subdirectory(channel)
+add_subdirectory(metrics)
+add_subdirectory(scenarios)
+add_subdirectory(agents)

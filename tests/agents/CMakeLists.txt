@@ -1,0 +1,1 @@
+# agents tests (issue 7).

@@ -1,0 +1,1 @@
+seal_add_test(NAME metrics_planning_test SOURCES planning_test.cpp LIBS seal::metrics LABELS unit)

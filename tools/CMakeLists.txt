@@ -1,0 +1,10 @@
+# Executables: thin main()s over the component libraries. Output: build/bin/.
+find_package(CLI11 REQUIRED)
+add_subdirectory(model)
+if(SEAL_MODEL_ONLY)
+  return()
+endif()
+add_subdirectory(ping)
+add_subdirectory(channel)
+add_subdirectory(scenarios)
+add_subdirectory(agents)

@@ -1,0 +1,1 @@
+# agents tools: seal-rsu, seal-vehicle, seal-launch (issue 7).
