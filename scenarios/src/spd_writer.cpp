@@ -165,6 +165,12 @@ void SpdWriter::write_semantic(Side side, const std::string& frame_id, const Sem
 
 void SpdWriter::finish() {
   std::lock_guard lock(mutex_);
+  // Deterministic index order whatever the order frames were added in.
+  auto by_id = [](const SpdFrame& a, const SpdFrame& b) { return a.frame_id < b.frame_id; };
+  std::stable_sort(vehicle_.begin(), vehicle_.end(), by_id);
+  std::stable_sort(infra_.begin(), infra_.end(), by_id);
+  std::stable_sort(coop_.begin(), coop_.end(),
+                   [](const SpdCoopInfo& a, const SpdCoopInfo& b) { return a.vehicle_frame < b.vehicle_frame; });
   for (Side side : {Side::kVehicle, Side::kInfrastructure}) {
     json a = json::array();
     for (const auto& f : side == Side::kVehicle ? vehicle_ : infra_) a.push_back(detail::frame_info_json(f));

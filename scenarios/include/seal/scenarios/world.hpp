@@ -1,0 +1,200 @@
+// Cooperative driving world: road layouts (4-way / T intersections, straight roads with a
+// mid-block crosswalk), lanes, crosswalks, optional signals, parked large vehicles that occlude,
+// traffic driven by IDM car-following and first-come gap acceptance, pedestrians and cyclists,
+// and an expert ego planner that yields to conflicting traffic and pedestrians using ground truth
+// (so the right plan often depends on agents only the infrastructure camera sees).
+//
+// Frames: the world is simulated in a local frame (intersection centre at the origin, z up,
+// metres); WorldMap::local_to_world places it in the SPD world frame. Vehicles move with a
+// kinematic bicycle model tracking their lane path (pure pursuit), 10 Hz (two 0.05 s substeps).
+// Agent 0 is the ego; its pose is the rear-axle reference point (seal::metrics convention); other
+// agents' poses are box centres. Deterministic for a given (config, seed). Not thread-safe.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "seal/metrics/planning.hpp"
+#include "seal/scenarios/spd.hpp"
+
+namespace seal::scenarios {
+
+enum class Layout { kFourWay, kTJunction, kStraight };
+enum class Intention { kLeft, kStraight, kRight };
+[[nodiscard]] const char* layout_name(Layout l);
+[[nodiscard]] const char* intention_name(Intention i);
+
+struct Vec2 {
+  double x = 0, y = 0;
+};
+
+// A lane-level path with arc length; points every ~0.5 m.
+struct Path {
+  std::vector<Vec2> pts;
+  std::vector<double> s;          // cumulative arc length [m]
+  std::vector<double> heading;    // [rad]
+  std::vector<double> curvature;  // [1/m]
+  int arm_in = -1, arm_out = -1;  // arm indices (-1 for pedestrian paths)
+  int lane = 0;                   // inbound lane index, 0 = next to the centre line
+  Intention turn = Intention::kStraight;
+  double stop_s = -1;        // arc length of the stop line (vehicles at intersections), else -1
+  double box_enter_s = -1;   // arc length where the path enters the junction box
+  double box_exit_s = -1;
+  bool pedestrian = false;
+  [[nodiscard]] double length() const { return s.empty() ? 0.0 : s.back(); }
+  [[nodiscard]] Vec2 at(double arc) const;
+  [[nodiscard]] double heading_at(double arc) const;
+  [[nodiscard]] double curvature_at(double arc) const;
+  // Arc length of the point nearest to p, searched in [lo, hi]; lateral offset (left +) out.
+  [[nodiscard]] double project(Vec2 p, double lo, double hi, double* lateral = nullptr) const;
+};
+
+// Static scene elements, for the renderer and descriptions.
+struct GroundPolygon {
+  std::vector<Vec2> pts;  // convex, counter-clockwise
+  SemanticClass cls = SemanticClass::kRoad;
+  std::array<std::uint8_t, 3> rgb{90, 90, 90};
+  double z = 0.0;  // [m] height of the surface (sidewalks 0.15)
+};
+struct StaticBox {  // buildings, poles, signal heads
+  Vec2 centre;
+  double length = 1, width = 1, height = 1, yaw = 0, z0 = 0;
+  SemanticClass cls = SemanticClass::kBuilding;
+  std::array<std::uint8_t, 3> rgb{150, 140, 130};
+  int signal_arm = -1;  // signal heads: the arm whose light it shows
+  bool windows = false;
+};
+
+struct Crosswalk {
+  int arm = -1;        // -1: mid-block
+  Vec2 a, b;           // end points on the two sidewalks (centre line of the crosswalk)
+  double width = 3.0;  // [m]
+};
+
+struct WorldMap {
+  Layout layout = Layout::kFourWay;
+  std::vector<double> arm_angles;  // outward direction of each arm [rad]
+  int lanes_per_direction = 1;
+  double lane_width = 3.5;      // [m]
+  double shoulder = 2.5;        // [m] parking strip each side
+  double box_half = 10.0;       // [m] junction box half size
+  double arm_length = 160.0;    // [m]
+  bool signalised = false;
+  std::vector<Path> paths;      // vehicle and pedestrian paths
+  std::vector<Crosswalk> crosswalks;
+  std::vector<GroundPolygon> ground;  // road, shoulders, sidewalks, markings (draw in order)
+  std::vector<StaticBox> boxes;       // buildings, poles, signal heads
+  RigidTransform local_to_world;
+  std::string intersection_loc;
+  // Infrastructure camera pose in the local frame: position (z up) and yaw / pitch [rad].
+  std::array<double, 3> infra_position{0, 0, 6.5};
+  double infra_yaw = 0.0;
+  double infra_pitch = 0.3;  // down-tilt
+};
+
+struct Agent {
+  int id = 0;
+  seal::metrics::ObstacleClass cls = seal::metrics::ObstacleClass::kCar;
+  double length = 4.5, width = 1.85, height = 1.5;  // [m]
+  double x = 0, y = 0, yaw = 0;  // local frame
+  double v = 0, a = 0;           // [m/s], [m/s^2]
+  double yaw_rate = 0;           // [rad/s]
+  int path = -1;                 // -1: parked
+  double s = 0;                  // arc length on the path
+  double v_desired = 10;         // [m/s]
+  bool active = true;            // false: not yet spawned or left the map
+  bool parked = false;
+  double start_time = 0;         // [s] pedestrians/late vehicles appear at this time
+  double trigger_time = -1;  // [s] pedestrians: wait until the ego is this close (in time) to the crossing
+  std::array<std::uint8_t, 3> rgb{180, 30, 30};
+  // Planner state (read by others one step later).
+  bool yielding = false;
+  int yield_to = -1;       // agent id yielded to this step
+  std::string yield_reason;  // "", "pedestrian", "vehicle", "signal", "leader"
+};
+
+// Per-sequence configuration drawn by random_world_config.
+struct WorldConfig {
+  Layout layout = Layout::kFourWay;
+  Intention intention = Intention::kStraight;
+  int lanes_per_direction = 1;
+  bool signalised = false;
+  int vehicles = 8;        // moving NPC vehicles (cars, trucks, buses, vans)
+  int cyclists = 1;
+  int pedestrians = 4;     // on crosswalks
+  int occluders = 1;       // parked trucks/buses near the ego's approach / corners
+  bool jaywalker = false;  // a pedestrian steps out from behind the parked vehicle ahead
+  double ego_speed = 10;   // [m/s] desired
+  double ego_start_distance = 40;  // [m] to the stop line / crosswalk
+  double ego_start_speed = 8;      // [m/s]
+  double signal_offset = 0;        // [s] phase offset
+};
+
+// Draws a diverse configuration (layout, intention, densities, speeds) from rng.
+[[nodiscard]] WorldConfig random_world_config(std::mt19937_64& rng);
+
+// Snapshot of all agents at one instant (interpolated between steps when needed).
+struct AgentState {
+  int id;
+  seal::metrics::ObstacleClass cls;
+  double length, width, height;
+  double x, y, yaw, v, a, yaw_rate;
+  bool active, parked;
+  std::array<std::uint8_t, 3> rgb;
+};
+struct WorldSnapshot {
+  double t = 0;
+  std::vector<AgentState> agents;  // index 0 = ego
+  std::vector<int> signal_state;   // per arm: 0 red, 1 yellow, 2 green (empty if unsignalised)
+  // Ego planner flags at this step.
+  bool ego_yielding = false;
+  std::string ego_yield_reason;
+  int ego_yield_to = -1;
+};
+
+struct WorldConflicts;  // precomputed path conflict tables (world.cpp)
+
+class World {
+ public:
+  static constexpr double kDt = 0.1;  // [s]
+
+  World(const WorldConfig& config, std::uint64_t seed);
+
+  void step();
+  [[nodiscard]] double time() const { return t_; }
+  [[nodiscard]] const WorldMap& map() const { return map_; }
+  [[nodiscard]] const WorldConfig& config() const { return cfg_; }
+  [[nodiscard]] const std::vector<Agent>& agents() const { return agents_; }
+  [[nodiscard]] WorldSnapshot snapshot() const;
+  // Signal state of an arm now: 0 red, 1 yellow, 2 green; 2 when unsignalised.
+  [[nodiscard]] int signal_state(int arm) const;
+  // True when the ego box overlaps a vehicle/cyclist box or a pedestrian box now.
+  [[nodiscard]] bool ego_in_collision() const;
+
+ private:
+  void build_map(std::mt19937_64& rng);
+  void spawn_agents(std::mt19937_64& rng);
+  void plan_vehicle(Agent& a);
+  void move_vehicle(Agent& a, double accel);
+  void move_pedestrian(Agent& p);
+  int add_path(Path p);
+
+  WorldConfig cfg_;
+  WorldMap map_;
+  std::vector<Agent> agents_;
+  std::vector<double> accel_cmd_;
+  double t_ = 0;
+  std::mt19937_64 rng_;
+  int ego_path_ = -1;
+  std::shared_ptr<const WorldConflicts> conflicts_;
+};
+
+// Linear interpolation of two snapshots (yaw by shortest angle); w in [0, 1].
+[[nodiscard]] WorldSnapshot interpolate(const WorldSnapshot& a, const WorldSnapshot& b, double w);
+
+}  // namespace seal::scenarios

@@ -1,0 +1,470 @@
+// Dataset generation (generator.hpp).
+#include "seal/scenarios/generator.hpp"
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <mutex>
+#include <sstream>
+#include <thread>
+
+#include "seal/scenarios/description.hpp"
+#include "seal/scenarios/renderer.hpp"
+#include "seal/scenarios/spd.hpp"
+#include "seal/scenarios/world.hpp"
+
+namespace seal::scenarios {
+using seal::metrics::Box2;
+using seal::metrics::ObstacleClass;
+using seal::metrics::Pose2;
+
+namespace {
+
+constexpr int kWarmupSteps = 25;   // 2.5 s of history before the first frame
+constexpr int kFutureSteps = 50;   // 5 s after the last frame
+constexpr double kVehicleRange = 100.0;  // [m] vehicle LiDAR label range
+constexpr double kInfraRange = 120.0;    // [m] infrastructure label range
+constexpr std::int64_t kBaseTimestampUs = 1626155123000000;
+
+std::uint64_t splitmix(std::uint64_t x) {
+  x += 0x9E3779B97F4A7C15ull;
+  x = (x ^ (x >> 30)) * 0xBF58476D1CE4E5B9ull;
+  x = (x ^ (x >> 27)) * 0x94D049BB133111EBull;
+  return x ^ (x >> 31);
+}
+
+double wrap(double a) {
+  while (a > M_PI) a -= 2 * M_PI;
+  while (a < -M_PI) a += 2 * M_PI;
+  return a;
+}
+
+Pose2 relative(const Pose2& a, const Pose2& b) {
+  const double c = std::cos(a.yaw), s = std::sin(a.yaw);
+  const double dx = b.x - a.x, dy = b.y - a.y;
+  return {c * dx + s * dy, -s * dx + c * dy, wrap(b.yaw - a.yaw)};
+}
+
+SizeStats size_stats(std::vector<double> v) {
+  SizeStats s;
+  if (v.empty()) return s;
+  std::sort(v.begin(), v.end());
+  s.count = v.size();
+  s.min = v.front();
+  s.max = v.back();
+  double sum = 0;
+  for (double x : v) sum += x;
+  s.mean = sum / v.size();
+  auto q = [&](double p) { return v[static_cast<std::size_t>(std::min<double>(v.size() - 1, p * (v.size() - 1)))]; };
+  s.p5 = q(0.05);
+  s.p50 = q(0.5);
+  s.p95 = q(0.95);
+  return s;
+}
+
+// KITTI-style observation angle of an object with yaw (sensor frame) at camera point pc.
+double alpha_of(const RigidTransform& sensor_to_camera, double yaw, const std::array<double, 3>& pc) {
+  const auto& r = sensor_to_camera.rotation;
+  const double hx = r[0] * std::cos(yaw) + r[1] * std::sin(yaw);
+  const double hz = r[6] * std::cos(yaw) + r[7] * std::sin(yaw);
+  const double ry = std::atan2(-hz, hx);
+  return wrap(ry - std::atan2(pc[0], pc[2]));
+}
+
+SpdLabel make_label(const AgentState& a, const RigidTransform& local_to_sensor, const RigidTransform& sensor_to_camera,
+                    double sensor_yaw_local, const AgentVisibility* vis, int W, int H) {
+  SpdLabel l;
+  l.type = dair_type_name(a.cls);
+  l.track_id = std::to_string(a.id);
+  const double off = a.id == 0 ? seal::metrics::kEgoCentreOffset : 0.0;
+  const std::array<double, 3> centre_local{a.x + off * std::cos(a.yaw), a.y + off * std::sin(a.yaw), a.height / 2};
+  const auto p = local_to_sensor.apply(centre_local);
+  l.x = p[0];
+  l.y = p[1];
+  l.z = p[2];
+  l.h = a.height;
+  l.w = a.width;
+  l.l = a.length;
+  l.rotation = wrap(a.yaw - sensor_yaw_local);
+  l.alpha = alpha_of(sensor_to_camera, l.rotation, sensor_to_camera.apply(p));
+  if (vis && vis->pixels > 0) {
+    l.xmin = vis->xmin;
+    l.ymin = vis->ymin;
+    l.xmax = vis->xmax;
+    l.ymax = vis->ymax;
+    const double frac = vis->projected_pixels > 0 ? std::min(1.0, vis->pixels / vis->projected_pixels) : 1.0;
+    l.occluded_state = frac > 0.9 ? 0 : frac > 0.5 ? 1 : 2;
+    l.truncated_state = vis->truncated ? 1 : 0;
+  } else if (vis && vis->projected_pixels > 0) {
+    l.occluded_state = 2;  // in the field of view but hidden
+  }
+  (void)W;
+  (void)H;
+  return l;
+}
+
+struct SequenceResult {
+  GenStats stats;
+  std::vector<double> vsize, isize;
+};
+
+struct Recorded {
+  std::vector<WorldSnapshot> steps;
+  WorldMap map;
+  WorldConfig cfg;
+};
+
+// Simulates one sequence; returns nothing when the expert collides (caller re-draws).
+std::optional<Recorded> simulate(std::uint64_t seed, int frames) {
+  std::mt19937_64 rng(seed);
+  const WorldConfig cfg = random_world_config(rng);
+  World world(cfg, splitmix(seed ^ 0xABCDEFull));
+  Recorded rec;
+  const int total = kWarmupSteps + frames + kFutureSteps;
+  rec.steps.reserve(static_cast<std::size_t>(total));
+  for (int k = 0; k < total; ++k) {
+    rec.steps.push_back(world.snapshot());
+    if (k > 0 && world.ego_in_collision()) return std::nullopt;
+    world.step();
+  }
+  rec.map = world.map();
+  rec.cfg = world.config();
+  return rec;
+}
+
+bool relevant_agent(const AgentState& a, const AgentState& ego) {
+  if (!a.active || a.parked || a.id == 0) return false;
+  return std::hypot(a.x - ego.x, a.y - ego.y) <= kRelevantRange;
+}
+
+SceneFacts base_facts(const Recorded& rec, const WorldSnapshot& snap) {
+  SceneFacts f;
+  f.layout = layout_name(rec.map.layout);
+  f.intention = intention_name(rec.cfg.intention);
+  f.lanes_per_direction = rec.map.lanes_per_direction;
+  f.signalised = rec.map.signalised;
+  f.signal_state = snap.signal_state.empty() ? 2 : snap.signal_state[0];
+  const AgentState& ego = snap.agents[0];
+  f.ego_speed = ego.v;
+  // Arm 0 runs along +x direction of angle 0; the ego approaches from +x towards the origin.
+  const double stop = rec.map.layout == Layout::kStraight ? 3.0 : rec.map.box_half + 4.0;
+  const double along = ego.x * std::cos(rec.map.arm_angles[0]) + ego.y * std::sin(rec.map.arm_angles[0]);
+  f.distance_to_junction = along - seal::metrics::kEgoCentreOffset - seal::metrics::kEgoLength / 2 - stop;
+  return f;
+}
+
+SeenAgent seen(const AgentState& a, const AgentState& ego, const WorldMap& map) {
+  const Pose2 p = relative({ego.x, ego.y, ego.yaw}, {a.x, a.y, a.yaw});
+  SeenAgent s;
+  s.cls = a.cls;
+  s.x = p.x;
+  s.y = p.y;
+  s.heading = p.yaw;
+  s.speed = a.v;
+  s.parked = a.parked;
+  if (a.cls == ObstacleClass::kPedestrian) {
+    const double wr = map.lanes_per_direction * map.lane_width + map.shoulder;
+    for (const auto& cw : map.crosswalks) {
+      const double dx = cw.b.x - cw.a.x, dy = cw.b.y - cw.a.y, len = std::hypot(dx, dy);
+      const double t = ((a.x - cw.a.x) * dx + (a.y - cw.a.y) * dy) / (len * len);
+      const double lat = std::abs((a.x - cw.a.x) * dy - (a.y - cw.a.y) * dx) / len;
+      const double along = t * len - len / 2;
+      if (lat < cw.width && std::abs(along) < wr) s.on_crosswalk = true;
+    }
+  }
+  return s;
+}
+
+void run_sequence(const GenOptions& opt, int seq, const Renderer& renderer, SpdWriter* writer, SequenceResult& res,
+                  const std::function<void()>& frame_done) {
+  const int M = opt.frames_per_sequence;
+  std::optional<Recorded> rec;
+  for (int attempt = 0; !rec; ++attempt) {
+    rec = simulate(splitmix(opt.seed * 1000003ull + static_cast<std::uint64_t>(seq) * 7919ull + attempt * 104729ull), M);
+    if (!rec) ++res.stats.rejected_sequences;
+  }
+  const WorldMap& map = rec->map;
+  std::mt19937_64 rng(splitmix(opt.seed ^ (static_cast<std::uint64_t>(seq) << 20)));
+  const std::string seq_id = format_sequence_id(seq);
+  const std::int64_t base_us = kBaseTimestampUs + static_cast<std::int64_t>(seq) * 1000000000ll;
+  const std::int64_t infra_offset_us = std::uniform_int_distribution<int>(-45000, 45000)(rng);
+  const PinholeCamera icam = infra_camera(map, opt.width, opt.height);
+  // Infrastructure virtual LiDAR: on the ground under the camera, x along the camera heading.
+  const RigidTransform vlidar_local = RigidTransform::from_yaw(map.infra_yaw, map.infra_position[0], map.infra_position[1], 0.0);
+  const RigidTransform local_to_vlidar = vlidar_local.inverse();
+  const RigidTransform vlidar_to_camera = icam.local_to_camera.compose(vlidar_local);
+  const RigidTransform vlidar_to_world = map.local_to_world.compose(vlidar_local);
+
+  res.stats.sequences = 1;
+  switch (map.layout) {
+    case Layout::kFourWay: ++res.stats.layout_4way; break;
+    case Layout::kTJunction: ++res.stats.layout_t; break;
+    case Layout::kStraight: ++res.stats.layout_straight; break;
+  }
+  for (int i = 0; i < M; ++i) {
+    const int k = kWarmupSteps + i;
+    const WorldSnapshot& vs = rec->steps[static_cast<std::size_t>(k)];
+    const std::int64_t vt = base_us + static_cast<std::int64_t>(i) * 100000;
+    const std::int64_t jitter = std::uniform_int_distribution<int>(-5000, 5000)(rng);
+    const std::int64_t it = vt + infra_offset_us + jitter;
+    const double w_rel = static_cast<double>(it - vt) / 100000.0;  // in steps, |w| < 0.5
+    const int k0 = w_rel >= 0 ? k : k - 1;
+    const WorldSnapshot is = interpolate(rec->steps[static_cast<std::size_t>(k0)], rec->steps[static_cast<std::size_t>(k0 + 1)],
+                                         w_rel >= 0 ? w_rel : 1.0 + w_rel);
+    const AgentState& ego = vs.agents[0];
+    const PinholeCamera vcam = vehicle_camera(ego.x, ego.y, ego.yaw, opt.width, opt.height);
+    const std::uint64_t fseed = splitmix(opt.seed + static_cast<std::uint64_t>(seq) * 100000ull + i);
+    const RenderResult vr = renderer.render(map, vs, vcam, 0, opt.maps, fseed);
+    const RenderResult ir = renderer.render(map, is, icam, -1, opt.maps, fseed ^ 0x5555ull);
+    SpdFrame vf, inf;
+    vf.side = Side::kVehicle;
+    inf.side = Side::kInfrastructure;
+    vf.frame_id = format_frame_id(static_cast<long>(seq) * M + i);
+    inf.frame_id = format_frame_id(static_cast<long>(seq) * M + i);
+    vf.sequence_id = inf.sequence_id = seq_id;
+    vf.image_timestamp_us = vf.pointcloud_timestamp_us = vt;
+    inf.image_timestamp_us = inf.pointcloud_timestamp_us = it;
+    vf.intersection_loc = inf.intersection_loc = map.intersection_loc;
+    vf.image_bytes = encode_jpeg(vr.rgb, opt.jpeg_quality);
+    inf.image_bytes = encode_jpeg(ir.rgb, opt.jpeg_quality);
+    res.vsize.push_back(static_cast<double>(vf.image_bytes.size()));
+    res.isize.push_back(static_cast<double>(inf.image_bytes.size()));
+    vf.intrinsic = vcam.intrinsic();
+    inf.intrinsic = icam.intrinsic();
+    // Vehicle calibration: LiDAR = novatel frame at the rear axle, kLidarHeight above ground.
+    const RigidTransform lidar_local = RigidTransform::from_yaw(ego.yaw, ego.x, ego.y, kLidarHeight);
+    const RigidTransform local_to_lidar = lidar_local.inverse();
+    vf.sensor_to_camera = vcam.local_to_camera.compose(lidar_local);
+    vf.lidar_to_novatel = RigidTransform{};
+    vf.sensor_to_world = map.local_to_world.compose(lidar_local);
+    inf.sensor_to_camera = vlidar_to_camera;
+    inf.sensor_to_world = vlidar_to_world;
+    // Labels.
+    const AgentState& iego = is.agents[0];
+    for (std::size_t a = 1; a < vs.agents.size(); ++a) {
+      const AgentState& ag = vs.agents[a];
+      if (!ag.active) continue;
+      if (std::hypot(ag.x - ego.x, ag.y - ego.y) > kVehicleRange) continue;
+      SpdLabel l = make_label(ag, local_to_lidar, vf.sensor_to_camera, ego.yaw, &vr.visibility[a], opt.width, opt.height);
+      if (vr.visibility[a].visible(opt.width, opt.height)) vf.camera_labels.push_back(l);
+      vf.lidar_labels.push_back(std::move(l));
+    }
+    for (std::size_t a = 0; a < is.agents.size(); ++a) {
+      const AgentState& ag = is.agents[a];
+      if (!ag.active) continue;
+      if (std::hypot(ag.x - map.infra_position[0], ag.y - map.infra_position[1]) > kInfraRange) continue;
+      SpdLabel l = make_label(ag, local_to_vlidar, vlidar_to_camera, map.infra_yaw, &ir.visibility[a], opt.width, opt.height);
+      if (ir.visibility[a].visible(opt.width, opt.height)) inf.camera_labels.push_back(l);
+      inf.lidar_labels.push_back(std::move(l));
+    }
+    (void)iego;
+
+    // Sidecar: ego state, history, future, future obstacles, descriptions, visibility.
+    SidecarFrame sc;
+    sc.vehicle_frame_id = vf.frame_id;
+    sc.infra_frame_id = inf.frame_id;
+    sc.intention = intention_name(rec->cfg.intention);
+    sc.ego_speed = ego.v;
+    sc.ego_accel = ego.a;
+    sc.ego_yaw_rate = ego.yaw_rate;
+    const Pose2 ego_now{ego.x, ego.y, ego.yaw};
+    for (int h = 4; h >= 1; --h) {
+      const AgentState& e = rec->steps[static_cast<std::size_t>(k - 5 * h)].agents[0];
+      sc.history.push_back(relative(ego_now, {e.x, e.y, e.yaw}));
+    }
+    std::array<Pose2, seal::metrics::kNumWaypoints> fut{};
+    std::array<std::vector<TrackedBox>, seal::metrics::kNumWaypoints> fob;
+    for (std::size_t j = 0; j < fut.size(); ++j) {
+      const WorldSnapshot& fs = rec->steps[static_cast<std::size_t>(k + 5 * (static_cast<int>(j) + 1))];
+      const AgentState& e = fs.agents[0];
+      fut[j] = relative(ego_now, {e.x, e.y, e.yaw});
+      for (std::size_t a = 1; a < fs.agents.size(); ++a) {
+        const AgentState& ag = fs.agents[a];
+        if (!ag.active) continue;
+        const bool in_v = std::hypot(ag.x - e.x, ag.y - e.y) <= kVehicleRange;
+        const bool in_i = std::hypot(ag.x - map.infra_position[0], ag.y - map.infra_position[1]) <= kInfraRange;
+        if (!in_v && !in_i) continue;
+        const Pose2 p = relative(ego_now, {ag.x, ag.y, ag.yaw});
+        fob[j].push_back({Box2{p.x, p.y, ag.length, ag.width, p.yaw, ag.cls}, std::to_string(ag.id)});
+      }
+    }
+    sc.future = fut;
+    sc.future_obstacles = fob;
+    // Visibility statistics and infra-only agents.
+    int infra_only = 0;
+    SceneFacts vfacts = base_facts(*rec, vs), ifacts = vfacts;
+    for (std::size_t a = 1; a < vs.agents.size(); ++a) {
+      const AgentState& ag = vs.agents[a];
+      const bool sv = vr.visibility[a].visible(opt.width, opt.height);
+      const bool si = a < ir.visibility.size() && ir.visibility[a].visible(opt.width, opt.height);
+      if (sv && ag.active) vfacts.agents.push_back(seen(ag, ego, map));
+      if (si && ag.active) ifacts.agents.push_back(seen(is.agents[a], ego, map));
+      if (ag.parked && ag.active && sv) {
+        const Pose2 p = relative(ego_now, {ag.x, ag.y, ag.yaw});
+        if (p.x > 0 && p.x < 40 && p.y < -1.0) vfacts.occluder_right = true;
+      }
+      if (!relevant_agent(ag, ego)) continue;
+      ++res.stats.relevant_agents;
+      res.stats.seen_vehicle += sv;
+      res.stats.seen_infra += si;
+      res.stats.seen_infra_only += si && !sv;
+      res.stats.seen_vehicle_only += sv && !si;
+      infra_only += si && !sv;
+    }
+    sc.infra_only_agents = infra_only;
+    res.stats.frames_with_infra_only += infra_only > 0;
+    sc.description = describe_vehicle_view(vfacts, rng);
+    sc.infra_description = describe_infra_view(ifacts, rng);
+    // Behaviour statistics.
+    {
+      double vmin = ego.v;
+      for (std::size_t j = 0; j < fut.size(); ++j) vmin = std::min(vmin, rec->steps[static_cast<std::size_t>(k + 5 * (j + 1))].agents[0].v);
+      const double disp = std::hypot(fut.back().x, fut.back().y);
+      if (disp < 2.0 || vmin < 0.5) ++res.stats.behaviour_stop;
+      else if (vmin < 0.7 * std::max(ego.v, 1.0)) ++res.stats.behaviour_slow;
+      else ++res.stats.behaviour_go;
+      const double cv_x = ego.v * 3.0;  // constant velocity along the heading, 3.0 s
+      const double err = std::hypot(fut[5].x - cv_x, fut[5].y);
+      res.stats.cv_l2_at_3s_mean += err;
+      res.stats.cv_l2_over_2m += err > 2.0;
+      res.stats.yield_frames += vs.ego_yielding && vs.ego_yield_reason != "leader";
+      switch (rec->cfg.intention) {
+        case Intention::kLeft: ++res.stats.intention_left; break;
+        case Intention::kStraight: ++res.stats.intention_straight; break;
+        case Intention::kRight: ++res.stats.intention_right; break;
+      }
+    }
+    ++res.stats.frames;
+    if (writer) {
+      writer->add_frame(vf);
+      writer->add_frame(inf);
+      writer->add_cooperative({vf.frame_id, inf.frame_id, seq_id, seq_id, 0.0, 0.0});
+      writer->add_sidecar_frame(sc);
+      writer->add_infra_description(inf.frame_id, sc.infra_description);
+      if (opt.maps) {
+        writer->write_depth(Side::kVehicle, vf.frame_id, vr.depth);
+        writer->write_depth(Side::kInfrastructure, inf.frame_id, ir.depth);
+        writer->write_semantic(Side::kVehicle, vf.frame_id, vr.semantic);
+        writer->write_semantic(Side::kInfrastructure, inf.frame_id, ir.semantic);
+      }
+    }
+    frame_done();
+  }
+  if (writer) {
+    SidecarSequence s;
+    s.sequence_id = seq_id;
+    s.scenario_label = 0;
+    s.source_sequence = seq_id;
+    s.layout = layout_name(map.layout);
+    s.intention = intention_name(rec->cfg.intention);
+    writer->set_sequence(s);
+  }
+}
+
+void accumulate(GenStats& t, const GenStats& s) {
+  t.sequences += s.sequences;
+  t.frames += s.frames;
+  t.rejected_sequences += s.rejected_sequences;
+  t.relevant_agents += s.relevant_agents;
+  t.seen_vehicle += s.seen_vehicle;
+  t.seen_infra += s.seen_infra;
+  t.seen_infra_only += s.seen_infra_only;
+  t.seen_vehicle_only += s.seen_vehicle_only;
+  t.frames_with_infra_only += s.frames_with_infra_only;
+  t.behaviour_stop += s.behaviour_stop;
+  t.behaviour_slow += s.behaviour_slow;
+  t.behaviour_go += s.behaviour_go;
+  t.intention_left += s.intention_left;
+  t.intention_straight += s.intention_straight;
+  t.intention_right += s.intention_right;
+  t.layout_4way += s.layout_4way;
+  t.layout_t += s.layout_t;
+  t.layout_straight += s.layout_straight;
+  t.cv_l2_at_3s_mean += s.cv_l2_at_3s_mean;
+  t.cv_l2_over_2m += s.cv_l2_over_2m;
+  t.yield_frames += s.yield_frames;
+}
+
+}  // namespace
+
+GenStats generate_dataset(const GenOptions& opt, const std::function<void(int, int)>& progress) {
+  if (opt.sequences <= 0 || opt.frames_per_sequence <= 0) throw std::invalid_argument("sequences and frames must be > 0");
+  if (opt.width < 64 || opt.height < 36) throw std::invalid_argument("resolution too small (min 64x36)");
+  const auto t0 = std::chrono::steady_clock::now();
+  std::unique_ptr<SpdWriter> writer;
+  if (opt.write) writer = std::make_unique<SpdWriter>(opt.out, SpdWriter::Mode::kCreate);
+  const Renderer renderer(opt.width, opt.height, splitmix(opt.seed ^ 0x1234ull));
+  std::vector<SequenceResult> results(static_cast<std::size_t>(opt.sequences));
+  std::atomic<int> next{0};
+  std::atomic<int> done{0};
+  std::mutex progress_mutex;
+  const int total = opt.sequences * opt.frames_per_sequence;
+  std::vector<std::exception_ptr> errors(static_cast<std::size_t>(std::max(1, opt.threads)));
+  auto worker = [&](int wi) {
+    try {
+      for (int seq = next++; seq < opt.sequences; seq = next++) {
+        run_sequence(opt, seq, renderer, writer.get(), results[static_cast<std::size_t>(seq)], [&] {
+          const int d = ++done;
+          if (progress) {
+            std::lock_guard lock(progress_mutex);
+            progress(d, total);
+          }
+        });
+      }
+    } catch (...) {
+      errors[static_cast<std::size_t>(wi)] = std::current_exception();  // rethrown below
+      next = opt.sequences;
+    }
+  };
+  std::vector<std::thread> threads;
+  for (int t = 1; t < std::max(1, opt.threads); ++t) threads.emplace_back(worker, t);
+  worker(0);
+  for (auto& t : threads) t.join();
+  for (auto& e : errors)
+    if (e) std::rethrow_exception(e);
+  if (writer) writer->finish();
+  GenStats total_stats;
+  std::vector<double> vs, is;
+  for (const auto& r : results) {
+    accumulate(total_stats, r.stats);
+    vs.insert(vs.end(), r.vsize.begin(), r.vsize.end());
+    is.insert(is.end(), r.isize.begin(), r.isize.end());
+  }
+  if (total_stats.frames > 0) total_stats.cv_l2_at_3s_mean /= total_stats.frames;
+  total_stats.vehicle_jpeg = size_stats(vs);
+  total_stats.infra_jpeg = size_stats(is);
+  total_stats.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return total_stats;
+}
+
+std::string format_stats(const GenStats& s) {
+  std::ostringstream os;
+  os.setf(std::ios::fixed);
+  os.precision(1);
+  const double f = std::max(1, s.frames);
+  os << "sequences " << s.sequences << ", frames " << s.frames << " (dual-view), re-drawn after expert collision "
+     << s.rejected_sequences << "\n";
+  os << "time " << s.seconds << " s, " << s.frames / std::max(s.seconds, 1e-9) << " dual-view frames/s\n";
+  auto sz = [&](const char* name, const SizeStats& z) {
+    os << name << " JPEG [KiB]: min " << z.min / 1024 << " p5 " << z.p5 / 1024 << " median " << z.p50 / 1024 << " p95 "
+       << z.p95 / 1024 << " max " << z.max / 1024 << "\n";
+  };
+  sz("vehicle", s.vehicle_jpeg);
+  sz("infrastructure", s.infra_jpeg);
+  const double ra = std::max<std::size_t>(1, s.relevant_agents);
+  os << "relevant agents (moving, <= 60 m of ego) per frame " << s.relevant_agents / f << "; seen by vehicle "
+     << 100.0 * s.seen_vehicle / ra << " %, by infrastructure " << 100.0 * s.seen_infra / ra << " %, infrastructure only "
+     << 100.0 * s.seen_infra_only / ra << " %, vehicle only " << 100.0 * s.seen_vehicle_only / ra << " %\n";
+  os << "frames with >= 1 infrastructure-only relevant agent: " << 100.0 * s.frames_with_infra_only / f << " %\n";
+  os << "ego behaviour over 5 s: stop " << 100.0 * s.behaviour_stop / f << " %, slow " << 100.0 * s.behaviour_slow / f
+     << " %, go " << 100.0 * s.behaviour_go / f << " %; expert yielding now " << 100.0 * s.yield_frames / f << " %\n";
+  os << "intention: left " << 100.0 * s.intention_left / f << " %, straight " << 100.0 * s.intention_straight / f
+     << " %, right " << 100.0 * s.intention_right / f << " %; layouts (sequences): 4way " << s.layout_4way << ", T "
+     << s.layout_t << ", straight " << s.layout_straight << "\n";
+  os << "constant-velocity extrapolation error at 3.0 s: mean " << s.cv_l2_at_3s_mean << " m, > 2 m in "
+     << 100.0 * s.cv_l2_over_2m / f << " % of frames\n";
+  return os.str();
+}
+
+}  // namespace seal::scenarios

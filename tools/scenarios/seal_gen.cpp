@@ -1,0 +1,202 @@
+// seal-gen: generates synthetic cooperative V2X-Seq-SPD datasets, validates SPD folders (also
+// real DAIR-V2X ones), prints occlusion/behaviour statistics and benchmarks generation speed.
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <string>
+
+#include <CLI/CLI.hpp>
+#include <opencv2/core.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "seal/scenarios/image_io.hpp"
+
+#include "seal/scenarios/generator.hpp"
+#include "seal/scenarios/spd.hpp"
+
+namespace {
+
+bool parse_resolution(const std::string& s, int& w, int& h) {
+  const auto x = s.find('x');
+  if (x == std::string::npos) return false;
+  try {
+    std::size_t p1 = 0, p2 = 0;
+    w = std::stoi(s.substr(0, x), &p1);
+    h = std::stoi(s.substr(x + 1), &p2);
+    return p1 == x && p2 == s.size() - x - 1 && w >= 64 && h >= 36 && w <= 7680 && h <= 4320;
+  } catch (const std::logic_error&) {
+    return false;
+  }
+}
+
+void progress_bar(int done, int total, std::chrono::steady_clock::time_point t0) {
+  static double last = -1.0;
+  const double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  if (done != total && el - last < 0.25) return;
+  last = el;
+  const double fps = done / std::max(el, 1e-6);
+  const int width = 30, fill = total > 0 ? done * width / total : width;
+  std::fprintf(stderr, "\r[%.*s%*s] %3d%% %d/%d frames %.1f fps ETA %.0f s ", fill,
+               "##############################", width - fill, "", total > 0 ? done * 100 / total : 100, done, total,
+               fps, fps > 0 ? (total - done) / fps : 0.0);
+  if (done == total) std::fprintf(stderr, "\n");
+}
+
+// Vehicle view | infrastructure view | bird's-eye plot of the ground-truth future and obstacles.
+int write_preview(const std::string& dir, const std::string& frame_id, const std::string& png) {
+  seal::scenarios::ReaderOptions ro;
+  const auto samples = seal::scenarios::load_samples(dir, ro);
+  const seal::scenarios::Sample* s = nullptr;
+  for (const auto& x : samples)
+    if (frame_id.empty() ? (x.infra_only_agents > 0 && !s) : x.vehicle_frame_id == frame_id) s = &x;
+  if (!s && !samples.empty()) s = &samples.front();
+  if (!s) {
+    std::cerr << "seal-gen: no sample in " << dir << "\n";
+    return 1;
+  }
+  const int h = 360, w = 640;
+  auto view = [&](const std::filesystem::path& p) {
+    auto r = seal::scenarios::decode_rgb_file(p, w, h);
+    cv::Mat m(h, w, CV_8UC3, cv::Scalar(0, 0, 0));
+    if (r.ok()) cv::cvtColor(cv::Mat(h, w, CV_8UC3, r.image.data.data()), m, cv::COLOR_RGB2BGR);
+    return m;
+  };
+  cv::Mat v = view(s->vehicle_image), i = view(s->infra_image);
+  cv::Mat bev(h, h, CV_8UC3, cv::Scalar(245, 245, 245));
+  const double scale = h / 80.0;  // 80 m across; ego at bottom centre + 20 m
+  auto px = [&](double x, double y) { return cv::Point2f(static_cast<float>(h / 2 - y * scale), static_cast<float>(h - 20 * scale - x * scale)); };
+  for (int g = -40; g <= 60; g += 10) cv::line(bev, px(g, -40), px(g, 40), cv::Scalar(225, 225, 225));
+  for (int g = -40; g <= 40; g += 10) cv::line(bev, px(-20, g), px(60, g), cv::Scalar(225, 225, 225));
+  auto draw_box = [&](const seal::metrics::Box2& b, const cv::Scalar& c, int thick) {
+    const double cs = std::cos(b.yaw), sn = std::sin(b.yaw);
+    std::vector<cv::Point> pts;
+    for (auto [u, q] : {std::pair{0.5, 0.5}, {0.5, -0.5}, {-0.5, -0.5}, {-0.5, 0.5}}) {
+      const double x = b.x + u * b.length * cs - q * b.width * sn, y = b.y + u * b.length * sn + q * b.width * cs;
+      pts.push_back(px(x, y));
+    }
+    cv::polylines(bev, pts, true, c, thick, cv::LINE_AA);
+  };
+  for (std::size_t k = 0; k < s->future_obstacles.size(); k += 3)
+    for (const auto& b : s->future_obstacles[k]) draw_box(b, cv::Scalar(200, 170, 150), 1);
+  for (const auto& b : s->obstacles_now)
+    draw_box(b, b.cls == seal::metrics::ObstacleClass::kPedestrian ? cv::Scalar(0, 120, 255) : cv::Scalar(160, 60, 20), 2);
+  draw_box(seal::metrics::ego_box({0, 0, 0}), cv::Scalar(0, 160, 0), 2);
+  cv::Point2f prev = px(0, 0);
+  for (const auto& p : s->future) {
+    cv::line(bev, prev, px(p.x, p.y), cv::Scalar(0, 0, 220), 2, cv::LINE_AA);
+    cv::circle(bev, px(p.x, p.y), 3, cv::Scalar(0, 0, 220), -1, cv::LINE_AA);
+    prev = px(p.x, p.y);
+  }
+  cv::putText(bev, "BEV 80 m, GT future (red), now (blue/orange), future obstacles (grey)", {4, 14},
+              cv::FONT_HERSHEY_SIMPLEX, 0.33, cv::Scalar(40, 40, 40), 1, cv::LINE_AA);
+  cv::putText(v, "vehicle " + s->vehicle_frame_id, {6, 20}, cv::FONT_HERSHEY_SIMPLEX, 0.6, cv::Scalar(255, 255, 255), 2);
+  cv::putText(i, "infrastructure " + s->infra_frame_id + " (infra-only agents: " + std::to_string(s->infra_only_agents) + ")",
+              {6, 20}, cv::FONT_HERSHEY_SIMPLEX, 0.6, cv::Scalar(255, 255, 255), 2);
+  cv::Mat row;
+  cv::hconcat(std::vector<cv::Mat>{v, i, bev}, row);
+  if (!cv::imwrite(png, row)) {
+    std::cerr << "seal-gen: cannot write " << png << "\n";
+    return 1;
+  }
+  std::cout << "preview of frame " << s->vehicle_frame_id << " -> " << png << "\n" << s->description << "\n"
+            << s->infra_description << "\n";
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{
+      "seal-gen: synthetic cooperative driving data in DAIR-V2X V2X-Seq-SPD layout (vehicle + infrastructure "
+      "views, labels, calibrations, sidecar with descriptions, 5 s futures, depth and semantic maps)."};
+  std::string out, check_dir, resolution = "1920x1080";
+  int sequences = 10, frames = 50, threads = 2, quality = 90, bench_frames = 40;
+  std::uint64_t seed = 1;
+  bool no_maps = false, stats = false, bench = false;
+  app.add_option("--out", out, "Output SPD folder (created; must not exist or be empty)");
+  app.add_option("--sequences", sequences, "Number of sequences (each a new random world)")->check(CLI::Range(1, 100000));
+  app.add_option("--frames-per-sequence", frames, "Recorded 10 Hz frames per sequence; every frame gets a 5 s future")
+      ->check(CLI::Range(1, 100000));
+  app.add_option("--seed", seed, "Random seed; same seed and options give byte-identical output");
+  app.add_option("--resolution", resolution, "Image size WxH for both cameras (intrinsics scale with it)");
+  app.add_option("--quality", quality, "JPEG quality of the images")->check(CLI::Range(1, 100));
+  app.add_option("--threads", threads, "Worker threads (sequences generated in parallel)")->check(CLI::Range(1, 64));
+  app.add_flag("--no-maps", no_maps, "Do not write seal/depth and seal/semantic PNGs (faster)");
+  app.add_flag("--stats", stats, "Print occlusion, behaviour and JPEG-size statistics after generating");
+  app.add_option("--check", check_dir, "Validate an SPD folder (synthetic or real DAIR-V2X) and exit");
+  app.add_flag("--bench", bench, "Benchmark dual-view generation incl. JPEG encoding (no disk output) and exit");
+  app.add_option("--bench-frames", bench_frames, "Frames rendered by --bench")->check(CLI::Range(1, 100000));
+  std::string preview_dir, preview_frame, preview_png = "preview.png";
+  app.add_option("--preview", preview_dir, "Write a PNG (vehicle view | infrastructure view | bird's-eye plot) of one "
+                                           "sample of an SPD folder and exit");
+  app.add_option("--preview-frame", preview_frame, "Vehicle frame id for --preview (default: first frame with an "
+                                                   "infrastructure-only agent)");
+  app.add_option("--preview-out", preview_png, "Output PNG of --preview");
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    std::cerr << "seal-gen: error: " << e.what() << " (see --help)\n";
+    return 2;
+  }
+  int w = 0, h = 0;
+  if (!parse_resolution(resolution, w, h)) {
+    std::cerr << "seal-gen: error: --resolution must be WxH (64x36 .. 7680x4320), got '" << resolution << "'\n";
+    return 2;
+  }
+  try {
+    if (!preview_dir.empty()) return write_preview(preview_dir, preview_frame, preview_png);
+    if (!check_dir.empty()) {
+      const auto rep = seal::scenarios::check_dataset(check_dir);
+      std::cout << "vehicle frames " << rep.vehicle_frames << ", infrastructure frames " << rep.infra_frames
+                << ", cooperative pairs " << rep.coop_pairs << ", sidecar frames " << rep.sidecar_frames
+                << ", samples " << rep.samples << ", unmatched vehicle frames " << rep.unmatched << "\n";
+      for (const auto& e : rep.errors) std::cout << "ERROR " << e << "\n";
+      std::cout << (rep.errors.empty() ? "OK" : "FAILED: " + std::to_string(rep.errors.size()) + " errors") << "\n";
+      return rep.errors.empty() ? 0 : 1;
+    }
+    seal::scenarios::GenOptions opt;
+    opt.width = w;
+    opt.height = h;
+    opt.jpeg_quality = quality;
+    opt.threads = threads;
+    opt.seed = seed;
+    opt.maps = !no_maps;
+    if (bench) {
+      opt.write = false;
+      opt.frames_per_sequence = std::min(bench_frames, 20);
+      opt.sequences = (bench_frames + opt.frames_per_sequence - 1) / opt.frames_per_sequence;
+      for (bool maps : {false, true}) {
+        opt.maps = maps;
+        const auto s = seal::scenarios::generate_dataset(opt);
+        std::printf("bench %dx%d, %d threads, maps %s: %d dual-view frames in %.2f s = %.2f frames/s "
+                    "(JPEG q%d, vehicle median %.0f KiB, infrastructure median %.0f KiB)\n",
+                    w, h, threads, maps ? "on " : "off", s.frames, s.seconds, s.frames / s.seconds, quality,
+                    s.vehicle_jpeg.p50 / 1024, s.infra_jpeg.p50 / 1024);
+      }
+      return 0;
+    }
+    if (out.empty()) {
+      std::cerr << "seal-gen: error: --out is required (or use --check / --bench)\n";
+      return 2;
+    }
+    opt.out = out;
+    opt.sequences = sequences;
+    opt.frames_per_sequence = frames;
+    const auto t0 = std::chrono::steady_clock::now();
+    const auto s = seal::scenarios::generate_dataset(opt, [&](int d, int t) { progress_bar(d, t, t0); });
+    std::cout << "wrote " << s.frames << " dual-view frames in " << s.sequences << " sequences to " << out << " ("
+              << s.seconds << " s)\n";
+    if (stats) std::cout << seal::scenarios::format_stats(s);
+    return 0;
+  } catch (const seal::scenarios::SpdError& e) {
+    std::cerr << "seal-gen: " << e.what() << "\n";
+    return 1;
+  } catch (const std::exception& e) {
+    std::cerr << "seal-gen: error: " << e.what() << "\n";
+    return 1;
+  }
+}
