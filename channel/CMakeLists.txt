@@ -13,6 +13,7 @@ add_library(seal_channel STATIC
   src/link_profile.cpp
   src/channel_stats.cpp
   src/link_model.cpp
+  src/bandwidth_model.cpp
   src/shim_transport.cpp)
 add_library(seal::channel ALIAS seal_channel)
 target_include_directories(seal_channel PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

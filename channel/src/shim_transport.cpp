@@ -8,6 +8,7 @@
 #include <fastdds/rtps/transport/ChainingTransportDescriptor.h>
 #include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
 #include <fastrtps/utils/IPLocator.h>
+#include <fastrtps/xmlparser/XMLProfileManager.h>
 
 #include <atomic>
 #include <chrono>
@@ -473,8 +474,16 @@ ShimTransportParts make_shim_transport(const ShimConfig& config) {
   return {desc, state};
 }
 
+void disable_intraprocess_delivery() {
+  eprosima::fastrtps::LibrarySettingsAttributes settings =
+      eprosima::fastrtps::xmlparser::XMLProfileManager::library_settings();
+  settings.intraprocess_delivery = eprosima::fastrtps::INTRAPROCESS_OFF;
+  eprosima::fastrtps::xmlparser::XMLProfileManager::library_settings(settings);
+}
+
 std::shared_ptr<ShimHandle> install_shim(eprosima::fastdds::dds::DomainParticipantQos& qos,
                                          const ShimConfig& config) {
+  disable_intraprocess_delivery();
   auto parts = make_shim_transport(config);
   qos.transport().use_builtin_transports = false;
   qos.transport().user_transports.clear();

@@ -17,7 +17,9 @@
 //   results["channel"] = nlohmann::json::parse(handle->stats().to_json());
 //
 // install_shim disables Fast DDS's builtin transports (otherwise same-host traffic would bypass
-// the shim through shared memory) and sets the UDP socket buffers from ShimConfig::udp.
+// the shim through shared memory), sets the UDP socket buffers from ShimConfig::udp, and turns
+// off Fast DDS's intra-process delivery for the whole process (otherwise two participants in
+// one process exchange samples without any transport at all).
 #pragma once
 
 #include <cstdint>
@@ -107,9 +109,13 @@ struct ShimTransportParts {
 [[nodiscard]] ShimTransportParts make_shim_transport(const ShimConfig& config);
 
 // make_shim_transport + qos.transport(): builtin transports off, the shim as the only user
-// transport. Returns the handle.
+// transport; also calls disable_intraprocess_delivery(). Returns the handle.
 std::shared_ptr<ShimHandle> install_shim(eprosima::fastdds::dds::DomainParticipantQos& qos,
                                          const ShimConfig& config);
+
+// Process-wide: Fast DDS library setting intraprocess_delivery = OFF, so endpoints in the same
+// process talk through their transports. Call before creating participants.
+void disable_intraprocess_delivery();
 
 // The bare UDPv4 descriptor with the same settings (for the overhead comparison).
 [[nodiscard]] std::shared_ptr<eprosima::fastdds::rtps::TransportDescriptorInterface>
