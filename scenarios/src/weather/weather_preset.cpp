@@ -1,0 +1,387 @@
+// Weather presets: field tables (names, valid ranges) of FogParams / SnowParams, their
+// validation, and the YAML loader (see weather_preset.hpp).
+#include "seal/scenarios/weather_preset.hpp"
+
+#include <cmath>
+#include <cstdlib>
+#include <limits>
+#include <map>
+#include <set>
+#include <sstream>
+
+#include <yaml-cpp/yaml.h>
+
+#ifndef SEAL_WEATHER_PRESET_DIR
+#error "SEAL_WEATHER_PRESET_DIR must be defined by the build (scenarios/weather.cmake)"
+#endif
+
+namespace seal::scenarios {
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+// Valid interval of a numeric field; open ends exclude the bound.
+struct Bounds {
+  double lo;
+  double hi;
+  bool lo_open;
+  bool hi_open;
+  [[nodiscard]] bool contains(double v) const {
+    if (!std::isfinite(v)) return false;
+    if (lo_open ? v <= lo : v < lo) return false;
+    if (hi_open ? v >= hi : v > hi) return false;
+    return true;
+  }
+  [[nodiscard]] std::string text() const {
+    std::ostringstream s;
+    s << (lo_open ? "(" : "[") << lo << ", " << hi << (hi_open ? ")" : "]");
+    return s.str();
+  }
+};
+constexpr Bounds kPositive{0.0, kInf, true, true};
+constexpr Bounds kNonNegative{0.0, kInf, false, true};
+constexpr Bounds kUnit{0.0, 1.0, false, false};
+constexpr Bounds kUnitOpenHi{0.0, 1.0, false, true};
+constexpr Bounds kUnitOpen{0.0, 1.0, true, true};
+constexpr Bounds kUnitOpenLo{0.0, 1.0, true, false};
+constexpr Bounds kAtLeastOne{1.0, kInf, false, true};
+constexpr Bounds kColour{0.0, 4.0, false, false};
+
+template <class P>
+struct ScalarField {
+  const char* name;
+  double P::*member;
+  Bounds bounds;
+};
+template <class P>
+struct ColourField {
+  const char* name;
+  std::array<double, 3> P::*member;
+};
+template <class P>
+struct FieldTable {
+  std::vector<ScalarField<P>> scalars;
+  std::vector<ColourField<P>> colours;
+};
+
+const FieldTable<FogParams>& fog_table() {
+  static const FieldTable<FogParams> t{
+      {{"visibility_m", &FogParams::visibility_m, kPositive},
+       {"density_noise", &FogParams::density_noise, kUnitOpenHi},
+       {"density_noise_cells", &FogParams::density_noise_cells, kAtLeastOne},
+       {"brightening", &FogParams::brightening, kUnit},
+       {"saturation_scale", &FogParams::saturation_scale, kUnit},
+       {"contrast_scale", &FogParams::contrast_scale, kUnitOpenLo},
+       {"halo_threshold", &FogParams::halo_threshold, kUnitOpen},
+       {"halo_strength", &FogParams::halo_strength, kNonNegative},
+       {"halo_radius_frac", &FogParams::halo_radius_frac, kPositive},
+       {"volumetric_strength", &FogParams::volumetric_strength, kNonNegative},
+       {"volumetric_radius_frac", &FogParams::volumetric_radius_frac, kPositive},
+       {"structure_min_transmission", &FogParams::structure_min_transmission, kUnitOpenHi}},
+      {{"airlight_rgb", &FogParams::airlight_rgb}, {"tint_rgb", &FogParams::tint_rgb}}};
+  return t;
+}
+
+const FieldTable<SnowParams>& snow_table() {
+  using S = SnowParams;
+  static const FieldTable<SnowParams> t{
+      {{"flake_count_per_mpx", &S::flake_count_per_mpx, kNonNegative},
+       {"flake_diameter_min_m", &S::flake_diameter_min_m, kPositive},
+       {"flake_diameter_max_m", &S::flake_diameter_max_m, kPositive},
+       {"flake_near_m", &S::flake_near_m, kPositive},
+       {"flake_far_m", &S::flake_far_m, kPositive},
+       {"fall_speed_mps", &S::fall_speed_mps, kNonNegative},
+       {"exposure_s", &S::exposure_s, kNonNegative},
+       {"wind_angle_deg", &S::wind_angle_deg, Bounds{-80.0, 80.0, true, true}},
+       {"flake_opacity", &S::flake_opacity, kUnit},
+       {"defocus_px_at_1m", &S::defocus_px_at_1m, kNonNegative},
+       {"accumulation", &S::accumulation, kUnit},
+       {"horizontal_cos", &S::horizontal_cos, kUnitOpen},
+       {"vertical_coverage", &S::vertical_coverage, kUnit},
+       {"road_coverage", &S::road_coverage, kUnit},
+       {"marking_coverage", &S::marking_coverage, kUnit},
+       {"coverage_patchiness", &S::coverage_patchiness, kUnit},
+       {"coverage_patch_m", &S::coverage_patch_m, kPositive},
+       {"coverage_noise_cells", &S::coverage_noise_cells, kAtLeastOne},
+       {"cap_thickness_m", &S::cap_thickness_m, kNonNegative},
+       {"tyre_track_lanes", &S::tyre_track_lanes, Bounds{0.0, 16.0, false, false}},
+       {"tyre_track_lane_width_m", &S::tyre_track_lane_width_m, kPositive},
+       {"tyre_track_gauge_m", &S::tyre_track_gauge_m, kPositive},
+       {"tyre_track_width_m", &S::tyre_track_width_m, kPositive},
+       {"tyre_track_offset_m", &S::tyre_track_offset_m, Bounds{-kInf, kInf, true, true}},
+       {"tyre_track_clearing", &S::tyre_track_clearing, kUnit},
+       {"albedo", &S::albedo, kUnitOpenLo},
+       {"shadow_threshold", &S::shadow_threshold, kUnitOpen},
+       {"brightness_gain", &S::brightness_gain, kPositive},
+       {"contrast_scale", &S::contrast_scale, Bounds{0.0, 2.0, true, false}},
+       {"snowfall_visibility_m", &S::snowfall_visibility_m, kPositive},
+       {"flurry_strength", &S::flurry_strength, kUnitOpenHi},
+       {"flurry_cells", &S::flurry_cells, kAtLeastOne},
+       {"lens_snow_width_frac", &S::lens_snow_width_frac, Bounds{0.0, 0.5, false, true}},
+       {"lens_snow_opacity", &S::lens_snow_opacity, kUnit},
+       {"lens_snow_cells", &S::lens_snow_cells, kAtLeastOne},
+       {"glare_threshold", &S::glare_threshold, kUnitOpen},
+       {"glare_strength", &S::glare_strength, kNonNegative},
+       {"glare_radius_frac", &S::glare_radius_frac, kPositive},
+       {"glare_streak_frac", &S::glare_streak_frac, kNonNegative}},
+      {{"flake_rgb", &S::flake_rgb},
+       {"snow_rgb", &S::snow_rgb},
+       {"shadow_tint_rgb", &S::shadow_tint_rgb},
+       {"snowfall_airlight_rgb", &S::snowfall_airlight_rgb}}};
+  return t;
+}
+
+template <class P>
+void validate_fields(const P& params, const FieldTable<P>& table, const char* what) {
+  for (const auto& f : table.scalars) {
+    const double v = params.*(f.member);
+    if (!f.bounds.contains(v)) {
+      throw std::invalid_argument(std::string(what) + "." + f.name + " = " + std::to_string(v) +
+                                  " is outside " + f.bounds.text());
+    }
+  }
+  for (const auto& f : table.colours) {
+    for (double v : params.*(f.member)) {
+      if (!kColour.contains(v)) {
+        throw std::invalid_argument(std::string(what) + "." + f.name + " component " +
+                                    std::to_string(v) + " is outside " + kColour.text());
+      }
+    }
+  }
+}
+
+template <class P>
+void set_field(P& params, const FieldTable<P>& table, const std::string& field, double value) {
+  for (const auto& f : table.scalars) {
+    if (field == f.name) {
+      if (!f.bounds.contains(value)) {
+        throw std::invalid_argument(field + " = " + std::to_string(value) + " is outside " +
+                                    f.bounds.text());
+      }
+      params.*(f.member) = value;
+      return;
+    }
+  }
+  throw std::invalid_argument("unknown numeric parameter '" + field + "'");
+}
+
+int line_of(const YAML::Node& node) { return node.Mark().line + 1; }
+
+std::string text_of(const YAML::Node& node) {
+  YAML::Emitter e;
+  e << YAML::Flow << node;
+  return e.c_str();
+}
+
+double number(const std::filesystem::path& file, const YAML::Node& node, const std::string& field) {
+  if (!node.IsScalar()) {
+    throw WeatherConfigError(file, line_of(node), field, text_of(node), "expected a number");
+  }
+  try {
+    return node.as<double>();
+  } catch (const YAML::Exception&) {
+    throw WeatherConfigError(file, line_of(node), field, node.Scalar(), "expected a number");
+  }
+}
+
+template <class P>
+void parse_params(const std::filesystem::path& file, const YAML::Node& params,
+                  const FieldTable<P>& table, P& out, std::vector<RangedField>& ranged) {
+  std::set<std::string> seen;
+  std::map<std::string, const ScalarField<P>*> scalars;
+  std::map<std::string, const ColourField<P>*> colours;
+  for (const auto& f : table.scalars) scalars[f.name] = &f;
+  for (const auto& f : table.colours) colours[f.name] = &f;
+  for (const auto& kv : params) {
+    const std::string key = kv.first.as<std::string>();
+    const YAML::Node& value = kv.second;
+    const std::string field = "params." + key;
+    if (!seen.insert(key).second) {
+      throw WeatherConfigError(file, line_of(kv.first), field, key, "duplicate field");
+    }
+    if (auto it = scalars.find(key); it != scalars.end()) {
+      const Bounds& b = it->second->bounds;
+      if (value.IsSequence()) {
+        if (value.size() != 2) {
+          throw WeatherConfigError(file, line_of(value), field, text_of(value),
+                                   "a range must be [lo, hi]");
+        }
+        const double lo = number(file, value[0], field);
+        const double hi = number(file, value[1], field);
+        if (!b.contains(lo) || !b.contains(hi)) {
+          throw WeatherConfigError(file, line_of(value), field, text_of(value),
+                                   "outside the valid range " + b.text());
+        }
+        if (lo > hi) {
+          throw WeatherConfigError(file, line_of(value), field, text_of(value), "lo > hi");
+        }
+        out.*(it->second->member) = lo;
+        ranged.push_back({key, lo, hi});
+      } else {
+        const double v = number(file, value, field);
+        if (!b.contains(v)) {
+          throw WeatherConfigError(file, line_of(value), field, text_of(value),
+                                   "outside the valid range " + b.text());
+        }
+        out.*(it->second->member) = v;
+      }
+    } else if (auto ct = colours.find(key); ct != colours.end()) {
+      if (!value.IsSequence() || value.size() != 3) {
+        throw WeatherConfigError(file, line_of(value), field, text_of(value),
+                                 "a colour must be [r, g, b]");
+      }
+      std::array<double, 3> rgb{};
+      for (std::size_t i = 0; i < 3; ++i) {
+        rgb[i] = number(file, value[i], field);
+        if (!kColour.contains(rgb[i])) {
+          throw WeatherConfigError(file, line_of(value), field, text_of(value),
+                                   "component outside " + kColour.text());
+        }
+      }
+      out.*(ct->second->member) = rgb;
+    } else {
+      throw WeatherConfigError(file, line_of(kv.first), field, key, "unknown field");
+    }
+  }
+  for (const auto& f : table.scalars) {
+    if (seen.count(f.name) == 0) {
+      throw WeatherConfigError(file, line_of(params), std::string("params.") + f.name, "",
+                               "missing field");
+    }
+  }
+  for (const auto& f : table.colours) {
+    if (seen.count(f.name) == 0) {
+      throw WeatherConfigError(file, line_of(params), std::string("params.") + f.name, "",
+                               "missing field");
+    }
+  }
+}
+
+}  // namespace
+
+WeatherConfigError::WeatherConfigError(std::filesystem::path file, int line, std::string field,
+                                       std::string value, const std::string& message)
+    : std::runtime_error(file.string() + ":" + std::to_string(line) + ": " + field + " = '" +
+                         value + "': " + message),
+      file_(std::move(file)),
+      line_(line),
+      field_(std::move(field)),
+      value_(std::move(value)) {}
+
+void validate(const FogParams& params) { validate_fields(params, fog_table(), "fog"); }
+
+void validate(const SnowParams& params) {
+  validate_fields(params, snow_table(), "snow");
+  if (params.flake_diameter_max_m < params.flake_diameter_min_m) {
+    throw std::invalid_argument("snow.flake_diameter_max_m < snow.flake_diameter_min_m");
+  }
+  if (params.flake_far_m <= params.flake_near_m) {
+    throw std::invalid_argument("snow.flake_far_m must exceed snow.flake_near_m");
+  }
+  if (params.tyre_track_lanes != std::round(params.tyre_track_lanes)) {
+    throw std::invalid_argument("snow.tyre_track_lanes must be an integer");
+  }
+}
+
+void set_param(FogParams& params, const std::string& field, double value) {
+  set_field(params, fog_table(), field, value);
+}
+void set_param(SnowParams& params, const std::string& field, double value) {
+  set_field(params, snow_table(), field, value);
+}
+
+std::vector<std::string> weather_param_names(WeatherKind kind) {
+  std::vector<std::string> names;
+  auto add = [&](const auto& table) {
+    for (const auto& f : table.scalars) names.emplace_back(f.name);
+    for (const auto& f : table.colours) names.emplace_back(f.name);
+  };
+  if (kind == WeatherKind::kFog) {
+    add(fog_table());
+  } else {
+    add(snow_table());
+  }
+  return names;
+}
+
+WeatherPreset load_weather_preset(const std::filesystem::path& file) {
+  YAML::Node root;
+  try {
+    root = YAML::LoadFile(file.string());
+  } catch (const YAML::BadFile&) {
+    throw WeatherConfigError(file, 0, "", "", "cannot open the preset file");
+  } catch (const YAML::Exception& e) {
+    throw WeatherConfigError(file, e.mark.line + 1, "", "", "YAML syntax: " + e.msg);
+  }
+  if (!root.IsMap()) throw WeatherConfigError(file, 1, "", "", "expected a mapping");
+  WeatherPreset preset;
+  preset.source = file;
+  preset.name = file.stem().string();
+  for (const auto& kv : root) {
+    const std::string key = kv.first.as<std::string>();
+    if (key != "name" && key != "weather" && key != "params") {
+      throw WeatherConfigError(file, line_of(kv.first), key, key, "unknown field");
+    }
+  }
+  if (root["name"]) {
+    if (!root["name"].IsScalar()) {
+      throw WeatherConfigError(file, line_of(root["name"]), "name", text_of(root["name"]),
+                               "expected a string");
+    }
+    preset.name = root["name"].Scalar();
+  }
+  const YAML::Node weather = root["weather"];
+  if (!weather) throw WeatherConfigError(file, 1, "weather", "", "missing field");
+  if (!weather.IsScalar() || (weather.Scalar() != "fog" && weather.Scalar() != "snow")) {
+    throw WeatherConfigError(file, line_of(weather), "weather", text_of(weather),
+                             "expected 'fog' or 'snow'");
+  }
+  preset.kind = weather.Scalar() == "fog" ? WeatherKind::kFog : WeatherKind::kSnow;
+  const YAML::Node params = root["params"];
+  if (!params || !params.IsMap()) {
+    throw WeatherConfigError(file, params ? line_of(params) : 1, "params", "",
+                             "missing or not a mapping");
+  }
+  if (preset.kind == WeatherKind::kFog) {
+    parse_params(file, params, fog_table(), preset.fog, preset.ranged);
+  } else {
+    parse_params(file, params, snow_table(), preset.snow, preset.ranged);
+  }
+  // Cross-field constraints, checked at the upper end of every range.
+  try {
+    if (preset.kind == WeatherKind::kFog) {
+      FogParams hi = preset.fog;
+      for (const auto& r : preset.ranged) set_param(hi, r.field, r.hi);
+      validate(preset.fog);
+      validate(hi);
+    } else {
+      SnowParams hi = preset.snow;
+      for (const auto& r : preset.ranged) set_param(hi, r.field, r.hi);
+      validate(preset.snow);
+      validate(hi);
+    }
+  } catch (const std::invalid_argument& e) {
+    throw WeatherConfigError(file, line_of(params), "params", "", e.what());
+  }
+  return preset;
+}
+
+std::filesystem::path weather_preset_dir() {
+  if (const char* env = std::getenv("SEAL_WEATHER_PRESETS"); env != nullptr && *env != '\0') {
+    return env;
+  }
+  return SEAL_WEATHER_PRESET_DIR;
+}
+
+WeatherPreset find_weather_preset(const std::string& name_or_path) {
+  std::filesystem::path path(name_or_path);
+  const bool is_path =
+      name_or_path.find('/') != std::string::npos || path.extension() == ".yaml";
+  if (!is_path) path = weather_preset_dir() / (name_or_path + ".yaml");
+  if (!std::filesystem::exists(path)) {
+    throw WeatherConfigError(path, 0, "", name_or_path, "no such preset file");
+  }
+  return load_weather_preset(path);
+}
+
+}  // namespace seal::scenarios
