@@ -435,12 +435,22 @@ std::vector<Sample> SpdReader::load_samples(LoadReport* report_out) const {
       const double dx = off_it != offsets.end() ? off_it->second.first : 0.0;
       const double dy = off_it != offsets.end() ? off_it->second.second : 0.0;
 
-      // Boxes at a vehicle frame index (both sides merged), world frame.
+      // Boxes at a vehicle frame index (both sides merged), world frame. The infrastructure
+      // labels the ego vehicle too: boxes centred inside the ego footprint are dropped.
       auto boxes_at = [&](std::size_t vidx, bool camera) {
         const SpdFrame& vf = vframe(vehicle_[vidx].frame_id);
         std::vector<WorldBox> w = world_boxes(vf, camera, 0, 0);
         if (const auto ii = match_infra(vehicle_[vidx].image_timestamp_us, nullptr)) {
-          merge_into(w, world_boxes(iframe(infra_[*ii].frame_id), camera, dx, dy));
+          const Pose2 ego_w = pose_of(vf.sensor_pose_world());
+          std::vector<WorldBox> inf_boxes;
+          for (const auto& b : world_boxes(iframe(infra_[*ii].frame_id), camera, dx, dy)) {
+            const Pose2 r = relative(ego_w, {b.box.x, b.box.y, 0});
+            const bool is_ego = r.x > seal::metrics::kEgoCentreOffset - seal::metrics::kEgoLength / 2 &&
+                                r.x < seal::metrics::kEgoCentreOffset + seal::metrics::kEgoLength / 2 &&
+                                std::abs(r.y) < seal::metrics::kEgoWidth / 2;
+            if (!is_ego) inf_boxes.push_back(b);
+          }
+          merge_into(w, inf_boxes);
         }
         return w;
       };
@@ -516,6 +526,10 @@ std::vector<Sample> SpdReader::load_samples(LoadReport* report_out) const {
           const auto icam = world_boxes(iframe(infra_[*inf].frame_id), true, dx, dy);
           for (const auto& ib : icam) {
             if (std::hypot(ib.box.x - ego_now.x, ib.box.y - ego_now.y) > kRelevantRange) continue;
+            const Pose2 r = relative(ego_now, {ib.box.x, ib.box.y, 0});
+            if (std::abs(r.x - seal::metrics::kEgoCentreOffset) < seal::metrics::kEgoLength / 2 &&
+                std::abs(r.y) < seal::metrics::kEgoWidth / 2)
+              continue;  // the ego itself
             bool seen = false;
             for (const auto& vb : vcam) seen = seen || std::hypot(vb.box.x - ib.box.x, vb.box.y - ib.box.y) < 1.5;
             if (!seen) ++s.infra_only_agents;

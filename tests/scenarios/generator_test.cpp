@@ -1,0 +1,119 @@
+// Generated datasets: determinism (checksums), every frame a sample, expert never collides,
+// infrastructure sees agents the vehicle does not, label-based futures agree with the sidecar.
+#include "seal/scenarios/generator.hpp"
+
+#include <fstream>
+#include <map>
+
+#include <gtest/gtest.h>
+
+#include "seal/scenarios/image_io.hpp"
+#include "seal/scenarios/spd.hpp"
+
+namespace seal::scenarios {
+namespace {
+namespace fs = std::filesystem;
+
+std::uint64_t fnv1a(const std::vector<std::uint8_t>& b) {
+  std::uint64_t h = 1469598103934665603ull;
+  for (auto c : b) h = (h ^ c) * 1099511628211ull;
+  return h;
+}
+
+std::map<std::string, std::uint64_t> checksums(const fs::path& root) {
+  std::map<std::string, std::uint64_t> out;
+  for (const auto& e : fs::recursive_directory_iterator(root)) {
+    if (!e.is_regular_file()) continue;
+    out[fs::relative(e.path(), root).string()] = fnv1a(*read_file_bytes(e.path()));
+  }
+  return out;
+}
+
+GenOptions small(const fs::path& out, int threads) {
+  GenOptions o;
+  o.out = out;
+  o.sequences = 4;
+  o.frames_per_sequence = 8;
+  o.seed = 11;
+  o.width = 160;
+  o.height = 90;
+  o.threads = threads;
+  return o;
+}
+
+fs::path tmp(const std::string& n) {
+  const fs::path p = fs::temp_directory_path() / ("seal_gen_test_" + n + "_" + std::to_string(::getpid()));
+  fs::remove_all(p);
+  return p;
+}
+
+TEST(Generator, SameSeedSameFilesWhateverTheThreads) {
+  const fs::path a = tmp("a"), b = tmp("b");
+  (void)generate_dataset(small(a, 1));
+  (void)generate_dataset(small(b, 2));
+  const auto ca = checksums(a), cb = checksums(b);
+  EXPECT_GT(ca.size(), 100u);
+  EXPECT_EQ(ca, cb);
+  fs::remove_all(a);
+  fs::remove_all(b);
+}
+
+TEST(Generator, EveryFrameIsASampleAndTheExpertNeverCollides) {
+  const fs::path root = tmp("samples");
+  GenOptions o = small(root, 2);
+  o.sequences = 12;
+  o.frames_per_sequence = 10;
+  o.seed = 5;
+  const GenStats st = generate_dataset(o);
+  const auto rep = check_dataset(root);
+  EXPECT_TRUE(rep.errors.empty()) << (rep.errors.empty() ? "" : rep.errors.front());
+  LoadReport lr;
+  const auto samples = load_samples(root, {}, &lr);
+  ASSERT_EQ(samples.size(), 120u);
+  EXPECT_TRUE(lr.unmatched.empty());
+  int infra_only = 0;
+  for (const auto& s : samples) {
+    EXPECT_FALSE(s.gt_collides) << s.vehicle_frame_id;
+    EXPECT_FALSE(s.infra_frame_id.empty());
+    EXPECT_EQ(s.history.size(), 4u);
+    EXPECT_FALSE(s.description.empty());
+    EXPECT_FALSE(s.infra_description.empty());
+    infra_only += s.infra_only_agents;
+  }
+  // Occlusion statistics (also printed by seal-gen --stats).
+  std::printf("%s", format_stats(st).c_str());
+  EXPECT_GT(st.seen_infra_only, 0u);
+  EXPECT_GT(infra_only, 0);
+  EXPECT_EQ(st.frames, 120);
+  fs::remove_all(root);
+}
+
+// With sequences longer than 5 s, the reader's label/pose path and the sidecar agree.
+TEST(Generator, LabelBasedFutureMatchesSidecar) {
+  const fs::path root = tmp("consistency");
+  GenOptions o = small(root, 2);
+  o.sequences = 1;
+  o.frames_per_sequence = 56;
+  o.maps = false;
+  (void)generate_dataset(o);
+  ReaderOptions with, without;
+  without.use_sidecar = false;
+  const auto a = load_samples(root, with);
+  const auto b = load_samples(root, without);
+  ASSERT_EQ(a.size(), 56u);
+  ASSERT_EQ(b.size(), 6u);  // frames 0..5 have 5 s of recorded future
+  for (std::size_t i = 0; i < b.size(); ++i) {
+    ASSERT_EQ(a[i].vehicle_frame_id, b[i].vehicle_frame_id);
+    for (std::size_t k = 0; k < 10; ++k) {
+      EXPECT_NEAR(a[i].future[k].x, b[i].future[k].x, 1e-6);
+      EXPECT_NEAR(a[i].future[k].y, b[i].future[k].y, 1e-6);
+      EXPECT_NEAR(a[i].future[k].yaw, b[i].future[k].yaw, 1e-6);
+    }
+    EXPECT_NEAR(a[i].ego_speed, b[i].ego_speed, 0.5);
+    EXPECT_EQ(a[i].gt_collides, b[i].gt_collides);
+  }
+  fs::remove_all(root);
+}
+
+}  // namespace
+}  // namespace seal::scenarios
