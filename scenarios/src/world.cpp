@@ -483,7 +483,8 @@ void World::build_map(std::mt19937_64& rng) {
   }
   m.infra_position = {pos.x, pos.y, h};
   m.infra_yaw = std::atan2(target.y - pos.y, target.x - pos.x);
-  m.infra_pitch = std::atan2(h, norm(target - pos)) * uni(rng, 0.8, 1.0);
+  // Aim at a point at least 28 m away so the view covers the junction and its approaches.
+  m.infra_pitch = std::atan2(h, std::max(28.0, norm(target - pos))) * uni(rng, 0.8, 1.0);
   m.boxes.push_back({pos, 0.3, 0.3, h - 0.4, 0, 0, SemanticClass::kPole, {100, 100, 100}, -1, false});
 
   // Local -> world: random placement.
@@ -622,7 +623,7 @@ void World::spawn_agents(std::mt19937_64& rng) {
   const WorldConflicts tables = build_conflicts(m);
   const auto& ego_conf = tables.vconf[ego_path_];
   const double ego_t_stop = t_reach(ref_stop - ego.s, ego.v, ego.v_desired, 1.5);
-  if (!ego_conf.empty() && chance(rng, 0.75)) {
+  if (!ego_conf.empty() && chance(rng, 0.55)) {
     const Conflict& c = ego_conf[uni_int(rng, 0, static_cast<int>(ego_conf.size()) - 1)];
     const double vdes = uni(rng, 7, 13);
     const double t_arr = ego_t_stop + uni(rng, -1.5, 3.5);
@@ -820,7 +821,7 @@ void World::plan_vehicle(Agent& a) {
         yield = false;
       } else if (is_ego) {
         // Expert: accept the gap only with 1.5 s margin after clearing (or b far behind).
-        yield = tb_in < ta_out + 1.5 && tb_out > ta_in - 0.5;
+        yield = tb_in < ta_out + 1.2 && tb_out > ta_in - 0.5;
         if (a_in_box && !b_in_box && tb_in > ta_out) yield = false;
       } else {
         bool b_priority;

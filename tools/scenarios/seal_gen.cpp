@@ -12,6 +12,10 @@
 #include <opencv2/imgproc.hpp>
 
 #include "seal/scenarios/image_io.hpp"
+#include "seal/scenarios/renderer.hpp"
+#include "seal/scenarios/world.hpp"
+#include <ctime>
+#include <random>
 
 #include "seal/scenarios/generator.hpp"
 #include "seal/scenarios/spd.hpp"
@@ -171,12 +175,41 @@ int main(int argc, char** argv) {
       opt.sequences = (bench_frames + opt.frames_per_sequence - 1) / opt.frames_per_sequence;
       for (bool maps : {false, true}) {
         opt.maps = maps;
+        const std::clock_t c0 = std::clock();
         const auto s = seal::scenarios::generate_dataset(opt);
-        std::printf("bench %dx%d, %d threads, maps %s: %d dual-view frames in %.2f s = %.2f frames/s "
-                    "(JPEG q%d, vehicle median %.0f KiB, infrastructure median %.0f KiB)\n",
-                    w, h, threads, maps ? "on " : "off", s.frames, s.seconds, s.frames / s.seconds, quality,
-                    s.vehicle_jpeg.p50 / 1024, s.infra_jpeg.p50 / 1024);
+        const double cpu = static_cast<double>(std::clock() - c0) / CLOCKS_PER_SEC;
+        std::printf("bench %dx%d, %d threads, maps %s: %d dual-view frames in %.2f s wall = %.2f frames/s; "
+                    "CPU %.1f ms per dual-view frame (JPEG q%d, vehicle %.0f-%.0f KiB, infrastructure %.0f-%.0f KiB)\n",
+                    w, h, threads, maps ? "on " : "off", s.frames, s.seconds, s.frames / s.seconds,
+                    1000.0 * cpu / s.frames, quality, s.vehicle_jpeg.min / 1024, s.vehicle_jpeg.max / 1024,
+                    s.infra_jpeg.min / 1024, s.infra_jpeg.max / 1024);
       }
+      // Decode path of training / seal-eval / the vehicle agent: two views to 160x96.
+      std::mt19937_64 rng(seed);
+      seal::scenarios::World world(seal::scenarios::random_world_config(rng), seed);
+      const seal::scenarios::Renderer renderer(w, h, seed);
+      const auto snap = world.snapshot();
+      const auto& ego = snap.agents[0];
+      const auto vj = seal::scenarios::encode_jpeg(
+          renderer.render(world.map(), snap, seal::scenarios::vehicle_camera(ego.x, ego.y, ego.yaw, w, h), 0, false, 1).rgb,
+          quality);
+      const auto ij = seal::scenarios::encode_jpeg(
+          renderer.render(world.map(), snap, seal::scenarios::infra_camera(world.map(), w, h), -1, false, 2).rgb, quality);
+      const int reps = 50;
+      const auto t0 = std::chrono::steady_clock::now();
+      const std::clock_t c0 = std::clock();
+      std::size_t bytes = 0;
+      for (int r = 0; r < reps; ++r) {
+        const auto a = seal::scenarios::decode_rgb(vj, 160, 96);
+        const auto b = seal::scenarios::decode_rgb(ij, 160, 96);
+        if (!a.ok() || !b.ok()) throw std::runtime_error("bench decode failed: " + a.error + b.error);
+        bytes += a.image.data.size() + b.image.data.size();
+      }
+      const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      const double cpu = static_cast<double>(std::clock() - c0) / CLOCKS_PER_SEC;
+      std::printf("decode two %dx%d JPEGs (%.0f + %.0f KiB) to 160x96 RGB: %.2f ms wall, %.2f ms CPU per pair "
+                  "(1 thread, %d reps, %zu bytes out)\n",
+                  w, h, vj.size() / 1024.0, ij.size() / 1024.0, 1000.0 * wall / reps, 1000.0 * cpu / reps, reps, bytes);
       return 0;
     }
     if (out.empty()) {
