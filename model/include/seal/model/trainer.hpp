@@ -1,0 +1,105 @@
+// Training of SEAL models (teacher, then student with distillation). Plain C++ API; LibTorch
+// stays in model/src.
+//
+// Objective (SEAL-METHOD): L_total = L_gen + alpha L_mscl + beta L_kd (+ aux_label_weight *
+// L_label, a project addition that trains GMSAA's logits a for the `predicted` label source;
+// 0 gives the paper's objective exactly). AdamW, linear warm-up then linear decay of the
+// learning rate per step. Infrastructure dropout: with probability `infra_dropout` a sample's
+// infrastructure view is replaced by the learned "missing" embedding, as when the network
+// loses frames. With `freeze_encoder` the image encoder (copied from `encoder_from`) is frozen
+// and its tokens are computed once per dataset (token cache).
+//
+// Determinism: with the same data, options and thread count, training is bit-reproducible on
+// CPU: shuffling and augmentation draw from std::mt19937_64 seeded from `seed` and the epoch,
+// and LibTorch's generator is re-seeded per epoch, so resuming from an epoch checkpoint gives
+// the same result as an uninterrupted run.
+// Not thread-safe; one training per process (it sets LibTorch's global thread count).
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "seal/model/config.hpp"
+#include "seal/model/trajectory.hpp"
+
+namespace seal::model {
+
+// An owned RGB8 HWC image; empty (height 0) means "no image".
+struct Image {
+  int height = 0;
+  int width = 0;
+  std::vector<std::uint8_t> rgb;
+  [[nodiscard]] bool empty() const { return height == 0; }
+};
+
+// One training / evaluation frame, images already at the model input size.
+struct TrainSample {
+  std::string sequence_id;
+  std::uint32_t frame_index = 0;
+  Image vehicle;
+  Image infra;               // empty: no infrastructure frame for this sample
+  std::string description;
+  int scenario_label = 0;    // 0 normal, 1 snow, 2 fog
+  double ego_speed = 0.0;    // [m/s]
+  Trajectory future{};       // ground-truth waypoints in the ego frame
+};
+
+struct TrainOptions {
+  std::string stage = "student";  // name used in logs and checkpoint file names
+  int epochs = 10;
+  int batch_size = 16;
+  double lr = 1e-3;              // peak learning rate
+  double weight_decay = 0.01;
+  double warmup_fraction = 0.05; // of all steps
+  double final_lr_fraction = 0.05;
+  std::uint64_t seed = 1;
+  int threads = 2;               // LibTorch intra-op threads
+  std::string device = "auto";   // auto | cpu | cuda
+  bool amp = true;               // bf16 autocast on CUDA (ignored on CPU)
+  double infra_dropout = 0.15;   // probability of blanking + flagging the infrastructure view
+  double aux_label_weight = 0.1;
+  double grad_clip = 1.0;        // max global gradient norm (<= 0: off)
+  std::string out_dir;           // epoch checkpoints, final model, log CSV (created)
+  bool resume = false;           // continue from the newest epoch checkpoint in out_dir
+  std::string encoder_from;      // checkpoint whose image encoder initialises this model
+  bool freeze_encoder = false;   // freeze the encoder and cache its tokens
+  std::string teacher;           // teacher checkpoint for L_kd ("" = no distillation)
+  int max_steps = 0;             // stop after this many optimiser steps (0 = all epochs)
+  int stop_after_epoch = 0;      // end this run after that epoch, as if interrupted (0 = off);
+                                 // the schedule still spans `epochs`, so `resume` continues it
+  int log_every = 10;            // steps between CSV rows
+  bool progress = true;          // progress bar on stderr
+};
+
+// Mean losses over a span of steps.
+struct LossStats {
+  double total = 0.0, gen = 0.0, mscl = 0.0, mod = 0.0, scenario = 0.0, kd = 0.0, label = 0.0;
+};
+
+struct EpochReport {
+  int epoch = 0;               // 1-based
+  LossStats train;
+  double val_gen = -1.0;       // teacher-forced L_gen on the validation set (-1: none)
+  double seconds = 0.0;
+  double samples_per_s = 0.0;
+};
+
+struct TrainReport {
+  std::vector<EpochReport> epochs;
+  std::vector<LossStats> steps;   // per optimiser step (this run; not restored on resume)
+  std::string final_checkpoint;   // <out_dir>/<stage>.pt
+  std::string log_csv;            // <out_dir>/<stage>_log.csv
+  double seconds = 0.0;
+  double cache_seconds = 0.0;     // time spent computing the token cache
+};
+
+// Trains a model of `config` on `data` (validation may be empty) and writes
+// <out_dir>/<stage>_epochNNN.pt after every epoch and <out_dir>/<stage>.pt at the end.
+// Throws ConfigError for inconsistent options (e.g. image size != config view size, teacher
+// with another trajectory vocabulary) and CheckpointError for unreadable checkpoints.
+TrainReport train(const ModelConfig& config, const std::vector<TrainSample>& data,
+                  const std::vector<TrainSample>& validation, const TrainOptions& options);
+
+}  // namespace seal::model

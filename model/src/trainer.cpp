@@ -1,0 +1,535 @@
+// SEAL training loop: teacher or student stage, token cache, distillation, epoch checkpoints,
+// resume, CSV log and progress bar (contract in seal/model/trainer.hpp).
+#include "seal/model/trainer.hpp"
+
+#include <ATen/autocast_mode.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iomanip>
+#include <numeric>
+#include <optional>
+#include <random>
+#include <regex>
+#include <sstream>
+
+#include "checkpoint.hpp"
+#include "losses.hpp"
+#include "modules.hpp"
+#include "seal/model/text_tokenizer.hpp"
+
+namespace seal::model {
+namespace {
+
+namespace fs = std::filesystem;
+using Clock = std::chrono::steady_clock;
+
+double seconds_since(Clock::time_point t0) {
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
+
+std::string hms(double s) {
+  const long t = std::lround(std::max(0.0, s));
+  std::ostringstream o;
+  o << std::setfill('0');
+  if (t >= 3600) o << t / 3600 << ":" << std::setw(2);
+  o << (t / 60) % 60 << ":" << std::setw(2) << t % 60;
+  return o.str();
+}
+
+torch::Device pick_device(const std::string& name) {
+  if (name == "cpu") return torch::kCPU;
+  if (name == "cuda") {
+    if (!torch::cuda::is_available()) throw ConfigError("training device 'cuda' requested but CUDA is not available");
+    return torch::kCUDA;
+  }
+  if (name == "auto") return torch::cuda::is_available() ? torch::Device(torch::kCUDA) : torch::Device(torch::kCPU);
+  throw ConfigError("training device must be auto, cpu or cuda, got '" + name + "'");
+}
+
+// Everything of a dataset the loop needs, as tensors (images or cached tokens).
+struct Tensors {
+  torch::Tensor vehicle_images, infra_images;  // [N,H,W,3] uint8 (when not cached)
+  torch::Tensor vehicle_tokens, infra_tokens;  // [N,T,de] float (cache)
+  torch::Tensor has_infra;                     // [N] bool
+  torch::Tensor labels;                        // [N] int64
+  torch::Tensor speed;                         // [N] float
+  torch::Tensor targets;                       // [N,K] int64
+  std::vector<std::vector<std::int64_t>> text;  // token ids per sample
+  std::vector<std::vector<std::int64_t>> teacher_text;
+  std::int64_t size = 0;
+};
+
+void check_samples(const ModelConfig& c, const std::vector<TrainSample>& data, const std::string& what) {
+  for (std::size_t i = 0; i < data.size(); ++i) {
+    const auto& s = data[i];
+    auto bad = [&](const std::string& why) {
+      throw ConfigError(what + " sample " + std::to_string(i) + " (" + s.sequence_id + "/" +
+                        std::to_string(s.frame_index) + "): " + why);
+    };
+    if (s.vehicle.height != c.view_height || s.vehicle.width != c.view_width ||
+        s.vehicle.rgb.size() != static_cast<std::size_t>(3 * c.view_height * c.view_width))
+      bad("vehicle image is " + std::to_string(s.vehicle.height) + "x" + std::to_string(s.vehicle.width) +
+          ", the model expects " + std::to_string(c.view_height) + "x" + std::to_string(c.view_width));
+    if (!s.infra.empty() &&
+        (s.infra.height != c.view_height || s.infra.width != c.view_width ||
+         s.infra.rgb.size() != static_cast<std::size_t>(3 * c.view_height * c.view_width)))
+      bad("infrastructure image has the wrong size");
+    if (s.scenario_label < 0 || s.scenario_label >= kNumScenarios) bad("scenario label not 0, 1 or 2");
+    if (!std::isfinite(s.ego_speed)) bad("ego speed not finite");
+    for (const auto& w : s.future)
+      if (!std::isfinite(w.x) || !std::isfinite(w.y)) bad("future waypoint not finite");
+  }
+}
+
+Tensors to_tensors(const ModelConfig& c, const std::vector<TrainSample>& data, const TextTokenizer& tok,
+                   const TextTokenizer* teacher_tok, int teacher_max_tokens) {
+  Tensors t;
+  const auto n = static_cast<std::int64_t>(data.size());
+  t.size = n;
+  const std::int64_t h = c.view_height, w = c.view_width, px = 3 * h * w;
+  t.vehicle_images = torch::empty({n, h, w, 3}, torch::kByte);
+  t.infra_images = torch::zeros({n, h, w, 3}, torch::kByte);
+  t.has_infra = torch::empty({n}, torch::kBool);
+  t.labels = torch::empty({n}, torch::kLong);
+  t.speed = torch::empty({n}, torch::kFloat);
+  t.targets = torch::empty({n, kTrajectoryTokens}, torch::kLong);
+  const TrajectoryTokenizer traj(c.trajectory);
+  auto* vi = t.vehicle_images.data_ptr<std::uint8_t>();
+  auto* ii = t.infra_images.data_ptr<std::uint8_t>();
+  for (std::int64_t i = 0; i < n; ++i) {
+    const auto& s = data[static_cast<std::size_t>(i)];
+    std::memcpy(vi + i * px, s.vehicle.rgb.data(), static_cast<std::size_t>(px));
+    if (!s.infra.empty()) std::memcpy(ii + i * px, s.infra.rgb.data(), static_cast<std::size_t>(px));
+    t.has_infra[i] = !s.infra.empty();
+    t.labels[i] = s.scenario_label;
+    t.speed[i] = static_cast<float>(s.ego_speed);
+    const auto tokens = traj.encode(s.future, s.ego_speed);
+    for (int k = 0; k < kTrajectoryTokens; ++k) t.targets[i][k] = tokens[k];
+    t.text.push_back(tok.encode(s.description, static_cast<std::size_t>(c.text_max_tokens)));
+    if (teacher_tok)
+      t.teacher_text.push_back(teacher_tok->encode(s.description, static_cast<std::size_t>(teacher_max_tokens)));
+  }
+  return t;
+}
+
+// Frozen-encoder tokens of a whole image tensor, in chunks.
+torch::Tensor encode_all(nn::SealNet& net, const torch::Tensor& images, const torch::Device& dev) {
+  torch::NoGradGuard ng;
+  std::vector<torch::Tensor> parts;
+  const std::int64_t chunk = 64;
+  for (std::int64_t i = 0; i < images.size(0); i += chunk) {
+    auto x = nn::images_to_float(images.slice(0, i, std::min(images.size(0), i + chunk)).to(dev));
+    parts.push_back(net->encode_view(x).to(torch::kCPU));
+  }
+  return torch::cat(parts, 0);
+}
+
+std::pair<torch::Tensor, torch::Tensor> pad_text(const std::vector<std::vector<std::int64_t>>& text,
+                                                 const std::vector<std::int64_t>& idx) {
+  std::size_t m = 1;
+  for (auto i : idx) m = std::max(m, text[static_cast<std::size_t>(i)].size());
+  const auto b = static_cast<std::int64_t>(idx.size());
+  auto ids = torch::zeros({b, static_cast<std::int64_t>(m)}, torch::kLong);
+  auto pad = torch::ones({b, static_cast<std::int64_t>(m)}, torch::kBool);
+  for (std::int64_t r = 0; r < b; ++r) {
+    const auto& v = text[static_cast<std::size_t>(idx[static_cast<std::size_t>(r)])];
+    for (std::size_t j = 0; j < v.size(); ++j) {
+      ids[r][static_cast<std::int64_t>(j)] = v[j];
+      pad[r][static_cast<std::int64_t>(j)] = false;
+    }
+  }
+  return {ids, pad};
+}
+
+// Inputs of one batch for a network; tokens come from the cache or from the images.
+nn::NetInputs make_inputs(nn::SealNet& net, const Tensors& t, const torch::Tensor& vehicle_cache,
+                          const torch::Tensor& infra_cache, const std::vector<std::int64_t>& idx,
+                          const torch::Tensor& present, bool teacher_text, const torch::Device& dev) {
+  auto index = torch::tensor(idx, torch::kLong);
+  nn::NetInputs in;
+  const bool use_infra = net->config.ablations.infrastructure;
+  if (vehicle_cache.defined()) {
+    in.vehicle_tokens = vehicle_cache.index_select(0, index).to(dev);
+    if (use_infra) in.infra_tokens = infra_cache.index_select(0, index).to(dev);
+  } else {
+    in.vehicle_tokens = net->encode_view(nn::images_to_float(t.vehicle_images.index_select(0, index).to(dev)));
+    if (use_infra)
+      in.infra_tokens = net->encode_view(nn::images_to_float(t.infra_images.index_select(0, index).to(dev)));
+  }
+  in.infra_present = present.to(dev);
+  auto [ids, pad] = pad_text(teacher_text ? t.teacher_text : t.text, idx);
+  in.text_ids = ids.to(dev);
+  in.text_padding = pad.to(dev);
+  in.labels = t.labels.index_select(0, index).to(dev);
+  in.ego_speed = t.speed.index_select(0, index).to(dev);
+  return in;
+}
+
+std::string epoch_path(const std::string& dir, const std::string& stage, int epoch) {
+  std::ostringstream o;
+  o << dir << "/" << stage << "_epoch" << std::setw(3) << std::setfill('0') << epoch << ".pt";
+  return o.str();
+}
+
+// Newest epoch with both a model and an optimiser file, 0 if none.
+int newest_epoch(const std::string& dir, const std::string& stage) {
+  int best = 0;
+  if (!fs::is_directory(dir)) return 0;
+  const std::regex re(stage + "_epoch([0-9]{3})\\.pt");
+  for (const auto& e : fs::directory_iterator(dir)) {
+    std::smatch m;
+    const std::string name = e.path().filename().string();
+    if (std::regex_match(name, m, re) && fs::exists(e.path().string() + ".optim"))
+      best = std::max(best, std::stoi(m[1].str()));
+  }
+  return best;
+}
+
+void copy_module_state(torch::nn::Module& from, torch::nn::Module& to, const std::string& what) {
+  torch::NoGradGuard ng;
+  auto src_p = from.named_parameters();
+  for (auto& p : to.named_parameters()) {
+    auto* s = src_p.find(p.key());
+    if (!s || s->sizes() != p.value().sizes()) throw ConfigError(what + ": parameter '" + p.key() + "' does not match");
+    p.value().copy_(*s);
+  }
+  auto src_b = from.named_buffers();
+  for (auto& b : to.named_buffers()) {
+    auto* s = src_b.find(b.key());
+    if (!s || s->sizes() != b.value().sizes()) throw ConfigError(what + ": buffer '" + b.key() + "' does not match");
+    b.value().copy_(*s);
+  }
+}
+
+bool same_encoder(const ModelConfig& a, const ModelConfig& b) {
+  return a.view_height == b.view_height && a.view_width == b.view_width &&
+         a.encoder_channels == b.encoder_channels && a.encoder_extra_convs == b.encoder_extra_convs;
+}
+
+bool same_trajectory(const TrajectoryQuantisation& a, const TrajectoryQuantisation& b) {
+  return a.x_min == b.x_min && a.x_max == b.x_max && a.x_bins == b.x_bins && a.y_min == b.y_min &&
+         a.y_max == b.y_max && a.y_bins == b.y_bins && a.relative_to_cv == b.relative_to_cv;
+}
+
+struct Accum {
+  LossStats sum;
+  int n = 0;
+  void add(const nn::LossTerms& t) {
+    auto v = [](const torch::Tensor& x) { return x.defined() ? x.item<double>() : 0.0; };
+    sum.total += v(t.total);
+    sum.gen += v(t.gen);
+    sum.mscl += v(t.mscl);
+    sum.mod += v(t.mod);
+    sum.scenario += v(t.scenario);
+    sum.kd += v(t.kd);
+    sum.label += v(t.label);
+    ++n;
+  }
+  LossStats mean() const {
+    LossStats m = sum;
+    const double k = n > 0 ? 1.0 / n : 0.0;
+    m.total *= k; m.gen *= k; m.mscl *= k; m.mod *= k; m.scenario *= k; m.kd *= k; m.label *= k;
+    return m;
+  }
+};
+
+LossStats to_stats(const nn::LossTerms& t) {
+  Accum a;
+  a.add(t);
+  return a.mean();
+}
+
+void csv_row(std::ofstream& csv, const std::string& kind, const std::string& stage, int epoch, long step,
+             double lr, const LossStats& s, double val, double sps, double elapsed) {
+  csv << kind << "," << stage << "," << epoch << "," << step << "," << lr << "," << s.total << "," << s.gen << ","
+      << s.mscl << "," << s.mod << "," << s.scenario << "," << s.kd << "," << s.label << ",";
+  if (val >= 0) csv << val;
+  csv << "," << sps << "," << elapsed << "\n";
+  csv.flush();
+}
+
+}  // namespace
+
+TrainReport train(const ModelConfig& config, const std::vector<TrainSample>& data,
+                  const std::vector<TrainSample>& validation, const TrainOptions& o) {
+  const auto t_start = Clock::now();
+  config.validate();
+  if (data.size() < 2) throw ConfigError("training needs at least 2 samples, got " + std::to_string(data.size()));
+  if (o.batch_size < 2) throw ConfigError("batch_size must be >= 2 (contrastive losses), got " + std::to_string(o.batch_size));
+  if (o.epochs < 1) throw ConfigError("epochs must be >= 1, got " + std::to_string(o.epochs));
+  if (!(o.lr > 0)) throw ConfigError("lr must be > 0");
+  if (!(o.infra_dropout >= 0 && o.infra_dropout <= 1)) throw ConfigError("infra_dropout must be in [0,1]");
+  if (o.out_dir.empty()) throw ConfigError("training needs an output directory");
+  if (o.freeze_encoder && o.encoder_from.empty())
+    throw ConfigError("freeze_encoder needs encoder_from (a pre-trained encoder)");
+  check_samples(config, data, "training");
+  check_samples(config, validation, "validation");
+  fs::create_directories(o.out_dir);
+  if (o.threads > 0) torch::set_num_threads(o.threads);
+  const torch::Device dev = pick_device(o.device);
+  const bool amp = o.amp && dev.is_cuda();
+
+  // Vocabulary from the training descriptions (deterministic).
+  std::vector<std::string> corpus;
+  for (const auto& s : data) corpus.push_back(s.description);
+  const TextTokenizer tokenizer = TextTokenizer::build(corpus);
+
+  torch::manual_seed(o.seed);
+  nn::SealNet net(config, static_cast<std::int64_t>(tokenizer.vocab_size()));
+  std::optional<LoadedModel> encoder_source;
+  if (!o.encoder_from.empty()) {
+    encoder_source = load_checkpoint(o.encoder_from, torch::kCPU);
+    if (!same_encoder(encoder_source->config, config))
+      throw ConfigError("encoder_from " + o.encoder_from + ": its image encoder (preset " +
+                        encoder_source->config.preset + ") differs from this model's");
+    copy_module_state(*encoder_source->net->image_encoder, *net->image_encoder, "encoder_from " + o.encoder_from);
+  }
+  std::optional<LoadedModel> teacher;
+  if (!o.teacher.empty()) {
+    teacher = load_checkpoint(o.teacher, dev);
+    if (!same_trajectory(teacher->config.trajectory, config.trajectory))
+      throw ConfigError("teacher " + o.teacher + " uses another trajectory vocabulary");
+    for (auto& p : teacher->net->parameters()) p.set_requires_grad(false);
+    teacher->net->eval();
+  }
+  if (o.freeze_encoder)
+    for (auto& p : net->image_encoder->parameters()) p.set_requires_grad(false);
+
+  // Optimiser: AdamW, weight decay on matrices only.
+  std::vector<torch::Tensor> decay, no_decay;
+  for (auto& p : net->parameters()) {
+    if (!p.requires_grad()) continue;
+    (p.dim() >= 2 ? decay : no_decay).push_back(p);
+  }
+  net->to(dev);
+  std::vector<torch::optim::OptimizerParamGroup> groups;
+  groups.emplace_back(decay, std::make_unique<torch::optim::AdamWOptions>(
+                                 torch::optim::AdamWOptions(o.lr).weight_decay(o.weight_decay)));
+  groups.emplace_back(no_decay, std::make_unique<torch::optim::AdamWOptions>(
+                                    torch::optim::AdamWOptions(o.lr).weight_decay(0.0)));
+  torch::optim::AdamW optimizer(std::move(groups));
+
+  // Resume.
+  int start_epoch = 1;
+  long step = 0;
+  if (o.resume) {
+    const int last = newest_epoch(o.out_dir, o.stage);
+    if (last > 0) {
+      const std::string path = epoch_path(o.out_dir, o.stage, last);
+      auto ck = load_checkpoint(path, dev);
+      if (to_text(ck.config) != to_text(config))
+        throw ConfigError("resume: " + path + " was trained with another model config");
+      copy_module_state(*ck.net, *net, "resume " + path);
+      torch::serialize::InputArchive oa;
+      oa.load_from(path + ".optim", dev);
+      optimizer.load(oa);
+      start_epoch = last + 1;
+      step = std::stol(ck.meta.at("step"));
+    }
+  }
+
+  // Data as tensors, token caches.
+  Tensors train_t = to_tensors(config, data, tokenizer, teacher ? &teacher->tokenizer : nullptr,
+                               teacher ? teacher->config.text_max_tokens : 0);
+  Tensors val_t;
+  if (!validation.empty()) val_t = to_tensors(config, validation, tokenizer, nullptr, 0);
+  TrainReport report;
+  const auto t_cache = Clock::now();
+  torch::Tensor veh_cache, inf_cache, val_veh_cache, val_inf_cache, t_veh_cache, t_inf_cache;
+  net->image_encoder->eval();
+  if (o.freeze_encoder) {
+    veh_cache = encode_all(net, train_t.vehicle_images, dev);
+    inf_cache = encode_all(net, train_t.infra_images, dev);
+    if (val_t.size > 0) {
+      val_veh_cache = encode_all(net, val_t.vehicle_images, dev);
+      val_inf_cache = encode_all(net, val_t.infra_images, dev);
+    }
+  }
+  if (teacher) {
+    if (o.freeze_encoder && o.encoder_from == o.teacher) {
+      t_veh_cache = veh_cache;  // the student's frozen encoder is the teacher's
+      t_inf_cache = inf_cache;
+    } else {
+      t_veh_cache = encode_all(teacher->net, train_t.vehicle_images, dev);
+      t_inf_cache = encode_all(teacher->net, train_t.infra_images, dev);
+    }
+  }
+  report.cache_seconds = seconds_since(t_cache);
+
+  const long steps_per_epoch = train_t.size / o.batch_size + (train_t.size % o.batch_size >= 2 ? 1 : 0);
+  long total_steps = steps_per_epoch * o.epochs;
+  if (o.max_steps > 0) total_steps = std::min<long>(total_steps, o.max_steps);
+  const long warmup = std::max<long>(1, std::lround(o.warmup_fraction * static_cast<double>(total_steps)));
+  auto lr_at = [&](long s) {
+    if (s < warmup) return o.lr * static_cast<double>(s + 1) / static_cast<double>(warmup);
+    const double f = std::clamp(static_cast<double>(s - warmup) / std::max<double>(1.0, total_steps - warmup), 0.0, 1.0);
+    return o.lr * (o.final_lr_fraction + (1.0 - o.final_lr_fraction) * (1.0 - f));
+  };
+
+  nn::LossSwitches sw;
+  sw.mscl = config.ablations.mscl;
+  sw.text_image = config.ablations.text_image && config.ablations.description;
+  sw.scenario_awareness = config.ablations.scenario_awareness;
+  sw.kd = teacher.has_value();
+  sw.label_weight = config.ablations.gmsaa ? o.aux_label_weight : 0.0;
+
+  report.final_checkpoint = o.out_dir + "/" + o.stage + ".pt";
+  report.log_csv = o.out_dir + "/" + o.stage + "_log.csv";
+  const bool append = o.resume && start_epoch > 1 && fs::exists(report.log_csv);
+  std::ofstream csv(report.log_csv, append ? std::ios::app : std::ios::trunc);
+  if (!csv) throw ConfigError("cannot write training log " + report.log_csv);
+  if (!append) csv << "kind,stage,epoch,step,lr,total,gen,mscl,mod,scenario,kd,label,val_gen,samples_per_s,elapsed_s\n";
+  const bool tty = isatty(fileno(stderr)) != 0;
+  const auto t_train = Clock::now();
+  long steps_this_run = 0;
+  bool stop = step >= total_steps;
+  int completed = start_epoch - 1;
+
+  for (int epoch = start_epoch; epoch <= o.epochs && !stop; ++epoch) {
+    const auto t_epoch = Clock::now();
+    std::mt19937_64 rng(o.seed * 1000003ULL + static_cast<std::uint64_t>(epoch));
+    torch::manual_seed(o.seed * 7919ULL + static_cast<std::uint64_t>(epoch));
+    std::vector<std::int64_t> order(static_cast<std::size_t>(train_t.size));
+    std::iota(order.begin(), order.end(), 0);
+    std::shuffle(order.begin(), order.end(), rng);
+    std::uniform_real_distribution<double> u01(0.0, 1.0);
+    net->train();
+    if (o.freeze_encoder) net->image_encoder->eval();
+    Accum epoch_acc, log_acc;
+    long samples = 0;
+    auto last_print = Clock::now() - std::chrono::seconds(60);
+    for (long b0 = 0; b0 + 2 <= train_t.size && !stop; b0 += o.batch_size) {
+      const long b1 = std::min<long>(train_t.size, b0 + o.batch_size);
+      std::vector<std::int64_t> idx(order.begin() + b0, order.begin() + b1);
+      auto present = torch::empty({static_cast<std::int64_t>(idx.size())}, torch::kBool);
+      for (std::size_t r = 0; r < idx.size(); ++r)
+        present[static_cast<std::int64_t>(r)] =
+            train_t.has_infra[idx[r]].item<bool>() && u01(rng) >= o.infra_dropout;
+      const double lr = lr_at(step);
+      for (auto& g : optimizer.param_groups()) static_cast<torch::optim::AdamWOptions&>(g.options()).lr(lr);
+
+      auto index = torch::tensor(idx, torch::kLong);
+      auto targets = train_t.targets.index_select(0, index).to(dev);
+      auto labels = train_t.labels.index_select(0, index).to(dev);
+      torch::Tensor teacher_logits;
+      if (teacher) {
+        torch::NoGradGuard ng;
+        at::autocast::set_enabled(amp);
+        auto tin = make_inputs(teacher->net, train_t, t_veh_cache, t_inf_cache, idx, present, true, dev);
+        teacher_logits = teacher->net->decode_teacher_forced(teacher->net->encode(tin), targets).to(torch::kFloat);
+        at::autocast::set_enabled(false);
+      }
+      if (amp) {
+        at::autocast::set_autocast_gpu_dtype(at::kBFloat16);
+        at::autocast::set_enabled(true);
+      }
+      auto in = make_inputs(net, train_t, veh_cache, inf_cache, idx, present, false, dev);
+      auto enc = net->encode(in);
+      auto logits = net->decode_teacher_forced(enc, targets);
+      const auto omega = nn::scenario_weights(labels, config.ablations.scenario_weighting);
+      torch::Tensor v, h;
+      if (sw.mscl) {
+        v = net->visual_embedding(enc).to(torch::kFloat);
+        if (sw.text_image) h = net->text_embedding(enc).to(torch::kFloat);
+      }
+      auto terms = nn::total_loss(sw, logits, targets, omega, v, h, labels, teacher_logits,
+                                  enc.scenario_logits);
+      if (amp) {
+        at::autocast::set_enabled(false);
+        at::autocast::clear_cache();
+      }
+      optimizer.zero_grad();
+      terms.total.backward();
+      if (o.grad_clip > 0) torch::nn::utils::clip_grad_norm_(net->parameters(), o.grad_clip);
+      optimizer.step();
+      ++step;
+      ++steps_this_run;
+      samples += static_cast<long>(idx.size());
+      epoch_acc.add(terms);
+      log_acc.add(terms);
+      report.steps.push_back(to_stats(terms));
+      if (!std::isfinite(report.steps.back().total))
+        throw ConfigError("training diverged (non-finite loss) at step " + std::to_string(step) +
+                          "; lower the learning rate");
+      const double elapsed = seconds_since(t_train);
+      const double sps = static_cast<double>(samples) / std::max(1e-9, seconds_since(t_epoch));
+      if (step % std::max(1, o.log_every) == 0) {
+        csv_row(csv, "step", o.stage, epoch, step, lr, log_acc.mean(), -1.0, sps, elapsed);
+        log_acc = Accum{};
+      }
+      if (o.max_steps > 0 && step >= total_steps) stop = true;
+      const auto now = Clock::now();
+      if (o.progress && (now - last_print > std::chrono::milliseconds(tty ? 500 : 30000) || stop ||
+                         b1 >= train_t.size)) {
+        last_print = now;
+        const double per_step = elapsed / static_cast<double>(std::max<long>(1, steps_this_run));
+        const double eta = per_step * static_cast<double>(total_steps - step);
+        const double frac = static_cast<double>(b1) / static_cast<double>(train_t.size);
+        const int bar = static_cast<int>(frac * 20);
+        const auto m = epoch_acc.mean();
+        std::fprintf(stderr, "%s[%s] epoch %d/%d |%s%s| %3.0f%% loss %.3f gen %.3f mscl %.3f kd %.3f | %.0f samples/s ETA %s%s",
+                     tty ? "\r" : "", o.stage.c_str(), epoch, o.epochs, std::string(static_cast<std::size_t>(bar), '#').c_str(),
+                     std::string(static_cast<std::size_t>(20 - bar), ' ').c_str(), 100.0 * frac, m.total, m.gen,
+                     m.mscl, m.kd, sps, hms(eta).c_str(), tty ? "" : "\n");
+      }
+    }
+    // Validation: teacher-forced L_gen (mean per sample), infrastructure as recorded.
+    double val_gen = -1.0;
+    if (val_t.size > 0) {
+      torch::NoGradGuard ng;
+      net->eval();
+      double sum = 0.0;
+      for (std::int64_t b0 = 0; b0 < val_t.size; b0 += 64) {
+        const std::int64_t b1 = std::min<std::int64_t>(val_t.size, b0 + 64);
+        std::vector<std::int64_t> idx(static_cast<std::size_t>(b1 - b0));
+        std::iota(idx.begin(), idx.end(), b0);
+        auto index = torch::tensor(idx, torch::kLong);
+        auto in = make_inputs(net, val_t, val_veh_cache, val_inf_cache, idx, val_t.has_infra.index_select(0, index),
+                              false, dev);
+        auto targets = val_t.targets.index_select(0, index).to(dev);
+        auto logits = net->decode_teacher_forced(net->encode(in), targets);
+        const auto w = torch::ones({b1 - b0}, logits.options().dtype(torch::kFloat));
+        sum += nn::generation_loss(logits, targets, w).item<double>();
+      }
+      val_gen = sum / static_cast<double>(val_t.size);
+    }
+    EpochReport er;
+    er.epoch = epoch;
+    er.train = epoch_acc.mean();
+    er.val_gen = val_gen;
+    er.seconds = seconds_since(t_epoch);
+    er.samples_per_s = static_cast<double>(samples) / std::max(1e-9, er.seconds);
+    report.epochs.push_back(er);
+    csv_row(csv, "epoch", o.stage, epoch, step, lr_at(std::max<long>(0, step - 1)), er.train, val_gen, er.samples_per_s,
+            seconds_since(t_train));
+    if (o.progress)
+      std::fprintf(stderr, "%s[%s] epoch %d done: loss %.4f gen %.4f%s%s in %s\n", tty ? "\n" : "", o.stage.c_str(),
+                   epoch, er.train.total, er.train.gen, val_gen >= 0 ? " val_gen " : "",
+                   val_gen >= 0 ? std::to_string(val_gen).c_str() : "", hms(er.seconds).c_str());
+    const std::map<std::string, std::string> meta = {{"stage", o.stage}, {"epoch", std::to_string(epoch)},
+                                                     {"step", std::to_string(step)}, {"seed", std::to_string(o.seed)}};
+    net->eval();
+    const std::string ep = epoch_path(o.out_dir, o.stage, epoch);
+    save_checkpoint(ep, config, tokenizer, net, meta);
+    torch::serialize::OutputArchive oa;
+    optimizer.save(oa);
+    oa.save_to(ep + ".optim");
+    completed = epoch;
+    if (o.stop_after_epoch > 0 && epoch >= o.stop_after_epoch) stop = true;
+  }
+  net->eval();
+  std::map<std::string, std::string> meta = {{"stage", o.stage}, {"epoch", std::to_string(completed)},
+                                             {"step", std::to_string(step)}, {"seed", std::to_string(o.seed)},
+                                             {"teacher", o.teacher}, {"encoder_from", o.encoder_from}};
+  save_checkpoint(report.final_checkpoint, config, tokenizer, net, meta);
+  report.seconds = seconds_since(t_start);
+  return report;
+}
+
+}  // namespace seal::model

@@ -1,0 +1,109 @@
+// Checkpoint IO: save/load gives bit-identical outputs; corrupt, truncated and mismatched
+// files give CheckpointError naming the problem.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "checkpoint.hpp"
+#include "modules.hpp"
+#include "seal/model/text_tokenizer.hpp"
+
+namespace seal::model {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string temp_path(const std::string& name) {
+  const auto dir = fs::temp_directory_path() / ("seal_model_ckpt_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  return (dir / name).string();
+}
+
+nn::NetInputs inputs(const ModelConfig& c, std::int64_t b, std::int64_t vocab) {
+  nn::NetInputs in;
+  in.vehicle_tokens = torch::randn({b, c.tokens_per_view(), c.encoder_dim()});
+  in.infra_tokens = torch::randn({b, c.tokens_per_view(), c.encoder_dim()});
+  in.infra_present = torch::tensor({true, false}).slice(0, 0, b);
+  in.text_ids = torch::randint(0, vocab, {b, 6}, torch::kLong);
+  in.text_padding = torch::zeros({b, 6}, torch::kBool);
+  in.labels = torch::tensor({1, 2}, torch::kLong).slice(0, 0, b);
+  in.ego_speed = torch::tensor({3.0f, 7.5f}).slice(0, 0, b);
+  return in;
+}
+
+TEST(Checkpoint, SaveLoadGivesBitIdenticalOutputs) {
+  torch::manual_seed(11);
+  const auto cfg = preset("tiny");
+  const auto tok = TextTokenizer::build({"snowy road ahead", "fog at the junction 12.5 m"});
+  nn::SealNet net(cfg, static_cast<std::int64_t>(tok.vocab_size()));
+  net->eval();
+  const auto in = inputs(cfg, 2, static_cast<std::int64_t>(tok.vocab_size()));
+  torch::NoGradGuard ng;
+  const auto enc = net->encode(in);
+  const auto targets = torch::randint(1, 81, {2, kTrajectoryTokens}, torch::kLong);
+  const auto logits = net->decode_teacher_forced(enc, targets);
+  const auto tokens = net->generate(enc);
+  const auto path = temp_path("a.pt");
+  save_checkpoint(path, cfg, tok, net, {{"stage", "test"}});
+  EXPECT_TRUE(is_seal_checkpoint(path));
+  auto loaded = load_checkpoint(path, torch::kCPU);
+  EXPECT_EQ(to_text(loaded.config), to_text(cfg));
+  EXPECT_EQ(loaded.tokenizer.to_text(), tok.to_text());
+  EXPECT_EQ(loaded.meta.at("stage"), "test");
+  const auto enc2 = loaded.net->encode(in);
+  EXPECT_TRUE(torch::equal(loaded.net->decode_teacher_forced(enc2, targets), logits));
+  EXPECT_TRUE(torch::equal(loaded.net->generate(enc2), tokens));
+}
+
+TEST(Checkpoint, CorruptTruncatedAndMissingFilesAreClearErrors) {
+  EXPECT_THROW((void)load_checkpoint(temp_path("does_not_exist.pt"), torch::kCPU), CheckpointError);
+  const auto junk = temp_path("junk.pt");
+  std::ofstream(junk) << "this is not a checkpoint";
+  try {
+    (void)load_checkpoint(junk, torch::kCPU);
+    FAIL() << "expected CheckpointError";
+  } catch (const CheckpointError& e) {
+    EXPECT_NE(std::string(e.what()).find("junk.pt"), std::string::npos) << e.what();
+  }
+  // A truncated real checkpoint.
+  torch::manual_seed(1);
+  const auto cfg = preset("tiny");
+  const TextTokenizer tok;
+  nn::SealNet net(cfg, static_cast<std::int64_t>(tok.vocab_size()));
+  const auto full = temp_path("full.pt");
+  save_checkpoint(full, cfg, tok, net, {});
+  const auto size = fs::file_size(full);
+  const auto cut = temp_path("cut.pt");
+  fs::copy_file(full, cut, fs::copy_options::overwrite_existing);
+  fs::resize_file(cut, size / 2);
+  EXPECT_THROW((void)load_checkpoint(cut, torch::kCPU), CheckpointError);
+}
+
+TEST(Checkpoint, MismatchedWeightsAreRejected) {
+  torch::manual_seed(2);
+  // Weights of a d=32 net stored under a config that claims d=64.
+  auto cfg = preset("tiny");
+  const TextTokenizer tok;
+  nn::SealNet net(cfg, static_cast<std::int64_t>(tok.vocab_size()));
+  torch::serialize::OutputArchive archive, net_archive;
+  auto lie = cfg;
+  lie.d_model = 64;
+  archive.write("format", text_to_tensor(kCheckpointFormat));
+  archive.write("config", text_to_tensor(to_text(lie)));
+  archive.write("tokenizer", text_to_tensor(tok.to_text()));
+  archive.write("meta", text_to_tensor(""));
+  net->save(net_archive);
+  archive.write("net", net_archive);
+  const auto path = temp_path("lie.pt");
+  archive.save_to(path);
+  try {
+    (void)load_checkpoint(path, torch::kCPU);
+    FAIL() << "expected CheckpointError";
+  } catch (const CheckpointError& e) {
+    EXPECT_NE(std::string(e.what()).find("shape"), std::string::npos) << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace seal::model

@@ -1,0 +1,70 @@
+// Model configuration: presets, validation, ablation switches, text round trip.
+#include "seal/model/config.hpp"
+
+#include <gtest/gtest.h>
+
+namespace seal::model {
+namespace {
+
+TEST(Config, PresetsValidateAndHaveTheDocumentedSizes) {
+  for (const auto& name : preset_names()) EXPECT_NO_THROW(preset(name).validate()) << name;
+  const auto base = preset("base");
+  EXPECT_EQ(base.tokens_per_view() * 2, 120);  // 96x160 per view, stride 16
+  EXPECT_EQ(base.d_model, 128);
+  const auto fl = preset("florence-base");
+  EXPECT_EQ(fl.d_model, 768);
+  EXPECT_EQ(fl.fusion_layers, 6);
+  EXPECT_EQ(fl.decoder_layers, 6);
+  EXPECT_EQ(fl.tokens_per_view() * 2 + 1, 577);  // + ego-state token
+  const auto teacher = preset("teacher");
+  EXPECT_GT(teacher.d_model, base.d_model);
+  EXPECT_EQ(teacher.encoder_channels, base.encoder_channels);  // shared, frozen in the student
+  EXPECT_THROW((void)preset("huge"), ConfigError);
+}
+
+TEST(Config, ValidationNamesTheField) {
+  auto c = preset("base");
+  c.view_width = 150;
+  try {
+    c.validate();
+    FAIL();
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("view_width"), std::string::npos);
+  }
+  c = preset("base");
+  c.heads = 3;
+  EXPECT_THROW(c.validate(), ConfigError);
+}
+
+TEST(Config, TextRoundTripKeepsEveryField) {
+  auto c = preset("teacher");
+  c.ablations.gating = false;
+  c.ablations.infrastructure = false;
+  c.trajectory.x_bins = 123;
+  c.dropout = 0.125;
+  const auto back = model_config_from_text(to_text(c));
+  EXPECT_EQ(to_text(back), to_text(c));
+  EXPECT_FALSE(back.ablations.gating);
+  EXPECT_EQ(back.trajectory.x_bins, 123);
+  EXPECT_THROW(model_config_from_text("preset=base\n"), ConfigError);
+  auto text = to_text(c);
+  text.replace(text.find("d_model=192"), 11, "d_model=abc");
+  EXPECT_THROW(model_config_from_text(text), ConfigError);
+}
+
+TEST(Config, AblationSwitchesByName) {
+  Ablations a;
+  EXPECT_EQ(ablation_names().size(), 12u);
+  for (const auto& n : ablation_names()) {
+    EXPECT_TRUE(get_ablation(a, n));
+    set_ablation(a, n, false);
+    EXPECT_FALSE(get_ablation(a, n));
+  }
+  EXPECT_THROW(set_ablation(a, "magic", false), ConfigError);
+  EXPECT_EQ(parse_label_source("descriptor"), LabelSource::kDescriptor);
+  EXPECT_STREQ(label_source_name(LabelSource::kPredicted), "predicted");
+  EXPECT_THROW((void)parse_label_source("guess"), ConfigError);
+}
+
+}  // namespace
+}  // namespace seal::model

@@ -1,0 +1,179 @@
+// Planner API: plans from a checkpoint, from visual tokens, from a TorchScript module; bad
+// input returns an error (never throws or crashes); bad model files are CheckpointErrors.
+#include <gtest/gtest.h>
+
+#include <torch/script.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+
+#include "checkpoint.hpp"
+#include "modules.hpp"
+#include "seal/model/planner.hpp"
+#include "seal/model/text_tokenizer.hpp"
+
+namespace seal::model {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string temp_path(const std::string& name) {
+  const auto dir = fs::temp_directory_path() / ("seal_model_planner_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  return (dir / name).string();
+}
+
+class PlannerTest : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    torch::manual_seed(21);
+    auto cfg = preset("tiny");
+    const auto tok = TextTokenizer::build({"clear road", "snowy junction"});
+    nn::SealNet net(cfg, static_cast<std::int64_t>(tok.vocab_size()));
+    path_ = temp_path("tiny.pt");
+    save_checkpoint(path_, cfg, tok, net, {});
+  }
+  PlanInput input() {
+    PlanInput in;
+    in.vehicle = {vehicle_.data(), 32, 64};
+    in.infra_image = ImageView{infra_.data(), 32, 64};
+    in.description = "snowy junction";
+    in.scenario_label = 1;
+    in.label_source = LabelSource::kDescriptor;
+    in.ego_speed = 6.0;
+    return in;
+  }
+  static std::string path_;
+  std::vector<std::uint8_t> vehicle_ = std::vector<std::uint8_t>(32 * 64 * 3, 90);
+  std::vector<std::uint8_t> infra_ = std::vector<std::uint8_t>(32 * 64 * 3, 160);
+};
+std::string PlannerTest::path_;
+
+TEST_F(PlannerTest, PlansTenFiniteWaypointsWithTiming) {
+  Planner p({.model_path = path_, .device = Device::kCpu});
+  EXPECT_EQ(p.view_height(), 32);
+  EXPECT_EQ(p.view_width(), 64);
+  EXPECT_EQ(p.info().preset, "tiny");
+  EXPECT_GT(p.info().parameters, 0);
+  p.warm_up();
+  const auto r = p.plan(input());
+  ASSERT_TRUE(r.ok()) << r.error;
+  for (const auto& w : r.plan->waypoints) EXPECT_TRUE(std::isfinite(w.x) && std::isfinite(w.y));
+  EXPECT_TRUE(r.plan->infra_used);
+  EXPECT_EQ(r.plan->used_label, 1);
+  EXPECT_EQ(r.plan->used_label_source, LabelSource::kDescriptor);
+  EXPECT_NEAR(r.plan->label_probs[0] + r.plan->label_probs[1] + r.plan->label_probs[2], 1.0, 1e-6);
+  EXPECT_GT(r.plan->timing.inference_ms, 0.0);
+  EXPECT_GE(r.plan->timing.preprocess_ms, 0.0);
+  // Deterministic.
+  const auto r2 = p.plan(input());
+  ASSERT_TRUE(r2.ok());
+  for (int k = 0; k < kNumWaypoints; ++k) EXPECT_EQ(r.plan->waypoints[k].x, r2.plan->waypoints[k].x);
+}
+
+TEST_F(PlannerTest, UnknownLabelFallsBackToPredicted) {
+  Planner p({.model_path = path_, .device = Device::kCpu});
+  auto in = input();
+  in.scenario_label = -1;
+  const auto r = p.plan(in);
+  ASSERT_TRUE(r.ok()) << r.error;
+  EXPECT_EQ(r.plan->used_label_source, LabelSource::kPredicted);
+  EXPECT_EQ(r.plan->used_label, r.plan->predicted_label);
+}
+
+TEST_F(PlannerTest, VisualTokensAndMissingInfrastructure) {
+  Planner p({.model_path = path_, .device = Device::kCpu});
+  const auto fp16 = p.encode_view({infra_.data(), 32, 64}, TokenDType::kFloat16);
+  EXPECT_EQ(fp16.count, p.info().tokens_per_view);
+  EXPECT_EQ(fp16.dim, p.info().token_dim);
+  EXPECT_EQ(fp16.data.size(), static_cast<std::size_t>(fp16.count * fp16.dim * 2));
+  const auto i8 = p.encode_view({infra_.data(), 32, 64}, TokenDType::kInt8);
+  EXPECT_EQ(i8.data.size(), static_cast<std::size_t>(i8.count * i8.dim));
+  EXPECT_GT(i8.scale, 0.0f);
+  for (const VisualTokens* t : {&fp16, &i8}) {
+    auto in = input();
+    in.infra_image.reset();
+    in.infra_tokens = t;
+    const auto r = p.plan(in);
+    ASSERT_TRUE(r.ok()) << r.error;
+    EXPECT_TRUE(r.plan->infra_used);
+  }
+  auto in = input();
+  in.infra_image.reset();
+  const auto r = p.plan(in);
+  ASSERT_TRUE(r.ok()) << r.error;
+  EXPECT_FALSE(r.plan->infra_used);
+  VisualTokens bad = fp16;
+  bad.data.pop_back();
+  in.infra_tokens = &bad;
+  EXPECT_FALSE(p.plan(in).ok());
+  EXPECT_THROW((void)p.encode_view({infra_.data(), 16, 64}), std::invalid_argument);
+}
+
+TEST_F(PlannerTest, BadInputGivesErrorsNotCrashes) {
+  Planner p({.model_path = path_, .device = Device::kCpu});
+  auto expect_error = [&](PlanInput in, const std::string& fragment) {
+    const auto r = p.plan(in);
+    EXPECT_FALSE(r.ok());
+    EXPECT_NE(r.error.find(fragment), std::string::npos) << r.error;
+  };
+  auto in = input();
+  in.vehicle.height = 31;
+  expect_error(in, "expects 32x64");
+  in = input();
+  in.vehicle.data = nullptr;
+  expect_error(in, "no data");
+  in = input();
+  in.description = "";
+  expect_error(in, "empty scene description");
+  in = input();
+  in.scenario_label = 3;
+  expect_error(in, "scenario label");
+  in = input();
+  in.ego_speed = std::nan("");
+  expect_error(in, "ego speed");
+  in = input();
+  const auto tokens = p.encode_view({infra_.data(), 32, 64});
+  in.infra_tokens = &tokens;
+  expect_error(in, "not both");
+}
+
+TEST_F(PlannerTest, BadModelFiles) {
+  EXPECT_THROW(Planner({.model_path = temp_path("nope.pt")}), CheckpointError);
+  const auto junk = temp_path("junk.pt");
+  std::ofstream(junk) << "garbage";
+  EXPECT_THROW(Planner({.model_path = junk}), CheckpointError);
+  if (!torch::cuda::is_available()) {
+    EXPECT_THROW(Planner({.model_path = path_, .device = Device::kCuda}), ConfigError);
+  }
+}
+
+TEST_F(PlannerTest, TorchScriptModuleWithTheDocumentedSignature) {
+  torch::jit::Module m("ConstantVelocity");
+  m.register_attribute("view_height", c10::IntType::get(), static_cast<std::int64_t>(32));
+  m.register_attribute("view_width", c10::IntType::get(), static_cast<std::int64_t>(64));
+  m.define(R"(
+def forward(self, vehicle: Tensor, infra: Tensor, infra_present: bool, description: str,
+            scenario_label: int, ego_speed: float) -> Tensor:
+    t = torch.arange(1, 11).float() * 0.5
+    return torch.stack([t * ego_speed, torch.zeros([10])], 1)
+)");
+  const auto path = temp_path("cv_script.pt");
+  m.save(path);
+  Planner p({.model_path = path, .device = Device::kCpu});
+  EXPECT_TRUE(p.info().torchscript);
+  const auto r = p.plan(input());
+  ASSERT_TRUE(r.ok()) << r.error;
+  EXPECT_NEAR(r.plan->waypoints[9].x, 30.0, 1e-5);
+  EXPECT_NEAR(r.plan->waypoints[3].y, 0.0, 1e-9);
+  EXPECT_THROW((void)p.encode_view({infra_.data(), 32, 64}), std::logic_error);
+  torch::jit::Module bad("NoSize");
+  bad.define("def forward(self, x: Tensor) -> Tensor:\n    return x\n");
+  const auto bad_path = temp_path("bad_script.pt");
+  bad.save(bad_path);
+  EXPECT_THROW(Planner({.model_path = bad_path}), CheckpointError);
+}
+
+}  // namespace
+}  // namespace seal::model

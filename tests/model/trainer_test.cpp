@@ -1,0 +1,123 @@
+// Training: a tiny model trained 200 steps on generated data cuts its loss by half; training
+// is seed-deterministic; resume from an epoch checkpoint equals an uninterrupted run; the
+// student stage freezes the teacher-pre-trained encoder and distils.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <numeric>
+
+#include "checkpoint.hpp"
+#include "seal/model/trainer.hpp"
+#include "synthetic.hpp"
+
+namespace seal::model {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string temp_dir(const std::string& name) {
+  const auto dir = fs::temp_directory_path() / ("seal_model_train_" + std::to_string(::getpid())) / name;
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  return dir.string();
+}
+
+TrainOptions tiny_options(const std::string& dir) {
+  TrainOptions o;
+  o.stage = "teacher";
+  o.batch_size = 16;
+  o.lr = 3e-3;
+  o.threads = 1;
+  o.device = "cpu";
+  o.out_dir = dir;
+  o.progress = false;
+  o.infra_dropout = 0.1;
+  return o;
+}
+
+double mean(const std::vector<LossStats>& s, std::size_t from, std::size_t to) {
+  double sum = 0;
+  for (std::size_t i = from; i < to; ++i) sum += s[i].total;
+  return sum / static_cast<double>(to - from);
+}
+
+TEST(Trainer, TinyModelHalvesItsLossIn200Steps) {
+  const auto cfg = preset("tiny");
+  const auto data = testing::synthetic_samples(320, cfg.view_height, cfg.view_width, 5);
+  auto o = tiny_options(temp_dir("halve"));
+  o.epochs = 10;  // 20 steps per epoch
+  o.max_steps = 200;
+  const auto r = train(cfg, data, {}, o);
+  ASSERT_EQ(r.steps.size(), 200u);
+  const double first = mean(r.steps, 0, 10), last = mean(r.steps, 190, 200);
+  EXPECT_LT(last, 0.5 * first) << "first 10 steps " << first << ", last 10 steps " << last;
+  EXPECT_TRUE(fs::exists(r.final_checkpoint));
+  EXPECT_TRUE(fs::exists(r.log_csv));
+}
+
+TEST(Trainer, SeedDeterministicAndResumeEqualsUninterrupted) {
+  const auto cfg = preset("tiny");
+  const auto data = testing::synthetic_samples(64, cfg.view_height, cfg.view_width, 9);
+  auto a = tiny_options(temp_dir("det_a"));
+  a.epochs = 2;
+  const auto ra = train(cfg, data, {}, a);
+  auto b = tiny_options(temp_dir("det_b"));
+  b.epochs = 2;
+  b.stop_after_epoch = 1;  // "interrupted" after epoch 1
+  (void)train(cfg, data, {}, b);
+  b.stop_after_epoch = 0;
+  b.resume = true;
+  const auto rb = train(cfg, data, {}, b);
+  ASSERT_EQ(rb.epochs.size(), 1u);  // only epoch 2 ran
+  EXPECT_EQ(rb.epochs[0].epoch, 2);
+  EXPECT_DOUBLE_EQ(ra.epochs[1].train.total, rb.epochs[0].train.total);
+  auto ma = load_checkpoint(ra.final_checkpoint, torch::kCPU);
+  auto mb = load_checkpoint(rb.final_checkpoint, torch::kCPU);
+  auto pa = ma.net->named_parameters();
+  for (const auto& p : mb.net->named_parameters())
+    EXPECT_TRUE(torch::equal(p.value(), *pa.find(p.key()))) << p.key();
+}
+
+TEST(Trainer, StudentFreezesTeacherEncoderAndDistils) {
+  const auto cfg = preset("tiny");
+  const auto data = testing::synthetic_samples(48, cfg.view_height, cfg.view_width, 4);
+  auto t = tiny_options(temp_dir("kd"));
+  t.epochs = 1;
+  const auto rt = train(cfg, data, {}, t);
+  auto s = t;
+  s.stage = "student";
+  s.encoder_from = rt.final_checkpoint;
+  s.freeze_encoder = true;
+  s.teacher = rt.final_checkpoint;
+  const auto rs = train(cfg, data, data, s);
+  ASSERT_EQ(rs.epochs.size(), 1u);
+  EXPECT_GT(rs.epochs[0].train.kd, 0.0);
+  EXPECT_GE(rs.epochs[0].val_gen, 0.0);
+  auto teacher = load_checkpoint(rt.final_checkpoint, torch::kCPU);
+  auto student = load_checkpoint(rs.final_checkpoint, torch::kCPU);
+  auto tp = teacher.net->image_encoder->named_parameters();
+  for (const auto& p : student.net->image_encoder->named_parameters())
+    EXPECT_TRUE(torch::equal(p.value(), *tp.find(p.key()))) << "encoder changed: " << p.key();
+  auto tb = teacher.net->image_encoder->named_buffers();
+  for (const auto& b : student.net->image_encoder->named_buffers())
+    EXPECT_TRUE(torch::equal(b.value(), *tb.find(b.key()))) << "encoder statistics changed: " << b.key();
+}
+
+TEST(Trainer, BadOptionsAndDataAreConfigErrors) {
+  const auto cfg = preset("tiny");
+  auto data = testing::synthetic_samples(8, cfg.view_height, cfg.view_width, 1);
+  auto o = tiny_options(temp_dir("bad"));
+  o.epochs = 1;
+  auto wrong = data;
+  wrong[3].vehicle.height = 10;
+  EXPECT_THROW((void)train(cfg, wrong, {}, o), ConfigError);
+  auto b = o;
+  b.batch_size = 1;
+  EXPECT_THROW((void)train(cfg, data, {}, b), ConfigError);
+  auto f = o;
+  f.freeze_encoder = true;
+  EXPECT_THROW((void)train(cfg, data, {}, f), ConfigError);
+}
+
+}  // namespace
+}  // namespace seal::model

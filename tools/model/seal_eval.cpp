@@ -1,0 +1,204 @@
+// seal-eval: offline evaluation of a SEAL model on SPD folders. Runs the Planner (the same code
+// path as the vehicle agent) on every sample, scores it with seal::metrics (L2 l2_at / l2_avg,
+// collision col_at / col_any at 2.5 / 3.5 / 4.5 s), evaluates the constant-velocity baseline on
+// the same frames, prints the paper-style tables and writes DESIGN.md's results JSON
+// (baseline under baselines.constant_velocity) plus a per-frame CSV. Written atomically, also
+// on SIGINT / SIGTERM with the frames evaluated so far.
+#include <CLI/CLI.hpp>
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <csignal>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "seal/metrics/planning.hpp"
+#include "seal/metrics/summary.hpp"
+#include "seal/model/planner.hpp"
+#include "spd_dataset.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+namespace sm = seal::model;
+namespace mt = seal::metrics;
+
+std::atomic<bool> g_stop{false};
+extern "C" void on_signal(int) { g_stop = true; }
+
+void write_atomic(const std::string& path, const std::string& text) {
+  if (const auto parent = fs::path(path).parent_path(); !parent.empty()) fs::create_directories(parent);
+  const std::string tmp = path + ".tmp";
+  {
+    std::ofstream o(tmp, std::ios::trunc);
+    o << text;
+    if (!o) throw std::runtime_error("cannot write " + tmp);
+  }
+  fs::rename(tmp, path);
+}
+
+std::vector<mt::Pose2> poses(const sm::Trajectory& t) {
+  std::vector<mt::Pose2> p;
+  for (const auto& w : t) p.push_back({w.x, w.y, w.yaw});
+  return p;
+}
+
+double get(const nlohmann::json& j, const char* a, const char* h) {
+  return j.contains(a) && j[a].contains(h) ? j[a][h].get<double>() : std::nan("");
+}
+
+void print_tables(const std::string& name, const nlohmann::json& overall, const nlohmann::json& by_weather) {
+  auto row = [](const std::string& label, const nlohmann::json& b) {
+    const double a25 = get(b, "l2_avg", "2.5"), a35 = get(b, "l2_avg", "3.5"), a45 = get(b, "l2_avg", "4.5");
+    std::printf("| %-22s | %6lld | %.4f / %.4f / %.4f | %.4f | %.4f / %.4f / %.4f | %.4f / %.4f / %.4f | %.2f / %.2f / %.2f |\n",
+                label.c_str(), static_cast<long long>(b.value("frames", 0)), a25, a35, a45, (a25 + a35 + a45) / 3.0,
+                get(b, "l2_at", "2.5"), get(b, "l2_at", "3.5"), get(b, "l2_at", "4.5"), 100 * get(b, "col_any", "2.5"),
+                100 * get(b, "col_any", "3.5"), 100 * get(b, "col_any", "4.5"), 100 * get(b, "col_at", "2.5"),
+                100 * get(b, "col_at", "3.5"), 100 * get(b, "col_at", "4.5"));
+  };
+  std::printf("\n%s\n", name.c_str());
+  std::printf("| %-22s | %6s | l2_avg 2.5/3.5/4.5 s [m] | avg    | l2_at 2.5/3.5/4.5 s [m]  | col_any 2.5/3.5/4.5 [%%] | col_at [%%]         |\n",
+              "split", "frames");
+  std::printf("|---|---|---|---|---|---|---|\n");
+  row("overall", overall);
+  for (const char* w : {"normal", "snow", "fog"})
+    if (by_weather.contains(w)) row(w, by_weather[w]);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"seal-eval: L2 and collision rate of a SEAL model (and the constant-velocity baseline) on SPD folders."};
+  std::string checkpoint, json_path, csv_path, device = "cpu", label_source = "oracle", infra = "image";
+  std::vector<std::string> data;
+  int threads = 1;
+  std::size_t max_samples = 0;
+  bool quiet = false;
+  app.add_option("--checkpoint", checkpoint, "Model file: seal-train checkpoint or TorchScript module")->required();
+  app.add_option("--data", data, "SPD folder(s) to evaluate on (all sequences: normal, snow, fog)")->required();
+  app.add_option("--json", json_path, "Write the results JSON (DESIGN.md format) here");
+  app.add_option("--csv", csv_path, "Write one row per frame here (default: next to --json as frames.csv)");
+  app.add_option("--device", device, "auto, cpu or cuda")->check(CLI::IsMember({"auto", "cpu", "cuda"}));
+  app.add_option("--threads", threads, "LibTorch threads (and image decoding workers)")->check(CLI::Range(1, 256));
+  app.add_option("--label-source", label_source,
+                 "Scenario label fed to GMSAA: oracle (dataset label), descriptor (the RSU descriptor's label; "
+                 "offline it equals the dataset label), predicted (GMSAA's own argmax)")
+      ->check(CLI::IsMember({"oracle", "descriptor", "predicted"}));
+  app.add_option("--infra", infra,
+                 "How the infrastructure view reaches the planner: image, tokens-fp16, tokens-int8 (the RSU's "
+                 "VisualTokens), or none (every frame planned as if the infrastructure frame were lost)")
+      ->check(CLI::IsMember({"image", "tokens-fp16", "tokens-int8", "none"}));
+  app.add_option("--max-samples", max_samples, "Evaluate at most this many samples (evenly spaced; 0 = all)");
+  app.add_flag("--quiet", quiet, "No progress output");
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    std::cerr << "seal-eval: " << e.what() << "\n";
+    return 2;
+  }
+  if (csv_path.empty() && !json_path.empty()) csv_path = (fs::path(json_path).parent_path() / "frames.csv").string();
+  std::signal(SIGINT, on_signal);
+  std::signal(SIGTERM, on_signal);
+  try {
+    sm::Planner planner({.model_path = checkpoint, .device = sm::parse_device(device), .threads = threads});
+    planner.warm_up();
+    const auto& info = planner.info();
+    auto set = seal::model::tools::load_spd(data, info.view_height, info.view_width, threads, max_samples, !quiet);
+    if (set.samples.empty()) {
+      std::cerr << "seal-eval: no samples in the given folders\n";
+      return 1;
+    }
+    const auto source = sm::parse_label_source(label_source);
+    mt::Summary model_summary, cv_summary;
+    std::ostringstream csv;
+    csv << "sequence,frame,weather,infra_used,used_label,predicted_label,model_l2_avg_4.5,cv_l2_avg_4.5,model_l2_at_2.5,"
+           "model_l2_at_3.5,model_l2_at_4.5,model_col_any_4.5,cv_col_any_4.5,excluded_from_collision,inference_ms\n";
+    std::size_t failures = 0, label_correct = 0, evaluated = 0;
+    auto finish = [&]() {
+      nlohmann::json out;
+      out["scenario"] = "seal-eval";
+      out["versions"] = {{"seal", "0.1.0"}, {"libtorch", sm::libtorch_version()}};
+      out["model"] = {{"checkpoint", checkpoint}, {"preset", info.preset}, {"device", info.device},
+                      {"label_source", label_source}, {"infra", infra}, {"parameters", info.parameters},
+                      {"plan_failures", failures},
+                      {"predicted_label_accuracy", evaluated ? static_cast<double>(label_correct) / evaluated : 0.0}};
+      auto m = model_summary.to_json();
+      out["overall"] = m["overall"];
+      if (m.contains("by_weather")) out["by_weather"] = m["by_weather"];
+      out["baselines"]["constant_velocity"] = cv_summary.to_json();
+      if (!json_path.empty()) write_atomic(json_path, out.dump(2) + "\n");
+      if (!csv_path.empty()) write_atomic(csv_path, csv.str());
+      print_tables("SEAL (" + info.preset + ", label source " + label_source + ", infra " + infra + ")", out["overall"],
+                   out.value("by_weather", nlohmann::json::object()));
+      const auto cvj = out["baselines"]["constant_velocity"];
+      print_tables("constant velocity (same frames)", cvj["overall"], cvj.value("by_weather", nlohmann::json::object()));
+      if (failures) std::printf("\n%zu frames had no plan (errors counted, not scored)\n", failures);
+    };
+    for (std::size_t i = 0; i < set.samples.size() && !g_stop; ++i) {
+      const auto& s = set.samples[i];
+      const auto& meta = set.meta[i];
+      sm::PlanInput in;
+      in.vehicle = {s.vehicle.rgb.data(), s.vehicle.height, s.vehicle.width};
+      sm::VisualTokens tokens;
+      if (!s.infra.empty() && infra == "image") in.infra_image = sm::ImageView{s.infra.rgb.data(), s.infra.height, s.infra.width};
+      if (!s.infra.empty() && (infra == "tokens-fp16" || infra == "tokens-int8")) {
+        tokens = planner.encode_view({s.infra.rgb.data(), s.infra.height, s.infra.width},
+                                     infra == "tokens-int8" ? sm::TokenDType::kInt8 : sm::TokenDType::kFloat16);
+        in.infra_tokens = &tokens;
+      }
+      in.description = s.description;
+      in.scenario_label = source == sm::LabelSource::kPredicted ? -1 : s.scenario_label;
+      in.label_source = source;
+      in.ego_speed = s.ego_speed;
+      const auto r = planner.plan(in);
+      const auto truth = poses(s.future);
+      const auto weather = static_cast<mt::Weather>(std::clamp(s.scenario_label, 0, 2));
+      mt::PlanRecord cv_rec;
+      cv_rec.sequence_id = s.sequence_id;
+      cv_rec.frame_index = static_cast<std::uint32_t>(i);
+      cv_rec.weather = weather;
+      cv_rec.metrics = mt::evaluate_frame(poses(sm::constant_velocity(s.ego_speed)), truth, meta.future_obstacles);
+      cv_summary.add(cv_rec);
+      if (!r.ok()) {
+        ++failures;
+        if (failures <= 5) std::fprintf(stderr, "seal-eval: frame %s: %s\n", meta.vehicle_frame_id.c_str(), r.error.c_str());
+        continue;
+      }
+      ++evaluated;
+      if (r.plan->predicted_label == s.scenario_label) ++label_correct;
+      mt::PlanRecord rec = cv_rec;
+      rec.metrics = mt::evaluate_frame(poses(r.plan->waypoints), truth, meta.future_obstacles);
+      mt::Latency lat;
+      lat.preprocess_ms = r.plan->timing.preprocess_ms;
+      lat.inference_ms = r.plan->timing.inference_ms;
+      lat.postprocess_ms = r.plan->timing.postprocess_ms;
+      lat.total_ms = lat.preprocess_ms + lat.inference_ms + lat.postprocess_ms;
+      rec.latency = lat;
+      model_summary.add(rec);
+      csv << s.sequence_id << "," << meta.vehicle_frame_id << "," << mt::weather_name(weather) << ","
+          << r.plan->infra_used << "," << r.plan->used_label << "," << r.plan->predicted_label << ","
+          << rec.metrics.l2_avg[2] << "," << cv_rec.metrics.l2_avg[2] << "," << rec.metrics.l2_at[0] << ","
+          << rec.metrics.l2_at[1] << "," << rec.metrics.l2_at[2] << "," << rec.metrics.col_any[2] << ","
+          << cv_rec.metrics.col_any[2] << "," << rec.metrics.excluded_from_collision << "," << lat.inference_ms << "\n";
+      if (!quiet && (i + 1) % 200 == 0) std::fprintf(stderr, "\rplanned %zu/%zu", i + 1, set.samples.size());
+    }
+    if (!quiet) std::fprintf(stderr, "\n");
+    if (g_stop) std::fprintf(stderr, "seal-eval: interrupted; writing the %zu frames evaluated so far\n", evaluated);
+    finish();
+    return g_stop ? 130 : 0;
+  } catch (const sm::ConfigError& e) {
+    std::cerr << "seal-eval: " << e.what() << "\n";
+    return 2;
+  } catch (const std::exception& e) {
+    std::cerr << "seal-eval: " << e.what() << "\n";
+    return 1;
+  }
+}

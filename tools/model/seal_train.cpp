@@ -1,0 +1,312 @@
+// seal-train: trains the SEAL teacher, then the student (frozen teacher-pre-trained image
+// encoder, token cache, distillation) from a YAML config; writes epoch checkpoints, a CSV
+// log per stage, a loss-curve plot (gnuplot) and the final model.
+//
+// Config (every key optional unless marked):
+//   seed: 1                 threads: 2            device: auto|cpu|cuda
+//   out_dir: runs/train     (required)            final: models/seal-base.pt (copy of the last stage)
+//   data: {train: [SPD dirs] (required), val: [SPD dirs], max_train: 0, max_val: 0}
+//   stages:                 (required; run in order)
+//     - name: teacher
+//       preset: teacher     (tiny | base | teacher | florence-base)
+//       epochs: 4  batch_size: 16  lr: 5e-4  weight_decay: 0.01  warmup_fraction: 0.05
+//       final_lr_fraction: 0.05  infra_dropout: 0.15  aux_label_weight: 0.1  grad_clip: 1.0
+//       max_steps: 0
+//       encoder_from: ""    ("" | a stage name | a checkpoint path)
+//       freeze_encoder: false
+//       distill_from: ""    ("" | a stage name | a checkpoint path)
+//       ablations: {infrastructure: false, ...}   (names: seal::model::ablation_names())
+#include <yaml-cpp/yaml.h>
+
+#include <CLI/CLI.hpp>
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <map>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "seal/model/config.hpp"
+#include "seal/model/trainer.hpp"
+#include "spd_dataset.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+namespace sm = seal::model;
+
+// A bad config value: file, line, field and value.
+class TrainConfigError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+struct Stage {
+  std::string name;
+  std::string preset = "base";
+  sm::TrainOptions options;
+  std::string encoder_from, distill_from;
+  std::map<std::string, bool> ablations;
+};
+
+struct Config {
+  std::uint64_t seed = 1;
+  int threads = 2;
+  std::string device = "auto";
+  std::string out_dir, final_path;
+  std::vector<std::string> train, val;
+  std::size_t max_train = 0, max_val = 0;
+  std::vector<Stage> stages;
+};
+
+class Reader {
+ public:
+  explicit Reader(std::string file) : file_(std::move(file)) {}
+  [[noreturn]] void fail(const YAML::Node& n, const std::string& field, const std::string& why) const {
+    const auto m = n.Mark();
+    std::string value;
+    try {
+      value = n.IsScalar() ? n.Scalar() : "<" + std::string(n.IsMap() ? "map" : n.IsSequence() ? "list" : "null") + ">";
+    } catch (const YAML::Exception&) {
+      value = "?";
+    }
+    throw TrainConfigError(file_ + ":" + std::to_string(m.line + 1) + ": field '" + field + "' = '" + value +
+                           "': " + why);
+  }
+  template <typename T>
+  void get(const YAML::Node& parent, const std::string& key, const std::string& field, T& out) const {
+    const auto n = parent[key];
+    if (!n) return;
+    try {
+      out = n.as<T>();
+    } catch (const YAML::Exception&) {
+      fail(n, field, "wrong type");
+    }
+  }
+  std::vector<std::string> list(const YAML::Node& parent, const std::string& key, const std::string& field) const {
+    std::vector<std::string> v;
+    const auto n = parent[key];
+    if (!n) return v;
+    if (n.IsScalar()) return {n.Scalar()};
+    if (!n.IsSequence()) fail(n, field, "expected a list of folders");
+    for (const auto& e : n) v.push_back(e.as<std::string>());
+    return v;
+  }
+  const std::string& file() const { return file_; }
+
+ private:
+  std::string file_;
+};
+
+void check_keys(const Reader& r, const YAML::Node& map, const std::string& where, const std::vector<std::string>& allowed) {
+  for (const auto& kv : map) {
+    const auto key = kv.first.as<std::string>();
+    if (std::find(allowed.begin(), allowed.end(), key) == allowed.end())
+      r.fail(kv.first, where + key, "unknown key");
+  }
+}
+
+Config read_config(const std::string& path) {
+  YAML::Node root;
+  try {
+    root = YAML::LoadFile(path);
+  } catch (const YAML::BadFile&) {
+    throw TrainConfigError(path + ": cannot read the config file");
+  } catch (const YAML::ParserException& e) {
+    throw TrainConfigError(path + ":" + std::to_string(e.mark.line + 1) + ": YAML syntax error: " + e.msg);
+  }
+  const Reader r(path);
+  if (!root.IsMap()) r.fail(root, "<root>", "expected a map");
+  check_keys(r, root, "", {"seed", "threads", "device", "out_dir", "final", "data", "stages"});
+  Config c;
+  r.get(root, "seed", "seed", c.seed);
+  r.get(root, "threads", "threads", c.threads);
+  if (c.threads < 1 || c.threads > 256) r.fail(root["threads"], "threads", "must be in [1, 256]");
+  r.get(root, "device", "device", c.device);
+  if (c.device != "auto" && c.device != "cpu" && c.device != "cuda") r.fail(root["device"], "device", "auto, cpu or cuda");
+  r.get(root, "out_dir", "out_dir", c.out_dir);
+  if (c.out_dir.empty()) r.fail(root, "out_dir", "required");
+  r.get(root, "final", "final", c.final_path);
+  const auto data = root["data"];
+  if (!data || !data.IsMap()) r.fail(root, "data", "required map with 'train'");
+  check_keys(r, data, "data.", {"train", "val", "max_train", "max_val"});
+  c.train = r.list(data, "train", "data.train");
+  if (c.train.empty()) r.fail(data, "data.train", "at least one SPD folder");
+  c.val = r.list(data, "val", "data.val");
+  r.get(data, "max_train", "data.max_train", c.max_train);
+  r.get(data, "max_val", "data.max_val", c.max_val);
+  const auto stages = root["stages"];
+  if (!stages || !stages.IsSequence() || stages.size() == 0) r.fail(root, "stages", "required non-empty list");
+  for (std::size_t i = 0; i < stages.size(); ++i) {
+    const auto s = stages[i];
+    const std::string at = "stages[" + std::to_string(i) + "].";
+    if (!s.IsMap()) r.fail(s, at, "expected a map");
+    check_keys(r, s, at,
+               {"name", "preset", "epochs", "batch_size", "lr", "weight_decay", "warmup_fraction", "final_lr_fraction",
+                "infra_dropout", "aux_label_weight", "grad_clip", "max_steps", "encoder_from", "freeze_encoder",
+                "distill_from", "ablations"});
+    Stage st;
+    r.get(s, "name", at + "name", st.name);
+    if (st.name.empty()) r.fail(s, at + "name", "required");
+    for (const auto& prev : c.stages)
+      if (prev.name == st.name) r.fail(s["name"], at + "name", "stage names must be unique");
+    r.get(s, "preset", at + "preset", st.preset);
+    try {
+      (void)sm::preset(st.preset);
+    } catch (const sm::ConfigError& e) {
+      r.fail(s["preset"], at + "preset", e.what());
+    }
+    auto& o = st.options;
+    o.stage = st.name;
+    r.get(s, "epochs", at + "epochs", o.epochs);
+    if (o.epochs < 1) r.fail(s["epochs"], at + "epochs", "must be >= 1");
+    r.get(s, "batch_size", at + "batch_size", o.batch_size);
+    if (o.batch_size < 2) r.fail(s["batch_size"], at + "batch_size", "must be >= 2");
+    r.get(s, "lr", at + "lr", o.lr);
+    if (!(o.lr > 0 && o.lr < 1)) r.fail(s["lr"], at + "lr", "must be in (0, 1)");
+    r.get(s, "weight_decay", at + "weight_decay", o.weight_decay);
+    r.get(s, "warmup_fraction", at + "warmup_fraction", o.warmup_fraction);
+    r.get(s, "final_lr_fraction", at + "final_lr_fraction", o.final_lr_fraction);
+    r.get(s, "infra_dropout", at + "infra_dropout", o.infra_dropout);
+    if (!(o.infra_dropout >= 0 && o.infra_dropout <= 1)) r.fail(s["infra_dropout"], at + "infra_dropout", "must be in [0, 1]");
+    r.get(s, "aux_label_weight", at + "aux_label_weight", o.aux_label_weight);
+    r.get(s, "grad_clip", at + "grad_clip", o.grad_clip);
+    r.get(s, "max_steps", at + "max_steps", o.max_steps);
+    r.get(s, "encoder_from", at + "encoder_from", st.encoder_from);
+    r.get(s, "freeze_encoder", at + "freeze_encoder", o.freeze_encoder);
+    r.get(s, "distill_from", at + "distill_from", st.distill_from);
+    if (o.freeze_encoder && st.encoder_from.empty())
+      r.fail(s["freeze_encoder"], at + "freeze_encoder", "needs encoder_from (a pre-trained encoder)");
+    if (const auto ab = s["ablations"]) {
+      if (!ab.IsMap()) r.fail(ab, at + "ablations", "expected a map of switch: true|false");
+      for (const auto& kv : ab) {
+        const auto name = kv.first.as<std::string>();
+        const auto names = sm::ablation_names();
+        if (std::find(names.begin(), names.end(), name) == names.end())
+          r.fail(kv.first, at + "ablations." + name, "unknown ablation switch");
+        try {
+          st.ablations[name] = kv.second.as<bool>();
+        } catch (const YAML::Exception&) {
+          r.fail(kv.second, at + "ablations." + name, "expected true or false");
+        }
+      }
+    }
+    c.stages.push_back(st);
+  }
+  return c;
+}
+
+// Resolves "" | stage name | path.
+std::string resolve(const std::string& ref, const std::map<std::string, std::string>& done) {
+  if (ref.empty()) return {};
+  const auto it = done.find(ref);
+  return it != done.end() ? it->second : ref;
+}
+
+void plot(const std::string& csv, const std::string& png, const std::string& title) {
+  const std::string script = png + ".gp";
+  std::ofstream gp(script);
+  gp << "set terminal pngcairo size 900,500\nset output '" << png << "'\n"
+     << "set datafile separator ','\nset title '" << title << "'\nset xlabel 'step'\nset ylabel 'loss'\n"
+     << "set logscale y\nset grid\n"
+     << "plot '< grep ^step, " << csv << "' using 4:6 with lines title 'L_total', "
+     << "'' using 4:7 with lines title 'L_gen', '' using 4:8 with lines title 'L_mscl', "
+     << "'' using 4:11 with lines title 'L_kd', "
+     << "'< grep ^epoch, " << csv << "' using 4:13 with linespoints title 'val L_gen'\n";
+  gp.close();
+  const std::string cmd = "gnuplot '" + script + "' 2>/dev/null";
+  if (std::system(cmd.c_str()) != 0)
+    std::fprintf(stderr, "seal-train: gnuplot not available or failed; loss-curve script left at %s\n", script.c_str());
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"seal-train: trains SEAL (teacher, then the distilled student) on SPD folders from a YAML config."};
+  std::string config_path;
+  bool resume = false, quiet = false;
+  app.add_option("--config", config_path, "YAML training config (see the comment at the top of seal_train.cpp and docs/notes/model.md)")
+      ->required();
+  app.add_flag("--resume", resume, "Continue every stage from its newest epoch checkpoint in out_dir; finished stages are reused");
+  app.add_flag("--quiet", quiet, "No progress bar");
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    std::cerr << "seal-train: " << e.what() << "\n";
+    return 2;
+  }
+  Config cfg;
+  try {
+    cfg = read_config(config_path);
+  } catch (const TrainConfigError& e) {
+    std::cerr << "seal-train: " << e.what() << "\n";
+    return 2;
+  }
+  try {
+    const auto t0 = std::chrono::steady_clock::now();
+    fs::create_directories(cfg.out_dir);
+    // Every stage must share the view size (one decode of the data).
+    const auto first = sm::preset(cfg.stages.front().preset);
+    for (const auto& s : cfg.stages) {
+      const auto p = sm::preset(s.preset);
+      if (p.view_height != first.view_height || p.view_width != first.view_width)
+        throw sm::ConfigError("stages '" + cfg.stages.front().name + "' and '" + s.name + "' use different view sizes");
+    }
+    std::fprintf(stderr, "seal-train: loading data (%dx%d per view)\n", first.view_width, first.view_height);
+    auto train = seal::model::tools::load_spd(cfg.train, first.view_height, first.view_width, cfg.threads, cfg.max_train, !quiet);
+    seal::model::tools::LoadedSet val;
+    if (!cfg.val.empty())
+      val = seal::model::tools::load_spd(cfg.val, first.view_height, first.view_width, cfg.threads, cfg.max_val, !quiet);
+    std::size_t counts[3] = {0, 0, 0};
+    for (const auto& s : train.samples) ++counts[std::clamp(s.scenario_label, 0, 2)];
+    std::fprintf(stderr, "seal-train: %zu training samples (normal %zu, snow %zu, fog %zu; %zu dropped), %zu validation\n",
+                 train.samples.size(), counts[0], counts[1], counts[2], train.decode_errors, val.samples.size());
+    std::map<std::string, std::string> done;
+    std::string last;
+    for (const auto& st : cfg.stages) {
+      auto mc = sm::preset(st.preset);
+      for (const auto& [name, value] : st.ablations) sm::set_ablation(mc.ablations, name, value);
+      auto o = st.options;
+      o.seed = cfg.seed;
+      o.threads = cfg.threads;
+      o.device = cfg.device;
+      o.out_dir = cfg.out_dir;
+      o.resume = resume;
+      o.progress = !quiet;
+      o.encoder_from = resolve(st.encoder_from, done);
+      o.teacher = resolve(st.distill_from, done);
+      const std::string final_ckpt = cfg.out_dir + "/" + st.name + ".pt";
+      const auto ts = std::chrono::steady_clock::now();
+      std::fprintf(stderr, "seal-train: stage '%s' (preset %s, %d epochs)\n", st.name.c_str(), st.preset.c_str(), o.epochs);
+      const auto report = sm::train(mc, train.samples, val.samples, o);
+      const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - ts).count();
+      std::fprintf(stderr, "seal-train: stage '%s' done in %.1f s (token cache %.1f s) -> %s\n", st.name.c_str(), secs,
+                   report.cache_seconds, report.final_checkpoint.c_str());
+      plot(report.log_csv, cfg.out_dir + "/" + st.name + "_loss.png", "SEAL " + st.name + " (" + st.preset + ")");
+      done[st.name] = final_ckpt;
+      last = final_ckpt;
+    }
+    if (!cfg.final_path.empty()) {
+      if (const auto parent = fs::path(cfg.final_path).parent_path(); !parent.empty()) fs::create_directories(parent);
+      fs::copy_file(last, cfg.final_path, fs::copy_options::overwrite_existing);
+      std::fprintf(stderr, "seal-train: final model %s\n", cfg.final_path.c_str());
+    }
+    const double total = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    std::printf("seal-train: finished in %.1f s\n", total);
+    return 0;
+  } catch (const sm::ConfigError& e) {
+    std::cerr << "seal-train: " << e.what() << "\n";
+    return 2;
+  } catch (const sm::CheckpointError& e) {
+    std::cerr << "seal-train: " << e.what() << "\n";
+    return 1;
+  } catch (const std::exception& e) {
+    std::cerr << "seal-train: " << e.what() << "\n";
+    return 1;
+  }
+}
