@@ -23,6 +23,10 @@ if(SEAL_BUILD_TESTS)
   find_package(GTest REQUIRED)
 endif()
 
+# LibTorch's imported targets are directory-scoped: find it here so that every directory whose
+# targets link seal::model (static, torch link-only) sees them. Only model/ sources include it.
+find_package(Torch REQUIRED)
+
 if(SEAL_MODEL_ONLY)
   add_subdirectory(model)
   add_subdirectory(tools)

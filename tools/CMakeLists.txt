@@ -1,5 +1,6 @@
 # Executables: thin main()s over the component libraries. Output: build/bin/.
 find_package(CLI11 REQUIRED)
+find_package(nlohmann_json REQUIRED)
 add_subdirectory(model)
 if(SEAL_MODEL_ONLY)
   return()

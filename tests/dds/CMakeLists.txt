@@ -4,7 +4,7 @@ target_link_libraries(seal-dds-echo PRIVATE seal::agents)
 seal_set_warnings(seal-dds-echo)
 set_target_properties(seal-dds-echo PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
 
-seal_add_test(NAME dds_loopback_test SOURCES loopback_test.cpp LIBS seal::agents LABELS dds TIMEOUT 300)
+seal_add_test(NAME dds_loopback_test SOURCES loopback_test.cpp LIBS seal::agents seal::channel LABELS dds TIMEOUT 300)
 target_compile_definitions(dds_loopback_test PRIVATE SEAL_DDS_ECHO="$<TARGET_FILE:seal-dds-echo>")
 add_dependencies(dds_loopback_test seal-dds-echo)
 

@@ -13,6 +13,7 @@
 
 #include "dds_test_util.hpp"
 #include "seal/agents/participant.hpp"
+#include "seal/channel/shim_transport.hpp"
 
 extern char** environ;
 
@@ -47,6 +48,9 @@ void expect_same_frame(const CameraFrame& sent, const CameraFrame& got) {
 
 class Loopback : public ::testing::TestWithParam<TransportKind> {
  protected:
+  // Fast DDS delivers between participants of one process without any transport unless
+  // intra-process delivery is off; these tests must exercise the transport.
+  static void SetUpTestSuite() { seal::channel::disable_intraprocess_delivery(); }
   int domain(int offset) const { return 10 + offset * 2 + (GetParam() == TransportKind::kShm ? 1 : 0); }
 };
 
@@ -129,9 +133,10 @@ TEST_P(Loopback, EverySampleOfAReliableBurstArrives) {
 
 TEST_P(Loopback, BestEffortStreamAtRateLosesNothingOnIdleLoopback) {
   constexpr int kCount = 100;
-  const auto preset = seal::idl::default_preset(seal::idl::TopicKind::kSensor);
-  seal::idl::QosPreset reader_preset = preset;
-  reader_preset.depth = kCount;
+  // Histories deep enough that nothing is replaced locally: a loss here is a transport loss.
+  seal::idl::QosPreset preset = seal::idl::default_preset(seal::idl::TopicKind::kSensor);
+  preset.depth = kCount;
+  const seal::idl::QosPreset reader_preset = preset;
   Participant a(options(domain(3), GetParam(), "a"));
   Participant b(options(domain(3), GetParam(), "b"));
   auto* w = a.make_writer(seal::idl::topics::kPing, frame_type(), preset);

@@ -291,7 +291,17 @@ int main(int argc, char** argv) {
       return 1;
     }
     if (child == 0) {
-      std::vector<std::string> args(argv, argv + argc);
+      // Same options, with the role replaced.
+      std::vector<std::string> args;
+      for (int i = 0; i < argc; ++i) {
+        const std::string a = argv[i];
+        if (a == "--role") {
+          ++i;
+          continue;
+        }
+        if (a.rfind("--role=", 0) == 0) continue;
+        args.push_back(a);
+      }
       args.push_back("--role");
       args.push_back("sub");
       std::vector<char*> cargs;

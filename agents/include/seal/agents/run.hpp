@@ -1,0 +1,88 @@
+// Pieces shared by seal-rsu, seal-vehicle and seal-launch: which samples a run plays, the
+// participant each agent uses, and the run's clock and timeline.
+//
+// Timeline: planning tick k happens at scenario time k / rate_hz. The RSU publishes the
+// infrastructure frame matched to tick k's sample at its capture time (tick time plus the
+// dataset's capture skew between the two cameras); the vehicle plans at the tick time.
+// Scenario time maps to wall time through t0 (agreed at the start barrier) and time_scale.
+#pragma once
+
+#include <chrono>
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "seal/agents/participant.hpp"
+#include "seal/agents/scenario.hpp"
+#include "seal/channel/shim_transport.hpp"
+#include "seal/scenarios/sample.hpp"
+
+namespace seal::agents {
+
+// Clock of the agents' logic (injected so tests can drive time).
+class Clock {
+ public:
+  virtual ~Clock() = default;
+  [[nodiscard]] virtual std::int64_t now_ns() const = 0;     // wall clock, ns since epoch
+  virtual void sleep_until_ns(std::int64_t wall_ns) const = 0;
+};
+
+// CLOCK_REALTIME: shared by processes on one host (and by hosts that run NTP/PTP).
+class WallClock final : public Clock {
+ public:
+  [[nodiscard]] std::int64_t now_ns() const override;
+  void sleep_until_ns(std::int64_t wall_ns) const override;
+};
+
+struct Timeline {
+  std::int64_t t0_wall_ns = 0;
+  double rate_hz = 2.0;
+  double time_scale = 1.0;
+  // Scenario time of tick k [ns].
+  [[nodiscard]] std::int64_t tick_ns(std::size_t k) const {
+    return static_cast<std::int64_t>(static_cast<double>(k) * 1e9 / rate_hz);
+  }
+  // Wall time at which scenario time `scenario_ns` happens.
+  [[nodiscard]] std::int64_t wall_ns(std::int64_t scenario_ns) const {
+    return t0_wall_ns + static_cast<std::int64_t>(static_cast<double>(scenario_ns) / time_scale);
+  }
+  // Scenario time at wall time `wall` [ns].
+  [[nodiscard]] std::int64_t scenario_ns(std::int64_t wall) const {
+    return static_cast<std::int64_t>(static_cast<double>(wall - t0_wall_ns) * time_scale);
+  }
+};
+
+// The samples a run plays, in tick order: every sample of the dataset whose weather is listed
+// in dataset.weathers, or `frames` of them spread evenly when frames > 0. Both agents call this
+// on the same dataset and configuration, so tick k means the same sample everywhere.
+[[nodiscard]] std::vector<seal::scenarios::Sample> select_samples(const ScenarioConfig& config);
+
+// Capture skew of the infrastructure frame relative to the vehicle frame [ns] (0 if unmatched).
+[[nodiscard]] std::int64_t infra_skew_ns(const seal::scenarios::Sample& s);
+
+enum class Role { kRsu, kVehicle };
+
+struct AgentParticipant {
+  std::shared_ptr<seal::channel::ShimHandle> shim;  // null unless transport is shim
+  std::unique_ptr<Participant> participant;
+};
+
+// The participant of one agent: the shim (egress = this agent's outgoing link profile,
+// ingress ideal) or plain UDP / SHM, on the scenario's domain. Peers / interfaces from
+// `peers` / `interfaces` (multi-host runs).
+[[nodiscard]] AgentParticipant make_agent_participant(const ScenarioConfig& config, Role role,
+                                                      const std::vector<std::string>& peers = {},
+                                                      const std::vector<std::string>& interfaces = {});
+
+// SHA-256 of a string, lowercase hex.
+[[nodiscard]] std::string sha256_hex(const std::string& text);
+
+// Writes `content` to `path` atomically (temp file in the same folder + rename).
+void write_file_atomic(const std::filesystem::path& path, const std::string& content);
+
+// Versions for results.json ("seal", "fastdds").
+[[nodiscard]] std::string seal_version();
+[[nodiscard]] std::string fastdds_version();
+
+}  // namespace seal::agents

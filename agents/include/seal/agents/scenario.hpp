@@ -1,0 +1,140 @@
+// Scenario files (scenarios/*.yaml): what seal-launch runs, and what seal-rsu / seal-vehicle
+// read from the resolved copy in the run folder.
+//
+// Every field is documented in README.md ("Scenario files"). Parsing is strict: unknown keys,
+// wrong types, out-of-range values and unknown names throw ScenarioError naming the file, line,
+// column and field path ("vehicle.staleness_ms"), and what was expected. `--set a.b=value`
+// overrides are applied to the YAML tree before validation (errors on them name "--set").
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "seal/channel/link_profile.hpp"
+
+namespace YAML {
+class Node;
+}
+
+namespace seal::agents {
+
+class ScenarioError : public std::runtime_error {
+ public:
+  ScenarioError(std::string file, int line, int column, std::string field, const std::string& what);
+  [[nodiscard]] const std::string& file() const { return file_; }
+  [[nodiscard]] int line() const { return line_; }      // 1-based; 0 = unknown
+  [[nodiscard]] int column() const { return column_; }  // 1-based; 0 = unknown
+  [[nodiscard]] const std::string& field() const { return field_; }
+
+ private:
+  std::string file_;
+  int line_;
+  int column_;
+  std::string field_;
+};
+
+// How the RSU shares its view.
+enum class RsuEncoding {
+  kJpegStored,     // the stored JPEG bytes, unchanged
+  kJpeg,           // re-encoded JPEG at `scale`, `quality`
+  kPng,            // PNG at `scale`
+  kRaw,            // packed rgb8 at `scale`
+  kTokensFp16,     // frozen-encoder VisualTokens, fp16
+  kTokensInt8,     // frozen-encoder VisualTokens, int8 + scale
+  kDescriptorOnly, // SceneDescriptor only, no image
+  kNone,           // nothing
+};
+[[nodiscard]] const char* encoding_name(RsuEncoding e);
+
+// How the vehicle pairs a planning tick with infrastructure data.
+enum class StalenessPolicy {
+  kWait,         // wait up to wait_ms for the frame captured for this tick, else newest fresh
+  kNewest,       // newest frame received so far if no older than staleness_ms
+  kVehicleOnly,  // never use infrastructure data
+};
+[[nodiscard]] const char* policy_name(StalenessPolicy p);
+
+// What the vehicle does with an invalid (NaN / out-of-range) plan.
+enum class FallbackPolicy { kUseLastValid, kStop, kPublish };
+[[nodiscard]] const char* fallback_name(FallbackPolicy p);
+
+enum class LabelSourceSetting { kDescriptor, kPredicted, kOracle };
+[[nodiscard]] const char* label_source_name(LabelSourceSetting s);
+
+enum class Weather { kNormal = 0, kSnow = 1, kFog = 2 };
+
+struct DatasetConfig {
+  std::filesystem::path path;         // SPD root (absolute after load)
+  bool generate = true;               // generate with seal-gen (+ seal-weather) when missing
+  int sequences = 6;                  // seal-gen --sequences (normal sequences)
+  int frames_per_sequence = 20;       // seal-gen --frames-per-sequence
+  int width = 1920;                   // [px] seal-gen --resolution
+  int height = 1080;
+  std::uint64_t seed = 7;             // seal-gen --seed
+  std::vector<Weather> weathers = {Weather::kNormal, Weather::kSnow, Weather::kFog};
+};
+
+struct RsuConfig {
+  bool enabled = true;                // false: no RSU process (vehicle-only runs)
+  RsuEncoding encoding = RsuEncoding::kJpegStored;
+  double scale = 1.0;                 // (0, 1] for jpeg / png / raw
+  int quality = 90;                   // JPEG quality 1..100
+  bool descriptor = true;             // publish SceneDescriptor (label + text)
+  bool objects = false;               // include the object list in the descriptor
+};
+
+struct VehicleConfig {
+  std::filesystem::path model;        // checkpoint (absolute after load)
+  std::string device = "auto";        // auto | cpu | cuda
+  int threads = 1;                    // LibTorch intra-op threads
+  LabelSourceSetting label_source = LabelSourceSetting::kDescriptor;
+  StalenessPolicy policy = StalenessPolicy::kWait;
+  double staleness_ms = 500.0;        // [ms] oldest infrastructure data counted as fresh
+  double wait_ms = 300.0;             // [ms] kWait: longest wait for this tick's frame
+  FallbackPolicy fallback = FallbackPolicy::kUseLastValid;
+  double max_waypoint_m = 80.0;       // [m] a waypoint farther than this is invalid
+};
+
+struct LinkConfig {
+  seal::channel::LinkProfile profile;  // "ideal" unless set
+};
+
+enum class TransportSetting { kShim, kUdp, kShm };
+
+struct ScenarioConfig {
+  std::string name;
+  std::filesystem::path source_file;   // the YAML file read
+  std::uint64_t seed = 1;              // channel randomness
+  int frames = 0;                      // planning ticks; 0 = every sample
+  double rate_hz = 2.0;                // [Hz] planning ticks / RSU publications
+  double time_scale = 1.0;             // scenario seconds per wall second
+  double timeout_s = 900.0;            // [s] seal-launch kills the run after this
+  int domain_id = -1;                  // -1: seal-launch picks a free-looking one
+  TransportSetting transport = TransportSetting::kShim;
+  DatasetConfig dataset;
+  RsuConfig rsu;
+  VehicleConfig vehicle;
+  LinkConfig rsu_to_vehicle;
+  LinkConfig vehicle_to_rsu;
+  std::vector<std::string> set_overrides;  // "--set" values applied, for the record
+  // The validated tree as YAML (overrides applied, paths absolute): the run folder's
+  // resolved.yaml, which load_scenario reads back to the same configuration.
+  std::string resolved_yaml;
+};
+
+// Loads and validates a scenario file; `overrides` are "a.b.c=value" strings (value in YAML
+// syntax). Relative paths (dataset.path, vehicle.model, link profile files) are resolved
+// against `base_dir` (default: the current directory). Throws ScenarioError.
+[[nodiscard]] ScenarioConfig load_scenario(const std::filesystem::path& file,
+                                           const std::vector<std::string>& overrides = {},
+                                           const std::filesystem::path& base_dir = {});
+
+// Same, from YAML text (`file` names it in errors).
+[[nodiscard]] ScenarioConfig parse_scenario(const std::string& yaml_text, const std::string& file,
+                                            const std::vector<std::string>& overrides = {},
+                                            const std::filesystem::path& base_dir = {});
+
+}  // namespace seal::agents

@@ -1,0 +1,244 @@
+#include "seal/agents/rsu_agent.hpp"
+
+#include <cstdio>
+#include <optional>
+#include <thread>
+
+#include <opencv2/imgproc.hpp>
+
+#include "seal/idl/time.hpp"
+#include "seal/idl/topics.hpp"
+#include "seal/model/planner.hpp"
+#include "seal/scenarios/image_io.hpp"
+
+namespace seal::agents {
+
+namespace dds = eprosima::fastdds::dds;
+
+namespace {
+
+bool is_image_encoding(RsuEncoding e) {
+  return e == RsuEncoding::kJpegStored || e == RsuEncoding::kJpeg || e == RsuEncoding::kPng ||
+         e == RsuEncoding::kRaw;
+}
+
+bool is_token_encoding(RsuEncoding e) {
+  return e == RsuEncoding::kTokensFp16 || e == RsuEncoding::kTokensInt8;
+}
+
+seal::scenarios::RgbImage rescale(const seal::scenarios::RgbImage& in, double scale) {
+  if (scale >= 1.0) return in;
+  const int w = std::max(1, static_cast<int>(std::lround(in.width * scale)));
+  const int h = std::max(1, static_cast<int>(std::lround(in.height * scale)));
+  cv::Mat src(in.height, in.width, CV_8UC3, const_cast<std::uint8_t*>(in.data.data()));
+  seal::scenarios::RgbImage out;
+  out.width = w;
+  out.height = h;
+  out.data.resize(static_cast<std::size_t>(w) * h * 3);
+  cv::Mat dst(h, w, CV_8UC3, out.data.data());
+  cv::resize(src, dst, dst.size(), 0, 0, cv::INTER_AREA);
+  return out;
+}
+
+// Fills `frame` for sample `s`; returns an error string on failure.
+std::string fill_camera_frame(const ScenarioConfig& c, const seal::scenarios::Sample& s,
+                              idl::CameraFrame& frame) {
+  auto bytes = seal::scenarios::read_file_bytes(s.infra_image);
+  if (!bytes) return "cannot read " + s.infra_image.string();
+  frame.scale(static_cast<float>(c.rsu.encoding == RsuEncoding::kJpegStored ? 1.0 : c.rsu.scale));
+  if (c.rsu.encoding == RsuEncoding::kJpegStored) {
+    const auto header = seal::scenarios::probe_image(*bytes);
+    if (!header) return "stored image is not a JPEG/PNG: " + s.infra_image.string();
+    frame.encoding(header->format == seal::scenarios::ImageFormat::kPng ? "png" : "jpeg");
+    frame.width(static_cast<std::uint32_t>(header->width));
+    frame.height(static_cast<std::uint32_t>(header->height));
+    frame.quality(0);
+    frame.data(std::move(*bytes));
+    return {};
+  }
+  auto decoded = seal::scenarios::decode_rgb_full(*bytes);
+  if (!decoded.ok()) return "cannot decode " + s.infra_image.string() + ": " + decoded.error;
+  const seal::scenarios::RgbImage img = rescale(decoded.image, c.rsu.scale);
+  frame.width(static_cast<std::uint32_t>(img.width));
+  frame.height(static_cast<std::uint32_t>(img.height));
+  switch (c.rsu.encoding) {
+    case RsuEncoding::kJpeg:
+      frame.encoding("jpeg");
+      frame.quality(static_cast<std::uint8_t>(c.rsu.quality));
+      frame.data(seal::scenarios::encode_jpeg(img, c.rsu.quality));
+      break;
+    case RsuEncoding::kPng:
+      frame.encoding("png");
+      frame.quality(0);
+      frame.data(seal::scenarios::encode_png(img));
+      break;
+    default:
+      frame.encoding("raw");
+      frame.quality(0);
+      frame.data(img.data);
+      break;
+  }
+  return {};
+}
+
+}  // namespace
+
+int run_rsu(const ScenarioConfig& c, const RsuOptions& options, const Clock& clock,
+            const std::atomic<bool>& stop) {
+  const std::vector<seal::scenarios::Sample> samples = select_samples(c);
+  std::fprintf(stderr, "seal-rsu: %zu ticks at %.2f Hz, encoding %s\n", samples.size(), c.rate_hz,
+               encoding_name(c.rsu.encoding));
+  std::optional<seal::model::Planner> encoder;
+  if (is_token_encoding(c.rsu.encoding)) {
+    seal::model::PlannerOptions po;
+    po.model_path = c.vehicle.model.string();
+    po.device = seal::model::parse_device(c.vehicle.device);
+    po.threads = c.vehicle.threads;
+    encoder.emplace(po);
+  }
+
+  AgentParticipant ap = make_agent_participant(c, Role::kRsu, options.peers, options.interfaces);
+  Participant& p = *ap.participant;
+  const auto sensor = idl::default_preset(idl::TopicKind::kSensor);
+  const auto control = idl::default_preset(idl::TopicKind::kControl);
+  dds::DataWriter* camera_w = p.make_writer(idl::topics::kInfraCamera, dds::TypeSupport(new idl::CameraFramePubSubType()), sensor);
+  dds::DataWriter* desc_w = p.make_writer(idl::topics::kInfraDescriptor, dds::TypeSupport(new idl::SceneDescriptorPubSubType()), sensor);
+  dds::DataWriter* tokens_w = p.make_writer(idl::topics::kInfraTokens, dds::TypeSupport(new idl::VisualTokensPubSubType()), sensor);
+  dds::DataWriter* control_w = p.make_writer(idl::topics::kRunControl, dds::TypeSupport(new idl::RunControlPubSubType()), control);
+  dds::DataReader* control_r = p.make_reader(idl::topics::kRunControl, dds::TypeSupport(new idl::RunControlPubSubType()), control);
+
+  auto write_stats = [&] {
+    if (ap.shim && !options.run_dir.empty()) {
+      write_file_atomic(options.run_dir / "channel-rsu.json", ap.shim->stats().to_json());
+    }
+  };
+
+  // Barrier: the vehicle says READY.
+  bool ready = false;
+  const std::int64_t barrier_deadline = clock.now_ns() + static_cast<std::int64_t>(options.barrier_timeout_s * 1e9);
+  while (!ready && !stop && clock.now_ns() < barrier_deadline) {
+    idl::RunControl msg;
+    dds::SampleInfo info;
+    while (control_r->take_next_sample(&msg, &info) == ReturnCode_t::RETCODE_OK) {
+      if (info.valid_data && msg.agent_id() == "vehicle" && msg.command() == static_cast<unsigned char>(idl::RunCommand::kReady)) {
+        ready = true;
+      }
+    }
+    if (!ready) control_r->wait_for_unread_message(eprosima::fastrtps::Duration_t(0, 100'000'000));
+  }
+  if (stop) {
+    write_stats();
+    return 130;
+  }
+  if (!ready) {
+    std::fprintf(stderr, "seal-rsu: no READY from the vehicle within %.0f s\n", options.barrier_timeout_s);
+    write_stats();
+    return 6;
+  }
+  Timeline tl;
+  tl.rate_hz = c.rate_hz;
+  tl.time_scale = c.time_scale;
+  tl.t0_wall_ns = clock.now_ns() + 1'000'000'000;  // 1 s for START to arrive
+  {
+    idl::RunControl start;
+    start.header().stamp(idl::to_time(tl.t0_wall_ns));
+    start.header().frame_id("rsu0");
+    start.run_id(c.name);
+    start.agent_id("rsu");
+    start.command(static_cast<unsigned char>(idl::RunCommand::kStart));
+    start.expected_frames(static_cast<std::uint32_t>(samples.size()));
+    control_w->write(&start);
+  }
+  std::fprintf(stderr, "seal-rsu: vehicle ready, START sent\n");
+
+  std::size_t published = 0, failed = 0;
+  for (std::size_t k = 0; k < samples.size() && !stop; ++k) {
+    const auto& s = samples[k];
+    const std::int64_t capture_ns = tl.tick_ns(k) + infra_skew_ns(s);
+    const idl::Time stamp = idl::to_time(std::max<std::int64_t>(0, capture_ns));
+    // Prepare before the capture time's wall instant (encoding is the RSU's own cost).
+    idl::CameraFrame frame;
+    idl::VisualTokens tokens;
+    std::string error;
+    const bool has_infra = !s.infra_frame_id.empty();
+    if (has_infra && is_image_encoding(c.rsu.encoding)) {
+      error = fill_camera_frame(c, s, frame);
+    } else if (has_infra && encoder) {
+      const int vw = encoder->view_width(), vh = encoder->view_height();
+      auto img = seal::scenarios::decode_rgb_file(s.infra_image, vw, vh);
+      if (!img.ok()) {
+        error = img.error;
+      } else {
+        const auto t = encoder->encode_view({img.image.data.data(), vh, vw},
+                                            c.rsu.encoding == RsuEncoding::kTokensInt8 ? seal::model::TokenDType::kInt8
+                                                                                       : seal::model::TokenDType::kFloat16);
+        tokens.token_count(static_cast<std::uint32_t>(t.count));
+        tokens.dim(static_cast<std::uint32_t>(t.dim));
+        tokens.dtype(t.dtype == seal::model::TokenDType::kInt8 ? 1 : 0);
+        tokens.scale(t.scale);
+        tokens.data(t.data);
+        tokens.encoder_id(c.vehicle.model.filename().string());
+      }
+    }
+    clock.sleep_until_ns(tl.wall_ns(std::max<std::int64_t>(0, capture_ns)));
+    if (stop) break;
+    if (!error.empty()) {
+      ++failed;
+      std::fprintf(stderr, "seal-rsu: tick %zu: %s\n", k, error.c_str());
+    } else if (has_infra) {
+      if (is_image_encoding(c.rsu.encoding)) {
+        frame.header().stamp(stamp);
+        frame.header().frame_id("rsu0/camera");
+        frame.sequence_id(s.sequence_id);
+        frame.frame_index(static_cast<std::uint32_t>(k));
+        camera_w->write(&frame);
+      } else if (encoder) {
+        tokens.header().stamp(stamp);
+        tokens.header().frame_id("rsu0/camera");
+        tokens.sequence_id(s.sequence_id);
+        tokens.frame_index(static_cast<std::uint32_t>(k));
+        tokens_w->write(&tokens);
+      }
+    }
+    if (has_infra && c.rsu.descriptor && c.rsu.encoding != RsuEncoding::kNone) {
+      idl::SceneDescriptor d;
+      d.header().stamp(stamp);
+      d.header().frame_id("rsu0");
+      d.sequence_id(s.sequence_id);
+      d.frame_index(static_cast<std::uint32_t>(k));
+      d.scenario_label(static_cast<std::uint8_t>(s.scenario_label));
+      d.description(s.infra_description);
+      if (c.rsu.objects) {
+        for (const auto& b : s.obstacles_now) {
+          idl::DetectedObject o;
+          o.object_class(static_cast<std::uint8_t>(b.cls));
+          o.x(static_cast<float>(b.x));
+          o.y(static_cast<float>(b.y));
+          o.length(static_cast<float>(b.length));
+          o.width(static_cast<float>(b.width));
+          o.yaw(static_cast<float>(b.yaw));
+          d.objects().push_back(o);
+        }
+      }
+      desc_w->write(&d);
+    }
+    ++published;
+  }
+  {
+    idl::RunControl fin;
+    fin.header().stamp(idl::to_time(clock.now_ns()));
+    fin.run_id(c.name);
+    fin.agent_id("rsu");
+    fin.command(static_cast<unsigned char>(idl::RunCommand::kFinished));
+    fin.expected_frames(static_cast<std::uint32_t>(published));
+    control_w->write(&fin);
+    control_w->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(2, 0));
+  }
+  // Let the last best-effort samples leave the shim's queue.
+  std::this_thread::sleep_for(std::chrono::milliseconds(500));
+  write_stats();
+  std::fprintf(stderr, "seal-rsu: published %zu ticks, %zu failed\n", published, failed);
+  return stop ? 130 : 0;
+}
+
+}  // namespace seal::agents

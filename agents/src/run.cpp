@@ -1,0 +1,111 @@
+#include "seal/agents/run.hpp"
+
+#include <openssl/evp.h>
+
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <thread>
+
+#include <fastrtps/config.h>
+
+#include "seal/scenarios/spd.hpp"
+
+namespace seal::agents {
+
+std::int64_t WallClock::now_ns() const { return wall_clock_ns(); }
+
+void WallClock::sleep_until_ns(std::int64_t wall_ns) const {
+  const std::int64_t delta = wall_ns - wall_clock_ns();
+  if (delta > 0) std::this_thread::sleep_for(std::chrono::nanoseconds(delta));
+}
+
+std::vector<seal::scenarios::Sample> select_samples(const ScenarioConfig& config) {
+  seal::scenarios::ReaderOptions options;
+  std::vector<seal::scenarios::Sample> all = seal::scenarios::load_samples(config.dataset.path, options);
+  std::vector<seal::scenarios::Sample> kept;
+  for (auto& s : all) {
+    for (Weather w : config.dataset.weathers) {
+      if (static_cast<int>(w) == s.scenario_label) {
+        kept.push_back(std::move(s));
+        break;
+      }
+    }
+  }
+  if (config.frames <= 0 || static_cast<std::size_t>(config.frames) >= kept.size()) return kept;
+  std::vector<seal::scenarios::Sample> spread;
+  const double step = static_cast<double>(kept.size()) / static_cast<double>(config.frames);
+  for (int i = 0; i < config.frames; ++i) {
+    spread.push_back(kept[static_cast<std::size_t>(std::floor(i * step))]);
+  }
+  return spread;
+}
+
+std::int64_t infra_skew_ns(const seal::scenarios::Sample& s) {
+  if (s.infra_frame_id.empty()) return 0;
+  return (s.infra_timestamp_us - s.vehicle_timestamp_us) * 1000;
+}
+
+AgentParticipant make_agent_participant(const ScenarioConfig& config, Role role,
+                                        const std::vector<std::string>& peers,
+                                        const std::vector<std::string>& interfaces) {
+  AgentParticipant out;
+  ParticipantOptions o;
+  o.domain_id = config.domain_id < 0 ? 0 : config.domain_id;
+  o.name = role == Role::kRsu ? "seal-rsu" : "seal-vehicle";
+  o.initial_peers = peers;
+  o.interface_whitelist = interfaces;
+  switch (config.transport) {
+    case TransportSetting::kUdp:
+      o.transport = TransportKind::kUdp;
+      break;
+    case TransportSetting::kShm:
+      o.transport = TransportKind::kShm;
+      break;
+    case TransportSetting::kShim: {
+      seal::channel::ShimConfig shim;
+      shim.name = role == Role::kRsu ? "rsu" : "vehicle";
+      shim.egress = role == Role::kRsu ? config.rsu_to_vehicle.profile : config.vehicle_to_rsu.profile;
+      shim.seed = config.seed * 2 + (role == Role::kRsu ? 0 : 1);
+      shim.udp.interface_whitelist = interfaces;
+      seal::channel::disable_intraprocess_delivery();
+      auto parts = seal::channel::make_shim_transport(shim);
+      out.shim = parts.handle;
+      o.transport = TransportKind::kCustom;
+      o.custom_transports.push_back(parts.descriptor);
+      break;
+    }
+  }
+  out.participant = std::make_unique<Participant>(o);
+  return out;
+}
+
+std::string sha256_hex(const std::string& text) {
+  unsigned char digest[EVP_MAX_MD_SIZE];
+  unsigned int len = 0;
+  EVP_Digest(text.data(), text.size(), digest, &len, EVP_sha256(), nullptr);
+  static const char* kHex = "0123456789abcdef";
+  std::string out;
+  for (unsigned int i = 0; i < len; ++i) {
+    out += kHex[digest[i] >> 4];
+    out += kHex[digest[i] & 15];
+  }
+  return out;
+}
+
+void write_file_atomic(const std::filesystem::path& path, const std::string& content) {
+  const std::filesystem::path tmp = path.string() + ".tmp";
+  {
+    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+    if (!out) throw std::runtime_error("cannot write " + tmp.string());
+    out << content;
+    out.flush();
+    if (!out) throw std::runtime_error("write failed: " + tmp.string());
+  }
+  std::filesystem::rename(tmp, path);
+}
+
+std::string seal_version() { return SEAL_VERSION; }
+std::string fastdds_version() { return FASTRTPS_VERSION_STR; }
+
+}  // namespace seal::agents

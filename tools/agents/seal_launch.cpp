@@ -1,0 +1,358 @@
+// seal-launch: runs a scenario end to end. Validates the scenario file, generates its dataset
+// on first use (seal-gen, seal-weather), starts seal-vehicle and seal-rsu as separate processes
+// talking DDS through the channel shim, waits, stops them on completion, timeout or Ctrl-C
+// (children never outlive it), collects runs/<scenario>-<timestamp>/ and prints the summary in
+// the layout of the paper's tables.
+//
+// Exit codes: 0 ok, 2 bad command line or scenario, 3 dataset missing / generation failed,
+// 4 an agent failed, 5 timeout, 130 interrupted.
+#include <fcntl.h>
+#include <sys/prctl.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <atomic>
+#include <chrono>
+#include <csignal>
+#include <cstdio>
+#include <ctime>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
+
+#include "seal/agents/run.hpp"
+#include "seal/agents/scenario.hpp"
+
+namespace fs = std::filesystem;
+using seal::agents::ScenarioConfig;
+
+namespace {
+
+std::atomic<bool> g_stop{false};
+void on_signal(int) { g_stop = true; }
+
+std::string join(const std::vector<std::string>& v, const char* sep = " ") {
+  std::string out;
+  for (const auto& s : v) out += (out.empty() ? "" : sep) + s;
+  return out;
+}
+
+// Starts `args` with stdout+stderr appended to `log`; the child gets SIGTERM if we die.
+pid_t spawn(const std::vector<std::string>& args, const fs::path& log) {
+  const pid_t parent = getpid();
+  const pid_t pid = fork();
+  if (pid < 0) throw std::runtime_error("fork failed");
+  if (pid == 0) {
+    prctl(PR_SET_PDEATHSIG, SIGTERM);
+    if (getppid() != parent) _exit(127);
+    const int fd = open(log.c_str(), O_WRONLY | O_CREAT | O_APPEND, 0644);
+    if (fd >= 0) {
+      dup2(fd, STDOUT_FILENO);
+      dup2(fd, STDERR_FILENO);
+      close(fd);
+    }
+    std::vector<char*> argv;
+    for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+    argv.push_back(nullptr);
+    execv(argv[0], argv.data());
+    std::perror("exec");
+    _exit(127);
+  }
+  return pid;
+}
+
+// Runs a command to completion (for dataset generation); returns its exit status.
+int run_blocking(const std::vector<std::string>& args, const fs::path& log) {
+  std::fprintf(stderr, "seal-launch: %s\n", join(args).c_str());
+  const pid_t pid = spawn(args, log);
+  int status = 0;
+  while (true) {
+    const pid_t r = waitpid(pid, &status, WNOHANG);
+    if (r == pid) break;
+    if (g_stop) {
+      kill(pid, SIGTERM);
+      waitpid(pid, &status, 0);
+      return 130;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  }
+  return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+}
+
+std::string timestamp() {
+  const std::time_t t = std::time(nullptr);
+  std::tm tm{};
+  localtime_r(&t, &tm);
+  char buf[32];
+  std::strftime(buf, sizeof buf, "%Y%m%d-%H%M%S", &tm);
+  return buf;
+}
+
+bool dataset_present(const fs::path& root) { return fs::exists(root / "cooperative" / "data_info.json"); }
+
+std::vector<std::string> weather_list(const ScenarioConfig& c) {
+  std::vector<std::string> out;
+  for (auto w : c.dataset.weathers) {
+    if (w == seal::agents::Weather::kSnow) out.push_back("snow");
+    if (w == seal::agents::Weather::kFog) out.push_back("fog");
+  }
+  return out;
+}
+
+std::vector<std::vector<std::string>> generation_commands(const ScenarioConfig& c, const fs::path& bin) {
+  std::vector<std::vector<std::string>> cmds;
+  cmds.push_back({(bin / "seal-gen").string(), "--out", c.dataset.path.string(), "--sequences",
+                  std::to_string(c.dataset.sequences), "--frames-per-sequence",
+                  std::to_string(c.dataset.frames_per_sequence), "--seed", std::to_string(c.dataset.seed),
+                  "--resolution", std::to_string(c.dataset.width) + "x" + std::to_string(c.dataset.height)});
+  const auto w = weather_list(c);
+  if (!w.empty()) {
+    cmds.push_back({(bin / "seal-weather").string(), "--in", c.dataset.path.string(), "--out",
+                    c.dataset.path.string(), "--weather", join(w, ","), "--seed", std::to_string(c.dataset.seed)});
+  }
+  return cmds;
+}
+
+std::string fmt(const nlohmann::json& j, const char* key, const char* h, double scale = 1.0, int prec = 4) {
+  if (!j.contains(key) || !j[key].contains(h)) return "-";
+  std::ostringstream os;
+  os.setf(std::ios::fixed);
+  os.precision(prec);
+  os << j[key][h].get<double>() * scale;
+  return os.str();
+}
+
+std::string triple(const nlohmann::json& j, const char* key, double scale = 1.0, int prec = 4) {
+  return fmt(j, key, "2.5", scale, prec) + " / " + fmt(j, key, "3.5", scale, prec) + " / " + fmt(j, key, "4.5", scale, prec);
+}
+
+std::string num(const nlohmann::json& j, const char* key, int prec = 3, bool sci = false) {
+  if (!j.contains(key)) return "-";
+  std::ostringstream os;
+  if (sci) os.setf(std::ios::scientific);
+  else os.setf(std::ios::fixed);
+  os.precision(prec);
+  os << j[key].get<double>();
+  return os.str();
+}
+
+void print_summary(const nlohmann::json& r, const fs::path& run_dir) {
+  const auto& o = r["overall"];
+  std::printf("\nSEAL-V2X run '%s' -> %s\n", r.value("scenario", "?").c_str(), run_dir.c_str());
+  const auto& run = r["run"];
+  std::printf("ticks planned %s/%s, label source %s, policy %s, RSU encoding %s\n\n",
+              run.value("ticks_planned", nlohmann::json(0)).dump().c_str(),
+              run.value("ticks_expected", nlohmann::json(0)).dump().c_str(), run.value("label_source", "?").c_str(),
+              run.value("policy", "?").c_str(), run.value("rsu_encoding", "?").c_str());
+  std::printf("| method | L2 2.5/3.5/4.5 s [m] (l2_at) | L2 avg 2.5/3.5/4.5 s [m] | collision 2.5/3.5/4.5 s [%%] (col_any) | comm. cost bps_wire [bit/s] | latency p50 [ms] | FPS |\n");
+  std::printf("|---|---|---|---|---|---|---|\n");
+  std::string lat = "-";
+  if (o.contains("latency_ms") && o["latency_ms"].contains("total")) {
+    std::ostringstream os;
+    os.setf(std::ios::fixed);
+    os.precision(2);
+    os << o["latency_ms"]["total"]["p50"].get<double>();
+    lat = os.str();
+  }
+  std::printf("| SEAL (this run) | %s | %s | %s | %s | %s | %s |\n", triple(o, "l2_at").c_str(), triple(o, "l2_avg").c_str(),
+              triple(o, "col_any", 100.0, 2).c_str(), num(o, "bps_wire", 3, true).c_str(), lat.c_str(), num(o, "fps", 2).c_str());
+  if (r.contains("baselines") && r["baselines"].contains("constant_velocity")) {
+    const auto& b = r["baselines"]["constant_velocity"]["overall"];
+    std::printf("| constant velocity | %s | %s | %s | - | - | - |\n", triple(b, "l2_at").c_str(), triple(b, "l2_avg").c_str(),
+                triple(b, "col_any", 100.0, 2).c_str());
+  }
+  std::printf("\n| weather | frames | L2 2.5/3.5/4.5 s [m] | collision [%%] | infra fresh | infra age p50 [ms] | bps_payload [bit/s] |\n");
+  std::printf("|---|---|---|---|---|---|---|\n");
+  for (const char* w : {"normal", "snow", "fog"}) {
+    if (!r["by_weather"].contains(w)) continue;
+    const auto& b = r["by_weather"][w];
+    std::string age = "-";
+    if (b.contains("infra_age_ms")) age = fmt(b, "infra_age_ms", "p50", 1.0, 1);
+    std::printf("| %s | %s | %s | %s | %s | %s | %s |\n", w, b["frames"].dump().c_str(), triple(b, "l2_at").c_str(),
+                triple(b, "col_any", 100.0, 2).c_str(), num(b, "infra_fresh_fraction", 3).c_str(), age.c_str(),
+                w == std::string("normal") ? num(o, "bps_payload", 3, true).c_str() : "");
+  }
+  std::printf("\n");
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::string scenario_file;
+  std::vector<std::string> sets;
+  bool dry_run = false;
+  std::string runs_dir = "runs";
+  std::string bin_dir;
+  std::string out_dir;
+  CLI::App app{
+      "seal-launch: run a scenario end to end — dataset on first use, seal-vehicle and seal-rsu as "
+      "separate processes over DDS through the channel shim — and collect results into "
+      "runs/<scenario>-<timestamp>/ (results.json, frames.csv, channel counters, logs, resolved.yaml)."};
+  app.add_option("scenario", scenario_file, "scenario YAML (e.g. scenarios/default.yaml)")->required();
+  app.add_option("--set", sets, "override a field: key.path=value in YAML syntax, e.g. --set links.rsu_to_vehicle=dsrc-6mbps (repeatable)");
+  app.add_flag("--dry-run", dry_run, "validate and print the plan; start nothing");
+  app.add_option("--runs-dir", runs_dir, "parent folder of run folders")->capture_default_str();
+  app.add_option("--out", out_dir, "exact run folder to use instead of <runs-dir>/<scenario>-<timestamp>");
+  app.add_option("--bin-dir", bin_dir, "where seal-rsu, seal-vehicle, seal-gen, seal-weather are (default: next to seal-launch)");
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    std::fprintf(stderr, "seal-launch: %s (see --help)\n", e.what());
+    return 2;
+  }
+  std::signal(SIGINT, on_signal);
+  std::signal(SIGTERM, on_signal);
+  const fs::path bin = bin_dir.empty() ? fs::read_symlink("/proc/self/exe").parent_path() : fs::path(bin_dir);
+
+  ScenarioConfig c;
+  try {
+    c = seal::agents::load_scenario(scenario_file, sets);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "seal-launch: %s\n", e.what());
+    return 2;
+  }
+  const int domain = c.domain_id >= 0 ? c.domain_id : 100 + static_cast<int>(getpid() % 100);
+  const fs::path run_dir = out_dir.empty() ? fs::path(runs_dir) / (c.name + "-" + timestamp()) : fs::path(out_dir);
+
+  const auto gen = generation_commands(c, bin);
+  std::vector<std::string> common = {"--config", (run_dir / "resolved.yaml").string(), "--run-dir", run_dir.string(),
+                                     "--domain", std::to_string(domain)};
+  std::vector<std::string> vehicle_cmd = {(bin / "seal-vehicle").string()};
+  vehicle_cmd.insert(vehicle_cmd.end(), common.begin(), common.end());
+  std::vector<std::string> rsu_cmd = {(bin / "seal-rsu").string()};
+  rsu_cmd.insert(rsu_cmd.end(), common.begin(), common.end());
+
+  if (dry_run) {
+    std::printf("scenario   %s (%s)\n", c.name.c_str(), scenario_file.c_str());
+    std::printf("config     sha256 %s\n", seal::agents::sha256_hex(c.resolved_yaml).c_str());
+    std::printf("dataset    %s (%s)\n", c.dataset.path.c_str(),
+                dataset_present(c.dataset.path) ? "present" : (c.dataset.generate ? "will be generated" : "MISSING"));
+    if (!dataset_present(c.dataset.path) && c.dataset.generate) {
+      for (const auto& g : gen) std::printf("  generate: %s\n", join(g).c_str());
+    }
+    std::printf("run folder %s\n", run_dir.c_str());
+    std::printf("domain     %d, transport %s\n", domain, c.transport == seal::agents::TransportSetting::kShim ? "shim" : c.transport == seal::agents::TransportSetting::kUdp ? "udp" : "shm");
+    std::printf("links      rsu_to_vehicle=%s vehicle_to_rsu=%s\n", c.rsu_to_vehicle.profile.name.c_str(), c.vehicle_to_rsu.profile.name.c_str());
+    std::printf("ticks      %s at %.2f Hz (time scale %.2f), timeout %.0f s\n",
+                c.frames > 0 ? std::to_string(c.frames).c_str() : "all samples", c.rate_hz, c.time_scale, c.timeout_s);
+    std::printf("vehicle    %s\n", join(vehicle_cmd).c_str());
+    if (c.rsu.enabled) std::printf("rsu        %s\n", join(rsu_cmd).c_str());
+    else std::printf("rsu        disabled\n");
+    return 0;
+  }
+
+  // Dataset on first use.
+  fs::create_directories(run_dir);
+  if (!dataset_present(c.dataset.path)) {
+    if (!c.dataset.generate) {
+      std::fprintf(stderr, "seal-launch: dataset %s not found and dataset.generate is false\n", c.dataset.path.c_str());
+      return 3;
+    }
+    if (fs::exists(c.dataset.path) && !fs::is_empty(c.dataset.path)) {
+      std::fprintf(stderr, "seal-launch: %s exists but holds no SPD dataset; remove it or point dataset.path elsewhere\n",
+                   c.dataset.path.c_str());
+      return 3;
+    }
+    const fs::path tmp = c.dataset.path.string() + ".partial";
+    fs::remove_all(tmp);
+    ScenarioConfig gc = c;
+    gc.dataset.path = tmp;
+    for (const auto& g : generation_commands(gc, bin)) {
+      const int rc = run_blocking(g, run_dir / "dataset.log");
+      if (rc != 0) {
+        std::fprintf(stderr, "seal-launch: dataset generation failed (exit %d), see %s\n", rc, (run_dir / "dataset.log").c_str());
+        return rc == 130 ? 130 : 3;
+      }
+    }
+    fs::create_directories(c.dataset.path.parent_path());
+    fs::rename(tmp, c.dataset.path);
+  }
+  seal::agents::write_file_atomic(run_dir / "resolved.yaml", c.resolved_yaml);
+
+  const auto t_start = std::chrono::steady_clock::now();
+  std::map<pid_t, std::string> children;
+  std::map<std::string, int> exit_codes;
+  children[spawn(vehicle_cmd, run_dir / "vehicle.log")] = "vehicle";
+  if (c.rsu.enabled) children[spawn(rsu_cmd, run_dir / "rsu.log")] = "rsu";
+  std::fprintf(stderr, "seal-launch: started %zu agents on domain %d; logs in %s\n", children.size(), domain, run_dir.c_str());
+
+  bool timed_out = false, interrupted = false;
+  std::optional<std::chrono::steady_clock::time_point> vehicle_done;
+  std::optional<std::chrono::steady_clock::time_point> term_sent;
+  while (!children.empty()) {
+    int status = 0;
+    const pid_t pid = waitpid(-1, &status, WNOHANG);
+    if (pid > 0 && children.count(pid)) {
+      const std::string name = children[pid];
+      exit_codes[name] = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+      children.erase(pid);
+      if (name == "vehicle") vehicle_done = std::chrono::steady_clock::now();
+      continue;
+    }
+    const auto now = std::chrono::steady_clock::now();
+    const bool over_time = now - t_start > std::chrono::duration<double>(c.timeout_s);
+    const bool rsu_lingers = vehicle_done && now - *vehicle_done > std::chrono::seconds(10);
+    if ((g_stop || over_time || rsu_lingers) && !term_sent) {
+      interrupted = g_stop;
+      timed_out = over_time && !g_stop;
+      for (const auto& [p, n] : children) kill(p, SIGTERM);
+      term_sent = now;
+    }
+    if (term_sent && now - *term_sent > std::chrono::seconds(10)) {
+      for (const auto& [p, n] : children) kill(p, SIGKILL);
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  }
+  const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
+
+  // Collect.
+  nlohmann::json results;
+  const fs::path rpath = run_dir / "results.json";
+  if (fs::exists(rpath)) {
+    std::ifstream in(rpath);
+    results = nlohmann::json::parse(in, nullptr, false);
+  }
+  if (results.is_discarded() || !results.is_object()) results = nlohmann::json::object();
+  for (const char* side : {"rsu", "vehicle"}) {
+    const fs::path f = run_dir / (std::string("channel-") + side + ".json");
+    if (fs::exists(f)) {
+      std::ifstream in(f);
+      auto j = nlohmann::json::parse(in, nullptr, false);
+      if (!j.is_discarded()) results["channel"][side] = j;
+    }
+  }
+  if (results.contains("run") && results["run"].contains("channel")) {
+    results["channel"]["vehicle"] = results["run"]["channel"];
+    results["run"].erase("channel");
+  }
+  results["launch"] = {{"exit_codes", exit_codes}, {"wall_s", wall_s}, {"timed_out", timed_out},
+                       {"interrupted", interrupted}, {"domain_id", domain}, {"set", sets},
+                       {"links", {{"rsu_to_vehicle", c.rsu_to_vehicle.profile.name}, {"vehicle_to_rsu", c.vehicle_to_rsu.profile.name}}}};
+  seal::agents::write_file_atomic(rpath, results.dump(2) + "\n");
+  if (results.contains("overall")) print_summary(results, run_dir);
+
+  if (interrupted) return 130;
+  if (timed_out) {
+    std::fprintf(stderr, "seal-launch: timeout after %.0f s\n", c.timeout_s);
+    return 5;
+  }
+  const int vrc = exit_codes.count("vehicle") ? exit_codes["vehicle"] : -1;
+  if (vrc != 0) {
+    std::fprintf(stderr, "seal-launch: seal-vehicle failed (exit %d), see %s\n", vrc, (run_dir / "vehicle.log").c_str());
+    return 4;
+  }
+  if (c.rsu.enabled && exit_codes.count("rsu") && exit_codes["rsu"] != 0 && exit_codes["rsu"] != 143) {
+    std::fprintf(stderr, "seal-launch: seal-rsu failed (exit %d), see %s\n", exit_codes["rsu"], (run_dir / "rsu.log").c_str());
+    return 4;
+  }
+  return 0;
+}

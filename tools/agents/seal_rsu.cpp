@@ -1,0 +1,20 @@
+// seal-rsu: the roadside-unit agent (see seal/agents/rsu_agent.hpp). Normally started by
+// seal-launch; run by hand on a roadside host with the run's resolved.yaml.
+#include "agent_main.hpp"
+#include "seal/agents/rsu_agent.hpp"
+
+int main(int argc, char** argv) {
+  return seal::tools::agent_main(
+      argc, argv, "seal-rsu",
+      "seal-rsu: publish the infrastructure camera frames, descriptors or visual tokens of a "
+      "scenario over DDS, one per planning tick, after the vehicle's start barrier.",
+      60.0, [](const seal::agents::ScenarioConfig& c, const seal::tools::AgentArgs& a) {
+        seal::agents::RsuOptions o;
+        o.run_dir = a.run_dir;
+        o.barrier_timeout_s = a.barrier_timeout_s;
+        o.peers = a.peers;
+        o.interfaces = a.interfaces;
+        seal::agents::WallClock clock;
+        return seal::agents::run_rsu(c, o, clock, seal::tools::g_stop);
+      });
+}
