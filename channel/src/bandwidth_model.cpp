@@ -69,15 +69,14 @@ BandwidthPrediction predict(const LinkProfile& profile, const StreamSpec& s) {
   // Datagrams of one sample.
   const std::uint64_t frag =
       s.fragment_bytes ? s.fragment_bytes
-                       : (s.max_message_bytes > kRtpsFragReserve + s.rtps_overhead_bytes
-                              ? s.max_message_bytes - kRtpsFragReserve
-                              : s.max_message_bytes / 2);
+                       : (s.max_message_bytes > 2 * kRtpsFragReserve ? s.max_message_bytes - kRtpsFragReserve
+                                                                     : s.max_message_bytes / 2);
   std::vector<std::uint64_t> dgrams;
-  if (s.sample_bytes + s.rtps_overhead_bytes <= s.max_message_bytes) {
-    dgrams.push_back(s.sample_bytes + s.rtps_overhead_bytes);
+  if (s.sample_bytes + s.rtps_data_overhead_bytes <= s.max_message_bytes) {
+    dgrams.push_back(s.sample_bytes + s.rtps_data_overhead_bytes);
   } else {
     for (std::uint64_t off = 0; off < s.sample_bytes; off += frag) {
-      dgrams.push_back(std::min<std::uint64_t>(frag, s.sample_bytes - off) + s.rtps_overhead_bytes);
+      dgrams.push_back(std::min<std::uint64_t>(frag, s.sample_bytes - off) + s.rtps_frag_overhead_bytes);
     }
   }
   p.datagrams_per_sample = static_cast<std::uint32_t>(dgrams.size());

@@ -121,7 +121,8 @@ std::string ChannelStats::to_json(int indent) const {
                           {"queue_delay_ms", hist_json(c.queue_delay)},
                           {"total_delay_ms", hist_json(c.total_delay)}});
   }
-  return nlohmann::json{{"links", links_json}}.dump(indent);
+  return nlohmann::json{{"links", links_json}, {"worker_lateness_ms", hist_json(worker_lateness)}}
+      .dump(indent);
 }
 
 }  // namespace seal::channel

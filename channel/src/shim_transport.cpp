@@ -18,6 +18,9 @@
 #include <mutex>
 #include <thread>
 
+#include <pthread.h>
+#include <sched.h>
+
 #include "seal/channel/link_model.hpp"
 #include "seal/channel/random.hpp"
 
@@ -115,6 +118,8 @@ class ShimState final : public ShimHandle {
     add(*egress_);
     for (const auto& r : routes_) add(*r);
     add(*ingress_);
+    std::lock_guard<std::mutex> lock(lateness_mutex_);
+    s.worker_lateness = lateness_;
     return s;
   }
   void set_distance_m(double d) override { distance_m_.store(d); }
@@ -143,15 +148,19 @@ class ShimState final : public ShimHandle {
   }
   LinkEntry& ingress() { return *ingress_; }
   LinkInputs inputs() const { return LinkInputs{distance_m_.load(), speed_mps_.load()}; }
-  void tap(Nanos t, std::uint32_t bytes) {
+  void tap(Nanos t, const octet* data, std::uint32_t bytes) {
     std::shared_ptr<DatagramTap> t_copy;
     {
       std::lock_guard<std::mutex> lock(tap_mutex_);
       t_copy = tap_;
     }
-    if (t_copy && *t_copy) (*t_copy)(t, bytes);
+    if (t_copy && *t_copy) (*t_copy)(t, data, bytes);
   }
   const ShimConfig& config() const { return config_; }
+  void note_lateness(Nanos ns) {
+    std::lock_guard<std::mutex> lock(lateness_mutex_);
+    lateness_.record(ns);
+  }
   std::atomic<std::uint64_t> pending_{0};
   std::atomic<int> transports_{0};
 
@@ -165,6 +174,8 @@ class ShimState final : public ShimHandle {
   std::atomic<double> speed_mps_{-1.0};
   std::mutex tap_mutex_;
   std::shared_ptr<DatagramTap> tap_;
+  mutable std::mutex lateness_mutex_;
+  Histogram lateness_;
 };
 
 // ---------------------------------------------------------------------------------------------
@@ -178,7 +189,19 @@ class Scheduler {
     std::function<void()> drop;  // account as dropped (shutdown / channel closed)
   };
 
-  explicit Scheduler(ShimState& state) : state_(state), thread_([this] { loop(); }) {}
+  // When the creating thread runs under a real-time policy (SCHED_FIFO / SCHED_RR), the worker
+  // gets one priority level more, so the threads it shares that policy with cannot delay
+  // scheduled deliveries; under SCHED_OTHER nothing changes.
+  explicit Scheduler(ShimState& state) : state_(state), thread_([this] { loop(); }) {
+    int policy = 0;
+    sched_param sp{};
+    if (pthread_getschedparam(pthread_self(), &policy, &sp) == 0 &&
+        (policy == SCHED_FIFO || policy == SCHED_RR) &&
+        sp.sched_priority < sched_get_priority_max(policy)) {
+      sp.sched_priority += 1;
+      pthread_setschedparam(thread_.native_handle(), policy, &sp);
+    }
+  }
   ~Scheduler() { stop(); }
 
   void post(Nanos due, Task task) {
@@ -236,10 +259,12 @@ class Scheduler {
         continue;
       }
       const Nanos due = tasks_.begin()->first.first;
-      if (steady_now() < due) {
+      const Nanos now = steady_now();
+      if (now < due) {
         cv_.wait_until(lock, to_time_point(due));
         continue;
       }
+      state_.note_lateness(now - due);
       Task task = std::move(tasks_.begin()->second);
       tasks_.erase(tasks_.begin());
       running_ingress_ = task.ingress;
@@ -408,7 +433,7 @@ class ShimTransport final : public rtps::ChainingTransport {
     for (std::uint32_t i = 0; i < v.count; ++i) {
       const Delivery& d = v.deliveries[i];
       if (d.at_ns <= now && !d.corrupt) {
-        state_->tap(now, size);
+        state_->tap(now, buf, size);
         next->OnDataReceived(buf, size, local, remote);
         std::lock_guard<std::mutex> lock(e.mutex);
         e.link.note_delivered(size, v.wire_bytes, steady_now() - now);
@@ -423,7 +448,7 @@ class ShimTransport final : public rtps::ChainingTransport {
       t.channel = local;
       t.run = [next, data, local, remote, &e, wire, now, st] {
         const Nanos t_rx = steady_now();
-        st->tap(t_rx, static_cast<std::uint32_t>(data->size()));
+        st->tap(t_rx, data->data(), static_cast<std::uint32_t>(data->size()));
         next->OnDataReceived(data->data(), static_cast<uint32_t>(data->size()), local, remote);
         std::lock_guard<std::mutex> lock(e.mutex);
         e.link.note_delivered(data->size(), wire, t_rx - now);

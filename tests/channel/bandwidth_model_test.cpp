@@ -28,18 +28,18 @@ TEST(BandwidthModel, SingleDatagramSample) {
   s.rate_hz = 100;
   const auto p = sc::predict(prof, s);
   EXPECT_EQ(p.datagrams_per_sample, 1u);
-  EXPECT_EQ(p.datagram_bytes_per_sample, 1068u);   // + 68 RTPS
-  EXPECT_EQ(p.wire_bytes_per_sample, 1096u);       // + 28 UDP/IPv4
-  EXPECT_DOUBLE_EQ(p.offered_wire_bps, 1096 * 8 * 100.0);
-  EXPECT_NEAR(p.utilisation, 876800 / 8e6, 1e-12);
+  EXPECT_EQ(p.datagram_bytes_per_sample, 1132u);   // + 132 RTPS (DATA)
+  EXPECT_EQ(p.wire_bytes_per_sample, 1160u);       // + 28 UDP/IPv4
+  EXPECT_DOUBLE_EQ(p.offered_wire_bps, 1160 * 8 * 100.0);
+  EXPECT_NEAR(p.utilisation, 928000 / 8e6, 1e-12);
   EXPECT_FALSE(p.saturated);
   EXPECT_NEAR(p.datagram_loss, 0.1, 1e-12);
   EXPECT_NEAR(p.sample_complete_probability, 0.9, 1e-12);
-  EXPECT_NEAR(p.wire_bps, 876800 * 0.9, 1e-6);
+  EXPECT_NEAR(p.wire_bps, 928000 * 0.9, 1e-6);
   EXPECT_NEAR(p.goodput_bps, 90 * 8000.0, 1e-6);
   ASSERT_TRUE(p.latency_known);
-  EXPECT_NEAR(p.latency_mean_ms, 1.096 + 10, 1e-9);  // serialisation + constant delay
-  EXPECT_NEAR(p.latency_p95_ms, 1.096 + 10, 1e-9);
+  EXPECT_NEAR(p.latency_mean_ms, 1.160 + 10, 1e-9);  // serialisation + constant delay
+  EXPECT_NEAR(p.latency_p95_ms, 1.160 + 10, 1e-9);
 }
 
 TEST(BandwidthModel, FragmentsUseFastDdsFragmentSize) {
@@ -47,10 +47,10 @@ TEST(BandwidthModel, FragmentsUseFastDdsFragmentSize) {
   s.sample_bytes = 200000;
   s.rate_hz = 1;
   const auto p = sc::predict(sc::LinkProfile{}, s);
-  // 65500 - 536 = 64964 B per fragment: 3 full + 5108.
+  // 65500 - 176 = 65324 B per fragment: 3 full + 4028, each + 144 RTPS.
   EXPECT_EQ(p.datagrams_per_sample, 4u);
-  EXPECT_EQ(p.datagram_bytes_per_sample, 200000u + 4 * 68);
-  EXPECT_EQ(p.wire_bytes_per_sample, 200000u + 4 * 68 + 4 * 28);
+  EXPECT_EQ(p.datagram_bytes_per_sample, 200000u + 4 * 144);
+  EXPECT_EQ(p.wire_bytes_per_sample, 200000u + 4 * 144 + 4 * 28);
   EXPECT_DOUBLE_EQ(p.sample_complete_probability, 1.0);
   EXPECT_DOUBLE_EQ(p.utilisation, 0.0);  // unlimited link
 }
@@ -87,7 +87,7 @@ TEST(BandwidthModel, MtuFramesPrrAndRetries) {
   prof.rate.mtu_bytes = 1000;
   prof.prr.points = {{0, 1.0}, {100, 0.8}};
   sc::StreamSpec s;
-  s.sample_bytes = 2432;  // + 68 = 2500 B: 3 frames
+  s.sample_bytes = 2368;  // + 132 = 2500 B: 3 frames
   s.rate_hz = 10;
   s.distance_m = 50;      // PRR 0.9
   auto p = sc::predict(prof, s);

@@ -30,17 +30,19 @@ struct StreamSpec {
   std::uint64_t sample_bytes = 0;         // [B] serialized sample (CDR) size, > 0
   double rate_hz = 0.0;                   // [1/s] samples offered per second, > 0
   std::uint32_t max_message_bytes = 65500;  // [B] transport datagram limit
-  // [B] payload per DATA_FRAG datagram; 0 = max_message_bytes - kRtpsFragReserve.
+  // [B] sample bytes per DATA_FRAG datagram; 0 = max_message_bytes - kRtpsFragReserve.
   std::uint32_t fragment_bytes = 0;
-  // [B] RTPS bytes per datagram besides the payload (header 20 + INFO_TS 12 + DATA(_FRAG) 36).
-  std::uint32_t rtps_overhead_bytes = 68;
+  // [B] RTPS bytes around the sample in an unfragmented DATA datagram (measured, Fast DDS 2.9).
+  std::uint32_t rtps_data_overhead_bytes = 132;
+  // [B] RTPS bytes around each fragment in a DATA_FRAG datagram (measured, Fast DDS 2.9).
+  std::uint32_t rtps_frag_overhead_bytes = 144;
   Reliability reliability = Reliability::kBestEffort;
   double distance_m = 0.0;                // [m] for the profile's PRR curve
 };
 
-// Fast DDS 2.9 leaves this much of max_message_bytes unused when it sizes fragments
-// (measured: see docs/notes/channel.md).
-inline constexpr std::uint32_t kRtpsFragReserve = 536;
+// Fast DDS 2.9 fragments carry max_message_bytes - 176 sample bytes in datagrams of
+// max_message_bytes - 32 (measured with seal-channel-bench: see docs/notes/channel.md).
+inline constexpr std::uint32_t kRtpsFragReserve = 176;
 
 struct BandwidthPrediction {
   std::uint32_t datagrams_per_sample = 0;

@@ -74,9 +74,12 @@ struct LinkStatsSnapshot {
 // All links of one shim (or several shims merged).
 struct ChannelStats {
   std::vector<LinkStatsSnapshot> links;
+  // How late the shim's worker handed scheduled datagrams on (now - due time); large values
+  // mean the host did not schedule the worker in time (a loaded CPU), not a model effect.
+  Histogram worker_lateness;
   // JSON object {"links": [{"link", "profile", "offered": {...}, "delivered": {...},
   // "dropped": {"queue_full": {"datagrams", "bytes"}, ...}, "queue_delay_ms": {"p50", "p95",
-  // "p99", "mean", "max"}, "total_delay_ms": {...}}, ...]}.
+  // "p99", "mean", "max"}, "total_delay_ms": {...}}, ...], "worker_lateness_ms": {...}}.
   [[nodiscard]] std::string to_json(int indent = 2) const;
 };
 

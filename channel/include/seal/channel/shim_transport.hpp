@@ -77,8 +77,10 @@ struct Position2d {
 // Shared by the descriptor and every transport created from it. Thread-safe.
 class ShimHandle {
  public:
-  // Called for each datagram handed to DDS on the ingress side: (steady-clock ns, bytes).
-  using DatagramTap = std::function<void(std::int64_t steady_ns, std::uint32_t bytes)>;
+  // Called for each datagram handed to DDS on the ingress side, with the steady-clock time
+  // [ns] and the datagram (the RTPS message; bytes 8..19 are the sender's GUID prefix).
+  using DatagramTap =
+      std::function<void(std::int64_t steady_ns, const std::uint8_t* data, std::uint32_t bytes)>;
 
   virtual ~ShimHandle() = default;
   // Snapshot of every link's counters ("<name> egress default", "<name> egress <addr>:<port>",
