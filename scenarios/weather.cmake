@@ -10,7 +10,10 @@ target_sources(seal_scenarios PRIVATE
   ${CMAKE_CURRENT_SOURCE_DIR}/src/weather/snow.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/src/weather/fade.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/src/weather/brisque.cpp
-  ${CMAKE_CURRENT_SOURCE_DIR}/src/weather/composite.cpp)
+  ${CMAKE_CURRENT_SOURCE_DIR}/src/weather/composite.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/src/weather/quality.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/src/weather/weather_report.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/src/weather/weather_run.cpp)
 target_link_libraries(seal_scenarios PUBLIC opencv_core opencv_imgproc opencv_imgcodecs
   PRIVATE opencv_quality opencv_ml)
 # Data shipped with the source tree: presets and metric model files.

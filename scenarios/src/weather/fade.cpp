@@ -27,7 +27,9 @@ constexpr double kCeThresholdGray = 9.225496406318721e-004 * 255;
 constexpr double kCeThresholdBy = 8.969246659629488e-004 * 255;
 constexpr double kCeThresholdRg = 2.069284034165411e-004 * 255;
 constexpr int kCeBorder = 20;
-constexpr int kCeTaps = 20;  // x = -3 sigma : 1 : 3 sigma (20 samples, -9.75 .. 9.25)
+constexpr int kCeTaps = 20;
+// |MSCN pair product| below which it is rounding noise of a flat region.
+constexpr double kFlatResidue = 1e-9;  // x = -3 sigma : 1 : 3 sigma (20 samples, -9.75 .. 9.25)
 
 // 7x7 Gaussian, sigma 7/6, normalised (fspecial('gaussian', 7, 7/6)), as a separable 1-D kernel.
 cv::Mat mscn_kernel() {
@@ -301,7 +303,10 @@ FadeFeatures fade_features(const cv::Mat& bgr_in) {
           const int x = px * kFadePatch + xx;
           const double m = mscn.at<double>(y, x);
           vals[static_cast<std::size_t>(n)] = m;
-          const double pair = m * mscn.at<double>(yu, x);
+          double pair = m * mscn.at<double>(yu, x);
+          // Floating-point residue of exactly flat regions (exact arithmetic gives 0 there): count
+          // it as 0 so that it lands in both the positive and the negative set.
+          if (std::abs(pair) < kFlatResidue) pair = 0.0;
           if (pair >= 0.0) pos[static_cast<std::size_t>(np++)] = pair;
           if (pair <= 0.0) neg[static_cast<std::size_t>(nn++)] = pair;
           ++hist[ig8.at<std::uint8_t>(y, x)];

@@ -3,7 +3,8 @@
 //   key objects: t = max(t, structure_min_transmission)
 //   I = J t + A (1 - t) + halo + volumetric glow   (glow = blurred light sources * (1 - t_src))
 //   I = I + brightening (1 - I);  chroma *= saturation_scale;  contrast about the mean luminance
-//   *= contrast_scale;  I *= tint_rgb;  sRGB encode.
+//   (of the scattered image, estimated at 1/4 resolution) *= contrast_scale;  I *= tint_rgb;
+//   sRGB encode.
 #include "seal/scenarios/fog.hpp"
 
 #include <algorithm>
@@ -92,9 +93,36 @@ cv::Mat apply_fog(const WeatherView& view, const FogParams& params, std::mt19937
   const float sat = static_cast<float>(params.saturation_scale);
   const float con = static_cast<float>(params.contrast_scale);
 
-  // Pass 1: scattering + brightening + saturation into a float image; row sums of luminance.
-  cv::Mat lin(full, CV_32FC3);
-  std::vector<double> row_luma(static_cast<std::size_t>(full.height), 0.0);
+  // Contrast pivot: mean luminance of the scattered image (without glow), estimated at low
+  // resolution so that the full-resolution work is one pass.
+  float mean = 0.0f;
+  {
+    const cv::Size low((full.width + wd::kLowResFactor - 1) / wd::kLowResFactor,
+                       (full.height + wd::kLowResFactor - 1) / wd::kLowResFactor);
+    cv::Mat small8;
+    cv::resize(view.bgr, small8, low, 0, 0, cv::INTER_AREA);
+    const cv::Mat lin_low = wd::decode_linear(small8);
+    const cv::Mat depth_low = wd::depth_lowres(view.depth_m);
+    double sum = 0.0;
+    for (int y = 0; y < low.height; ++y) {
+      const auto* q = lin_low.ptr<float>(y);
+      const auto* d = depth_low.ptr<float>(y);
+      for (int x = 0; x < low.width; ++x) {
+        const float t = std::isfinite(d[x]) ? std::exp(-beta * std::max(d[x], 0.0f)) : 0.0f;
+        float px[3];
+        for (int c = 0; c < 3; ++c) {
+          const float v = q[3 * x + c] * t + a[c] * (1.0f - t);
+          px[c] = v + bright * (1.0f - std::min(v, 1.0f));
+        }
+        sum += wd::luminance_bgr(px);
+      }
+    }
+    mean = static_cast<float>(sum / low.area());
+  }
+
+  // One pass: scattering, glow, brightening, saturation, contrast, tint, encode.
+  cv::Mat out(full, CV_8UC3);
+  const auto& enc = wd::encode_lut();
   cv::parallel_for_(cv::Range(0, full.height), [&](const cv::Range& r) {
     for (int y = r.start; y < r.end; ++y) {
       const auto* in = view.bgr.ptr<std::uint8_t>(y);
@@ -102,8 +130,7 @@ cv::Mat apply_fog(const WeatherView& view, const FogParams& params, std::mt19937
       const float* bs = beta_scale.empty() ? nullptr : beta_scale.ptr<float>(y);
       const float* gl = glow.empty() ? nullptr : glow.ptr<float>(y);
       const auto* role = roles.ptr<std::uint8_t>(y);
-      auto* o = lin.ptr<float>(y);
-      double sum = 0.0;
+      auto* o = out.ptr<std::uint8_t>(y);
       for (int x = 0; x < full.width; ++x) {
         float t = 0.0f;
         if (std::isfinite(d[x])) {
@@ -115,29 +142,13 @@ cv::Mat apply_fog(const WeatherView& view, const FogParams& params, std::mt19937
         for (int c = 0; c < 3; ++c) {
           float v = lut[in[3 * x + c]] * t + a[c] * (1.0f - t);
           if (gl != nullptr) v += gl[3 * x + c];
-          v += bright * (1.0f - std::min(v, 1.0f));
-          px[c] = v;
+          px[c] = v + bright * (1.0f - std::min(v, 1.0f));
         }
         const float luma = wd::luminance_bgr(px);
-        for (int c = 0; c < 3; ++c) o[3 * x + c] = luma + sat * (px[c] - luma);
-        sum += luma;
-      }
-      row_luma[static_cast<std::size_t>(y)] = sum;
-    }
-  });
-  double total = 0.0;
-  for (double s : row_luma) total += s;  // fixed order: deterministic
-  const float mean = static_cast<float>(total / (static_cast<double>(full.area())));
-
-  // Pass 2: contrast about the mean luminance, tint, encode.
-  cv::Mat out(full, CV_8UC3);
-  cv::parallel_for_(cv::Range(0, full.height), [&](const cv::Range& r) {
-    for (int y = r.start; y < r.end; ++y) {
-      const auto* p = lin.ptr<float>(y);
-      auto* o = out.ptr<std::uint8_t>(y);
-      for (int i = 0; i < full.width * 3; ++i) {
-        const float v = (mean + con * (p[i] - mean)) * tint[i % 3];
-        o[i] = wd::encode_srgb(v);
+        for (int c = 0; c < 3; ++c) {
+          const float v = luma + sat * (px[c] - luma);
+          o[3 * x + c] = wd::encode_srgb((mean + con * (v - mean)) * tint[c], enc);
+        }
       }
     }
   });

@@ -251,28 +251,63 @@ cv::Mat apply_snow(const WeatherView& view, const SnowParams& p, std::mt19937_64
     for (int x = 0; x < low.width; ++x) sh[x] = ramp(thr - d[x] / std::max(s[x], 1e-3f), 0.0f, 0.5f * thr);
   }
 
-  // Snow cover at full resolution: orientation, roles, ground position (tracks, patches).
+  // Snow cover at full resolution: orientation, roles, ground position (tracks), and a patch
+  // noise field computed at low resolution (in metres on the ground plane, so patches shrink
+  // with distance; in image cells elsewhere) and upsampled.
   const bool has_semantic = !view.semantic.empty();
   const double road_half = 0.5 * p.tyre_track_lanes * p.tyre_track_lane_width_m;
   const float hc = static_cast<float>(p.horizontal_cos);
   const float patch = static_cast<float>(p.coverage_patchiness);
   const auto& kin = view.intrinsics;
   const double image_cell = p.coverage_noise_cells / full.width;
+  auto ground_point = [&](float z, double u, double v) {
+    return cv::Vec3d(z * (u - kin.cx) / kin.fx, z * (v - kin.cy) / kin.fy, z);
+  };
+  auto on_ground = [&](const cv::Vec3d& pt) {
+    return gf.valid && std::abs(pt.dot(gf.up) + gf.height) < kGroundTolerance;
+  };
+  cv::Mat noise_low(low, CV_32FC1);
+  {
+    const cv::Mat depth_low = wd::depth_lowres(view.depth_m);
+    for (int y = 0; y < low.height; ++y) {
+      const auto* z = depth_low.ptr<float>(y);
+      auto* n = noise_low.ptr<float>(y);
+      const double v = y * wd::kLowResFactor + wd::kLowResFactor / 2;
+      for (int x = 0; x < low.width; ++x) {
+        const double u = x * wd::kLowResFactor + wd::kLowResFactor / 2;
+        const cv::Vec3d pt = ground_point(std::isfinite(z[x]) ? z[x] : 0.0f, u, v);
+        n[x] = std::isfinite(z[x]) && on_ground(pt)
+                   ? wd::hash_noise(pt.dot(gf.lateral) / p.coverage_patch_m,
+                                    pt.dot(gf.forward) / p.coverage_patch_m, cover_seed)
+                   : wd::hash_noise(u * image_cell, v * image_cell, ~cover_seed);
+      }
+    }
+  }
+  const cv::Mat noise = wd::upsample(noise_low, full);
+  const cv::Vec3f up_f(gf.up);
+  const cv::Vec3f lat_f(gf.lateral);
+  const float height_f = static_cast<float>(gf.height);
+  const float fx_inv = static_cast<float>(1.0 / kin.fx);
+  const float fy_inv = static_cast<float>(1.0 / kin.fy);
+  const float cx_f = static_cast<float>(kin.cx);
+  const float cy_f = static_cast<float>(kin.cy);
   cv::Mat cover(full, CV_32FC1);
   cv::parallel_for_(cv::Range(0, full.height), [&](const cv::Range& r) {
     for (int y = r.start; y < r.end; ++y) {
       const auto* z = view.depth_m.ptr<float>(y);
       const auto* u = up_full.ptr<float>(y);
       const auto* role = roles.ptr<std::uint8_t>(y);
+      const auto* nz = noise.ptr<float>(y);
       auto* c = cover.ptr<float>(y);
       for (int x = 0; x < full.width; ++x) {
         if (!std::isfinite(z[x]) || (role[x] & kRoleSky) != 0) {
           c[x] = 0.0f;
           continue;
         }
-        const cv::Vec3d pt(z[x] * (x - kin.cx) / kin.fx, z[x] * (y - kin.cy) / kin.fy, z[x]);
-        const bool ground = gf.valid && std::abs(pt.dot(gf.up) + gf.height) < kGroundTolerance;
-        const double lat = ground ? pt.dot(gf.lateral) : 0.0;
+        const cv::Vec3f pt(z[x] * (static_cast<float>(x) - cx_f) * fx_inv,
+                           z[x] * (static_cast<float>(y) - cy_f) * fy_inv, z[x]);
+        const bool ground = gf.valid && std::abs(pt.dot(up_f) + height_f) < kGroundTolerance;
+        const float lat = ground ? pt.dot(lat_f) : 0.0f;
         const float horiz = ramp(u[x], hc - kHorizontalRamp, hc);
         const bool road = has_semantic ? (role[x] & kRoleRoad) != 0
                                        : (ground && std::abs(lat) <= road_half);
@@ -284,15 +319,10 @@ cv::Mat apply_snow(const WeatherView& view, const SnowParams& p, std::mt19937_64
         }
         float mean_cover = static_cast<float>(flat * horiz + p.vertical_coverage * (1.0f - horiz));
         if (ground && (road || !has_semantic)) {
-          mean_cover *= 1.0f - static_cast<float>(p.tyre_track_clearing) *
-                                   track_mask(static_cast<float>(lat), p);
+          mean_cover *= 1.0f - static_cast<float>(p.tyre_track_clearing) * track_mask(lat, p);
         }
-        // Patches: covered where the noise (mapped to [0, 1]) is below the mean cover; on the
-        // ground the noise lives in metres, so patches shrink with distance.
-        const float n = ground ? wd::hash_noise(lat / p.coverage_patch_m,
-                                                pt.dot(gf.forward) / p.coverage_patch_m, cover_seed)
-                               : wd::hash_noise(x * image_cell, y * image_cell, ~cover_seed);
-        const float n01 = 0.5f * n + 0.5f;
+        // Patches: covered where the noise (mapped to [0, 1]) is below the mean cover.
+        const float n01 = 0.5f * nz[x] + 0.5f;
         const float hard = std::clamp((mean_cover - n01) / kPatchEdge + 0.5f, 0.0f, 1.0f);
         c[x] = patch * hard + (1.0f - patch) * mean_cover;
       }
@@ -351,6 +381,7 @@ cv::Mat apply_snow(const WeatherView& view, const SnowParams& p, std::mt19937_64
   for (int k = 0; k < kFlakeLayers; ++k) layer_t[k] = std::exp(-beta_s * layers[static_cast<std::size_t>(k)].depth);
 
   cv::Mat out(full, CV_8UC3);
+  const auto& enc = wd::encode_lut();
   cv::parallel_for_(cv::Range(0, full.height), [&](const cv::Range& r) {
     for (int y = r.start; y < r.end; ++y) {
       const auto* in = view.bgr.ptr<std::uint8_t>(y);
@@ -390,7 +421,7 @@ cv::Mat apply_snow(const WeatherView& view, const SnowParams& p, std::mt19937_64
           v += a * (col - v);
         }
         v += lens_op * lm[x] * (lens_col - v);
-        for (int c = 0; c < 3; ++c) o[3 * x + c] = wd::encode_srgb(v[c]);
+        for (int c = 0; c < 3; ++c) o[3 * x + c] = wd::encode_srgb(v[c], enc);
       }
     }
   });

@@ -20,7 +20,6 @@ constexpr double kSurroundFrac = 0.02;
 constexpr float kDepthEdgeRatio = 0.3f;
 // n . up above which a pixel counts as ground for the camera height estimate.
 constexpr float kGroundUpDot = 0.95f;
-constexpr int kEncodeLutSize = 16384;
 
 cv::Mat lattice(int gx, int gy, std::mt19937_64& rng) {
   cv::Mat grid(gy, gx, CV_32FC1);
@@ -42,6 +41,8 @@ float srgb_encode_exact(float v) {
   return v <= 0.0031308f ? 12.92f * v : 1.055f * std::pow(v, 1.0f / 2.4f) - 0.055f;
 }
 
+}  // namespace
+
 const std::array<std::uint8_t, kEncodeLutSize>& encode_lut() {
   static const auto lut = [] {
     std::array<std::uint8_t, kEncodeLutSize> t{};
@@ -54,8 +55,6 @@ const std::array<std::uint8_t, kEncodeLutSize>& encode_lut() {
   }();
   return lut;
 }
-
-}  // namespace
 
 cv::Mat value_noise(cv::Size size, double cells_x, std::mt19937_64& rng) {
   const double cells = std::max(1.0, cells_x);
@@ -139,11 +138,6 @@ cv::Mat decode_linear(const cv::Mat& bgr8) {
     }
   });
   return out;
-}
-
-std::uint8_t encode_srgb(float linear) {
-  const float c = std::clamp(linear, 0.0f, 1.0f);
-  return encode_lut()[static_cast<std::size_t>(c * (kEncodeLutSize - 1) + 0.5f)];
 }
 
 cv::Mat blur(const cv::Mat& src, double sigma) {

@@ -40,8 +40,14 @@ inline constexpr int kLowResFactor = 4;
 [[nodiscard]] const std::array<float, 256>& srgb_to_linear_lut();
 // BGR8 -> linear BGR float (CV_32FC3).
 [[nodiscard]] cv::Mat decode_linear(const cv::Mat& bgr8);
-// Linear value -> sRGB 8-bit (clamped), through a 16384-entry table.
-[[nodiscard]] std::uint8_t encode_srgb(float linear);
+inline constexpr int kEncodeLutSize = 16384;
+// Linear value -> sRGB 8-bit table (kEncodeLutSize entries over [0, 1]).
+[[nodiscard]] const std::array<std::uint8_t, kEncodeLutSize>& encode_lut();
+// Linear value -> sRGB 8-bit (clamped), through the table.
+[[nodiscard]] inline std::uint8_t encode_srgb(float linear, const std::array<std::uint8_t, kEncodeLutSize>& lut) {
+  const float c = linear < 0.0f ? 0.0f : (linear > 1.0f ? 1.0f : linear);
+  return lut[static_cast<std::size_t>(c * (kEncodeLutSize - 1) + 0.5f)];
+}
 
 // Linear-light luminance of a BGR pixel (Rec. 709 weights).
 [[nodiscard]] inline float luminance_bgr(const float* p) {

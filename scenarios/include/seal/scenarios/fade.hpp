@@ -3,7 +3,8 @@
 //   - the image is cropped to whole 8x8 patches;
 //   - 12 fog-aware features per patch (feature order of fade_reference_models.yaml):
 //       f1 variance of MSCN coefficients (7x7 Gaussian window, sigma 7/6, C = 1),
-//       f2 / f3 variance of the positive / negative vertical MSCN pair products,
+//       f2 / f3 variance of the positive / negative vertical MSCN pair products (zeros in both;
+//       |product| < 1e-9, the rounding residue of flat regions, counts as zero),
 //       f4 mean local standard deviation ("sharpness"), f5 mean coefficient of variation
 //       sigma / mu, f6-f8 mean contrast energy of gray, blue-yellow and red-green (Groen et al.:
 //       Gaussian second-derivative filters, sigma 3.25, semisaturation 0.1, noise thresholds),

@@ -1,0 +1,462 @@
+// seal-weather's engine (see weather_run.hpp).
+#include "seal/scenarios/weather_run.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <mutex>
+#include <optional>
+#include <set>
+#include <sstream>
+#include <thread>
+#include <time.h>
+
+#include <opencv2/imgcodecs.hpp>
+
+#include "seal/scenarios/spd.hpp"
+#include "seal/scenarios/weather.hpp"
+#include "seal/scenarios/weather_depth.hpp"
+
+namespace seal::scenarios {
+namespace {
+
+namespace fs = std::filesystem;
+using Clock = std::chrono::steady_clock;
+
+// Depth beyond which the ground-plane estimate counts as sky / far background [m].
+constexpr double kMaxEstimatedDepth = 1000.0;
+
+std::vector<std::string> split(const std::string& s, char sep) {
+  std::vector<std::string> out;
+  std::stringstream in(s);
+  std::string item;
+  while (std::getline(in, item, sep)) {
+    if (!item.empty()) out.push_back(item);
+  }
+  return out;
+}
+
+double seconds(Clock::time_point a, Clock::time_point b) {
+  return std::chrono::duration<double>(b - a).count();
+}
+
+// CPU time of the calling thread [s] (load-independent cost measurement).
+double thread_cpu_seconds() {
+  timespec t{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
+}
+
+// Hard link, else copy (different file system, no permission).
+void link_or_copy(const fs::path& from, const fs::path& to) {
+  std::error_code ec;
+  fs::create_hard_link(from, to, ec);
+  if (ec) fs::copy_file(from, to, fs::copy_options::overwrite_existing);
+}
+
+void replicate(const fs::path& in, const fs::path& out) {
+  fs::create_directories(out);
+  for (const auto& e : fs::recursive_directory_iterator(in)) {
+    const fs::path rel = fs::relative(e.path(), in);
+    if (e.is_directory()) {
+      fs::create_directories(out / rel);
+    } else if (e.is_regular_file()) {
+      link_or_copy(e.path(), out / rel);
+    }
+  }
+}
+
+struct Item {
+  std::size_t index = 0;
+  WeatherKind weather = WeatherKind::kFog;
+  const WeatherPreset* preset = nullptr;
+  std::string src_seq;
+  std::string new_seq;
+  std::string v_id;
+  std::string i_id;  // empty: vehicle frame without an infrastructure partner
+  std::string new_v;
+  std::string new_i;
+  double delta_x = 0.0;
+  double delta_y = 0.0;
+  bool contact = false;
+};
+
+struct ItemResult {
+  std::vector<QualityRecord> records;
+  bool written = false;
+  bool dropped = false;
+  std::string error;
+  std::optional<ContactSample> contact;
+};
+
+cv::Vec3d rotate_up(const RigidTransform& t) {
+  const auto& r = t.rotation;
+  cv::Vec3d up(r[2], r[5], r[8]);  // R * (0, 0, 1)
+  const double n = cv::norm(up);
+  return n > 0.0 ? up * (1.0 / n) : cv::Vec3d(0.0, -1.0, 0.0);
+}
+
+WeatherView make_view(const fs::path& root, const SpdFrame& frame, std::optional<double>& ground_z) {
+  WeatherView v;
+  v.bgr = cv::imdecode(frame.image_bytes, cv::IMREAD_COLOR);
+  if (v.bgr.empty()) {
+    throw SpdError(root / side_folder(frame.side) / frame.image_path, "image", "cannot decode");
+  }
+  const auto& k = frame.intrinsic.cam_K;
+  if (!(k[0] > 0.0) || !(k[4] > 0.0)) {
+    throw SpdError(root / side_folder(frame.side), "cam_K", "frame " + frame.frame_id + " has no focal length");
+  }
+  v.intrinsics = {k[0], k[4], k[2], k[5]};
+  if (const auto gz = ground_z_from_labels(frame)) ground_z = gz;
+  const std::optional<GroundCamera> gc = ground_camera_from_spd(frame, ground_z);
+  v.up_cam = gc ? gc->up_cam : rotate_up(frame.sensor_to_camera);
+  v.camera_height_m = gc ? gc->height_m : 0.0;
+  if (const auto depth = read_depth(root, frame.side, frame.frame_id)) {
+    v.depth_m = depth_from_map(*depth);
+  } else {
+    if (!gc) {
+      throw SpdError(root / side_folder(frame.side), "depth",
+                     "frame " + frame.frame_id + " has no depth map and no ground-plane geometry (no 3-D labels)");
+    }
+    v.depth_m = estimate_depth(*gc, v.bgr.size(), depth_boxes_from_spd(frame), kMaxEstimatedDepth);
+  }
+  if (v.depth_m.size() != v.bgr.size()) {
+    throw SpdError(root / "seal" / "depth", "size", "frame " + frame.frame_id + " depth size differs from the image");
+  }
+  if (const auto sem = read_semantic(root, frame.side, frame.frame_id)) {
+    if (sem->width == v.bgr.cols && sem->height == v.bgr.rows) {
+      v.semantic = cv::Mat(sem->height, sem->width, CV_8UC1, const_cast<std::uint8_t*>(sem->ids.data())).clone();
+    }
+  }
+  return v;
+}
+
+std::vector<std::uint8_t> encode_like(const cv::Mat& bgr, const std::string& image_path, int quality) {
+  std::vector<std::uint8_t> bytes;
+  const bool png = fs::path(image_path).extension() == ".png";
+  const bool ok = png ? cv::imencode(".png", bgr, bytes, {cv::IMWRITE_PNG_COMPRESSION, 1})
+                      : cv::imencode(".jpg", bgr, bytes, {cv::IMWRITE_JPEG_QUALITY, quality});
+  if (!ok) throw std::runtime_error("image encoding failed");
+  return bytes;
+}
+
+std::string weather_sentence(const FrameWeatherParams& p) {
+  std::ostringstream s;
+  if (p.kind == WeatherKind::kFog) {
+    s << "Weather: fog, visibility about " << std::lround(p.fog.visibility_m) << " m. ";
+  } else {
+    s << "Weather: snow, visibility about " << std::lround(p.snow.snowfall_visibility_m) << " m. ";
+  }
+  return s.str();
+}
+
+void copy_map(const fs::path& root, const char* kind, Side side, const std::string& from,
+              const std::string& to) {
+  const fs::path src = root / "seal" / kind / side_short(side) / (from + ".png");
+  if (!fs::exists(src)) return;
+  link_or_copy(src, root / "seal" / kind / side_short(side) / (to + ".png"));
+}
+
+}  // namespace
+
+std::vector<WeatherPreset> resolve_weather_presets(const std::string& weathers, const std::string& presets) {
+  std::vector<WeatherKind> kinds;
+  for (const std::string& w : split(weathers, ',')) {
+    const WeatherKind k = parse_weather_kind(w);
+    if (std::find(kinds.begin(), kinds.end(), k) != kinds.end()) {
+      throw std::invalid_argument("weather '" + w + "' given twice");
+    }
+    kinds.push_back(k);
+  }
+  if (kinds.empty()) throw std::invalid_argument("no weather given (expected snow, fog or snow,fog)");
+  std::map<WeatherKind, WeatherPreset> chosen;
+  for (const std::string& p : split(presets, ',')) {
+    WeatherPreset preset = find_weather_preset(p);
+    if (std::find(kinds.begin(), kinds.end(), preset.kind) == kinds.end()) {
+      throw std::invalid_argument("preset '" + p + "' is a " + weather_kind_name(preset.kind) +
+                                  " preset but that weather is not requested");
+    }
+    if (chosen.count(preset.kind) != 0) {
+      throw std::invalid_argument(std::string("two presets for ") + weather_kind_name(preset.kind));
+    }
+    chosen.emplace(preset.kind, std::move(preset));
+  }
+  std::vector<WeatherPreset> out;
+  for (WeatherKind k : kinds) {
+    auto it = chosen.find(k);
+    out.push_back(it != chosen.end() ? it->second
+                                     : find_weather_preset(k == WeatherKind::kSnow ? "snow-heavy" : "fog-dense"));
+  }
+  return out;
+}
+
+WeatherRunResult run_weather_generation(const WeatherRunOptions& o) {
+  const Clock::time_point t_start = Clock::now();
+  if (o.presets.empty()) throw std::invalid_argument("no weather preset");
+  if (o.max_attempts < 1) throw std::invalid_argument("max_attempts must be >= 1");
+  if (o.jobs < 1) throw std::invalid_argument("jobs must be >= 1");
+  if (!(o.threshold >= 0.0 && o.threshold <= 1.0)) throw std::invalid_argument("threshold must be in [0, 1]");
+  if (o.jpeg_quality < 1 || o.jpeg_quality > 100) throw std::invalid_argument("jpeg_quality must be in [1, 100]");
+  if (!fs::is_directory(o.in)) throw SpdError(o.in, "", "input SPD folder does not exist");
+  const bool in_place = fs::exists(o.out) && fs::equivalent(o.in, o.out);
+  if (!in_place) {
+    if (fs::exists(o.out) && !fs::is_empty(o.out)) {
+      throw SpdError(o.out, "", "output folder exists and is not empty (use --out equal to --in to append in place)");
+    }
+    replicate(o.in, o.out);
+  }
+  const fs::path root = o.out;
+  // Quality models load first so that a missing model file fails before any output is written.
+  const QualityOptions qopt{o.score_width};
+  (void)QualityScorer(qopt);
+
+  std::vector<Item> items;
+  std::map<std::string, SidecarSequence> new_seqs;
+  SpdWriter writer(root, SpdWriter::Mode::kAppend);
+  {
+    const SpdReader reader(root);
+    std::map<std::string, const SpdCoopInfo*> coop_by_vehicle;
+    for (const SpdCoopInfo& c : reader.cooperative()) coop_by_vehicle[c.vehicle_frame] = &c;
+    std::set<std::string> infra_ids;
+    for (const SpdFrame& f : reader.index(Side::kInfrastructure)) infra_ids.insert(f.frame_id);
+    std::map<std::string, std::vector<const SpdFrame*>> by_seq;
+    for (const SpdFrame& f : reader.index(Side::kVehicle)) by_seq[f.sequence_id].push_back(&f);
+    const auto& sidecar = reader.sidecar_sequences();
+    for (const std::string& s : o.sequences) {
+      if (by_seq.count(s) == 0) throw SpdError(root, "sequences", "no vehicle sequence '" + s + "'");
+    }
+    for (const auto& [seq, frames] : by_seq) {
+      const auto sc = sidecar.find(seq);
+      if (sc != sidecar.end() && sc->second.scenario_label != 0) continue;  // already long-tail
+      if (!o.sequences.empty() && std::find(o.sequences.begin(), o.sequences.end(), seq) == o.sequences.end()) {
+        continue;
+      }
+      for (const WeatherPreset& preset : o.presets) {
+        SidecarSequence ns;
+        ns.sequence_id = writer.next_sequence_id();
+        ns.scenario_label = static_cast<int>(preset.kind);
+        ns.source_sequence = seq;
+        ns.weather_preset = preset.name;
+        if (sc != sidecar.end()) {
+          ns.layout = sc->second.layout;
+          ns.intention = sc->second.intention;
+        }
+        new_seqs[ns.sequence_id] = ns;
+        long n = 0;
+        for (const SpdFrame* f : frames) {
+          if (o.max_frames > 0 && n++ >= o.max_frames) break;
+          Item it;
+          it.index = items.size();
+          it.weather = preset.kind;
+          it.preset = &preset;
+          it.src_seq = seq;
+          it.new_seq = ns.sequence_id;
+          it.v_id = f->frame_id;
+          it.new_v = writer.next_frame_id(Side::kVehicle);
+          if (auto c = coop_by_vehicle.find(f->frame_id);
+              c != coop_by_vehicle.end() && infra_ids.count(c->second->infrastructure_frame) != 0) {
+            it.i_id = c->second->infrastructure_frame;
+            it.new_i = writer.next_frame_id(Side::kInfrastructure);
+            it.delta_x = c->second->delta_x;
+            it.delta_y = c->second->delta_y;
+          }
+          items.push_back(std::move(it));
+        }
+      }
+    }
+  }
+  // Contact-sheet rows: evenly spaced items of each weather.
+  for (const WeatherPreset& p : o.presets) {
+    std::vector<std::size_t> idx;
+    for (const Item& it : items) {
+      if (it.weather == p.kind) idx.push_back(it.index);
+    }
+    const int rows = std::min<int>(o.contact_rows, static_cast<int>(idx.size()));
+    for (int r = 0; r < rows; ++r) {
+      items[idx[static_cast<std::size_t>(r) * idx.size() / static_cast<std::size_t>(rows)]].contact = true;
+    }
+  }
+
+  WeatherRunResult res;
+  res.frames_total = static_cast<long>(items.size());
+  std::vector<ItemResult> results(items.size());
+  std::map<WeatherKind, WeatherSetStats> sets;
+  std::map<std::string, long> seq_frames;
+  std::mutex mu;
+  std::atomic<std::size_t> next{0};
+  long done = 0;
+
+  auto worker = [&]() {
+    const SpdReader reader(root);
+    QualityScorer scorer(qopt);
+    std::map<std::string, std::optional<double>> ground_z;  // per source sequence and side
+    for (;;) {
+      if (o.stop != nullptr && o.stop->load()) return;
+      const std::size_t i = next.fetch_add(1);
+      if (i >= items.size()) return;
+      const Item& it = items[i];
+      ItemResult& out = results[i];
+      double work = 0.0;
+      double io = 0.0;
+      double work_cpu = 0.0;
+      double io_cpu = 0.0;
+      try {
+        const Clock::time_point t0 = Clock::now();
+        const double c0 = thread_cpu_seconds();
+        SpdFrame vf = reader.read_frame(Side::kVehicle, it.v_id, true);
+        std::optional<SpdFrame> inf;
+        if (!it.i_id.empty()) inf = reader.read_frame(Side::kInfrastructure, it.i_id, true);
+        std::vector<WeatherView> views;
+        views.push_back(make_view(root, vf, ground_z[it.src_seq + "/v"]));
+        if (inf) views.push_back(make_view(root, *inf, ground_z[it.src_seq + "/i"]));
+        std::vector<cv::Mat> originals;
+        for (const WeatherView& v : views) originals.push_back(v.bgr);
+        const Clock::time_point t1 = Clock::now();
+        const double c1 = thread_cpu_seconds();
+        io += seconds(t0, t1);
+        io_cpu += c1 - c0;
+
+        std::vector<cv::Mat> best;
+        FrameWeatherParams best_params;
+        cv::Mat fa;
+        cv::Mat fb;
+        for (int attempt = 0; attempt < o.max_attempts; ++attempt) {
+          const std::uint64_t seed = derive_seed(
+              o.seed, std::string(weather_kind_name(it.weather)) + "/" + it.v_id + "/" + std::to_string(attempt));
+          std::vector<cv::Mat> outs = apply_weather_to_frame(*it.preset, views, seed);
+          QualityRecord rec;
+          rec.weather = it.weather;
+          rec.preset = it.preset->name;
+          rec.source_sequence = it.src_seq;
+          rec.source_frame = it.v_id;
+          rec.seed = seed;
+          rec.attempt = attempt;
+          rec.quality = scorer.score(it.weather, originals, outs, &fa, &fb);
+          rec.selected = rec.quality.composite >= o.threshold;
+          const bool last = attempt + 1 == o.max_attempts;
+          if (rec.selected || last) {
+            best = std::move(outs);
+            best_params = sample_frame_params(*it.preset, seed);
+          }
+          out.records.push_back(rec);
+          if (rec.selected) break;
+        }
+        QualityRecord& final_rec = out.records.back();
+        const Clock::time_point t2 = Clock::now();
+        const double c2 = thread_cpu_seconds();
+        work += seconds(t1, t2);
+        work_cpu += c2 - c1;
+        if (it.contact) {
+          out.contact = ContactSample{scorer.dual_view(originals), scorer.dual_view(best), final_rec};
+        }
+        if (final_rec.selected) {
+          final_rec.sequence = it.new_seq;
+          final_rec.vehicle_frame = it.new_v;
+          final_rec.infra_frame = it.new_i;
+          if (out.contact) out.contact->record = final_rec;
+          const std::string sentence = o.describe_weather ? weather_sentence(best_params) : "";
+          SpdFrame nv = vf;
+          nv.frame_id = it.new_v;
+          nv.sequence_id = it.new_seq;
+          nv.image_path = fs::path(vf.image_path).extension() == ".png" ? "image/" + it.new_v + ".png" : "";
+          nv.image_bytes = encode_like(best[0], vf.image_path, o.jpeg_quality);
+          writer.add_frame(nv);
+          copy_map(root, "depth", Side::kVehicle, it.v_id, it.new_v);
+          copy_map(root, "semantic", Side::kVehicle, it.v_id, it.new_v);
+          if (inf) {
+            SpdFrame ni = *inf;
+            ni.frame_id = it.new_i;
+            ni.sequence_id = it.new_seq;
+            ni.image_path = fs::path(inf->image_path).extension() == ".png" ? "image/" + it.new_i + ".png" : "";
+            ni.image_bytes = encode_like(best[1], inf->image_path, o.jpeg_quality);
+            writer.add_frame(ni);
+            writer.add_cooperative({it.new_v, it.new_i, it.new_seq, it.new_seq, it.delta_x, it.delta_y});
+            copy_map(root, "depth", Side::kInfrastructure, it.i_id, it.new_i);
+            copy_map(root, "semantic", Side::kInfrastructure, it.i_id, it.new_i);
+            if (auto d = reader.read_infra_description(it.i_id)) {
+              writer.add_infra_description(it.new_i, sentence + *d);
+            }
+          }
+          if (auto sc = reader.read_sidecar_frame(it.v_id)) {
+            sc->vehicle_frame_id = it.new_v;
+            sc->infra_frame_id = inf ? it.new_i : "";
+            sc->description = sentence + sc->description;
+            if (!sc->infra_description.empty()) sc->infra_description = sentence + sc->infra_description;
+            writer.add_sidecar_frame(*sc);
+          }
+          out.written = true;
+        } else {
+          out.dropped = true;
+        }
+        const Clock::time_point t3 = Clock::now();
+        io += seconds(t2, t3);
+        io_cpu += thread_cpu_seconds() - c2;
+        std::lock_guard lock(mu);
+        if (out.written) {
+          sets[it.weather].original.add(fa);
+          sets[it.weather].transformed.add(fb);
+          ++seq_frames[it.new_seq];
+        } else {
+          ++sets[it.weather].dropped;
+        }
+      } catch (const SpdError& e) {
+        out.error = e.what();
+      } catch (const cv::Exception& e) {
+        out.error = std::string("OpenCV: ") + e.what();
+      } catch (const std::invalid_argument& e) {
+        out.error = e.what();
+      } catch (const std::runtime_error& e) {
+        out.error = e.what();
+      }
+      std::lock_guard lock(mu);
+      res.work_seconds += work;
+      res.io_seconds += io;
+      res.work_cpu_seconds += work_cpu;
+      res.io_cpu_seconds += io_cpu;
+      ++done;
+      if (o.on_progress) o.on_progress({done, res.frames_total, seconds(t_start, Clock::now())});
+    }
+  };
+  std::vector<std::thread> threads;
+  for (int j = 0; j < o.jobs; ++j) threads.emplace_back(worker);
+  for (auto& t : threads) t.join();
+  res.stopped = o.stop != nullptr && o.stop->load() && done < res.frames_total;
+
+  for (const auto& [id, seq] : new_seqs) {
+    if (seq_frames.count(id) == 0) continue;
+    writer.set_sequence(seq);
+    res.new_sequences[id] = std::string(seq.scenario_label == 1 ? "snow" : "fog") + " of " + seq.source_sequence;
+  }
+  writer.finish();
+
+  std::vector<ContactSample> contacts;
+  for (ItemResult& r : results) {
+    res.attempts += static_cast<long>(r.records.size());
+    res.frames_written += r.written;
+    res.frames_dropped += r.dropped;
+    if (!r.error.empty()) {
+      ++res.frames_failed;
+      res.errors.push_back(r.error);
+    }
+    for (QualityRecord& q : r.records) res.records.push_back(q);
+    if (r.contact) contacts.push_back(std::move(*r.contact));
+  }
+  std::stable_sort(contacts.begin(), contacts.end(), [](const ContactSample& a, const ContactSample& b) {
+    return static_cast<int>(a.record.weather) < static_cast<int>(b.record.weather);
+  });
+  const fs::path report = o.report_dir.empty() ? root / "seal" / "weather_report" : o.report_dir;
+  res.csv = report / "quality.csv";
+  res.summary = report / "summary.json";
+  res.contact_sheet = report / "contact_sheet.png";
+  write_quality_csv(res.csv, res.records);
+  write_quality_summary(res.summary, res.records, sets, o.threshold, o.score_width);
+  if (!contacts.empty()) {
+    write_contact_sheet(res.contact_sheet, contacts);
+  } else {
+    res.contact_sheet.clear();
+  }
+  res.wall_seconds = seconds(t_start, Clock::now());
+  return res;
+}
+
+}  // namespace seal::scenarios

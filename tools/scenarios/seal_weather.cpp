@@ -1,0 +1,183 @@
+// seal-weather: appends snow / fog versions of the normal sequences of a V2X-Seq-SPD dataset
+// (labels 1 / 2 in the seal/ sidecar), scores every generated frame with the paper's quality
+// pipeline and writes the per-image CSV, per-weather summary JSON and a contact sheet.
+// Exit codes: 0 done, 1 dataset / runtime error, 2 bad option or preset, 130 interrupted.
+#include <atomic>
+#include <csignal>
+#include <cstdio>
+#include <iostream>
+#include <string>
+#ifdef __GLIBC__
+#include <malloc.h>
+#endif
+
+#include <CLI/CLI.hpp>
+#include <opencv2/core.hpp>
+
+#include "seal/scenarios/spd.hpp"
+#include "seal/scenarios/weather_run.hpp"
+
+namespace {
+
+std::atomic<bool> g_stop{false};
+
+void on_signal(int) { g_stop.store(true); }
+
+void progress_bar(const seal::scenarios::WeatherProgress& p) {
+  const double fps = p.done / std::max(p.elapsed_s, 1e-6);
+  const int width = 30;
+  const int fill = p.total > 0 ? static_cast<int>(p.done * width / p.total) : width;
+  std::fprintf(stderr, "\r[%.*s%*s] %3ld%% %ld/%ld frames %.1f fps ETA %.0f s ", fill,
+               "##############################", width - fill, "", p.total > 0 ? p.done * 100 / p.total : 100,
+               p.done, p.total, fps, fps > 0 ? (p.total - p.done) / fps : 0.0);
+  if (p.done == p.total) std::fprintf(stderr, "\n");
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  namespace ss = seal::scenarios;
+  CLI::App app{
+      "seal-weather: adds snow and fog copies of the normal (label 0) sequences of a V2X-Seq-SPD "
+      "dataset as new sequences (scenario labels 1 snow / 2 fog in seal/sequences.json), one shared "
+      "parameter set for the vehicle and infrastructure views of each frame, and scores every "
+      "generated frame (BRISQUE, FADE, and the stand-ins ssim_distance / frechet_edge_stats / "
+      "edge_iou for LPIPS / FID / Semantic IoU) with the paper's composite score."};
+  std::string in;
+  std::string out;
+  std::string weathers = "snow,fog";
+  std::string presets;
+  double threshold = 0.0;
+  int attempts = 3;
+  std::uint64_t seed = 1;
+  std::vector<std::string> sequences;
+  long max_frames = 0;
+  int score_width = 640;
+  int jobs = 2;
+  int quality = 95;
+  std::string report;
+  int contact_rows = 4;
+  bool keep_descriptions = false;
+  bool no_progress = false;
+  app.add_option("--in", in, "Input SPD folder (synthetic from seal-gen, or real DAIR-V2X)")->required();
+  app.add_option("--out", out,
+                 "Output SPD folder: must not exist or be empty (the input is replicated into it with hard "
+                 "links, then extended), or equal to --in to append in place")
+      ->required();
+  app.add_option("--weather", weathers, "Comma-separated weathers to generate: snow, fog (default snow,fog)");
+  app.add_option("--preset", presets,
+                 "Comma-separated presets (names in scenarios/presets/weather or YAML paths); each preset's "
+                 "weather picks its slot. Defaults: snow-heavy, fog-dense. Shipped: fog-dense, fog-moderate, "
+                 "snow-heavy, snow-light");
+  app.add_option("--threshold", threshold,
+                 "Keep a frame only when its composite score (0..1) reaches this; below it the frame is "
+                 "regenerated with the next seed up to --attempts times, then dropped (default 0: keep all)")
+      ->check(CLI::Range(0.0, 1.0));
+  app.add_option("--attempts", attempts, "Generation attempts per frame when below --threshold (default 3)")
+      ->check(CLI::Range(1, 20));
+  app.add_option("--seed", seed, "Base seed; same seed, input and options give the same images (default 1)");
+  app.add_option("--sequences", sequences, "Source vehicle sequence ids to transform (default: all label-0)")
+      ->delimiter(',');
+  app.add_option("--max-frames", max_frames, "At most this many frames per source sequence (default 0: all)")
+      ->check(CLI::NonNegativeNumber);
+  app.add_option("--score-width", score_width,
+                 "Width [px] of each view for the quality metrics (aspect kept, views side by side; default 640)")
+      ->check(CLI::Range(64, 4096));
+  app.add_option("--jobs", jobs, "Worker threads (default 2)")->check(CLI::Range(1, 64));
+  app.add_option("--jpeg-quality", quality, "JPEG quality of the generated images (PNG inputs stay PNG; default 95)")
+      ->check(CLI::Range(1, 100));
+  app.add_option("--report", report, "Report folder (default <out>/seal/weather_report): quality.csv, "
+                                     "summary.json, contact_sheet.png");
+  app.add_option("--contact-rows", contact_rows, "Contact-sheet rows per weather (default 4)")->check(CLI::Range(0, 64));
+  app.add_flag("--keep-descriptions", keep_descriptions,
+               "Copy scene descriptions unchanged (default: prefix 'Weather: fog, visibility about N m.')");
+  app.add_flag("--no-progress", no_progress, "Do not draw the progress bar");
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp&) {
+    std::cout << app.help();
+    return 0;
+  } catch (const CLI::ParseError& e) {
+    std::cerr << "seal-weather: " << e.what() << "\n";
+    return 2;
+  }
+
+  ss::WeatherRunOptions opt;
+  try {
+    opt.presets = ss::resolve_weather_presets(weathers, presets);
+  } catch (const ss::WeatherConfigError& e) {
+    std::cerr << "seal-weather: " << e.what() << "\n";
+    return 2;
+  } catch (const std::invalid_argument& e) {
+    std::cerr << "seal-weather: " << e.what() << "\n";
+    return 2;
+  }
+  opt.in = in;
+  opt.out = out;
+  opt.threshold = threshold;
+  opt.max_attempts = attempts;
+  opt.seed = seed;
+  opt.sequences = sequences;
+  opt.max_frames = max_frames;
+  opt.score_width = score_width;
+  opt.jobs = jobs;
+  opt.jpeg_quality = quality;
+  opt.report_dir = report;
+  opt.contact_rows = contact_rows;
+  opt.describe_weather = !keep_descriptions;
+  opt.stop = &g_stop;
+  if (!no_progress) opt.on_progress = progress_bar;
+  // Frames are processed in parallel by the workers; OpenCV's own thread pool would oversubscribe.
+  cv::setNumThreads(1);
+#ifdef __GLIBC__
+  // Every frame allocates the same few dozen multi-megabyte buffers. glibc would return them to
+  // the kernel after each frame and page-fault them back in on the next one (measured: FADE at
+  // 1280x360 took 270-420 ms instead of 65 ms on this VM); keep them in the heap instead.
+  mallopt(M_MMAP_THRESHOLD, 256 << 20);
+  mallopt(M_TRIM_THRESHOLD, 1 << 30);
+#endif
+  std::signal(SIGINT, on_signal);
+  std::signal(SIGTERM, on_signal);
+
+  ss::WeatherRunResult r;
+  try {
+    r = ss::run_weather_generation(opt);
+  } catch (const ss::SpdError& e) {
+    std::cerr << "seal-weather: " << e.what() << "\n";
+    return 1;
+  } catch (const std::invalid_argument& e) {
+    std::cerr << "seal-weather: " << e.what() << "\n";
+    return 2;
+  } catch (const std::runtime_error& e) {
+    std::cerr << "seal-weather: " << e.what() << "\n";
+    return 1;
+  }
+  for (const auto& [id, what] : r.new_sequences) std::cout << "sequence " << id << ": " << what << "\n";
+  std::cout << ss::format_quality_table(r.records);
+  std::cout << "frames: " << r.frames_written << " written, " << r.frames_dropped << " dropped below threshold "
+            << threshold << ", " << r.frames_failed << " failed, " << r.attempts << " attempts scored\n";
+  for (std::size_t i = 0; i < r.errors.size() && i < 10; ++i) std::cout << "  error: " << r.errors[i] << "\n";
+  const long frames = r.frames_written + r.frames_dropped;
+  if (frames > 0) {
+    // work_seconds sums the workers' transform + scoring time; divided by the worker count it is
+    // the wall time those stages would take alone.
+    std::printf("speed: transform + scoring %.1f ms per dual-view frame per worker = %.2f frames/s on %d "
+                "workers; end to end incl. read / decode / encode / write %.2f frames/s (%.1f s wall)\n",
+                1000.0 * r.work_seconds / frames, frames * jobs / std::max(r.work_seconds, 1e-9), jobs,
+                frames / std::max(r.wall_seconds, 1e-9), r.wall_seconds);
+    // CPU time does not depend on how busy the machine is: frames/s that many dedicated cores give.
+    const double work_cpu = r.work_cpu_seconds / frames;
+    const double all_cpu = (r.work_cpu_seconds + r.io_cpu_seconds) / frames;
+    std::printf("cpu: transform + scoring %.1f ms, with I/O %.1f ms per dual-view frame = %.2f / %.2f frames/s "
+                "on %d dedicated cores\n",
+                1000.0 * work_cpu, 1000.0 * all_cpu, jobs / std::max(work_cpu, 1e-9), jobs / std::max(all_cpu, 1e-9),
+                jobs);
+  }
+  std::cout << "report: " << r.csv.string() << ", " << r.summary.string()
+            << (r.contact_sheet.empty() ? "" : ", " + r.contact_sheet.string()) << "\n";
+  if (r.stopped) {
+    std::cout << "interrupted: indexes and reports hold the frames finished so far\n";
+    return 130;
+  }
+  return r.frames_failed > 0 ? 1 : 0;
+}
