@@ -316,7 +316,7 @@ ScenarioConfig parse_scenario(const std::string& yaml_text, const std::string& f
   const YAML::Node v = root["vehicle"];
   if (!v.IsDefined() || !v.IsMap()) r.fail(v.IsDefined() ? v : root, "vehicle", "missing mapping (needs at least model)");
   r.only_keys(v, "vehicle", {"model", "device", "threads", "label_source", "policy", "staleness_ms", "wait_ms",
-                             "fallback", "max_waypoint_m"});
+                             "fallback", "max_waypoint_m", "barrier_timeout_s"});
   if (!v["model"].IsDefined()) r.fail(v, "vehicle.model", "missing");
   c.vehicle.model = r.path_of(v, "vehicle", "model", {});
   c.vehicle.device = r.choice<std::string>(v, "vehicle", "device", "auto", {{"auto", "auto"}, {"cpu", "cpu"}, {"cuda", "cuda"}});
@@ -336,6 +336,7 @@ ScenarioConfig parse_scenario(const std::string& yaml_text, const std::string& f
                                                  {"stop", FallbackPolicy::kStop},
                                                  {"publish", FallbackPolicy::kPublish}});
   c.vehicle.max_waypoint_m = r.number(v, "vehicle", "max_waypoint_m", 80.0, 0.0, 10000.0, true);
+  c.vehicle.barrier_timeout_s = r.number(v, "vehicle", "barrier_timeout_s", 20.0, 0.0, 3600.0, true);
 
   const YAML::Node links = root["links"];
   r.only_keys(links, "links", {"rsu_to_vehicle", "vehicle_to_rsu"});

@@ -24,12 +24,6 @@ namespace seal::agents {
 namespace dds = eprosima::fastdds::dds;
 using seal::metrics::Pose2;
 
-std::string compose_description(const std::string& vehicle_text, const std::string& infra_text) {
-  if (infra_text.empty()) return vehicle_text;
-  if (vehicle_text.empty()) return infra_text;
-  return vehicle_text + " " + infra_text;
-}
-
 namespace {
 
 // What arrived from the RSU, by tick index. Written on DDS threads, read by the planner loop.
@@ -282,7 +276,8 @@ int run_vehicle(const ScenarioConfig& c, const VehicleOptions& options, const Cl
   std::string start_source = "rsu";
   if (c.rsu.enabled) {
     std::unique_lock lock(inbox.mutex_);
-    const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(options.barrier_timeout_s);
+    const double barrier_s = options.barrier_timeout_s >= 0 ? options.barrier_timeout_s : c.vehicle.barrier_timeout_s;
+    const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(barrier_s);
     while (!inbox.start_t0 && !stop && std::chrono::steady_clock::now() < deadline) {
       inbox.cv_.wait_for(lock, std::chrono::milliseconds(100));
     }
@@ -290,8 +285,7 @@ int run_vehicle(const ScenarioConfig& c, const VehicleOptions& options, const Cl
       tl.t0_wall_ns = *inbox.start_t0;
     } else {
       start_source = "timeout";
-      std::fprintf(stderr, "seal-vehicle: no START from the RSU within %.0f s; planning without it\n",
-                   options.barrier_timeout_s);
+      std::fprintf(stderr, "seal-vehicle: no START from the RSU within %.0f s; planning without it\n", barrier_s);
     }
   } else {
     start_source = "self";
@@ -472,8 +466,9 @@ int run_vehicle(const ScenarioConfig& c, const VehicleOptions& options, const Cl
       case LabelSourceSetting::kPredicted:
         break;
     }
-    const bool infra_present = have_infra_img || have_infra_tokens;
-    const std::string text = compose_description(s.description, (infra_present && desc) ? desc->descriptor.description() : "");
+    // The planner's text is the vehicle's own scene description, as in training and seal-eval;
+    // the RSU's descriptor contributes the scenario label (label_source: descriptor).
+    const std::string& text = s.description;
 
     seal::model::Trajectory plan_traj{};
     bool planned = false;
@@ -563,7 +558,9 @@ int run_vehicle(const ScenarioConfig& c, const VehicleOptions& options, const Cl
     }
     const auto cv_traj = seal::model::constant_velocity(s.ego_speed);
     rec.cv = seal::metrics::evaluate_frame(to_poses(cv_traj), s.future, s.future_obstacles);
-    rec.fresh = rec.infra_used && rec.infra_age_ms >= 0 && rec.infra_age_ms <= c.vehicle.staleness_ms;
+    // Negative ages happen: the RSU camera may capture slightly after the vehicle's (the dataset's
+    // matching tolerance); such a frame is as fresh as it gets.
+    rec.fresh = rec.infra_used && rec.infra_age_ms <= c.vehicle.staleness_ms;
 
     seal::metrics::PlanRecord pr;
     pr.sequence_id = s.sequence_id;

@@ -41,9 +41,10 @@ inline int agent_main(int argc, char** argv, const char* name, const char* about
   app.add_option("--peer", a.peers, "unicast initial peer IPv4[:port] (repeatable; disables multicast discovery)");
   app.add_option("--interface", a.interfaces, "only use this local IPv4 interface address (repeatable)");
   app.add_option("--set", a.sets, "override a scenario field: key.path=value (repeatable)");
-  app.add_option("--barrier-timeout", a.barrier_timeout_s, "[s] how long to wait at the start barrier")
-      ->check(CLI::PositiveNumber)
-      ->capture_default_str();
+  app.add_option("--barrier-timeout", a.barrier_timeout_s,
+                 default_barrier_s < 0 ? "[s] how long to wait at the start barrier (default: the scenario's vehicle.barrier_timeout_s)"
+                                       : "[s] how long to wait at the start barrier")
+      ->check(CLI::PositiveNumber);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

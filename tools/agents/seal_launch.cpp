@@ -283,6 +283,11 @@ int main(int argc, char** argv) {
   std::map<std::string, int> exit_codes;
   children[spawn(vehicle_cmd, run_dir / "vehicle.log")] = "vehicle";
   if (c.rsu.enabled) children[spawn(rsu_cmd, run_dir / "rsu.log")] = "rsu";
+  {
+    nlohmann::json pids;
+    for (const auto& [pid, name] : children) pids[name] = pid;
+    seal::agents::write_file_atomic(run_dir / "pids.json", pids.dump() + "\n");
+  }
   std::fprintf(stderr, "seal-launch: started %zu agents on domain %d; logs in %s\n", children.size(), domain, run_dir.c_str());
 
   bool timed_out = false, interrupted = false;

@@ -8,7 +8,7 @@ int main(int argc, char** argv) {
       argc, argv, "seal-vehicle",
       "seal-vehicle: plan every tick of a scenario with the SEAL planner, using infrastructure "
       "data received over DDS, and write results.json / frames.csv.",
-      20.0, [](const seal::agents::ScenarioConfig& c, const seal::tools::AgentArgs& a) {
+      -1.0, [](const seal::agents::ScenarioConfig& c, const seal::tools::AgentArgs& a) {
         seal::agents::VehicleOptions o;
         o.run_dir = a.run_dir;
         o.barrier_timeout_s = a.barrier_timeout_s;

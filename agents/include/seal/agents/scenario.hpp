@@ -96,6 +96,7 @@ struct VehicleConfig {
   double wait_ms = 300.0;             // [ms] kWait: longest wait for this tick's frame
   FallbackPolicy fallback = FallbackPolicy::kUseLastValid;
   double max_waypoint_m = 80.0;       // [m] a waypoint farther than this is invalid
+  double barrier_timeout_s = 20.0;    // [s] wait this long for the RSU's START, then plan alone
 };
 
 struct LinkConfig {

@@ -19,7 +19,7 @@ namespace seal::agents {
 
 struct VehicleOptions {
   std::filesystem::path run_dir;       // results.json, frames.csv
-  double barrier_timeout_s = 20.0;     // [s] wait for START, then start alone
+  double barrier_timeout_s = -1.0;     // [s] wait for START, then start alone; < 0: the scenario's
   std::size_t max_sample_bytes = 64u << 20;  // larger infrastructure samples are skipped
   std::vector<std::string> peers;
   std::vector<std::string> interfaces;
@@ -29,10 +29,5 @@ struct VehicleOptions {
 // written with what was measured).
 int run_vehicle(const ScenarioConfig& config, const VehicleOptions& options, const Clock& clock,
                 const std::atomic<bool>& stop);
-
-// The text the planner is given: the vehicle's own scene description, followed by the RSU's
-// descriptor text when one is used. seal-eval composes it the same way.
-[[nodiscard]] std::string compose_description(const std::string& vehicle_text,
-                                              const std::string& infra_text);
 
 }  // namespace seal::agents

@@ -1,0 +1,243 @@
+// End-to-end runs through seal-launch: real seal-rsu and seal-vehicle processes exchanging DDS
+// traffic through the channel shim, checked against seal-eval on the same frames.
+// Uses the shipped checkpoint models/seal-base.pt (or $SEAL_E2E_MODEL). Domains 40..49.
+#include <fcntl.h>
+#include <signal.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+extern char** environ;
+
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+const fs::path kBin = SEAL_BIN_DIR;
+const fs::path kSource = SEAL_SOURCE_DIR;
+
+pid_t start(const std::vector<std::string>& args, const fs::path& out) {
+  posix_spawn_file_actions_t fa;
+  posix_spawn_file_actions_init(&fa);
+  posix_spawn_file_actions_addopen(&fa, 1, out.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  posix_spawn_file_actions_adddup2(&fa, 1, 2);
+  std::vector<char*> argv;
+  for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+  argv.push_back(nullptr);
+  pid_t pid = 0;
+  const int rc = posix_spawn(&pid, argv[0], &fa, nullptr, argv.data(), environ);
+  posix_spawn_file_actions_destroy(&fa);
+  return rc == 0 ? pid : -1;
+}
+
+int wait_exit(pid_t pid) {
+  int status = 0;
+  waitpid(pid, &status, 0);
+  return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+}
+
+// Runs a command; returns its exit code, output in `output`.
+int run(const std::vector<std::string>& args, std::string* output = nullptr) {
+  const fs::path out = fs::temp_directory_path() / ("seal-e2e-" + std::to_string(getpid()) + ".out");
+  const pid_t pid = start(args, out);
+  if (pid < 0) return -1;
+  const int rc = wait_exit(pid);
+  std::ifstream in(out);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  if (output) *output = ss.str();
+  fs::remove(out);
+  return rc;
+}
+
+json read_json(const fs::path& p) {
+  std::ifstream in(p);
+  return json::parse(in);
+}
+
+class EndToEnd : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    root_ = fs::temp_directory_path() / ("seal-e2e-" + std::to_string(getpid()));
+    fs::remove_all(root_);
+    fs::create_directories(root_);
+    data_ = root_ / "data";
+    std::string log;
+    ASSERT_EQ(run({(kBin / "seal-gen").string(), "--out", data_.string(), "--sequences", "2", "--frames-per-sequence",
+                   "6", "--seed", "5", "--resolution", "480x270"},
+                  &log),
+              0)
+        << log;
+    ASSERT_EQ(run({(kBin / "seal-weather").string(), "--in", data_.string(), "--out", data_.string(), "--weather",
+                   "snow,fog", "--seed", "5", "--no-progress", "--contact-rows", "0"},
+                  &log),
+              0)
+        << log;
+  }
+  static void TearDownTestSuite() { fs::remove_all(root_); }
+
+  // Writes a scenario for the tiny dataset; `extra` is appended YAML.
+  fs::path scenario(const std::string& name, int domain, const std::string& extra) const {
+    const fs::path p = root_ / (name + ".yaml");
+    std::ofstream out(p);
+    out << "name: " << name << "\nseed: 3\nrate_hz: 8\ntimeout_s: 180\ndomain_id: " << domain
+        << "\ndataset: {path: " << data_.string() << ", generate: false, resolution: 480x270}\n" << extra;
+    return p;
+  }
+
+  json launch(const fs::path& scenario_file, const std::string& run_name, int* rc = nullptr) const {
+    std::string log;
+    const fs::path dir = root_ / run_name;
+    const int code = run({(kBin / "seal-launch").string(), scenario_file.string(), "--out", dir.string()}, &log);
+    if (rc) *rc = code;
+    else EXPECT_EQ(code, 0) << log;
+    return fs::exists(dir / "results.json") ? read_json(dir / "results.json") : json();
+  }
+
+  json eval(const std::vector<std::string>& extra) const {
+    const fs::path out = root_ / ("eval-" + std::to_string(counter_++) + ".json");
+    std::vector<std::string> args = {(kBin / "seal-eval").string(), "--checkpoint", model().string(), "--data",
+                                     data_.string(), "--json", out.string(), "--quiet"};
+    args.insert(args.end(), extra.begin(), extra.end());
+    std::string log;
+    EXPECT_EQ(run(args, &log), 0) << log;
+    return read_json(out);
+  }
+
+  // The shipped checkpoint, or $SEAL_E2E_MODEL.
+  static fs::path model() {
+    const char* env = std::getenv("SEAL_E2E_MODEL");
+    return env ? fs::path(env) : kSource / "models" / "seal-base.pt";
+  }
+
+  static void expect_same_metrics(const json& a, const json& b, const std::string& where) {
+    ASSERT_EQ(a["frames"], b["frames"]) << where;
+    for (const char* key : {"l2_at", "l2_avg", "col_at", "col_any"}) {
+      if (!a.contains(key) && !b.contains(key)) continue;
+      ASSERT_TRUE(a.contains(key) && b.contains(key)) << where << " " << key;
+      for (const char* h : {"2.5", "3.5", "4.5"}) {
+        EXPECT_NEAR(a[key][h].get<double>(), b[key][h].get<double>(), 1e-4) << where << " " << key << "@" << h;
+      }
+    }
+  }
+
+  static inline fs::path root_;
+  static inline fs::path data_;
+  static inline int counter_ = 0;
+};
+
+const char* kVehicle = "vehicle: {model: MODEL, label_source: LABEL, policy: POLICY, wait_ms: 2000, barrier_timeout_s: 6}\n";
+
+std::string vehicle(const std::string& label, const std::string& policy) {
+  std::string v = kVehicle;
+  const char* env = std::getenv("SEAL_E2E_MODEL");
+  v.replace(v.find("MODEL"), 5, env ? std::string(env) : (kSource / "models" / "seal-base.pt").string());
+  v.replace(v.find("LABEL"), 5, label);
+  v.replace(v.find("POLICY"), 6, policy);
+  return v;
+}
+
+TEST_F(EndToEnd, IdealLinkStoredJpegMatchesSealEval) {
+  const auto s = scenario("ideal", 40, "rsu: {encoding: jpeg-stored}\n" + vehicle("descriptor", "wait"));
+  const json r = launch(s, "ideal");
+  ASSERT_TRUE(r.contains("overall"));
+  EXPECT_EQ(r["run"]["ticks_planned"], r["run"]["ticks_expected"]);
+  EXPECT_DOUBLE_EQ(r["overall"]["infra_fresh_fraction"].get<double>(), 1.0);
+  EXPECT_GT(r["overall"]["bps_wire"].get<double>(), r["overall"]["bps_payload"].get<double>());
+  EXPECT_TRUE(r["overall"].contains("latency_ms"));
+  const json e = eval({"--label-source", "descriptor", "--infra", "image"});
+  expect_same_metrics(r["overall"], e["overall"], "overall");
+  for (const char* w : {"normal", "snow", "fog"}) {
+    ASSERT_TRUE(r["by_weather"].contains(w)) << w;
+    expect_same_metrics(r["by_weather"][w], e["by_weather"][w], w);
+  }
+  expect_same_metrics(r["baselines"]["constant_velocity"]["overall"], e["baselines"]["constant_velocity"]["overall"],
+                      "constant velocity");
+}
+
+TEST_F(EndToEnd, TotalLossOnRsuLinkPlansEveryTickLikeNoInfrastructure) {
+  const auto s = scenario("total-loss", 42,
+                          "rsu: {encoding: jpeg-stored}\n" + vehicle("predicted", "wait") +
+                              "links:\n  rsu_to_vehicle:\n    name: blackout\n    loss: {model: bernoulli, probability: 1.0}\n");
+  const json r = launch(s, "total-loss");
+  ASSERT_TRUE(r.contains("overall"));
+  EXPECT_EQ(r["run"]["ticks_planned"], r["run"]["ticks_expected"]);
+  EXPECT_EQ(r["overall"]["frames"], r["run"]["ticks_expected"]);
+  EXPECT_DOUBLE_EQ(r["overall"]["infra_fresh_fraction"].get<double>(), 0.0);
+  const json e = eval({"--label-source", "predicted", "--infra", "none"});
+  expect_same_metrics(r["overall"], e["overall"], "overall");
+}
+
+TEST_F(EndToEnd, KillingTheRsuLeavesTheVehiclePlanningAndResultsComplete) {
+  const auto s = scenario("rsu-killed", 44, "rate_hz: 4\nrsu: {encoding: jpeg-stored}\n" + vehicle("descriptor", "newest"));
+  const fs::path dir = root_ / "rsu-killed";
+  const pid_t launch_pid = start({(kBin / "seal-launch").string(), s.string(), "--out", dir.string()}, root_ / "killed.out");
+  ASSERT_GT(launch_pid, 0);
+  // Wait until the RSU has started publishing, then kill it hard.
+  pid_t rsu = 0;
+  for (int i = 0; i < 600 && rsu == 0; ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    std::ifstream log(dir / "rsu.log");
+    std::stringstream ss;
+    ss << log.rdbuf();
+    if (ss.str().find("START sent") != std::string::npos && fs::exists(dir / "pids.json")) {
+      rsu = read_json(dir / "pids.json")["rsu"].get<pid_t>();
+    }
+  }
+  ASSERT_GT(rsu, 0) << "the RSU never started";
+  std::this_thread::sleep_for(std::chrono::milliseconds(2500));  // ~10 ticks with the RSU
+  ASSERT_EQ(kill(rsu, SIGKILL), 0);
+  const int rc = wait_exit(launch_pid);
+  EXPECT_EQ(rc, 4) << "seal-launch should report the failed RSU";
+  const json r = read_json(dir / "results.json");
+  EXPECT_EQ(r["run"]["ticks_planned"], r["run"]["ticks_expected"]);
+  EXPECT_TRUE(r["run"]["complete"].get<bool>());
+  EXPECT_EQ(r["launch"]["exit_codes"]["rsu"], 128 + SIGKILL);
+  EXPECT_EQ(r["launch"]["exit_codes"]["vehicle"], 0);
+  const double fresh = r["overall"]["infra_fresh_fraction"].get<double>();
+  EXPECT_GT(fresh, 0.0);
+  EXPECT_LT(fresh, 1.0);
+  // frames.csv has one row per tick plus the header.
+  std::ifstream csv(dir / "frames.csv");
+  int lines = 0;
+  for (std::string l; std::getline(csv, l);) ++lines;
+  EXPECT_EQ(lines, r["run"]["ticks_expected"].get<int>() + 1);
+}
+
+TEST_F(EndToEnd, MalformedScenarioFilesAreRejectedWithFileLineAndField) {
+  struct Case {
+    std::string yaml;
+    std::string expect;
+  } cases[] = {
+      {"name: bad\ndataset: {path: d}\nvehicle: {model: m, policy: sometimes}\n", "bad.yaml:3:"},
+      {"name: bad\ndataset: {path: d}\nvehicle: {model: m}\nrate_hz: -2\n", "rate_hz: value -2 out of range"},
+      {"name: bad\ndataset: {path: d}\nvehicle: {model: m}\nlinks: {rsu_to_vehicle: {rate: {rate_bps: -1}}}\n",
+       "links.rsu_to_vehicle"},
+      {"name: bad\n  dataset: [\n", "YAML syntax"},
+  };
+  for (const auto& c : cases) {
+    const fs::path p = root_ / "bad.yaml";
+    std::ofstream(p) << c.yaml;
+    std::string out;
+    EXPECT_EQ(run({(kBin / "seal-launch").string(), p.string(), "--dry-run"}, &out), 2) << c.yaml;
+    EXPECT_NE(out.find(c.expect), std::string::npos) << out;
+  }
+  std::string out;
+  EXPECT_EQ(run({(kBin / "seal-launch").string(), (root_ / "missing.yaml").string()}, &out), 2);
+  EXPECT_NE(out.find("cannot open scenario file"), std::string::npos) << out;
+}
+
+}  // namespace
