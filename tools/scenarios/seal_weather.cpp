@@ -132,7 +132,9 @@ int main(int argc, char** argv) {
 #ifdef __GLIBC__
   // Every frame allocates the same few dozen multi-megabyte buffers. glibc would return them to
   // the kernel after each frame and page-fault them back in on the next one (measured: FADE at
-  // 1280x360 took 270-420 ms instead of 65 ms on this VM); keep them in the heap instead.
+  // 1280x360 took 270-420 ms instead of 65 ms on this VM); keep them in one heap instead (worker
+  // threads would otherwise get per-thread arenas whose heaps are unmapped when empty).
+  mallopt(M_ARENA_MAX, 1);
   mallopt(M_MMAP_THRESHOLD, 256 << 20);
   mallopt(M_TRIM_THRESHOLD, 1 << 30);
 #endif

@@ -79,38 +79,54 @@ std::array<double, kCeTaps> ce_kernel() {
 
 // border_in(I, 20): the first 10 rows / columns copied before, the last 10 after (no mirroring).
 cv::Mat border_in(const cv::Mat& img) {
-  const int uc = kCeBorder / 2;
-  const int dc = kCeBorder / 2 - 1;  // MATLAB end-dc:end = dc + 1 rows
-  cv::Mat rows;
-  cv::vconcat(std::vector<cv::Mat>{img.rowRange(0, uc), img, img.rowRange(img.rows - dc - 1, img.rows)},
-              rows);
-  cv::Mat out;
-  cv::hconcat(std::vector<cv::Mat>{rows.colRange(0, uc), rows, rows.colRange(rows.cols - dc - 1, rows.cols)},
-              out);
+  const int uc = kCeBorder / 2;      // rows / columns copied before
+  const int dc = kCeBorder / 2 - 1;  // MATLAB end-dc:end = dc + 1 rows / columns after
+  const int h = img.rows;
+  const int w = img.cols;
+  cv::Mat out(h + uc + dc + 1, w + uc + dc + 1, img.type());
+  auto src_index = [dc](int j, int n, int before) {  // padded index -> source index
+    const int q = j - before;
+    if (q < 0) return j;       // copy of the first rows / columns, in order
+    if (q < n) return q;
+    return q - (dc + 1);       // copy of the last dc + 1: n - (dc + 1) + (q - n)
+  };
+  std::vector<int> cols(static_cast<std::size_t>(out.cols));
+  for (int j = 0; j < out.cols; ++j) cols[static_cast<std::size_t>(j)] = src_index(j, w, uc);
+  for (int i = 0; i < out.rows; ++i) {
+    const auto* in = img.ptr<float>(src_index(i, h, uc));
+    auto* o = out.ptr<float>(i);
+    for (int j = 0; j < out.cols; ++j) o[j] = in[cols[static_cast<std::size_t>(j)]];
+  }
   return out;
 }
 
-// Perceived contrast energy of one opponent channel (CE.m), same size as `channel`.
+// Perceived contrast energy of one opponent channel (CE.m), same size as `channel` (CV_32FC1:
+// single precision keeps ~7 significant digits of values in the tens, far below the thresholds'
+// scale, and lets the 20-tap filters vectorise).
 cv::Mat contrast_energy(const cv::Mat& channel, double threshold) {
-  static const std::array<double, kCeTaps> gx = ce_kernel();
-  // conv2(A, Gx, 'same') == correlation with the flipped kernel anchored at tap 9.
-  cv::Mat flipped(1, kCeTaps, CV_64FC1);
-  for (int i = 0; i < kCeTaps; ++i) flipped.at<double>(0, i) = gx[static_cast<std::size_t>(kCeTaps - 1 - i)];
+  static const cv::Mat flipped = [] {
+    const std::array<double, kCeTaps> gx = ce_kernel();
+    // conv2(A, Gx, 'same') == correlation with the flipped kernel anchored at tap 9.
+    cv::Mat k(1, kCeTaps, CV_32FC1);
+    for (int i = 0; i < kCeTaps; ++i) k.at<float>(0, i) = static_cast<float>(gx[static_cast<std::size_t>(kCeTaps - 1 - i)]);
+    return k;
+  }();
   const cv::Mat padded = border_in(channel);
   cv::Mat cx;
   cv::Mat cy;
   const int anchor = kCeTaps / 2 - 1;
-  cv::filter2D(padded, cx, CV_64F, flipped, cv::Point(anchor, 0), 0, cv::BORDER_CONSTANT);
-  cv::filter2D(padded, cy, CV_64F, flipped.t(), cv::Point(0, anchor), 0, cv::BORDER_CONSTANT);
   const int uc = kCeBorder / 2;
   const cv::Rect inner(uc, uc, channel.cols, channel.rows);  // border_out
+  // Only the inner region is kept; filtering a slightly larger ROI avoids touching the border.
+  cv::filter2D(padded, cx, CV_32F, flipped, cv::Point(anchor, 0), 0, cv::BORDER_CONSTANT);
+  cv::filter2D(padded, cy, CV_32F, flipped.t(), cv::Point(0, anchor), 0, cv::BORDER_CONSTANT);
   cv::Mat c;
   cv::magnitude(cx(inner), cy(inner), c);
   double cmax = 0.0;
   cv::minMaxLoc(c, nullptr, &cmax);
   cv::Mat ce(c.size(), CV_64FC1);
   for (int y = 0; y < c.rows; ++y) {
-    const auto* ci = c.ptr<double>(y);
+    const auto* ci = c.ptr<float>(y);
     auto* o = ce.ptr<double>(y);
     for (int x = 0; x < c.cols; ++x) {
       const double denom = ci[x] + cmax * kCeSemisaturation;
@@ -131,15 +147,6 @@ double sample_variance(const double* v, int n) {
   double ss = 0.0;
   for (int i = 0; i < n; ++i) ss += (v[i] - mean) * (v[i] - mean);
   return ss / (n - 1);
-}
-
-double patch_mean(const cv::Mat& m, int py, int px) {
-  double s = 0.0;
-  for (int y = 0; y < kFadePatch; ++y) {
-    const auto* r = m.ptr<double>(py * kFadePatch + y) + px * kFadePatch;
-    for (int x = 0; x < kFadePatch; ++x) s += r[x];
-  }
-  return s / (kFadePatch * kFadePatch);
 }
 
 // Reference model prepared for the rank-one (Sherman-Morrison) form of the distance:
@@ -232,29 +239,33 @@ FadeFeatures fade_features(const cv::Mat& bgr_in) {
   const cv::Mat bgr = bgr_in(cv::Rect(0, 0, pcol * kFadePatch, prow * kFadePatch));
   const int h = bgr.rows;
   const int w = bgr.cols;
-  cv::Mat r(h, w, CV_64FC1), g(h, w, CV_64FC1), b(h, w, CV_64FC1);
-  cv::Mat ig(h, w, CV_64FC1), id(h, w, CV_64FC1), is(h, w, CV_64FC1);
-  cv::Mat rg(h, w, CV_64FC1), by(h, w, CV_64FC1), gray_ce(h, w, CV_64FC1);
-  cv::Mat ig8(h, w, CV_8UC1);
+  // Pixel maps: MATLAB gray (rounded, as rgb2gray on uint8), opponent channels for CE, and the
+  // per-pixel dark channel / HSV saturation.
+  cv::Mat ig(h, w, CV_64FC1), ig8(h, w, CV_8UC1), id(h, w, CV_64FC1), is(h, w, CV_64FC1);
+  cv::Mat rg(h, w, CV_32FC1), by(h, w, CV_32FC1), gray_ce(h, w, CV_32FC1);
   for (int y = 0; y < h; ++y) {
     const auto* p = bgr.ptr<std::uint8_t>(y);
+    auto* pig = ig.ptr<double>(y);
+    auto* pig8 = ig8.ptr<std::uint8_t>(y);
+    auto* pid = id.ptr<double>(y);
+    auto* pis = is.ptr<double>(y);
+    auto* prg = rg.ptr<float>(y);
+    auto* pby = by.ptr<float>(y);
+    auto* pgc = gray_ce.ptr<float>(y);
     for (int x = 0; x < w; ++x) {
       const double B = p[3 * x];
       const double G = p[3 * x + 1];
       const double R = p[3 * x + 2];
-      r.at<double>(y, x) = R;
-      g.at<double>(y, x) = G;
-      b.at<double>(y, x) = B;
       const double gray = std::round(kGrayR * R + kGrayG * G + kGrayB * B);
-      ig.at<double>(y, x) = gray;
-      ig8.at<std::uint8_t>(y, x) = static_cast<std::uint8_t>(gray);
+      pig[x] = gray;
+      pig8[x] = static_cast<std::uint8_t>(gray);
       const double mx = std::max({R, G, B});
       const double mn = std::min({R, G, B});
-      id.at<double>(y, x) = mn / 255.0;
-      is.at<double>(y, x) = mx > 0.0 ? (mx - mn) / mx : 0.0;
-      rg.at<double>(y, x) = R - G;
-      by.at<double>(y, x) = 0.5 * (R + G) - B;
-      gray_ce.at<double>(y, x) = 0.299 * R + 0.587 * G + 0.114 * B;
+      pid[x] = mn / 255.0;
+      pis[x] = mx > 0.0 ? (mx - mn) / mx : 0.0;
+      prg[x] = static_cast<float>(R - G);
+      pby[x] = static_cast<float>(0.5 * (R + G) - B);
+      pgc[x] = static_cast<float>(0.299 * R + 0.587 * G + 0.114 * B);
     }
   }
   // MSCN with a 7x7 Gaussian window, replicate borders.
@@ -265,12 +276,18 @@ FadeFeatures fade_features(const cv::Mat& bgr_in) {
   cv::sepFilter2D(ig.mul(ig), mu2, CV_64F, win, win, cv::Point(-1, -1), 0, cv::BORDER_REPLICATE);
   cv::Mat sigma(h, w, CV_64FC1), mscn(h, w, CV_64FC1), cvar(h, w, CV_64FC1);
   for (int y = 0; y < h; ++y) {
+    const auto* pm = mu.ptr<double>(y);
+    const auto* pm2 = mu2.ptr<double>(y);
+    const auto* pig = ig.ptr<double>(y);
+    auto* ps = sigma.ptr<double>(y);
+    auto* pn = mscn.ptr<double>(y);
+    auto* pc = cvar.ptr<double>(y);
     for (int x = 0; x < w; ++x) {
-      const double m = mu.at<double>(y, x);
-      const double s = std::sqrt(std::abs(mu2.at<double>(y, x) - m * m));
-      sigma.at<double>(y, x) = s;
-      mscn.at<double>(y, x) = (ig.at<double>(y, x) - m) / (s + 1.0);
-      cvar.at<double>(y, x) = s / m;  // may be Inf / NaN on black pixels, as in the release
+      const double m = pm[x];
+      const double sd = std::sqrt(std::abs(pm2[x] - m * m));
+      ps[x] = sd;
+      pn[x] = (pig[x] - m) / (sd + 1.0);
+      pc[x] = sd / m;  // may be Inf / NaN on black pixels, as in the release
     }
   }
   const cv::Mat ce_gray = contrast_energy(gray_ce, kCeThresholdGray);
@@ -281,10 +298,13 @@ FadeFeatures fade_features(const cv::Mat& bgr_in) {
   out.patch_rows = prow;
   out.patch_cols = pcol;
   out.features = cv::Mat(prow * pcol, kFadeFeatures, CV_64FC1);
+  constexpr int kN = kFadePatch * kFadePatch;
   cv::parallel_for_(cv::Range(0, prow * pcol), [&](const cv::Range& range) {
-    std::array<double, kFadePatch * kFadePatch> vals{};
-    std::array<double, kFadePatch * kFadePatch> pos{};
-    std::array<double, kFadePatch * kFadePatch> neg{};
+    std::array<double, kN> vals{};
+    std::array<double, kN> pos{};
+    std::array<double, kN> neg{};
+    std::array<double, kN> rgv{};
+    std::array<double, kN> byv{};
     for (int idx = range.start; idx < range.end; ++idx) {
       const int py = idx / pcol;
       const int px = idx % pcol;
@@ -293,48 +313,58 @@ FadeFeatures fade_features(const cv::Mat& bgr_in) {
       int nn = 0;
       int n = 0;
       std::array<int, 256> hist{};
-      double rg_sum = 0.0, by_sum = 0.0;
-      std::array<double, kFadePatch * kFadePatch> rgv{};
-      std::array<double, kFadePatch * kFadePatch> byv{};
+      double sums[8] = {};  // sigma, cv, ce gray, ce by, ce rg, dark, saturation, (unused)
+      double rg_sum = 0.0;
+      double by_sum = 0.0;
       for (int yy = 0; yy < kFadePatch; ++yy) {
         const int y = py * kFadePatch + yy;
         const int yu = y == 0 ? h - 1 : y - 1;  // circshift(MSCN, [1 0])
+        const int x0 = px * kFadePatch;
+        const double* m_row = mscn.ptr<double>(y) + x0;
+        const double* mu_row = mscn.ptr<double>(yu) + x0;
+        const std::uint8_t* g8 = ig8.ptr<std::uint8_t>(y) + x0;
+        const float* rg_row = rg.ptr<float>(y) + x0;
+        const float* by_row = by.ptr<float>(y) + x0;
+        const double* rows[7] = {sigma.ptr<double>(y) + x0, cvar.ptr<double>(y) + x0,
+                                 ce_gray.ptr<double>(y) + x0, ce_by.ptr<double>(y) + x0,
+                                 ce_rg.ptr<double>(y) + x0, id.ptr<double>(y) + x0,
+                                 is.ptr<double>(y) + x0};
         for (int xx = 0; xx < kFadePatch; ++xx) {
-          const int x = px * kFadePatch + xx;
-          const double m = mscn.at<double>(y, x);
+          const double m = m_row[xx];
           vals[static_cast<std::size_t>(n)] = m;
-          double pair = m * mscn.at<double>(yu, x);
+          double pair = m * mu_row[xx];
           // Floating-point residue of exactly flat regions (exact arithmetic gives 0 there): count
           // it as 0 so that it lands in both the positive and the negative set.
           if (std::abs(pair) < kFlatResidue) pair = 0.0;
           if (pair >= 0.0) pos[static_cast<std::size_t>(np++)] = pair;
           if (pair <= 0.0) neg[static_cast<std::size_t>(nn++)] = pair;
-          ++hist[ig8.at<std::uint8_t>(y, x)];
-          rgv[static_cast<std::size_t>(n)] = rg.at<double>(y, x);
-          byv[static_cast<std::size_t>(n)] = by.at<double>(y, x);
-          rg_sum += rgv[static_cast<std::size_t>(n)];
-          by_sum += byv[static_cast<std::size_t>(n)];
+          ++hist[g8[xx]];
+          for (int k = 0; k < 7; ++k) sums[k] += rows[k][xx];
+          rgv[static_cast<std::size_t>(n)] = rg_row[xx];
+          byv[static_cast<std::size_t>(n)] = by_row[xx];
+          rg_sum += rg_row[xx];
+          by_sum += by_row[xx];
           ++n;
         }
       }
-      f[0] = sample_variance(vals.data(), n);                          // f1
-      f[1] = sample_variance(pos.data(), np);                          // f2
-      f[2] = sample_variance(neg.data(), nn);                          // f3
-      f[3] = patch_mean(sigma, py, px);                                // f4
-      f[4] = patch_mean(cvar, py, px);                                 // f5
-      f[5] = patch_mean(ce_gray, py, px);                              // f6
-      f[6] = patch_mean(ce_by, py, px);                                // f7
-      f[7] = patch_mean(ce_rg, py, px);                                // f8
-      double entropy = 0.0;                                            // f9
+      f[0] = sample_variance(vals.data(), n);  // f1
+      f[1] = sample_variance(pos.data(), np);  // f2
+      f[2] = sample_variance(neg.data(), nn);  // f3
+      f[3] = sums[0] / n;                      // f4 sharpness
+      f[4] = sums[1] / n;                      // f5 coefficient of variation
+      f[5] = sums[2] / n;                      // f6 CE gray
+      f[6] = sums[3] / n;                      // f7 CE blue-yellow
+      f[7] = sums[4] / n;                      // f8 CE red-green
+      double entropy = 0.0;                    // f9
       for (int c : hist) {
         if (c == 0) continue;
         const double p = static_cast<double>(c) / n;
         entropy -= p * std::log2(p);
       }
       f[8] = entropy;
-      f[9] = patch_mean(id, py, px);                                   // f10
-      f[10] = patch_mean(is, py, px);                                  // f11
-      const double rg_mean = rg_sum / n;                               // f12
+      f[9] = sums[5] / n;                      // f10 dark channel
+      f[10] = sums[6] / n;                     // f11 saturation
+      const double rg_mean = rg_sum / n;       // f12 colourfulness
       const double by_mean = by_sum / n;
       f[11] = std::sqrt(sample_variance(rgv.data(), n) + sample_variance(byv.data(), n)) +
               0.3 * std::sqrt(rg_mean * rg_mean + by_mean * by_mean);
