@@ -1,9 +1,12 @@
 #!/usr/bin/env bash
-# `make demo`: the main job on the embedded default.
-# Until the agents land this is the DDS loopback demo: seal-ping over UDPv4 and shared memory.
+# `make demo`: the main job on the embedded default scenario. Generates the held-out dataset
+# on first use (data/default), runs the RSU and the vehicle as two processes over DDS through
+# the channel shim with the shipped checkpoint, and writes runs/default-<timestamp>/.
 set -euo pipefail
 build=${1:-build}
-bin="$build/bin"
-echo "== seal-ping: 1 MiB CameraFrames at 10 Hz, two processes =="
-"$bin/seal-ping" --role both --size 1MiB --rate 10 --count 50 --transport udp --domain 90
-"$bin/seal-ping" --role both --size 1MiB --rate 10 --count 50 --transport shm --domain 91
+cd "$(dirname "$0")/.."
+if [ ! -f models/seal-base.pt ]; then
+  echo "demo: models/seal-base.pt is missing (see models/README.md for how it is trained)" >&2
+  exit 1
+fi
+exec "$build/bin/seal-launch" scenarios/default.yaml
