@@ -111,7 +111,9 @@ cv::Mat contrast_energy(const cv::Mat& channel, double threshold) {
     for (int i = 0; i < kCeTaps; ++i) k.at<float>(0, i) = static_cast<float>(gx[static_cast<std::size_t>(kCeTaps - 1 - i)]);
     return k;
   }();
-  const cv::Mat padded = border_in(channel);
+  // filter2D cannot lower the depth (CV_64F in -> CV_32F out asserts), so filter in float.
+  cv::Mat padded = border_in(channel);
+  if (padded.depth() != CV_32F) padded.convertTo(padded, CV_32F);
   cv::Mat cx;
   cv::Mat cy;
   const int anchor = kCeTaps / 2 - 1;
