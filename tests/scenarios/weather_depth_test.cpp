@@ -117,3 +117,29 @@ TEST(WeatherDepth, RejectsBadGeometry) {
 
 }  // namespace
 }  // namespace seal::scenarios
+
+namespace seal::scenarios {
+namespace {
+
+TEST(WeatherDepth, BackgroundDepthForNonSkyAboveTheHorizon) {
+  // Upper half +inf: left a smooth bright sky, right a textured facade; lower half ground at 10 m.
+  cv::Mat bgr(100, 100, CV_8UC3, cv::Scalar(230, 210, 190));
+  cv::Mat depth(100, 100, CV_32FC1, cv::Scalar(std::numeric_limits<float>::infinity()));
+  depth.rowRange(50, 100).setTo(10.0f);
+  for (int y = 0; y < 50; ++y) {
+    for (int x = 60; x < 100; ++x) {
+      const int v = ((x / 3 + y / 3) % 2) != 0 ? 60 : 160;
+      bgr.at<cv::Vec3b>(y, x) = cv::Vec3b(v, v, v);
+    }
+  }
+  for (int y = 0; y < 5; ++y) bgr.row(y).setTo(cv::Scalar(230, 210, 190));  // sky above the facade
+  const int changed = fill_background_depth(depth, bgr, 80.0);
+  EXPECT_GT(changed, 1000);
+  EXPECT_TRUE(std::isinf(depth.at<float>(20, 10)));  // sky stays sky
+  EXPECT_FLOAT_EQ(depth.at<float>(30, 80), 80.0f);   // facade gets the background depth
+  EXPECT_FLOAT_EQ(depth.at<float>(70, 50), 10.0f);   // ground untouched
+  EXPECT_THROW((void)fill_background_depth(depth, bgr, 0.0), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace seal::scenarios

@@ -58,6 +58,7 @@ int main(int argc, char** argv) {
   std::string report;
   int contact_rows = 4;
   bool keep_descriptions = false;
+  double background_depth = 80.0;
   bool no_progress = false;
   app.add_option("--in", in, "Input SPD folder (synthetic from seal-gen, or real DAIR-V2X)")->required();
   app.add_option("--out", out,
@@ -89,6 +90,10 @@ int main(int argc, char** argv) {
   app.add_option("--report", report, "Report folder (default <out>/seal/weather_report): quality.csv, "
                                      "summary.json, contact_sheet.png");
   app.add_option("--contact-rows", contact_rows, "Contact-sheet rows per weather (default 4)")->check(CLI::Range(0, 64));
+  app.add_option("--background-depth", background_depth,
+                 "Frames without a depth map (real DAIR-V2X): assumed distance [m] of non-sky pixels above the "
+                 "horizon (buildings, trees); the ground plane and label boxes give the rest (default 80)")
+      ->check(CLI::Range(1.0, 10000.0));
   app.add_flag("--keep-descriptions", keep_descriptions,
                "Copy scene descriptions unchanged (default: prefix 'Weather: fog, visibility about N m.')");
   app.add_flag("--no-progress", no_progress, "Do not draw the progress bar");
@@ -125,6 +130,7 @@ int main(int argc, char** argv) {
   opt.report_dir = report;
   opt.contact_rows = contact_rows;
   opt.describe_weather = !keep_descriptions;
+  opt.background_depth_m = background_depth;
   opt.stop = &g_stop;
   if (!no_progress) opt.on_progress = progress_bar;
   // Frames are processed in parallel by the workers; OpenCV's own thread pool would oversubscribe.

@@ -6,6 +6,9 @@
 #include <cmath>
 #include <limits>
 #include <stdexcept>
+#include <vector>
+
+#include <opencv2/imgproc.hpp>
 
 namespace seal::scenarios {
 namespace {
@@ -83,6 +86,62 @@ cv::Mat estimate_depth(const GroundCamera& camera, cv::Size size, std::span<cons
     }
   }
   return depth;
+}
+
+int fill_background_depth(cv::Mat& depth_m, const cv::Mat& bgr, double background_depth_m) {
+  if (depth_m.type() != CV_32FC1 || bgr.type() != CV_8UC3 || depth_m.size() != bgr.size()) {
+    throw std::invalid_argument("fill_background_depth: expected CV_32FC1 depth and CV_8UC3 image of one size");
+  }
+  if (!(background_depth_m > 0.0)) throw std::invalid_argument("fill_background_depth: depth must be > 0");
+  // Sky-like: smooth (blurred Sobel magnitude below kSkyGradient of the grey range) and not dark
+  // (above kSkyLuminance), connected to the top row through such pixels.
+  constexpr double kSkyGradient = 0.02;
+  constexpr double kSkyLuminance = 0.35;
+  cv::Mat gray;
+  cv::cvtColor(bgr, gray, cv::COLOR_BGR2GRAY);
+  cv::Mat g;
+  gray.convertTo(g, CV_32F, 1.0 / 255.0);
+  cv::GaussianBlur(g, g, cv::Size(5, 5), 1.5);
+  cv::Mat gx;
+  cv::Mat gy;
+  cv::Sobel(g, gx, CV_32F, 1, 0, 3, 0.125);
+  cv::Sobel(g, gy, CV_32F, 0, 1, 3, 0.125);
+  cv::Mat mag;
+  cv::magnitude(gx, gy, mag);
+  cv::GaussianBlur(mag, mag, cv::Size(9, 9), 3.0);
+  cv::Mat candidate(depth_m.size(), CV_8UC1);
+  for (int y = 0; y < depth_m.rows; ++y) {
+    const auto* d = depth_m.ptr<float>(y);
+    const auto* l = g.ptr<float>(y);
+    const auto* m = mag.ptr<float>(y);
+    auto* c = candidate.ptr<std::uint8_t>(y);
+    for (int x = 0; x < depth_m.cols; ++x) {
+      c[x] = (std::isinf(d[x]) && m[x] < kSkyGradient && l[x] > kSkyLuminance) ? 1 : 0;
+    }
+  }
+  cv::Mat labels;
+  cv::connectedComponents(candidate, labels, 4, CV_32S);
+  std::vector<std::uint8_t> sky;
+  double max_label = 0.0;
+  cv::minMaxLoc(labels, nullptr, &max_label);
+  sky.assign(static_cast<std::size_t>(max_label) + 1, 0);
+  for (int x = 0; x < labels.cols; ++x) {
+    const int l = labels.at<int>(0, x);
+    if (l > 0) sky[static_cast<std::size_t>(l)] = 1;
+  }
+  int changed = 0;
+  const auto bg = static_cast<float>(background_depth_m);
+  for (int y = 0; y < depth_m.rows; ++y) {
+    auto* d = depth_m.ptr<float>(y);
+    const auto* l = labels.ptr<int>(y);
+    for (int x = 0; x < depth_m.cols; ++x) {
+      if (std::isinf(d[x]) && sky[static_cast<std::size_t>(l[x])] == 0) {
+        d[x] = bg;
+        ++changed;
+      }
+    }
+  }
+  return changed;
 }
 
 std::optional<double> ground_z_from_labels(const SpdFrame& frame) {

@@ -96,7 +96,8 @@ cv::Vec3d rotate_up(const RigidTransform& t) {
   return n > 0.0 ? up * (1.0 / n) : cv::Vec3d(0.0, -1.0, 0.0);
 }
 
-WeatherView make_view(const fs::path& root, const SpdFrame& frame, std::optional<double>& ground_z) {
+WeatherView make_view(const fs::path& root, const SpdFrame& frame, std::optional<double>& ground_z,
+                      double background_depth_m) {
   WeatherView v;
   v.bgr = cv::imdecode(frame.image_bytes, cv::IMREAD_COLOR);
   if (v.bgr.empty()) {
@@ -119,6 +120,7 @@ WeatherView make_view(const fs::path& root, const SpdFrame& frame, std::optional
                      "frame " + frame.frame_id + " has no depth map and no ground-plane geometry (no 3-D labels)");
     }
     v.depth_m = estimate_depth(*gc, v.bgr.size(), depth_boxes_from_spd(frame), kMaxEstimatedDepth);
+    (void)fill_background_depth(v.depth_m, v.bgr, background_depth_m);
   }
   if (v.depth_m.size() != v.bgr.size()) {
     throw SpdError(root / "seal" / "depth", "size", "frame " + frame.frame_id + " depth size differs from the image");
@@ -197,11 +199,13 @@ WeatherRunResult run_weather_generation(const WeatherRunOptions& o) {
   if (o.jobs < 1) throw std::invalid_argument("jobs must be >= 1");
   if (!(o.threshold >= 0.0 && o.threshold <= 1.0)) throw std::invalid_argument("threshold must be in [0, 1]");
   if (o.jpeg_quality < 1 || o.jpeg_quality > 100) throw std::invalid_argument("jpeg_quality must be in [1, 100]");
-  if (!fs::is_directory(o.in)) throw SpdError(o.in, "", "input SPD folder does not exist");
+  if (!(o.background_depth_m > 0.0)) throw std::invalid_argument("background_depth_m must be > 0");
+  if (!fs::is_directory(o.in)) throw std::invalid_argument(o.in.string() + ": input SPD folder does not exist");
   const bool in_place = fs::exists(o.out) && fs::equivalent(o.in, o.out);
   if (!in_place) {
     if (fs::exists(o.out) && !fs::is_empty(o.out)) {
-      throw SpdError(o.out, "", "output folder exists and is not empty (use --out equal to --in to append in place)");
+      throw std::invalid_argument(o.out.string() +
+                                  ": output folder exists and is not empty (use --out equal to --in to append in place)");
     }
     replicate(o.in, o.out);
   }
@@ -307,8 +311,8 @@ WeatherRunResult run_weather_generation(const WeatherRunOptions& o) {
         std::optional<SpdFrame> inf;
         if (!it.i_id.empty()) inf = reader.read_frame(Side::kInfrastructure, it.i_id, true);
         std::vector<WeatherView> views;
-        views.push_back(make_view(root, vf, ground_z[it.src_seq + "/v"]));
-        if (inf) views.push_back(make_view(root, *inf, ground_z[it.src_seq + "/i"]));
+        views.push_back(make_view(root, vf, ground_z[it.src_seq + "/v"], o.background_depth_m));
+        if (inf) views.push_back(make_view(root, *inf, ground_z[it.src_seq + "/i"], o.background_depth_m));
         std::vector<cv::Mat> originals;
         for (const WeatherView& v : views) originals.push_back(v.bgr);
         const Clock::time_point t1 = Clock::now();

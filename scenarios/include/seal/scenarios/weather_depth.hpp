@@ -43,6 +43,13 @@ struct DepthBox {
 [[nodiscard]] cv::Mat estimate_depth(const GroundCamera& camera, cv::Size size,
                                      std::span<const DepthBox> boxes, double max_depth_m);
 
+// Real frames: the ground plane leaves everything at / above the horizon at +inf, which would
+// turn buildings and trees into pure airlight. This keeps +inf only for sky-like pixels (smooth
+// and bright, in regions connected to the top image row) and sets the other +inf pixels to
+// background_depth_m (> 0), the assumed distance of the background structures. Returns the
+// number of pixels changed. Throws std::invalid_argument on size / type mismatch.
+int fill_background_depth(cv::Mat& depth_m, const cv::Mat& bgr, double background_depth_m);
+
 // Geometry of an SPD frame: intrinsics from cam_K, up = R_sensor->camera * (0, 0, 1) (the
 // (virtual) LiDAR frame is z-up), height = camera height above the ground plane, the plane's
 // sensor-frame height being the median bottom (z - h/2) of the frame's 3-D labels, or

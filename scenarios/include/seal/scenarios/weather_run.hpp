@@ -8,14 +8,16 @@
 // when its composite score >= threshold; below it, the frame is regenerated with the next seed,
 // up to max_attempts, and dropped from the new sequence when no attempt passes. Calibration,
 // labels, sidecar futures / descriptions and depth / semantic maps are copied to the new ids.
-// Depth: the sidecar depth map when present, else estimate_depth() from calibration and labels.
+// Depth: the sidecar depth map when present, else estimate_depth() from calibration and labels
+// plus fill_background_depth(background_depth_m) for non-sky pixels above the horizon.
 // Seeds: frame seed = derive_seed(seed, "<weather>/<source vehicle frame>/<attempt>").
 // Frame ids are assigned before processing, so the output does not depend on thread timing.
 // `in` != `out`: `out` must not exist or be empty; `in` is first replicated into it (hard links
 // where possible, else copies; the writer replaces files atomically, so `in` is never changed).
 // Threading: run_weather_generation() uses `jobs` worker threads; callbacks come from workers,
-// one at a time. Errors: configuration / dataset-level problems throw (SpdError,
-// WeatherConfigError, std::invalid_argument); per-frame failures are counted and listed.
+// one at a time. Errors: bad options (missing input, non-empty output, out-of-range values)
+// throw std::invalid_argument; dataset-level problems SpdError; per-frame failures are counted
+// and listed.
 #pragma once
 
 #include <atomic>
@@ -50,6 +52,7 @@ struct WeatherRunOptions {
   int jobs = 2;                        // worker threads >= 1
   int jpeg_quality = 95;               // for JPEG sources; PNG sources stay PNG
   bool describe_weather = true;        // prepend the weather to the sidecar descriptions
+  double background_depth_m = 80.0;    // [m] > 0, non-sky background of frames without depth
   std::filesystem::path report_dir;    // empty = <out>/seal/weather_report
   int contact_rows = 4;                // contact-sheet rows per weather
   const std::atomic<bool>* stop = nullptr;  // set to stop early (SIGINT); reports still written
