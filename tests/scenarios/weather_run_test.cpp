@@ -100,6 +100,13 @@ TEST(WeatherRun, AppendsLabelledSequencesAndKeepsTheOriginals) {
   EXPECT_NE(csv.find("lpips=ssim_distance"), std::string::npos);
   EXPECT_NE(read_all(r.summary).find("\"by_weather\""), std::string::npos);
   EXPECT_TRUE(fs::exists(r.contact_sheet));
+  // Re-running in place adds nothing: every (source, weather, preset) copy exists.
+  WeatherRunOptions again = o;
+  again.in = o.out;
+  const WeatherRunResult r2 = run_weather_generation(again);
+  EXPECT_EQ(r2.frames_total, 0);
+  EXPECT_EQ(r2.sequences_already_done, 2);
+  EXPECT_EQ(SpdReader(o.out).index(Side::kVehicle).size(), 9u);
 }
 
 TEST(WeatherRun, SameSeedSameBytes) {

@@ -161,6 +161,9 @@ int main(int argc, char** argv) {
     return 1;
   }
   for (const auto& [id, what] : r.new_sequences) std::cout << "sequence " << id << ": " << what << "\n";
+  if (r.sequences_already_done > 0) {
+    std::cout << r.sequences_already_done << " (sequence, weather, preset) copies already present: skipped\n";
+  }
   std::cout << ss::format_quality_table(r.records);
   std::cout << "frames: " << r.frames_written << " written, " << r.frames_dropped << " dropped below threshold "
             << threshold << ", " << r.frames_failed << " failed, " << r.attempts << " attempts scored\n";

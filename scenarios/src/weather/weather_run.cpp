@@ -216,6 +216,7 @@ WeatherRunResult run_weather_generation(const WeatherRunOptions& o) {
 
   std::vector<Item> items;
   std::map<std::string, SidecarSequence> new_seqs;
+  long skipped_existing = 0;
   SpdWriter writer(root, SpdWriter::Mode::kAppend);
   {
     const SpdReader reader(root);
@@ -236,6 +237,15 @@ WeatherRunResult run_weather_generation(const WeatherRunOptions& o) {
         continue;
       }
       for (const WeatherPreset& preset : o.presets) {
+        // Idempotent: a copy of this source with this weather and preset already exists.
+        const bool exists = std::any_of(sidecar.begin(), sidecar.end(), [&](const auto& kv) {
+          return kv.second.source_sequence == seq && kv.second.scenario_label == static_cast<int>(preset.kind) &&
+                 kv.second.weather_preset == preset.name;
+        });
+        if (exists) {
+          ++skipped_existing;
+          continue;
+        }
         SidecarSequence ns;
         ns.sequence_id = writer.next_sequence_id();
         ns.scenario_label = static_cast<int>(preset.kind);
@@ -283,6 +293,7 @@ WeatherRunResult run_weather_generation(const WeatherRunOptions& o) {
 
   WeatherRunResult res;
   res.frames_total = static_cast<long>(items.size());
+  res.sequences_already_done = skipped_existing;
   std::vector<ItemResult> results(items.size());
   std::map<WeatherKind, WeatherSetStats> sets;
   std::map<std::string, long> seq_frames;

@@ -10,6 +10,8 @@
 // labels, sidecar futures / descriptions and depth / semantic maps are copied to the new ids.
 // Depth: the sidecar depth map when present, else estimate_depth() from calibration and labels
 // plus fill_background_depth(background_depth_m) for non-sky pixels above the horizon.
+// Idempotent: a (source sequence, weather, preset) that already has a copy in the sidecar is
+// skipped, so re-running on the same folder adds nothing twice.
 // Seeds: frame seed = derive_seed(seed, "<weather>/<source vehicle frame>/<attempt>").
 // Frame ids are assigned before processing, so the output does not depend on thread timing.
 // `in` != `out`: `out` must not exist or be empty; `in` is first replicated into it (hard links
@@ -65,6 +67,7 @@ struct WeatherRunResult {
   long frames_dropped = 0;  // no attempt reached the threshold
   long frames_failed = 0;   // per-frame errors (listed in errors)
   long attempts = 0;
+  long sequences_already_done = 0;  // (source, weather, preset) copies found in the sidecar: skipped
   bool stopped = false;     // stopped early through `stop`
   std::vector<std::string> errors;
   std::map<std::string, std::string> new_sequences;  // new id -> "<weather> of <source>"
