@@ -182,24 +182,7 @@ int run_rsu(const ScenarioConfig& c, const RsuOptions& options, const Clock& clo
     }
     clock.sleep_until_ns(tl.wall_ns(std::max<std::int64_t>(0, capture_ns)));
     if (stop) break;
-    if (!error.empty()) {
-      ++failed;
-      std::fprintf(stderr, "seal-rsu: tick %zu: %s\n", k, error.c_str());
-    } else if (has_infra) {
-      if (is_image_encoding(c.rsu.encoding)) {
-        frame.header().stamp(stamp);
-        frame.header().frame_id("rsu0/camera");
-        frame.sequence_id(s.sequence_id);
-        frame.frame_index(static_cast<std::uint32_t>(k));
-        camera_w->write(&frame);
-      } else if (encoder) {
-        tokens.header().stamp(stamp);
-        tokens.header().frame_id("rsu0/camera");
-        tokens.sequence_id(s.sequence_id);
-        tokens.frame_index(static_cast<std::uint32_t>(k));
-        tokens_w->write(&tokens);
-      }
-    }
+    // Descriptor first: it is small and the vehicle waits for both.
     if (has_infra && c.rsu.descriptor && c.rsu.encoding != RsuEncoding::kNone) {
       idl::SceneDescriptor d;
       d.header().stamp(stamp);
@@ -221,6 +204,24 @@ int run_rsu(const ScenarioConfig& c, const RsuOptions& options, const Clock& clo
         }
       }
       desc_w->write(&d);
+    }
+    if (!error.empty()) {
+      ++failed;
+      std::fprintf(stderr, "seal-rsu: tick %zu: %s\n", k, error.c_str());
+    } else if (has_infra) {
+      if (is_image_encoding(c.rsu.encoding)) {
+        frame.header().stamp(stamp);
+        frame.header().frame_id("rsu0/camera");
+        frame.sequence_id(s.sequence_id);
+        frame.frame_index(static_cast<std::uint32_t>(k));
+        camera_w->write(&frame);
+      } else if (encoder) {
+        tokens.header().stamp(stamp);
+        tokens.header().frame_id("rsu0/camera");
+        tokens.sequence_id(s.sequence_id);
+        tokens.frame_index(static_cast<std::uint32_t>(k));
+        tokens_w->write(&tokens);
+      }
     }
     ++published;
   }

@@ -382,10 +382,13 @@ int run_vehicle(const ScenarioConfig& c, const VehicleOptions& options, const Cl
                            c.rsu.encoding != RsuEncoding::kNone;
     if (use_infra) {
       std::unique_lock lock(inbox.mutex_);
+      // This tick's data is complete when its frame (or tokens) and, if the RSU sends them,
+      // its descriptor have arrived (they travel as separate samples).
       auto has_this_tick = [&] {
         const auto idx = static_cast<std::uint32_t>(k);
-        if (wants_image) return inbox.frames.count(idx) > 0;
-        if (wants_tokens) return inbox.tokens.count(idx) > 0;
+        const bool desc_ok = !c.rsu.descriptor || inbox.descriptors.count(idx) > 0;
+        if (wants_image) return desc_ok && inbox.frames.count(idx) > 0;
+        if (wants_tokens) return desc_ok && inbox.tokens.count(idx) > 0;
         return inbox.descriptors.count(idx) > 0;
       };
       if (c.vehicle.policy == StalenessPolicy::kWait && !s.infra_frame_id.empty()) {
@@ -408,7 +411,14 @@ int run_vehicle(const ScenarioConfig& c, const VehicleOptions& options, const Cl
       } else if (wants_tokens) {
         if (auto* t = newest(inbox.tokens)) tokens = *t;
       }
-      if (auto* d = newest(inbox.descriptors)) desc = *d;
+      // The descriptor of the chosen frame, else the newest fresh one.
+      const long chosen_index = frame ? static_cast<long>(frame->frame.frame_index())
+                                : tokens ? static_cast<long>(tokens->tokens.frame_index())
+                                         : -1;
+      const auto same = chosen_index >= 0 ? inbox.descriptors.find(static_cast<std::uint32_t>(chosen_index))
+                                          : inbox.descriptors.end();
+      if (same != inbox.descriptors.end()) desc = same->second;
+      else if (auto* d = newest(inbox.descriptors)) desc = *d;
     }
     const Received* chosen = frame ? static_cast<const Received*>(&*frame)
                              : tokens ? static_cast<const Received*>(&*tokens)

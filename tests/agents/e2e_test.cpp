@@ -139,10 +139,12 @@ class EndToEnd : public ::testing::Test {
   static inline int counter_ = 0;
 };
 
-const char* kVehicle = "vehicle: {model: MODEL, label_source: LABEL, policy: POLICY, wait_ms: 2000, barrier_timeout_s: 6}\n";
+const char* kVehicle = "vehicle: {model: MODEL, label_source: LABEL, policy: POLICY, wait_ms: WAIT, barrier_timeout_s: 6}\n";
 
-std::string vehicle(const std::string& label, const std::string& policy) {
+// `wait_ms` bounds how long each tick waits for its frame (every tick, when nothing arrives).
+std::string vehicle(const std::string& label, const std::string& policy, int wait_ms = 2000) {
   std::string v = kVehicle;
+  v.replace(v.find("WAIT"), 4, std::to_string(wait_ms));
   const char* env = std::getenv("SEAL_E2E_MODEL");
   v.replace(v.find("MODEL"), 5, env ? std::string(env) : (kSource / "models" / "seal-base.pt").string());
   v.replace(v.find("LABEL"), 5, label);
@@ -170,10 +172,16 @@ TEST_F(EndToEnd, IdealLinkStoredJpegMatchesSealEval) {
 
 TEST_F(EndToEnd, TotalLossOnRsuLinkPlansEveryTickLikeNoInfrastructure) {
   const auto s = scenario("total-loss", 42,
-                          "rsu: {encoding: jpeg-stored}\n" + vehicle("predicted", "wait") +
+                          "rsu: {encoding: jpeg-stored}\n" + vehicle("predicted", "wait", 100) +
                               "links:\n  rsu_to_vehicle:\n    name: blackout\n    loss: {model: bernoulli, probability: 1.0}\n");
-  const json r = launch(s, "total-loss");
+  // The RSU never discovers the vehicle through a dead link: it gives up at its barrier or is
+  // stopped by seal-launch, which then reports the failed agent (exit 4).
+  int rc = 0;
+  const json r = launch(s, "total-loss", &rc);
+  EXPECT_EQ(rc, 4);
   ASSERT_TRUE(r.contains("overall"));
+  EXPECT_EQ(r["launch"]["exit_codes"]["vehicle"], 0);
+  EXPECT_EQ(r["run"]["start_barrier"], "timeout");
   EXPECT_EQ(r["run"]["ticks_planned"], r["run"]["ticks_expected"]);
   EXPECT_EQ(r["overall"]["frames"], r["run"]["ticks_expected"]);
   EXPECT_DOUBLE_EQ(r["overall"]["infra_fresh_fraction"].get<double>(), 0.0);
