@@ -1,8 +1,10 @@
 #include "seal/agents/participant.hpp"
 
+#include <algorithm>
 #include <thread>
 
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <fastdds/rtps/attributes/ServerAttributes.h>
 #include <fastdds/dds/topic/Topic.hpp>
 #include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
 #include <fastdds/rtps/transport/shared_mem/SharedMemTransportDescriptor.h>
@@ -18,8 +20,9 @@ using eprosima::fastrtps::rtps::Locator_t;
 TransportKind parse_transport(std::string_view text) {
   if (text == "udp") return TransportKind::kUdp;
   if (text == "shm") return TransportKind::kShm;
+  if (text == "profile") return TransportKind::kProfile;
   throw std::invalid_argument("unknown transport '" + std::string(text) +
-                              "' (expected udp or shm)");
+                              "' (expected udp, shm or profile)");
 }
 
 const char* transport_name(TransportKind kind) {
@@ -30,8 +33,72 @@ const char* transport_name(TransportKind kind) {
       return "shm";
     case TransportKind::kCustom:
       return "custom";
+    case TransportKind::kProfile:
+      return "profile";
   }
   return "?";
+}
+
+Ipv4Endpoint parse_ipv4_endpoint(const std::string& text) {
+  Ipv4Endpoint out;
+  out.address = text;
+  const auto colon = text.rfind(':');
+  if (colon != std::string::npos) {
+    out.address = text.substr(0, colon);
+    const std::string port = text.substr(colon + 1);
+    int value = 0;
+    try {
+      std::size_t used = 0;
+      value = std::stoi(port, &used);
+      if (used != port.size()) value = -1;
+    } catch (const std::exception&) {
+      value = -1;
+    }
+    if (value <= 0 || value > 65535) throw std::invalid_argument("bad port in '" + text + "'");
+    out.port = static_cast<std::uint16_t>(value);
+  }
+  Locator_t probe;
+  if (out.address.empty() || !IPLocator::setIPv4(probe, out.address) ||
+      std::count(out.address.begin(), out.address.end(), '.') != 3) {
+    throw std::invalid_argument("bad address '" + text + "' (expected IPv4[:port])");
+  }
+  return out;
+}
+
+SecurityFiles security_files_in(const std::filesystem::path& pki_dir, const std::string& identity) {
+  SecurityFiles f;
+  f.identity_ca = pki_dir / "ca.pem";
+  f.permissions_ca = pki_dir / "ca.pem";
+  f.governance = pki_dir / "governance.p7s";
+  f.identity_certificate = pki_dir / identity / "cert.pem";
+  f.private_key = pki_dir / identity / "key.pem";
+  f.permissions = pki_dir / identity / "permissions.p7s";
+  return f;
+}
+
+std::vector<std::pair<std::string, std::string>> security_properties(const SecurityFiles& files) {
+  auto uri = [](const std::filesystem::path& p, const char* what) {
+    if (p.empty()) throw std::invalid_argument(std::string("security: no ") + what + " file given");
+    const std::filesystem::path abs = std::filesystem::absolute(p).lexically_normal();
+    if (!std::filesystem::is_regular_file(abs)) {
+      throw std::invalid_argument(std::string("security: ") + what + " file '" + abs.string() +
+                                  "' does not exist (see deploy/security/make-pki.sh)");
+    }
+    return "file://" + abs.string();
+  };
+  const std::string auth = "dds.sec.auth.builtin.PKI-DH.";
+  const std::string access = "dds.sec.access.builtin.Access-Permissions.";
+  return {
+      {"dds.sec.auth.plugin", "builtin.PKI-DH"},
+      {auth + "identity_ca", uri(files.identity_ca, "identity CA")},
+      {auth + "identity_certificate", uri(files.identity_certificate, "identity certificate")},
+      {auth + "private_key", uri(files.private_key, "private key")},
+      {"dds.sec.access.plugin", "builtin.Access-Permissions"},
+      {access + "permissions_ca", uri(files.permissions_ca, "permissions CA")},
+      {access + "governance", uri(files.governance, "governance")},
+      {access + "permissions", uri(files.permissions, "permissions")},
+      {"dds.sec.crypto.plugin", "builtin.AES-GCM-GMAC"},
+  };
 }
 
 namespace {
@@ -44,29 +111,53 @@ std::shared_ptr<rtps::UDPv4TransportDescriptor> udp_descriptor(const Participant
   return udp;
 }
 
-Locator_t peer_locator(const std::string& peer) {
+Locator_t udp_locator(const Ipv4Endpoint& e) {
   Locator_t locator;
-  std::string address = peer;
-  const auto colon = peer.rfind(':');
-  if (colon != std::string::npos) {
-    address = peer.substr(0, colon);
-    const int port = std::stoi(peer.substr(colon + 1));
-    if (port <= 0 || port > 65535) throw std::invalid_argument("bad peer port in '" + peer + "'");
-    locator.port = static_cast<std::uint32_t>(port);
-  }
-  if (!IPLocator::setIPv4(locator, address)) {
-    throw std::invalid_argument("bad peer address '" + peer + "' (expected IPv4[:port])");
-  }
+  IPLocator::setIPv4(locator, e.address);
   locator.kind = LOCATOR_KIND_UDPv4;
+  locator.port = e.port;
   return locator;
+}
+
+void set_property(dds::DomainParticipantQos& qos, const std::string& name, const std::string& value) {
+  auto& props = qos.properties().properties();
+  for (auto& p : props) {
+    if (p.name() == name) {
+      p.value() = value;
+      return;
+    }
+  }
+  props.emplace_back(name, value);
 }
 
 }  // namespace
 
-Participant::Participant(const ParticipantOptions& options) : domain_id_(options.domain_id) {
-  dds::DomainParticipantQos qos = dds::PARTICIPANT_QOS_DEFAULT;
+dds::DomainParticipantQos participant_qos(const ParticipantOptions& options) {
+  auto* factory = dds::DomainParticipantFactory::get_instance();
+  if (!options.profiles_file.empty()) {
+    if (!std::filesystem::is_regular_file(options.profiles_file)) {
+      throw std::invalid_argument("profiles file '" + options.profiles_file.string() + "' does not exist");
+    }
+    if (factory->load_XML_profiles_file(options.profiles_file.string()) != ReturnCode_t::RETCODE_OK) {
+      throw std::invalid_argument("cannot load Fast DDS XML profiles from '" + options.profiles_file.string() +
+                                  "' (Fast DDS logged why)");
+    }
+  }
+  dds::DomainParticipantQos qos;
+  if (!options.profile.empty()) {
+    if (factory->get_participant_qos_from_profile(options.profile, qos) != ReturnCode_t::RETCODE_OK) {
+      throw std::invalid_argument("no participant profile '" + options.profile + "' in " +
+                                  (options.profiles_file.empty() ? std::string("the loaded XML files")
+                                                                 : options.profiles_file.string()));
+    }
+  } else {
+    factory->get_default_participant_qos(qos);
+  }
   qos.name(options.name);
-  qos.transport().use_builtin_transports = false;
+  if (options.transport != TransportKind::kProfile) {
+    qos.transport().use_builtin_transports = false;
+    qos.transport().user_transports.clear();
+  }
   switch (options.transport) {
     case TransportKind::kUdp:
       qos.transport().user_transports.push_back(udp_descriptor(options));
@@ -83,23 +174,74 @@ Participant::Participant(const ParticipantOptions& options) : domain_id_(options
         throw std::invalid_argument("transport 'custom' needs at least one transport descriptor");
       }
       break;
+    case TransportKind::kProfile:
+      break;
   }
   for (const auto& t : options.custom_transports) qos.transport().user_transports.push_back(t);
-  if (!options.initial_peers.empty()) {
-    auto& builtin = qos.wire_protocol().builtin;
-    for (const auto& peer : options.initial_peers) builtin.initialPeersList.push_back(peer_locator(peer));
+
+  auto& builtin = qos.wire_protocol().builtin;
+  auto use_peers = [&] {
+    builtin.discovery_config.discoveryProtocol = eprosima::fastrtps::rtps::DiscoveryProtocol_t::SIMPLE;
+    builtin.initialPeersList.clear();
+    for (const auto& peer : options.initial_peers) builtin.initialPeersList.push_back(udp_locator(parse_ipv4_endpoint(peer)));
     // No multicast: discovery only through the listed peers.
-    Locator_t any;
-    any.kind = LOCATOR_KIND_UDPv4;
-    builtin.metatrafficUnicastLocatorList.push_back(any);
+    builtin.metatrafficMulticastLocatorList.clear();
+    if (builtin.metatrafficUnicastLocatorList.empty()) {
+      Locator_t any;
+      any.kind = LOCATOR_KIND_UDPv4;
+      builtin.metatrafficUnicastLocatorList.push_back(any);
+    }
     builtin.avoid_builtin_multicast = true;
+  };
+  switch (options.discovery) {
+    case DiscoveryMode::kAuto:
+      if (!options.initial_peers.empty()) use_peers();
+      break;
+    case DiscoveryMode::kPeers:
+      if (options.initial_peers.empty()) throw std::invalid_argument("discovery 'peers' needs at least one initial peer");
+      use_peers();
+      break;
+    case DiscoveryMode::kServer: {
+      if (options.discovery_servers.empty()) {
+        throw std::invalid_argument("discovery 'server' needs at least one discovery server address");
+      }
+      auto& dc = builtin.discovery_config;
+      dc.discoveryProtocol = eprosima::fastrtps::rtps::DiscoveryProtocol_t::CLIENT;
+      dc.m_DiscoveryServers.clear();
+      for (const auto& server : options.discovery_servers) {
+        rtps::RemoteServerAttributes remote;
+        if (!rtps::get_server_client_default_guidPrefix(server.id, remote.guidPrefix)) {
+          throw std::invalid_argument("discovery server id " + std::to_string(server.id) + " out of range (0..255)");
+        }
+        Ipv4Endpoint e = parse_ipv4_endpoint(server.address);
+        if (e.port == 0) e.port = server.port;
+        remote.metatrafficUnicastLocatorList.push_back(udp_locator(e));
+        dc.m_DiscoveryServers.push_back(remote);
+      }
+      builtin.initialPeersList.clear();
+      for (const auto& peer : options.initial_peers) builtin.initialPeersList.push_back(udp_locator(parse_ipv4_endpoint(peer)));
+      builtin.avoid_builtin_multicast = true;
+      break;
+    }
   }
+  if (options.security) {
+    for (const auto& [name, value] : security_properties(*options.security)) set_property(qos, name, value);
+  }
+  return qos;
+}
+
+Participant::Participant(const ParticipantOptions& options)
+    : domain_id_(options.domain_id), secure_(options.security.has_value()) {
+  const dds::DomainParticipantQos qos = participant_qos(options);
   participant_ =
       dds::DomainParticipantFactory::get_instance()->create_participant(options.domain_id, qos);
   if (participant_ == nullptr) {
     throw DdsError("cannot create DDS participant '" + options.name + "' on domain " +
                    std::to_string(options.domain_id) + " with transport " +
-                   transport_name(options.transport));
+                   transport_name(options.transport) +
+                   (secure_ ? " (DDS Security refused it: check the identity certificate, key, "
+                              "governance and permissions; Fast DDS logged why)"
+                            : ""));
   }
   publisher_ = participant_->create_publisher(dds::PUBLISHER_QOS_DEFAULT);
   subscriber_ = participant_->create_subscriber(dds::SUBSCRIBER_QOS_DEFAULT);

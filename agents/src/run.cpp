@@ -2,6 +2,7 @@
 
 #include <openssl/evp.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -46,15 +47,57 @@ std::int64_t infra_skew_ns(const seal::scenarios::Sample& s) {
   return (s.infra_timestamp_us - s.vehicle_timestamp_us) * 1000;
 }
 
+ParticipantOptions agent_participant_options(const ScenarioConfig& config, Role role,
+                                             const std::vector<std::string>& peers,
+                                             const std::vector<std::string>& interfaces) {
+  ParticipantOptions o;
+  o.domain_id = config.domain_id < 0 ? 0 : config.domain_id;
+  o.name = role == Role::kRsu ? "seal-rsu" : "seal-vehicle";
+  const AgentPlacement& self = role == Role::kRsu ? config.rsu.placement : config.vehicle.placement;
+  const AgentPlacement& other = role == Role::kRsu ? config.vehicle.placement : config.rsu.placement;
+  o.initial_peers = peers;
+  auto add_peer = [&](const std::string& peer) {
+    if (std::find(o.initial_peers.begin(), o.initial_peers.end(), peer) == o.initial_peers.end()) {
+      o.initial_peers.push_back(peer);
+    }
+  };
+  for (const auto& peer : config.discovery.peers) add_peer(peer);
+  if (config.discovery.mode == DiscoverySetting::kPeers && !other.address.empty()) add_peer(other.address);
+  o.interface_whitelist = interfaces;
+  if (o.interface_whitelist.empty() && !self.address.empty()) o.interface_whitelist.push_back(self.address);
+  o.profiles_file = config.dds.profiles_file;
+  o.profile = config.dds.profile;
+  switch (config.discovery.mode) {
+    case DiscoverySetting::kAuto:
+      o.discovery = DiscoveryMode::kAuto;
+      break;
+    case DiscoverySetting::kPeers:
+      o.discovery = DiscoveryMode::kPeers;
+      break;
+    case DiscoverySetting::kServer:
+      o.discovery = DiscoveryMode::kServer;
+      o.discovery_servers.push_back({config.discovery.server_address,
+                                     static_cast<std::uint16_t>(config.discovery.server_port),
+                                     config.discovery.server_id});
+      break;
+  }
+  if (config.security.enabled) {
+    o.security = security_files_in(config.security.pki, agent_identity(config, role));
+  }
+  return o;
+}
+
+std::string agent_identity(const ScenarioConfig& config, Role role) {
+  const AgentPlacement& self = role == Role::kRsu ? config.rsu.placement : config.vehicle.placement;
+  if (!self.identity.empty()) return self.identity;
+  return role == Role::kRsu ? "rsu" : "vehicle";
+}
+
 AgentParticipant make_agent_participant(const ScenarioConfig& config, Role role,
                                         const std::vector<std::string>& peers,
                                         const std::vector<std::string>& interfaces) {
   AgentParticipant out;
-  ParticipantOptions o;
-  o.domain_id = config.domain_id < 0 ? 0 : config.domain_id;
-  o.name = role == Role::kRsu ? "seal-rsu" : "seal-vehicle";
-  o.initial_peers = peers;
-  o.interface_whitelist = interfaces;
+  ParticipantOptions o = agent_participant_options(config, role, peers, interfaces);
   switch (config.transport) {
     case TransportSetting::kUdp:
       o.transport = TransportKind::kUdp;
@@ -62,12 +105,15 @@ AgentParticipant make_agent_participant(const ScenarioConfig& config, Role role,
     case TransportSetting::kShm:
       o.transport = TransportKind::kShm;
       break;
+    case TransportSetting::kProfile:
+      o.transport = TransportKind::kProfile;
+      break;
     case TransportSetting::kShim: {
       seal::channel::ShimConfig shim;
       shim.name = role == Role::kRsu ? "rsu" : "vehicle";
       shim.egress = role == Role::kRsu ? config.rsu_to_vehicle.profile : config.vehicle_to_rsu.profile;
       shim.seed = config.seed * 2 + (role == Role::kRsu ? 0 : 1);
-      shim.udp.interface_whitelist = interfaces;
+      shim.udp.interface_whitelist = o.interface_whitelist;
       seal::channel::disable_intraprocess_delivery();
       auto parts = seal::channel::make_shim_transport(shim);
       out.shim = parts.handle;

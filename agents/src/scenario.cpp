@@ -3,10 +3,13 @@
 #include <yaml-cpp/yaml.h>
 
 #include <cmath>
+#include <cstdlib>
 #include <fstream>
 #include <functional>
 #include <set>
 #include <sstream>
+
+#include "seal/agents/participant.hpp"
 
 namespace seal::agents {
 
@@ -58,6 +61,58 @@ const char* label_source_name(LabelSourceSetting s) {
     case LabelSourceSetting::kOracle: return "oracle";
   }
   return "?";
+}
+
+const char* transport_setting_name(TransportSetting t) {
+  switch (t) {
+    case TransportSetting::kShim: return "shim";
+    case TransportSetting::kUdp: return "udp";
+    case TransportSetting::kShm: return "shm";
+    case TransportSetting::kProfile: return "profile";
+  }
+  return "?";
+}
+
+const char* discovery_setting_name(DiscoverySetting d) {
+  switch (d) {
+    case DiscoverySetting::kAuto: return "auto";
+    case DiscoverySetting::kPeers: return "peers";
+    case DiscoverySetting::kServer: return "server";
+  }
+  return "?";
+}
+
+std::string HostSpec::text() const {
+  switch (kind) {
+    case Kind::kLocal: return "local";
+    case Kind::kNetns: return "netns:" + name;
+    case Kind::kSsh: return "ssh:" + name;
+  }
+  return "?";
+}
+
+HostSpec parse_host(const std::string& text) {
+  HostSpec h;
+  if (text == "local" || text.empty()) return h;
+  const auto colon = text.find(':');
+  const std::string kind = colon == std::string::npos ? "" : text.substr(0, colon);
+  const std::string name = colon == std::string::npos ? "" : text.substr(colon + 1);
+  const auto bad = [&](const std::string& why) {
+    throw std::invalid_argument("bad host '" + text + "': " + why +
+                                " (expected local, netns:NAME or ssh:[USER@]HOST)");
+  };
+  if (kind == "netns") h.kind = HostSpec::Kind::kNetns;
+  else if (kind == "ssh") h.kind = HostSpec::Kind::kSsh;
+  else bad("unknown kind");
+  if (name.empty()) bad("empty name");
+  for (char ch : name) {
+    const bool ok = std::isalnum(static_cast<unsigned char>(ch)) || ch == '-' || ch == '_' || ch == '.' ||
+                    (h.kind == HostSpec::Kind::kSsh && ch == '@');
+    if (!ok) bad(std::string("character '") + ch + "' not allowed");
+  }
+  if (name.front() == '-') bad("a name cannot start with '-'");
+  h.name = name;
+  return h;
 }
 
 namespace {
@@ -143,6 +198,42 @@ class Reader {
     std::filesystem::path p(v);
     if (p.is_relative()) p = base_ / p;
     return p.lexically_normal();
+  }
+
+  HostSpec host_of(const YAML::Node& parent, const std::string& path, const std::string& key) const {
+    const std::string v = scalar<std::string>(parent, path, key, "local", "a host (local, netns:NAME, ssh:HOST)");
+    try {
+      return parse_host(v);
+    } catch (const std::invalid_argument& e) {
+      fail(parent[key], join(path, key), e.what());
+    }
+  }
+
+  // IPv4 (with an optional :port when `port_ok`), "" when absent.
+  std::string address_of(const YAML::Node& parent, const std::string& path, const std::string& key,
+                         bool port_ok) const {
+    const std::string v = scalar<std::string>(parent, path, key, "", "an IPv4 address");
+    if (v.empty()) return v;
+    try {
+      const Ipv4Endpoint e = parse_ipv4_endpoint(v);
+      if (!port_ok && e.port != 0) fail(parent[key], join(path, key), "expected an IPv4 address without a port, got '" + v + "'");
+    } catch (const std::invalid_argument& e) {
+      fail(parent[key], join(path, key), e.what());
+    }
+    return v;
+  }
+
+  AgentPlacement placement(const YAML::Node& parent, const std::string& path) const {
+    AgentPlacement p;
+    p.host = host_of(parent, path, "host");
+    p.address = address_of(parent, path, "address", false);
+    p.identity = scalar<std::string>(parent, path, "identity", "", "a name");
+    for (char ch : p.identity) {
+      if (!(std::isalnum(static_cast<unsigned char>(ch)) || ch == '-' || ch == '_')) {
+        fail(parent["identity"], join(path, "identity"), "use letters, digits, '-' or '_' only (it names a folder in security.pki)");
+      }
+    }
+    return p;
   }
 
   static std::string join(const std::string& a, const std::string& b) { return a.empty() ? b : a + "." + b; }
@@ -240,7 +331,7 @@ ScenarioConfig parse_scenario(const std::string& yaml_text, const std::string& f
   c.source_file = file;
   c.set_overrides = overrides;
   r.only_keys(root, "", {"name", "seed", "frames", "rate_hz", "time_scale", "timeout_s", "domain_id",
-                         "transport", "dataset", "rsu", "vehicle", "links"});
+                         "transport", "dds", "discovery", "security", "dataset", "rsu", "vehicle", "links"});
   c.name = r.scalar<std::string>(root, "", "name", "", "a string");
   if (c.name.empty()) r.fail(root["name"], "name", "missing: every scenario needs a name");
   for (char ch : c.name) {
@@ -257,7 +348,60 @@ ScenarioConfig parse_scenario(const std::string& yaml_text, const std::string& f
   c.transport = r.choice<TransportSetting>(root, "", "transport", TransportSetting::kShim,
                                            {{"shim", TransportSetting::kShim},
                                             {"udp", TransportSetting::kUdp},
-                                            {"shm", TransportSetting::kShm}});
+                                            {"shm", TransportSetting::kShm},
+                                            {"profile", TransportSetting::kProfile}});
+
+  const YAML::Node dds_node = root["dds"];
+  r.only_keys(dds_node, "dds", {"profiles_file", "profile"});
+  if (dds_node.IsMap() && dds_node["profiles_file"].IsDefined() && !dds_node["profiles_file"].IsNull()) {
+    c.dds.profiles_file = r.path_of(dds_node, "dds", "profiles_file", {});
+  }
+  c.dds.profile = r.scalar<std::string>(dds_node, "dds", "profile", "", "a profile name");
+  if (c.transport == TransportSetting::kProfile && c.dds.profiles_file.empty() && c.dds.profile.empty() &&
+      std::getenv("FASTRTPS_DEFAULT_PROFILES_FILE") == nullptr) {
+    r.fail(root["transport"], "transport", "'profile' needs dds.profiles_file / dds.profile or FASTRTPS_DEFAULT_PROFILES_FILE");
+  }
+
+  const YAML::Node disc = root["discovery"];
+  r.only_keys(disc, "discovery", {"mode", "peers", "server"});
+  c.discovery.mode = r.choice<DiscoverySetting>(disc, "discovery", "mode", DiscoverySetting::kAuto,
+                                                {{"auto", DiscoverySetting::kAuto},
+                                                 {"peers", DiscoverySetting::kPeers},
+                                                 {"server", DiscoverySetting::kServer}});
+  if (disc.IsMap() && disc["peers"].IsDefined() && !disc["peers"].IsNull()) {
+    const YAML::Node peers = disc["peers"];
+    if (!peers.IsSequence()) r.fail(peers, "discovery.peers", "expected a list of IPv4[:port]");
+    for (std::size_t i = 0; i < peers.size(); ++i) {
+      const std::string f = "discovery.peers[" + std::to_string(i) + "]";
+      if (!peers[i].IsScalar()) r.fail(peers[i], f, "expected IPv4[:port]");
+      try {
+        (void)parse_ipv4_endpoint(peers[i].Scalar());
+      } catch (const std::invalid_argument& e) {
+        r.fail(peers[i], f, e.what());
+      }
+      c.discovery.peers.push_back(peers[i].Scalar());
+    }
+  }
+  // (a const lookup of a missing key yields an invalid node: check before using it)
+  YAML::Node server(YAML::NodeType::Undefined);
+  if (disc.IsDefined() && disc.IsMap() && disc["server"].IsDefined()) server = disc["server"];
+  r.only_keys(server, "discovery.server", {"address", "port", "id", "start", "host"});
+  c.discovery.server_address = r.address_of(server, "discovery.server", "address", false);
+  c.discovery.server_port = static_cast<int>(r.integer(server, "discovery.server", "port", 11811, 1, 65535));
+  c.discovery.server_id = static_cast<int>(r.integer(server, "discovery.server", "id", 0, 0, 255));
+  c.discovery.start_server = r.scalar<bool>(server, "discovery.server", "start", true, "true or false");
+  c.discovery.server_host = r.host_of(server, "discovery.server", "host");
+  if (c.discovery.mode == DiscoverySetting::kServer && c.discovery.server_address.empty()) {
+    r.fail(server.IsDefined() ? server : disc, "discovery.server.address", "missing: mode server needs the server's IPv4 address");
+  }
+
+  const YAML::Node sec = root["security"];
+  r.only_keys(sec, "security", {"enabled", "pki"});
+  c.security.enabled = r.scalar<bool>(sec, "security", "enabled", false, "true or false");
+  if (sec.IsMap() && sec["pki"].IsDefined() && !sec["pki"].IsNull()) c.security.pki = r.path_of(sec, "security", "pki", {});
+  if (c.security.enabled && c.security.pki.empty()) {
+    r.fail(sec, "security.pki", "missing: enabled security needs the folder written by deploy/security/make-pki.sh");
+  }
 
   const YAML::Node ds = root["dataset"];
   if (!ds.IsDefined() || !ds.IsMap()) r.fail(ds.IsDefined() ? ds : root, "dataset", "missing mapping (needs at least path)");
@@ -294,7 +438,7 @@ ScenarioConfig parse_scenario(const std::string& yaml_text, const std::string& f
   }
 
   const YAML::Node rsu = root["rsu"];
-  r.only_keys(rsu, "rsu", {"enabled", "encoding", "scale", "quality", "descriptor", "objects"});
+  r.only_keys(rsu, "rsu", {"enabled", "encoding", "scale", "quality", "descriptor", "objects", "host", "address", "identity"});
   c.rsu.enabled = r.scalar<bool>(rsu, "rsu", "enabled", true, "true or false");
   c.rsu.encoding = r.choice<RsuEncoding>(rsu, "rsu", "encoding", RsuEncoding::kJpegStored,
                                          {{"jpeg-stored", RsuEncoding::kJpegStored},
@@ -309,6 +453,7 @@ ScenarioConfig parse_scenario(const std::string& yaml_text, const std::string& f
   c.rsu.quality = static_cast<int>(r.integer(rsu, "rsu", "quality", 90, 1, 100));
   c.rsu.descriptor = r.scalar<bool>(rsu, "rsu", "descriptor", true, "true or false");
   c.rsu.objects = r.scalar<bool>(rsu, "rsu", "objects", false, "true or false");
+  c.rsu.placement = r.placement(rsu, "rsu");
   if (c.rsu.encoding == RsuEncoding::kJpegStored && rsu.IsMap() && rsu["scale"].IsDefined() && c.rsu.scale != 1.0) {
     r.fail(rsu["scale"], "rsu.scale", "jpeg-stored sends the stored bytes unchanged; use encoding: jpeg to rescale");
   }
@@ -316,7 +461,7 @@ ScenarioConfig parse_scenario(const std::string& yaml_text, const std::string& f
   const YAML::Node v = root["vehicle"];
   if (!v.IsDefined() || !v.IsMap()) r.fail(v.IsDefined() ? v : root, "vehicle", "missing mapping (needs at least model)");
   r.only_keys(v, "vehicle", {"model", "device", "threads", "label_source", "policy", "staleness_ms", "wait_ms",
-                             "fallback", "max_waypoint_m", "barrier_timeout_s"});
+                             "fallback", "max_waypoint_m", "barrier_timeout_s", "host", "address", "identity"});
   if (!v["model"].IsDefined()) r.fail(v, "vehicle.model", "missing");
   c.vehicle.model = r.path_of(v, "vehicle", "model", {});
   c.vehicle.device = r.choice<std::string>(v, "vehicle", "device", "auto", {{"auto", "auto"}, {"cpu", "cpu"}, {"cuda", "cuda"}});
@@ -337,6 +482,12 @@ ScenarioConfig parse_scenario(const std::string& yaml_text, const std::string& f
                                                  {"publish", FallbackPolicy::kPublish}});
   c.vehicle.max_waypoint_m = r.number(v, "vehicle", "max_waypoint_m", 80.0, 0.0, 10000.0, true);
   c.vehicle.barrier_timeout_s = r.number(v, "vehicle", "barrier_timeout_s", 20.0, 0.0, 3600.0, true);
+  c.vehicle.placement = r.placement(v, "vehicle");
+  if (c.discovery.mode == DiscoverySetting::kPeers && c.discovery.peers.empty() &&
+      (c.vehicle.placement.address.empty() || (c.rsu.enabled && c.rsu.placement.address.empty()))) {
+    r.fail(root["discovery"], "discovery.mode",
+           "mode peers needs rsu.address and vehicle.address (each agent's peer is the other) or discovery.peers");
+  }
 
   const YAML::Node links = root["links"];
   r.only_keys(links, "links", {"rsu_to_vehicle", "vehicle_to_rsu"});
@@ -351,6 +502,8 @@ ScenarioConfig parse_scenario(const std::string& yaml_text, const std::string& f
   YAML::Node resolved = YAML::Clone(root);
   resolved["dataset"]["path"] = c.dataset.path.string();
   resolved["vehicle"]["model"] = c.vehicle.model.string();
+  if (!c.dds.profiles_file.empty()) resolved["dds"]["profiles_file"] = c.dds.profiles_file.string();
+  if (!c.security.pki.empty()) resolved["security"]["pki"] = c.security.pki.string();
   YAML::Emitter out;
   out << resolved;
   c.resolved_yaml = std::string(out.c_str()) + "\n";

@@ -3,6 +3,15 @@
 
 #include <gtest/gtest.h>
 
+#include "seal/agents/participant.hpp"
+#include "seal/agents/run.hpp"
+
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
 namespace {
 
 using seal::agents::parse_scenario;
@@ -95,6 +104,143 @@ TEST(ScenarioErrors, NameFileLineAndField) {
   expect_error("name: bad name\ndataset: {path: d}\nvehicle: {model: m}\n", 1, "name", "letters");
   expect_error(std::string(kMinimal) + "transport: udp\nlinks: {rsu_to_vehicle: dsrc-6mbps}\n", 6, "transport",
                "need transport: shim");
+}
+
+TEST(Scenario, DeploymentFieldsDefaultToOneHostWithoutSecurity) {
+  const auto c = parse_scenario(kMinimal, "s.yaml", {}, "/base");
+  EXPECT_EQ(c.rsu.placement.host.kind, seal::agents::HostSpec::Kind::kLocal);
+  EXPECT_EQ(c.vehicle.placement.host.text(), "local");
+  EXPECT_EQ(c.discovery.mode, seal::agents::DiscoverySetting::kAuto);
+  EXPECT_FALSE(c.security.enabled);
+  EXPECT_TRUE(c.dds.profiles_file.empty());
+  const auto o = seal::agents::agent_participant_options(c, seal::agents::Role::kVehicle);
+  EXPECT_TRUE(o.initial_peers.empty());
+  EXPECT_TRUE(o.interface_whitelist.empty());
+  EXPECT_FALSE(o.security.has_value());
+  EXPECT_EQ(o.discovery, seal::agents::DiscoveryMode::kAuto);
+}
+
+TEST(Scenario, HostsAddressesPeersServerAndSecurity) {
+  const auto c = parse_scenario(std::string(kMinimal) +
+                                    "rsu: {host: 'netns:seal-h2', address: 198.18.0.2, identity: rsu-east}\n"
+                                    "discovery:\n  mode: peers\n  peers: ['10.1.2.3:7410']\n"
+                                    "security: {enabled: true, pki: pki}\n"
+                                    "dds: {profiles_file: deploy/profiles/unicast.xml, profile: seal-unicast}\n",
+                                "s.yaml", {"vehicle.host=ssh:seal@car1", "vehicle.address=198.18.0.3"}, "/base");
+  EXPECT_EQ(c.rsu.placement.host.kind, seal::agents::HostSpec::Kind::kNetns);
+  EXPECT_EQ(c.rsu.placement.host.name, "seal-h2");
+  EXPECT_EQ(c.vehicle.placement.host.kind, seal::agents::HostSpec::Kind::kSsh);
+  EXPECT_EQ(c.vehicle.placement.host.name, "seal@car1");
+  EXPECT_EQ(c.security.pki, "/base/pki");
+  EXPECT_EQ(c.dds.profiles_file, "/base/deploy/profiles/unicast.xml");
+  const auto v = seal::agents::agent_participant_options(c, seal::agents::Role::kVehicle);
+  // Peers: discovery.peers + the RSU's address; interface: the vehicle's own address.
+  EXPECT_EQ(v.initial_peers, (std::vector<std::string>{"10.1.2.3:7410", "198.18.0.2"}));
+  EXPECT_EQ(v.interface_whitelist, std::vector<std::string>{"198.18.0.3"});
+  ASSERT_TRUE(v.security.has_value());
+  EXPECT_EQ(v.security->identity_certificate, "/base/pki/vehicle/cert.pem");
+  EXPECT_EQ(v.security->governance, "/base/pki/governance.p7s");
+  EXPECT_EQ(v.profile, "seal-unicast");
+  const auto r = seal::agents::agent_participant_options(c, seal::agents::Role::kRsu, {"10.9.9.9"});
+  EXPECT_EQ(r.initial_peers, (std::vector<std::string>{"10.9.9.9", "10.1.2.3:7410", "198.18.0.3"}));
+  EXPECT_EQ(r.security->permissions, "/base/pki/rsu-east/permissions.p7s");
+  // The resolved copy keeps every deployment field.
+  const auto again = parse_scenario(c.resolved_yaml, "resolved.yaml", {}, "/elsewhere");
+  EXPECT_EQ(again.vehicle.placement.host.text(), "ssh:seal@car1");
+  EXPECT_EQ(again.security.pki, "/base/pki");
+  EXPECT_EQ(again.rsu.placement.identity, "rsu-east");
+
+  const auto s = parse_scenario(std::string(kMinimal) + "discovery: {mode: server, server: {address: 198.18.0.1, id: 3}}\n",
+                                "s.yaml", {}, "/b");
+  const auto so = seal::agents::agent_participant_options(s, seal::agents::Role::kRsu);
+  EXPECT_EQ(so.discovery, seal::agents::DiscoveryMode::kServer);
+  ASSERT_EQ(so.discovery_servers.size(), 1u);
+  EXPECT_EQ(so.discovery_servers[0].address, "198.18.0.1");
+  EXPECT_EQ(so.discovery_servers[0].port, 11811);
+  EXPECT_EQ(so.discovery_servers[0].id, 3);
+}
+
+TEST(ScenarioErrors, DeploymentFields) {
+  expect_error(std::string(kMinimal) + "rsu:\n  host: docker:x\n", 7, "rsu.host", "netns:NAME");
+  expect_error(std::string(kMinimal) + "rsu:\n  host: 'netns:a b'\n", 7, "rsu.host", "not allowed");
+  expect_error(std::string(kMinimal) + "rsu:\n  address: 10.0.0\n", 7, "rsu.address", "IPv4");
+  expect_error(std::string(kMinimal) + "rsu:\n  address: '10.0.0.1:80'\n", 7, "rsu.address", "without a port");
+  expect_error(std::string(kMinimal) + "discovery: {mode: peers}\n", 6, "discovery.mode", "rsu.address");
+  expect_error(std::string(kMinimal) + "discovery: {mode: server}\n", 6, "discovery.server.address", "missing");
+  expect_error(std::string(kMinimal) + "discovery:\n  mode: broadcast\n", 7, "discovery.mode", "expected one of");
+  expect_error(std::string(kMinimal) + "discovery:\n  peers: [nowhere]\n", 7, "discovery.peers[0]", "IPv4");
+  expect_error(std::string(kMinimal) + "discovery:\n  server: {address: 1.2.3.4, id: 300}\n", 7, "discovery.server.id",
+               "out of range");
+  expect_error(std::string(kMinimal) + "security: {enabled: true}\n", 6, "security.pki", "make-pki.sh");
+  expect_error(std::string(kMinimal) + "security: {enable: true}\n", 6, "security.enable", "unknown field");
+  expect_error(std::string(kMinimal) + "rsu:\n  identity: 'a/b'\n", 7, "rsu.identity", "letters");
+}
+
+TEST(ParticipantSecurity, PropertiesNameEveryPluginAndRejectMissingFiles) {
+  const auto dir = std::filesystem::temp_directory_path() / ("seal-sec-" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir / "vehicle");
+  for (const char* f : {"ca.pem", "governance.p7s", "vehicle/cert.pem", "vehicle/key.pem", "vehicle/permissions.p7s"}) {
+    std::ofstream(dir / f) << "x";
+  }
+  const auto props = seal::agents::security_properties(seal::agents::security_files_in(dir, "vehicle"));
+  auto value = [&](const std::string& name) {
+    for (const auto& [n, v] : props) {
+      if (n == name) return v;
+    }
+    return std::string("<missing>");
+  };
+  EXPECT_EQ(value("dds.sec.auth.plugin"), "builtin.PKI-DH");
+  EXPECT_EQ(value("dds.sec.access.plugin"), "builtin.Access-Permissions");
+  EXPECT_EQ(value("dds.sec.crypto.plugin"), "builtin.AES-GCM-GMAC");
+  EXPECT_EQ(value("dds.sec.auth.builtin.PKI-DH.identity_certificate"), "file://" + (dir / "vehicle/cert.pem").string());
+  EXPECT_EQ(value("dds.sec.auth.builtin.PKI-DH.private_key"), "file://" + (dir / "vehicle/key.pem").string());
+  EXPECT_EQ(value("dds.sec.auth.builtin.PKI-DH.identity_ca"), "file://" + (dir / "ca.pem").string());
+  EXPECT_EQ(value("dds.sec.access.builtin.Access-Permissions.permissions_ca"), "file://" + (dir / "ca.pem").string());
+  EXPECT_EQ(value("dds.sec.access.builtin.Access-Permissions.governance"), "file://" + (dir / "governance.p7s").string());
+  EXPECT_EQ(value("dds.sec.access.builtin.Access-Permissions.permissions"),
+            "file://" + (dir / "vehicle/permissions.p7s").string());
+  try {
+    (void)seal::agents::security_properties(seal::agents::security_files_in(dir, "rsu"));
+    FAIL() << "missing rsu files accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find((dir / "rsu/cert.pem").string()), std::string::npos) << e.what();
+  }
+  std::filesystem::remove_all(dir);
+}
+
+TEST(ParticipantQos, ProfileDiscoveryAndTransportPrecedence) {
+  const auto xml = std::filesystem::temp_directory_path() / ("seal-prof-" + std::to_string(::getpid()) + ".xml");
+  std::ofstream(xml) << R"(<?xml version="1.0" encoding="UTF-8" ?>
+<dds xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles"><profiles>
+  <participant profile_name="seal-test-prof">
+    <rtps><name>from-xml</name><builtin><discovery_config><leaseDuration><sec>77</sec></leaseDuration></discovery_config>
+    <initialPeersList><locator><udpv4><address>10.4.4.4</address></udpv4></locator></initialPeersList></builtin></rtps>
+  </participant></profiles></dds>)";
+  seal::agents::ParticipantOptions o;
+  o.name = "code-name";
+  o.profiles_file = xml;
+  o.profile = "seal-test-prof";
+  auto qos = seal::agents::participant_qos(o);
+  EXPECT_EQ(std::string(qos.name()), "code-name");                                       // code wins
+  EXPECT_EQ(qos.wire_protocol().builtin.discovery_config.leaseDuration.seconds, 77);       // profile kept
+  EXPECT_EQ(qos.wire_protocol().builtin.initialPeersList.size(), 1u);                     // auto keeps peers
+  EXPECT_FALSE(qos.transport().use_builtin_transports);                                   // code's UDP
+  EXPECT_EQ(qos.transport().user_transports.size(), 1u);
+  o.discovery = seal::agents::DiscoveryMode::kServer;
+  o.discovery_servers = {{"198.18.0.1", 11811, 0}};
+  qos = seal::agents::participant_qos(o);
+  const auto& dc = qos.wire_protocol().builtin.discovery_config;
+  EXPECT_EQ(dc.discoveryProtocol, eprosima::fastrtps::rtps::DiscoveryProtocol_t::CLIENT);
+  ASSERT_EQ(dc.m_DiscoveryServers.size(), 1u);
+  std::ostringstream prefix;
+  prefix << dc.m_DiscoveryServers.front().guidPrefix;
+  EXPECT_EQ(prefix.str(), "44.53.00.5f.45.50.52.4f.53.49.4d.41");
+  o.profile = "no-such-profile";
+  EXPECT_THROW((void)seal::agents::participant_qos(o), std::invalid_argument);
+  o.profile.clear();
+  o.discovery = seal::agents::DiscoveryMode::kPeers;
+  EXPECT_THROW((void)seal::agents::participant_qos(o), std::invalid_argument);  // no peers
+  std::filesystem::remove(xml);
 }
 
 TEST(ScenarioErrors, YamlSyntaxAndMissingFile) {

@@ -4,8 +4,16 @@
 // (children never outlive it), collects runs/<scenario>-<timestamp>/ and prints the summary in
 // the layout of the paper's tables.
 //
+// Multi-host runs (deploy/, docs/notes/deploy.md): each agent's `host:` says where it runs —
+// `local`, `netns:NAME` (started with `ip netns exec NAME ...`, e.g. the namespaces of
+// deploy/netns/netns-up.sh) or `ssh:[USER@]HOST` (started with `ssh HOST ...`; the resolved
+// config is copied there first and the agent's outputs copied back afterwards). With
+// `discovery: {mode: server}` and `server.start: true` it also runs the Fast DDS discovery server
+// (`fastdds discovery -i ID -l ADDR -p PORT`, i.e. fast-discovery-server) on `server.host` for the
+// run's lifetime.
+//
 // Exit codes: 0 ok, 2 bad command line or scenario, 3 dataset missing / generation failed,
-// 4 an agent failed, 5 timeout, 130 interrupted.
+// 4 an agent failed, 5 timeout, 7 the discovery server did not start, 130 interrupted.
 #include <fcntl.h>
 #include <sys/prctl.h>
 #include <sys/wait.h>
@@ -19,6 +27,7 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <optional>
 #include <sstream>
 #include <string>
 #include <thread>
@@ -44,14 +53,17 @@ std::string join(const std::vector<std::string>& v, const char* sep = " ") {
   return out;
 }
 
-// Starts `args` with stdout+stderr appended to `log`; the child gets SIGTERM if we die.
-pid_t spawn(const std::vector<std::string>& args, const fs::path& log) {
+// Starts `args` (argv[0] looked up in PATH) with stdout+stderr appended to `log`; the child gets
+// SIGTERM if we die. `own_group`: the child leads a new process group (kill(-pid) reaches the
+// helpers it starts itself).
+pid_t spawn(const std::vector<std::string>& args, const fs::path& log, bool own_group = false) {
   const pid_t parent = getpid();
   const pid_t pid = fork();
   if (pid < 0) throw std::runtime_error("fork failed");
   if (pid == 0) {
     prctl(PR_SET_PDEATHSIG, SIGTERM);
     if (getppid() != parent) _exit(127);
+    if (own_group) setpgid(0, 0);
     const int fd = open(log.c_str(), O_WRONLY | O_CREAT | O_APPEND, 0644);
     if (fd >= 0) {
       dup2(fd, STDOUT_FILENO);
@@ -61,7 +73,7 @@ pid_t spawn(const std::vector<std::string>& args, const fs::path& log) {
     std::vector<char*> argv;
     for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
     argv.push_back(nullptr);
-    execv(argv[0], argv.data());
+    execvp(argv[0], argv.data());
     std::perror("exec");
     _exit(127);
   }
@@ -84,6 +96,37 @@ int run_blocking(const std::vector<std::string>& args, const fs::path& log) {
     std::this_thread::sleep_for(std::chrono::milliseconds(100));
   }
   return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+}
+
+// Quotes one word for a POSIX shell (ssh runs the remote command through one).
+std::string shell_quote(const std::string& word) {
+  std::string out = "'";
+  for (char ch : word) {
+    if (ch == '\'') out += "'\\''";
+    else out += ch;
+  }
+  return out + "'";
+}
+
+// The command line that runs `args` on `host`.
+std::vector<std::string> on_host(const seal::agents::HostSpec& host, const std::vector<std::string>& args) {
+  using Kind = seal::agents::HostSpec::Kind;
+  switch (host.kind) {
+    case Kind::kLocal:
+      return args;
+    case Kind::kNetns: {
+      std::vector<std::string> out = {"ip", "netns", "exec", host.name};
+      out.insert(out.end(), args.begin(), args.end());
+      return out;
+    }
+    case Kind::kSsh: {
+      std::string remote;
+      for (const auto& a : args) remote += (remote.empty() ? "" : " ") + shell_quote(a);
+      // -tt: the remote process gets SIGHUP when this ssh is killed (children never outlive us).
+      return {"ssh", "-tt", "-o", "BatchMode=yes", host.name, remote};
+    }
+  }
+  return args;
 }
 
 std::string timestamp() {
@@ -191,6 +234,8 @@ int main(int argc, char** argv) {
   std::string runs_dir = "runs";
   std::string bin_dir;
   std::string out_dir;
+  std::string remote_bin_dir;
+  std::string discovery_server_bin = "fast-discovery-server";
   CLI::App app{
       "seal-launch: run a scenario end to end — dataset on first use, seal-vehicle and seal-rsu as "
       "separate processes over DDS through the channel shim — and collect results into "
@@ -201,6 +246,11 @@ int main(int argc, char** argv) {
   app.add_option("--runs-dir", runs_dir, "parent folder of run folders")->capture_default_str();
   app.add_option("--out", out_dir, "exact run folder to use instead of <runs-dir>/<scenario>-<timestamp>");
   app.add_option("--bin-dir", bin_dir, "where seal-rsu, seal-vehicle, seal-gen, seal-weather are (default: next to seal-launch)");
+  app.add_option("--remote-bin-dir", remote_bin_dir,
+                 "where seal-rsu / seal-vehicle are on ssh hosts (default: the same path as --bin-dir)");
+  app.add_option("--discovery-server-bin", discovery_server_bin,
+                 "the Fast DDS discovery server binary that `fastdds discovery` runs (looked up in PATH on the server's host)")
+      ->capture_default_str();
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -221,15 +271,45 @@ int main(int argc, char** argv) {
     return 2;
   }
   const int domain = c.domain_id >= 0 ? c.domain_id : 100 + static_cast<int>(getpid() % 100);
-  const fs::path run_dir = out_dir.empty() ? fs::path(runs_dir) / (c.name + "-" + timestamp()) : fs::path(out_dir);
+  // Absolute: the agents may run in other namespaces or on other hosts.
+  const fs::path run_dir =
+      fs::absolute(out_dir.empty() ? fs::path(runs_dir) / (c.name + "-" + timestamp()) : fs::path(out_dir)).lexically_normal();
 
   const auto gen = generation_commands(c, bin);
+  const fs::path remote_bin = remote_bin_dir.empty() ? bin : fs::path(remote_bin_dir);
+  using HostKind = seal::agents::HostSpec::Kind;
+  auto agent_bin = [&](const seal::agents::HostSpec& h) { return h.kind == HostKind::kSsh ? remote_bin : bin; };
   std::vector<std::string> common = {"--config", (run_dir / "resolved.yaml").string(), "--run-dir", run_dir.string(),
                                      "--domain", std::to_string(domain)};
-  std::vector<std::string> vehicle_cmd = {(bin / "seal-vehicle").string()};
+  std::vector<std::string> vehicle_cmd = {(agent_bin(c.vehicle.placement.host) / "seal-vehicle").string()};
   vehicle_cmd.insert(vehicle_cmd.end(), common.begin(), common.end());
-  std::vector<std::string> rsu_cmd = {(bin / "seal-rsu").string()};
+  std::vector<std::string> rsu_cmd = {(agent_bin(c.rsu.placement.host) / "seal-rsu").string()};
   rsu_cmd.insert(rsu_cmd.end(), common.begin(), common.end());
+  vehicle_cmd = on_host(c.vehicle.placement.host, vehicle_cmd);
+  rsu_cmd = on_host(c.rsu.placement.host, rsu_cmd);
+  const bool run_server = c.discovery.mode == seal::agents::DiscoverySetting::kServer && c.discovery.start_server;
+  std::vector<std::string> server_cmd;
+  if (run_server) {
+    // `fastdds discovery` forwards its arguments to fast-discovery-server through a Python
+    // subprocess, which would survive a SIGTERM to the wrapper: start the server binary itself.
+    server_cmd = on_host(c.discovery.server_host,
+                         {discovery_server_bin, "-i", std::to_string(c.discovery.server_id), "-l",
+                          c.discovery.server_address, "-p", std::to_string(c.discovery.server_port)});
+  }
+
+  // Security files must exist where the agents run (checked here for this host's file system).
+  if (c.security.enabled) {
+    for (auto role : {seal::agents::Role::kVehicle, seal::agents::Role::kRsu}) {
+      const auto& placement = role == seal::agents::Role::kRsu ? c.rsu.placement : c.vehicle.placement;
+      if (placement.host.kind == HostKind::kSsh || (role == seal::agents::Role::kRsu && !c.rsu.enabled)) continue;
+      try {
+        (void)seal::agents::security_properties(*seal::agents::agent_participant_options(c, role).security);
+      } catch (const std::invalid_argument& e) {
+        std::fprintf(stderr, "seal-launch: %s: %s\n", role == seal::agents::Role::kRsu ? "rsu" : "vehicle", e.what());
+        return 2;
+      }
+    }
+  }
 
   if (dry_run) {
     std::printf("scenario   %s (%s)\n", c.name.c_str(), scenario_file.c_str());
@@ -240,10 +320,21 @@ int main(int argc, char** argv) {
       for (const auto& g : gen) std::printf("  generate: %s\n", join(g).c_str());
     }
     std::printf("run folder %s\n", run_dir.c_str());
-    std::printf("domain     %d, transport %s\n", domain, c.transport == seal::agents::TransportSetting::kShim ? "shim" : c.transport == seal::agents::TransportSetting::kUdp ? "udp" : "shm");
+    std::printf("domain     %d, transport %s\n", domain, seal::agents::transport_setting_name(c.transport));
+    std::printf("discovery  %s", seal::agents::discovery_setting_name(c.discovery.mode));
+    if (c.discovery.mode == seal::agents::DiscoverySetting::kServer) {
+      std::printf(" (server id %d at %s:%d%s)", c.discovery.server_id, c.discovery.server_address.c_str(),
+                  c.discovery.server_port, run_server ? ", started by seal-launch" : ", already running");
+    }
+    std::printf("\n");
+    if (!c.dds.profiles_file.empty() || !c.dds.profile.empty()) {
+      std::printf("profiles   %s profile '%s'\n", c.dds.profiles_file.c_str(), c.dds.profile.c_str());
+    }
+    std::printf("security   %s\n", c.security.enabled ? ("PKI-DH + Access-Permissions + AES-GCM-GMAC from " + c.security.pki.string()).c_str() : "off");
     std::printf("links      rsu_to_vehicle=%s vehicle_to_rsu=%s\n", c.rsu_to_vehicle.profile.name.c_str(), c.vehicle_to_rsu.profile.name.c_str());
     std::printf("ticks      %s at %.2f Hz (time scale %.2f), timeout %.0f s\n",
                 c.frames > 0 ? std::to_string(c.frames).c_str() : "all samples", c.rate_hz, c.time_scale, c.timeout_s);
+    if (run_server) std::printf("server     %s\n", join(server_cmd).c_str());
     std::printf("vehicle    %s\n", join(vehicle_cmd).c_str());
     if (c.rsu.enabled) std::printf("rsu        %s\n", join(rsu_cmd).c_str());
     else std::printf("rsu        disabled\n");
@@ -278,6 +369,64 @@ int main(int argc, char** argv) {
   }
   seal::agents::write_file_atomic(run_dir / "resolved.yaml", c.resolved_yaml);
 
+  // ssh hosts: the run folder (same absolute path) with the resolved config.
+  std::vector<seal::agents::HostSpec> ssh_hosts;
+  for (const auto* p : {&c.vehicle.placement, &c.rsu.placement}) {
+    if (p->host.kind != HostKind::kSsh) continue;
+    bool seen = false;
+    for (const auto& h : ssh_hosts) seen = seen || h.name == p->host.name;
+    if (seen) continue;
+    ssh_hosts.push_back(p->host);
+    const int rc1 = run_blocking(on_host(p->host, {"mkdir", "-p", run_dir.string()}), run_dir / "ssh.log");
+    const int rc2 = rc1 != 0 ? rc1
+                             : run_blocking({"scp", "-q", "-o", "BatchMode=yes", (run_dir / "resolved.yaml").string(),
+                                             p->host.name + ":" + (run_dir / "resolved.yaml").string()},
+                                            run_dir / "ssh.log");
+    if (rc2 != 0) {
+      std::fprintf(stderr, "seal-launch: cannot prepare %s on %s (exit %d), see %s\n", run_dir.c_str(), p->host.name.c_str(),
+                   rc2, (run_dir / "ssh.log").c_str());
+      return 4;
+    }
+  }
+
+  // Discovery server for the run's lifetime.
+  pid_t server_pid = 0;
+  auto stop_server = [&] {
+    if (server_pid <= 0) return;
+    kill(-server_pid, SIGTERM);
+    kill(server_pid, SIGTERM);
+    int st = 0;
+    for (int i = 0; i < 50 && waitpid(server_pid, &st, WNOHANG) == 0; ++i) std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    if (waitpid(server_pid, &st, WNOHANG) == 0) {
+      kill(-server_pid, SIGKILL);
+      waitpid(server_pid, &st, 0);
+    }
+    server_pid = 0;
+  };
+  if (run_server) {
+    const fs::path slog = run_dir / "discovery-server.log";
+    std::fprintf(stderr, "seal-launch: %s\n", join(server_cmd).c_str());
+    server_pid = spawn(server_cmd, slog, true);
+    bool up = false;
+    for (int i = 0; i < 100 && !up && !g_stop; ++i) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(100));
+      std::ifstream in(slog);
+      std::stringstream ss;
+      ss << in.rdbuf();
+      up = ss.str().find("Server is running") != std::string::npos;
+      int st = 0;
+      if (!up && waitpid(server_pid, &st, WNOHANG) == server_pid) {
+        server_pid = 0;
+        break;
+      }
+    }
+    if (!up) {
+      stop_server();
+      std::fprintf(stderr, "seal-launch: the discovery server did not start, see %s\n", slog.c_str());
+      return g_stop ? 130 : 7;
+    }
+  }
+
   const auto t_start = std::chrono::steady_clock::now();
   std::map<pid_t, std::string> children;
   std::map<std::string, int> exit_codes;
@@ -286,6 +435,7 @@ int main(int argc, char** argv) {
   {
     nlohmann::json pids;
     for (const auto& [pid, name] : children) pids[name] = pid;
+    if (server_pid > 0) pids["discovery_server"] = server_pid;
     seal::agents::write_file_atomic(run_dir / "pids.json", pids.dump() + "\n");
   }
   std::fprintf(stderr, "seal-launch: started %zu agents on domain %d; logs in %s\n", children.size(), domain, run_dir.c_str());
@@ -295,8 +445,14 @@ int main(int argc, char** argv) {
   std::optional<std::chrono::steady_clock::time_point> term_sent;
   while (!children.empty()) {
     int status = 0;
-    const pid_t pid = waitpid(-1, &status, WNOHANG);
-    if (pid > 0 && children.count(pid)) {
+    pid_t pid = 0;
+    for (const auto& [p, n] : children) {
+      if (waitpid(p, &status, WNOHANG) == p) {
+        pid = p;
+        break;
+      }
+    }
+    if (pid > 0) {
       const std::string name = children[pid];
       exit_codes[name] = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
       children.erase(pid);
@@ -318,6 +474,16 @@ int main(int argc, char** argv) {
     std::this_thread::sleep_for(std::chrono::milliseconds(50));
   }
   const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
+  stop_server();
+  // ssh hosts: copy the agents' outputs back.
+  for (const auto& [p, files] : {std::pair{&c.vehicle.placement, std::vector<std::string>{"results.json", "frames.csv", "channel-vehicle.json"}},
+                                 std::pair{&c.rsu.placement, std::vector<std::string>{"channel-rsu.json"}}}) {
+    if (p->host.kind != HostKind::kSsh) continue;
+    for (const auto& f : files) {
+      (void)run_blocking({"scp", "-q", "-o", "BatchMode=yes", p->host.name + ":" + (run_dir / f).string(), (run_dir / f).string()},
+                         run_dir / "ssh.log");
+    }
+  }
 
   // Collect.
   nlohmann::json results;
@@ -341,6 +507,10 @@ int main(int argc, char** argv) {
   }
   results["launch"] = {{"exit_codes", exit_codes}, {"wall_s", wall_s}, {"timed_out", timed_out},
                        {"interrupted", interrupted}, {"domain_id", domain}, {"set", sets},
+                       {"transport", seal::agents::transport_setting_name(c.transport)},
+                       {"discovery", seal::agents::discovery_setting_name(c.discovery.mode)},
+                       {"security", c.security.enabled},
+                       {"hosts", {{"vehicle", c.vehicle.placement.host.text()}, {"rsu", c.rsu.placement.host.text()}}},
                        {"links", {{"rsu_to_vehicle", c.rsu_to_vehicle.profile.name}, {"vehicle_to_rsu", c.vehicle_to_rsu.profile.name}}}};
   seal::agents::write_file_atomic(rpath, results.dump(2) + "\n");
   if (results.contains("overall")) print_summary(results, run_dir);

@@ -68,9 +68,20 @@ struct AgentParticipant {
   std::unique_ptr<Participant> participant;
 };
 
-// The participant of one agent: the shim (egress = this agent's outgoing link profile,
-// ingress ideal) or plain UDP / SHM, on the scenario's domain. Peers / interfaces from
-// `peers` / `interfaces` (multi-host runs).
+// The ParticipantOptions of one agent (without the shim descriptor): domain, name, XML profile
+// (dds.*), discovery (discovery.*: initial peers = `peers` + discovery.peers + in mode peers the
+// other agent's address; mode server: the discovery server), UDP interfaces (`interfaces`, else
+// this agent's address) and, with security.enabled, the files of its identity in security.pki.
+[[nodiscard]] ParticipantOptions agent_participant_options(const ScenarioConfig& config, Role role,
+                                                           const std::vector<std::string>& peers = {},
+                                                           const std::vector<std::string>& interfaces = {});
+
+// The DDS Security identity of an agent: rsu.identity / vehicle.identity, else "rsu" / "vehicle".
+[[nodiscard]] std::string agent_identity(const ScenarioConfig& config, Role role);
+
+// The participant of one agent: agent_participant_options() plus the transport: the shim
+// (egress = this agent's outgoing link profile, ingress ideal), plain UDP / SHM, or the XML
+// profile's. Peers / interfaces from `peers` / `interfaces` (multi-host runs, --peer / --interface).
 [[nodiscard]] AgentParticipant make_agent_participant(const ScenarioConfig& config, Role role,
                                                       const std::vector<std::string>& peers = {},
                                                       const std::vector<std::string>& interfaces = {});

@@ -77,6 +77,25 @@ struct DatasetConfig {
   std::vector<Weather> weathers = {Weather::kNormal, Weather::kSnow, Weather::kFog};
 };
 
+// Where seal-launch starts a process: this host, inside a network namespace
+// (`ip netns exec NAME ...`), or on another host over ssh (`ssh DEST ...`).
+struct HostSpec {
+  enum class Kind { kLocal, kNetns, kSsh };
+  Kind kind = Kind::kLocal;
+  std::string name;  // namespace name (kNetns) or ssh destination [user@]host (kSsh)
+  // "local", "netns:NAME" or "ssh:DEST" (the YAML spelling).
+  [[nodiscard]] std::string text() const;
+};
+// Parses the YAML spelling above; throws std::invalid_argument saying what was expected.
+[[nodiscard]] HostSpec parse_host(const std::string& text);
+
+// Placement of one agent on the deployment network (multi-host runs).
+struct AgentPlacement {
+  HostSpec host;         // where seal-launch starts it
+  std::string address;   // its IPv4 there: UDP interface whitelist and the other agent's peer
+  std::string identity;  // DDS Security identity in security.pki (empty = the role: rsu / vehicle)
+};
+
 struct RsuConfig {
   bool enabled = true;                // false: no RSU process (vehicle-only runs)
   RsuEncoding encoding = RsuEncoding::kJpegStored;
@@ -84,6 +103,7 @@ struct RsuConfig {
   int quality = 90;                   // JPEG quality 1..100
   bool descriptor = true;             // publish SceneDescriptor (label + text)
   bool objects = false;               // include the object list in the descriptor
+  AgentPlacement placement;           // rsu.host / rsu.address / rsu.identity
 };
 
 struct VehicleConfig {
@@ -97,13 +117,44 @@ struct VehicleConfig {
   FallbackPolicy fallback = FallbackPolicy::kUseLastValid;
   double max_waypoint_m = 80.0;       // [m] a waypoint farther than this is invalid
   double barrier_timeout_s = 20.0;    // [s] wait this long for the RSU's START, then plan alone
+  AgentPlacement placement;           // vehicle.host / vehicle.address / vehicle.identity
 };
 
 struct LinkConfig {
   seal::channel::LinkProfile profile;  // "ideal" unless set
 };
 
-enum class TransportSetting { kShim, kUdp, kShm };
+// profile: the transports of the dds.profile XML participant profile (no shim, no bps_wire).
+enum class TransportSetting { kShim, kUdp, kShm, kProfile };
+[[nodiscard]] const char* transport_setting_name(TransportSetting t);
+
+// Fast DDS XML profiles (see participant.hpp for how they compose with the code's settings).
+struct DdsConfig {
+  std::filesystem::path profiles_file;  // loaded by every agent (absolute after load; empty = none)
+  std::string profile;                  // participant profile name (empty = the XML default)
+};
+
+// auto: the profile's discovery (multicast SIMPLE unless the profile says otherwise) plus any
+// --peer; peers: unicast initial peers only (the other agent's address, discovery.peers,
+// --peer), multicast off; server: clients of a Fast DDS discovery server.
+enum class DiscoverySetting { kAuto, kPeers, kServer };
+[[nodiscard]] const char* discovery_setting_name(DiscoverySetting d);
+
+struct DiscoveryConfig {
+  DiscoverySetting mode = DiscoverySetting::kAuto;
+  std::vector<std::string> peers;  // extra initial peers IPv4[:port] for every agent
+  std::string server_address;      // server: IPv4 it listens on (required)
+  int server_port = 11811;         // server: UDP port
+  int server_id = 0;               // server: id 0..255 (GUID prefix 44.53.<id>.5f.45.50.52.4f.53.49.4d.41)
+  bool start_server = true;        // seal-launch starts `fastdds discovery` for the run
+  HostSpec server_host;            // where seal-launch starts it
+};
+
+// DDS Security: PKI-DH authentication, Access-Permissions, AES-GCM-GMAC encryption.
+struct SecurityConfig {
+  bool enabled = false;
+  std::filesystem::path pki;  // deploy/security/make-pki.sh output folder (absolute after load)
+};
 
 struct ScenarioConfig {
   std::string name;
@@ -115,6 +166,9 @@ struct ScenarioConfig {
   double timeout_s = 900.0;            // [s] seal-launch kills the run after this
   int domain_id = -1;                  // -1: seal-launch picks a free-looking one
   TransportSetting transport = TransportSetting::kShim;
+  DdsConfig dds;
+  DiscoveryConfig discovery;
+  SecurityConfig security;
   DatasetConfig dataset;
   RsuConfig rsu;
   VehicleConfig vehicle;

@@ -1,0 +1,381 @@
+// Multi-host tests on one machine: RSU and vehicle in different network namespaces (made by
+// deploy/netns/netns-up.sh, multicast off on every interface) through unicast peers and a
+// discovery server, compared with the same scenario on one host; DDS Security (make-pki.sh
+// identities): a secured run completes, a participant without a valid identity receives nothing
+// and reaches no one, and access control refuses camera frames from a vehicle identity.
+// All on real UDP traffic between real processes. Needs root; otherwise skipped with the reason.
+// Checkpoint: $SEAL_MULTIHOST_MODEL, else $SEAL_E2E_MODEL, else models/seal-base.pt.
+#include <fcntl.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+extern char** environ;
+
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+const fs::path kBin = SEAL_BIN_DIR;
+const fs::path kTests = SEAL_TEST_DIR;
+const fs::path kSource = SEAL_SOURCE_DIR;
+
+pid_t start(const std::vector<std::string>& args, const fs::path& out) {
+  posix_spawn_file_actions_t fa;
+  posix_spawn_file_actions_init(&fa);
+  posix_spawn_file_actions_addopen(&fa, 1, out.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  posix_spawn_file_actions_adddup2(&fa, 1, 2);
+  std::vector<char*> argv;
+  for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+  argv.push_back(nullptr);
+  pid_t pid = 0;
+  const int rc = posix_spawnp(&pid, argv[0], &fa, nullptr, argv.data(), environ);
+  posix_spawn_file_actions_destroy(&fa);
+  return rc == 0 ? pid : -1;
+}
+
+int wait_exit(pid_t pid) {
+  int status = 0;
+  waitpid(pid, &status, 0);
+  return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+}
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+int run(const std::vector<std::string>& args, std::string* output = nullptr, const fs::path& out_file = {}) {
+  const fs::path out = out_file.empty() ? fs::temp_directory_path() / ("seal-mh-" + std::to_string(getpid()) + ".out") : out_file;
+  const pid_t pid = start(args, out);
+  if (pid < 0) return -1;
+  const int rc = wait_exit(pid);
+  if (output) *output = slurp(out);
+  if (out_file.empty()) fs::remove(out);
+  return rc;
+}
+
+fs::path model() {
+  for (const char* v : {"SEAL_MULTIHOST_MODEL", "SEAL_E2E_MODEL"}) {
+    if (const char* env = std::getenv(v)) return env;
+  }
+  return kSource / "models" / "seal-base.pt";
+}
+
+class MultiHost : public ::testing::Test {
+ protected:
+  static constexpr int kHosts = 4;  // h1 discovery server / intruder, h2 RSU, h3 vehicle, h4 intruder
+
+  static void SetUpTestSuite() {
+    root_ = fs::temp_directory_path() / ("seal-multihost-" + std::to_string(getpid()));
+    fs::remove_all(root_);
+    fs::create_directories(root_);
+    prefix_ = "sealmh" + std::to_string(getpid());
+    if (geteuid() != 0) {
+      skip_ = "multihost tests need root (network namespaces); run ctest -L multihost as root";
+      return;
+    }
+    if (!fs::exists(model())) {
+      skip_ = "no checkpoint at " + model().string() + " (set SEAL_MULTIHOST_MODEL)";
+      return;
+    }
+    std::string log;
+    if (run({(kSource / "deploy/netns/netns-up.sh").string(), "--prefix", prefix_, "--hosts", std::to_string(kHosts),
+             "--subnet", "198.18.0", "--state-dir", (root_ / "netns").string()},
+            &log) != 0) {
+      skip_ = "cannot create network namespaces here (netns-up.sh: " + log + ")";
+      return;
+    }
+    netns_up_ = true;
+    data_ = root_ / "data";
+    ASSERT_EQ(run({(kBin / "seal-gen").string(), "--out", data_.string(), "--sequences", "2", "--frames-per-sequence", "6",
+                   "--seed", "3", "--resolution", "480x270"},
+                  &log),
+              0)
+        << log;
+    ASSERT_EQ(run({(kSource / "deploy/security/make-pki.sh").string(), "--out", (root_ / "pki").string()}, &log), 0) << log;
+    // An attacker's own CA issuing an "rsu" identity: valid to itself, unknown to the deployment.
+    ASSERT_EQ(run({(kSource / "deploy/security/make-pki.sh").string(), "--out", (root_ / "rogue-pki").string(),
+                   "--agent", "rsu:rsu", "--ca-name", "Rogue CA"},
+                  &log),
+              0)
+        << log;
+  }
+
+  static void TearDownTestSuite() {
+    if (netns_up_) {
+      run({(kSource / "deploy/netns/netns-down.sh").string(), "--prefix", prefix_, "--state-dir", (root_ / "netns").string()});
+    }
+    fs::remove_all(root_);
+  }
+
+  void SetUp() override {
+    if (!skip_.empty()) GTEST_SKIP() << skip_;
+  }
+
+  static std::string ns(int host) { return prefix_ + "-h" + std::to_string(host); }
+  static std::string ip(int host) { return "198.18.0." + std::to_string(host); }
+
+  // A tiny scenario (12 ticks at 8 Hz, stored JPEGs, ideal link); `extra` appended.
+  static fs::path scenario(const std::string& name, int domain, const std::string& extra) {
+    const fs::path p = root_ / (name + ".yaml");
+    std::ofstream out(p);
+    out << "name: " << name << "\nseed: 3\nrate_hz: 8\ntimeout_s: 120\ndomain_id: " << domain
+        << "\ndataset: {path: " << data_.string() << ", generate: false, resolution: 480x270, weathers: [normal]}\n"
+        << extra;
+    return p;
+  }
+
+  static std::string rsu(const std::string& placement) { return "rsu: {encoding: jpeg-stored" + placement + "}\n"; }
+  static std::string vehicle(const std::string& placement) {
+    return "vehicle: {model: " + model().string() + ", label_source: descriptor, policy: wait, wait_ms: 2000, barrier_timeout_s: 20" +
+           placement + "}\n";
+  }
+  static std::string in_ns(int host) { return ", host: netns:" + ns(host) + ", address: " + ip(host); }
+
+  static json launch(const fs::path& scenario_file, const std::string& run_name, std::string* log_out = nullptr) {
+    std::string log;
+    const fs::path dir = root_ / run_name;
+    const int code = run({(kBin / "seal-launch").string(), scenario_file.string(), "--out", dir.string()}, &log);
+    EXPECT_EQ(code, 0) << log << "\nvehicle.log:\n" << slurp(dir / "vehicle.log") << "\nrsu.log:\n" << slurp(dir / "rsu.log");
+    if (log_out) *log_out = log;
+    if (!fs::exists(dir / "results.json")) return json();
+    std::ifstream in(dir / "results.json");
+    return json::parse(in);
+  }
+
+  // The same scenario on one host (run once, shared by the comparisons).
+  static const json& one_host() {
+    if (one_host_.is_null()) one_host_ = launch(scenario("one-host", 61, rsu("") + vehicle("")), "one-host");
+    return one_host_;
+  }
+
+  static void expect_same_metrics(const json& a, const json& b, const std::string& where) {
+    ASSERT_TRUE(a.contains("overall") && b.contains("overall")) << where;
+    for (const auto* part : {"overall", "normal"}) {
+      const json& x = std::string(part) == "overall" ? a["overall"] : a["by_weather"][part];
+      const json& y = std::string(part) == "overall" ? b["overall"] : b["by_weather"][part];
+      ASSERT_EQ(x["frames"], y["frames"]) << where << " " << part;
+      for (const char* key : {"l2_at", "l2_avg", "col_at", "col_any"}) {
+        for (const char* h : {"2.5", "3.5", "4.5"}) {
+          EXPECT_NEAR(x[key][h].get<double>(), y[key][h].get<double>(), 1e-4) << where << " " << part << " " << key << "@" << h;
+        }
+      }
+      EXPECT_DOUBLE_EQ(x["infra_fresh_fraction"].get<double>(), y["infra_fresh_fraction"].get<double>()) << where;
+    }
+  }
+
+  static void expect_complete(const json& r, const std::string& where) {
+    ASSERT_TRUE(r.contains("run")) << where;
+    EXPECT_EQ(r["run"]["ticks_planned"], r["run"]["ticks_expected"]) << where;
+    EXPECT_EQ(r["run"]["start_barrier"], "rsu") << where;
+    EXPECT_DOUBLE_EQ(r["overall"]["infra_fresh_fraction"].get<double>(), 1.0) << where;
+  }
+
+  struct Probe {
+    int host;
+    std::vector<std::string> args;
+  };
+
+  // Runs the probes at once, each in its namespace, peers = every probe's address; returns
+  // their JSON outputs in order.
+  static std::vector<json> run_probes(const std::vector<Probe>& probes, int domain, double seconds) {
+    std::vector<pid_t> pids;
+    std::vector<fs::path> outs;
+    for (std::size_t i = 0; i < probes.size(); ++i) {
+      std::vector<std::string> a = {"ip", "netns", "exec", ns(probes[i].host), (kTests / "seal-dds-probe").string(),
+                                    "--domain", std::to_string(domain), "--seconds", std::to_string(seconds),
+                                    "--interface", ip(probes[i].host)};
+      for (const auto& p : probes) {
+        if (p.host != probes[i].host) a.insert(a.end(), {"--peer", ip(p.host)});
+      }
+      a.insert(a.end(), probes[i].args.begin(), probes[i].args.end());
+      outs.push_back(root_ / ("probe-" + std::to_string(domain) + "-" + std::to_string(i) + ".out"));
+      pids.push_back(start(a, outs.back()));
+    }
+    std::vector<json> results;
+    for (std::size_t i = 0; i < pids.size(); ++i) {
+      const int rc = wait_exit(pids[i]);
+      const std::string text = slurp(outs[i]);
+      const auto brace = text.rfind("\n{");
+      const std::string line = text.substr(brace == std::string::npos ? 0 : brace + 1);
+      json j = json::parse(line, nullptr, false);
+      EXPECT_FALSE(j.is_discarded()) << "probe " << i << " (exit " << rc << "): " << text;
+      results.push_back(j.is_discarded() ? json::object() : j);
+    }
+    return results;
+  }
+
+  static int received(const json& probe, const std::string& topic, const std::string& from) {
+    if (!probe.contains("readers") || !probe["readers"].contains(topic)) return -1;
+    const json& r = probe["readers"][topic];
+    if (!r.contains("received")) return -1;
+    return r["received"].contains(from) ? r["received"][from].get<int>() : 0;
+  }
+
+  static int total_received(const json& probe, const std::string& topic) {
+    int n = 0;
+    if (probe.contains("readers") && probe["readers"].contains(topic) && probe["readers"][topic].contains("received")) {
+      for (const auto& [k, v] : probe["readers"][topic]["received"].items()) n += v.get<int>();
+    }
+    return n;
+  }
+
+  std::vector<std::string> identity(const std::string& pki, const std::string& id, const std::string& name) const {
+    return {"--pki", (root_ / pki).string(), "--identity", id, "--name", name};
+  }
+
+  static inline fs::path root_;
+  static inline fs::path data_;
+  static inline std::string prefix_;
+  static inline std::string skip_;
+  static inline bool netns_up_ = false;
+  static inline json one_host_;
+};
+
+TEST_F(MultiHost, UnicastPeersAcrossNamespacesEqualOneHost) {
+  const json& base = one_host();
+  expect_complete(base, "one host");
+  const json r = launch(scenario("peers", 62, "discovery: {mode: peers}\n" + rsu(in_ns(2)) + vehicle(in_ns(3))), "peers");
+  expect_complete(r, "peers");
+  EXPECT_EQ(r["launch"]["hosts"]["rsu"], "netns:" + ns(2));
+  EXPECT_EQ(r["launch"]["hosts"]["vehicle"], "netns:" + ns(3));
+  EXPECT_EQ(r["launch"]["discovery"], "peers");
+  expect_same_metrics(r, base, "peers vs one host");
+  EXPECT_GT(r["overall"]["bps_wire"].get<double>(), 0.0);
+}
+
+TEST_F(MultiHost, DiscoveryServerAcrossNamespacesEqualsOneHost) {
+  const json& base = one_host();
+  const json r = launch(scenario("server", 63,
+                                 "discovery: {mode: server, server: {address: " + ip(1) + ", port: 11811, id: 0, host: netns:" +
+                                     ns(1) + "}}\n" + rsu(in_ns(2)) + vehicle(in_ns(3))),
+                        "server");
+  expect_complete(r, "server");
+  EXPECT_EQ(r["launch"]["discovery"], "server");
+  expect_same_metrics(r, base, "discovery server vs one host");
+  EXPECT_NE(slurp(root_ / "server" / "discovery-server.log").find("Server is running"), std::string::npos);
+  // The server did not outlive seal-launch.
+  std::string pids;
+  run({"ip", "netns", "pids", ns(1)}, &pids);
+  EXPECT_TRUE(pids.empty()) << "left running in " << ns(1) << ": " << pids;
+}
+
+TEST_F(MultiHost, XmlProfileFromTheEnvironmentGivesUnicastDiscovery) {
+  // deploy/profiles/unicast.xml lists 198.18.0.2 and .3 as initial peers (the netns hosts);
+  // discovery.mode auto keeps the profile's discovery while the agents keep the shim transport.
+  const json& base = one_host();
+  setenv("FASTRTPS_DEFAULT_PROFILES_FILE", (kSource / "deploy/profiles/unicast.xml").c_str(), 1);
+  const json r = launch(scenario("xml-profile", 64, rsu(in_ns(2)) + vehicle(in_ns(3))), "xml-profile");
+  unsetenv("FASTRTPS_DEFAULT_PROFILES_FILE");
+  expect_complete(r, "xml profile");
+  expect_same_metrics(r, base, "xml profile vs one host");
+  EXPECT_GT(r["overall"]["bps_wire"].get<double>(), 0.0) << "the shim transport must stay in place";
+}
+
+TEST_F(MultiHost, SecuredAgentsCompleteAScenario) {
+  const json& base = one_host();
+  const std::string agents = rsu(in_ns(2)) + vehicle(in_ns(3));
+  const json plain = launch(scenario("plain", 65, "discovery: {mode: peers}\n" + agents), "plain");
+  const json secured = launch(
+      scenario("secured", 66, "discovery: {mode: peers}\nsecurity: {enabled: true, pki: " + (root_ / "pki").string() + "}\n" + agents),
+      "secured");
+  expect_complete(secured, "secured");
+  EXPECT_EQ(secured["launch"]["security"], true);
+  expect_same_metrics(secured, base, "secured vs one host");
+  expect_same_metrics(plain, base, "plain vs one host");
+  // Informational: the wire overhead is measured on the default scenario (docs/notes/deploy.md);
+  // on 12 ticks the window's heartbeat/ACK timing noise is as large as the encryption overhead.
+  std::printf("bps_wire plain %.0f secured %.0f; latency total p50 plain %.2f secured %.2f ms\n",
+              plain["overall"]["bps_wire"].get<double>(), secured["overall"]["bps_wire"].get<double>(),
+              plain["overall"]["latency_ms"]["total"]["p50"].get<double>(),
+              secured["overall"]["latency_ms"]["total"]["p50"].get<double>());
+}
+
+TEST_F(MultiHost, ParticipantWithoutValidIdentityReceivesNothingAndReachesNoOne) {
+  const std::vector<std::string> intruder_topics = {"--publish", "camera", "--publish", "trajectory", "--publish", "control",
+                                                    "--subscribe", "camera", "--subscribe", "trajectory", "--subscribe", "control"};
+  auto with = [](std::vector<std::string> a, const std::vector<std::string>& b) {
+    a.insert(a.end(), b.begin(), b.end());
+    return a;
+  };
+  const auto out = run_probes(
+      {
+          {2, with(identity("pki", "rsu", "rsu"), {"--publish", "camera", "--publish", "control", "--subscribe", "trajectory", "--subscribe", "control"})},
+          {3, with(identity("pki", "vehicle", "vehicle"), {"--publish", "trajectory", "--publish", "control", "--subscribe", "camera", "--subscribe", "control"})},
+          {1, with({"--name", "intruder-plain"}, intruder_topics)},
+          {4, with(identity("rogue-pki", "rsu", "intruder-rogue-ca"), intruder_topics)},
+      },
+      67, 6.0);
+  ASSERT_EQ(out.size(), 4u);
+  const json &rsu_p = out[0], &veh = out[1];
+  // The legitimate pair talks (positive control).
+  EXPECT_GT(received(veh, "camera", "rsu"), 0) << veh.dump();
+  EXPECT_GT(received(veh, "control", "rsu"), 0) << veh.dump();
+  EXPECT_GT(received(rsu_p, "trajectory", "vehicle"), 0) << rsu_p.dump();
+  for (std::size_t i : {2u, 3u}) {
+    const json& in = out[i];
+    const std::string who = in.value("name", "?");
+    ASSERT_EQ(in.value("participant", ""), "created") << in.dump();
+    int readers = 0, writers = 0;
+    for (const char* t : {"camera", "trajectory", "control"}) {
+      // (the rogue CA's own permissions, an RSU grant, stop it from making some endpoints locally)
+      const bool has_reader = in["readers"][t].value("created", false);
+      const bool has_writer = in["writers"][t].value("created", false);
+      if (has_reader) {
+        ++readers;
+        EXPECT_EQ(total_received(in, t), 0) << who << " received " << t << ": " << in.dump();
+        EXPECT_EQ(in["readers"][t]["matched_max"].get<int>(), 0) << who << " " << t;
+      }
+      if (has_writer) {
+        ++writers;
+        EXPECT_EQ(in["writers"][t]["matched_max"].get<int>(), 0) << who << " " << t;
+        EXPECT_GT(in["writers"][t]["written"].get<int>(), 0) << who << " " << t;
+        EXPECT_EQ(received(veh, t, who), veh["readers"].contains(t) ? 0 : -1) << who << " reached the vehicle on " << t;
+        EXPECT_EQ(received(rsu_p, t, who), rsu_p["readers"].contains(t) ? 0 : -1) << who << " reached the RSU on " << t;
+      }
+      // Its own endpoints work (it hears itself): the silence above is the others refusing it.
+      if (has_reader && has_writer) EXPECT_GT(in["readers"][t]["received_self"].get<int>(), 0) << who << " " << t;
+    }
+    EXPECT_GE(readers, 2) << who;
+    EXPECT_GE(writers, 2) << who;
+  }
+}
+
+TEST_F(MultiHost, AccessControlRefusesCameraFramesFromAVehicleIdentity) {
+  const auto out = run_probes(
+      {
+          {2, {"--pki", (root_ / "pki").string(), "--identity", "rsu", "--name", "rsu", "--publish", "camera", "--subscribe", "trajectory"}},
+          {3, {"--pki", (root_ / "pki").string(), "--identity", "vehicle", "--name", "vehicle", "--subscribe", "camera"}},
+          {4, {"--pki", (root_ / "pki").string(), "--identity", "vehicle", "--name", "fake-rsu", "--publish", "camera", "--publish",
+               "trajectory"}},
+      },
+      68, 5.0);
+  ASSERT_EQ(out.size(), 3u);
+  const json &rsu_p = out[0], &veh = out[1], &fake = out[2];
+  ASSERT_EQ(fake.value("participant", ""), "created") << fake.dump();
+  // Access control refuses the camera writer of a vehicle identity...
+  EXPECT_FALSE(fake["writers"]["camera"]["created"].get<bool>()) << fake.dump();
+  // ...while the same identity is authenticated and may publish what vehicles publish.
+  ASSERT_TRUE(fake["writers"]["trajectory"]["created"].get<bool>()) << fake.dump();
+  EXPECT_GT(received(rsu_p, "trajectory", "fake-rsu"), 0) << rsu_p.dump();
+  // The vehicle gets the RSU's frames and none from the vehicle identity.
+  EXPECT_GT(received(veh, "camera", "rsu"), 0) << veh.dump();
+  EXPECT_EQ(received(veh, "camera", "fake-rsu"), 0) << veh.dump();
+  EXPECT_EQ(veh["readers"]["camera"]["matched_max"].get<int>(), 1) << veh.dump();
+}
+
+}  // namespace
