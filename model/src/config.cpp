@@ -169,12 +169,12 @@ ModelConfig preset(const std::string& name) {
     c.trajectory.y_bins = 40;
   } else if (name == "teacher") {
     // Same image encoder as base, so the student can freeze the teacher-pre-trained encoder.
-    c.d_model = 192;
-    c.heads = 6;
-    c.text_layers = 2;
+    c.d_model = 160;
+    c.heads = 5;
+    c.text_layers = 1;
     c.fusion_layers = 3;
-    c.decoder_layers = 3;
-    c.projection_dim = 96;
+    c.decoder_layers = 2;
+    c.projection_dim = 80;
   } else if (name == "florence-base") {
     // Florence-2-base dimensions: 768 wide, 6 encoder + 6 decoder layers, 576 visual tokens
     // (2 views x 12 x 24) + 1 ego-state token = 577 positions.

@@ -388,7 +388,7 @@ TrainReport train(const ModelConfig& config, const std::vector<TrainSample>& dat
   const bool tty = isatty(fileno(stderr)) != 0;
   const auto t_train = Clock::now();
   long steps_this_run = 0;
-  bool stop = step >= total_steps;
+  bool stop = step >= total_steps || (o.stop_after_epoch > 0 && start_epoch > o.stop_after_epoch);
   int completed = start_epoch - 1;
 
   for (int epoch = start_epoch; epoch <= o.epochs && !stop; ++epoch) {

@@ -9,7 +9,7 @@ namespace {
 TEST(Config, PresetsValidateAndHaveTheDocumentedSizes) {
   for (const auto& name : preset_names()) EXPECT_NO_THROW(preset(name).validate()) << name;
   const auto base = preset("base");
-  EXPECT_EQ(base.tokens_per_view() * 2, 120);  // 96x160 per view, stride 16
+  EXPECT_EQ(base.tokens_per_view() * 2, 56);  // 64x112 per view, stride 16
   EXPECT_EQ(base.d_model, 128);
   const auto fl = preset("florence-base");
   EXPECT_EQ(fl.d_model, 768);
@@ -48,7 +48,7 @@ TEST(Config, TextRoundTripKeepsEveryField) {
   EXPECT_EQ(back.trajectory.x_bins, 123);
   EXPECT_THROW(model_config_from_text("preset=base\n"), ConfigError);
   auto text = to_text(c);
-  text.replace(text.find("d_model=192"), 11, "d_model=abc");
+  text.replace(text.find("d_model=160"), 11, "d_model=abc");
   EXPECT_THROW(model_config_from_text(text), ConfigError);
 }
 

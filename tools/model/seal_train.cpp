@@ -12,6 +12,7 @@
 //       epochs: 4  batch_size: 16  lr: 5e-4  weight_decay: 0.01  warmup_fraction: 0.05
 //       final_lr_fraction: 0.05  infra_dropout: 0.15  aux_label_weight: 0.1  grad_clip: 1.0
 //       max_steps: 0
+//       stop_after_epoch: 0 (end the stage after that epoch, keeping the schedule of `epochs`)
 //       encoder_from: ""    ("" | a stage name | a checkpoint path)
 //       freeze_encoder: false
 //       distill_from: ""    ("" | a stage name | a checkpoint path)
@@ -146,7 +147,7 @@ Config read_config(const std::string& path) {
     if (!s.IsMap()) r.fail(s, at, "expected a map");
     check_keys(r, s, at,
                {"name", "preset", "epochs", "batch_size", "lr", "weight_decay", "warmup_fraction", "final_lr_fraction",
-                "infra_dropout", "aux_label_weight", "grad_clip", "max_steps", "encoder_from", "freeze_encoder",
+                "infra_dropout", "aux_label_weight", "grad_clip", "max_steps", "stop_after_epoch", "encoder_from", "freeze_encoder",
                 "distill_from", "ablations"});
     Stage st;
     r.get(s, "name", at + "name", st.name);
@@ -175,6 +176,9 @@ Config read_config(const std::string& path) {
     r.get(s, "aux_label_weight", at + "aux_label_weight", o.aux_label_weight);
     r.get(s, "grad_clip", at + "grad_clip", o.grad_clip);
     r.get(s, "max_steps", at + "max_steps", o.max_steps);
+    r.get(s, "stop_after_epoch", at + "stop_after_epoch", o.stop_after_epoch);
+    if (o.stop_after_epoch < 0 || o.stop_after_epoch > o.epochs)
+      r.fail(s["stop_after_epoch"], at + "stop_after_epoch", "must be in [0, epochs]");
     r.get(s, "encoder_from", at + "encoder_from", st.encoder_from);
     r.get(s, "freeze_encoder", at + "freeze_encoder", o.freeze_encoder);
     r.get(s, "distill_from", at + "distill_from", st.distill_from);
@@ -209,7 +213,7 @@ std::string resolve(const std::string& ref, const std::map<std::string, std::str
 void plot(const std::string& csv, const std::string& png, const std::string& title) {
   const std::string script = png + ".gp";
   std::ofstream gp(script);
-  gp << "set terminal pngcairo size 900,500\nset output '" << png << "'\n"
+  gp << "set terminal pngcairo size 900,500 noenhanced\nset output '" << png << "'\n"
      << "set datafile separator ','\nset title '" << title << "'\nset xlabel 'step'\nset ylabel 'loss'\n"
      << "set logscale y\nset grid\n"
      << "plot '< grep ^step, " << csv << "' using 4:6 with lines title 'L_total', "

@@ -86,13 +86,14 @@ struct TrajectoryQuantisation {
 // Architecture sizes. A preset fills these; a checkpoint stores them.
 struct ModelConfig {
   std::string preset = "base";
-  int view_height = 96;   // [px] per view (vehicle and infrastructure views are the same size)
-  int view_width = 160;   // [px]
+  // Sized for training on a shared 2-core CPU: 64x112 per view -> 4x7 = 28 tokens per view.
+  int view_height = 64;   // [px] per view (vehicle and infrastructure views are the same size)
+  int view_width = 112;   // [px]
   std::vector<int> encoder_channels = {24, 48, 96, 128};  // one stride-2 stage each
-  int encoder_extra_convs = 1;  // extra stride-1 3x3 convs in the third stage
+  int encoder_extra_convs = 0;  // extra stride-1 3x3 convs in the third stage
   int d_model = 128;
   int heads = 4;
-  int text_layers = 2;
+  int text_layers = 1;
   int fusion_layers = 2;
   int decoder_layers = 2;
   int ffn_mult = 4;
