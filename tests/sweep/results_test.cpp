@@ -1,0 +1,131 @@
+// Result rows: flattening results.json, scenario-time columns, predictions and the CSV / JSON.
+#include <cmath>
+#include <sstream>
+
+#include <gtest/gtest.h>
+
+#include "seal/sweep/results.hpp"
+
+namespace {
+
+using nlohmann::json;
+
+json sample_results() {
+  return json::parse(R"({
+    "scenario": "x",
+    "overall": {"frames": 10, "l2_at": {"2.5": 1.0, "4.5": 2.5}, "bps_wire": 8000000, "bps_payload": 6000000,
+                "bps_paper": 1000000, "latency_ms": {"total": {"p50": 12.5}}, "infra_fresh_fraction": 0.5},
+    "by_weather": {"snow": {"frames": 4, "l2_at": {"4.5": 3.0}}},
+    "baselines": {"constant_velocity": {"overall": {"l2_at": {"4.5": 4.0}}, "by_weather": {"snow": {"l2_at": {"4.5": 5.0}}}}},
+    "run": {"ticks_planned": 10, "ticks_expected": 10, "complete": true, "label_source": "descriptor",
+            "channel": {"links": []}},
+    "launch": {"wall_s": 33.0, "exit_codes": {"vehicle": 0}},
+    "channel": {"rsu": {"links": [{"link": "rsu egress default", "offered": {"datagrams": 100, "bytes": 1014400},
+                                   "delivered": {"datagrams": 90, "bytes": 900000, "wire_bytes": 910000},
+                                   "dropped": {"queue": {"datagrams": 10, "bytes": 100}}}]}}
+  })");
+}
+
+TEST(FlattenResults, EveryNumericLeafUnderItsColumnName) {
+  const auto m = seal::sweep::flatten_results(sample_results());
+  EXPECT_DOUBLE_EQ(m.at("frames"), 10);
+  EXPECT_DOUBLE_EQ(m.at("l2_at.4.5"), 2.5);
+  EXPECT_DOUBLE_EQ(m.at("latency_ms.total.p50"), 12.5);
+  EXPECT_DOUBLE_EQ(m.at("snow.l2_at.4.5"), 3.0);
+  EXPECT_DOUBLE_EQ(m.at("cv.l2_at.4.5"), 4.0);
+  EXPECT_DOUBLE_EQ(m.at("cv.snow.l2_at.4.5"), 5.0);
+  EXPECT_DOUBLE_EQ(m.at("run.complete"), 1.0);
+  EXPECT_DOUBLE_EQ(m.at("launch.wall_s"), 33.0);
+  EXPECT_DOUBLE_EQ(m.at("channel.offered_bytes"), 1014400);
+  EXPECT_DOUBLE_EQ(m.at("channel.dropped_datagrams"), 10);
+  EXPECT_EQ(m.count("run.label_source"), 0u);  // strings are not metrics
+  EXPECT_EQ(m.count("run.channel.links"), 0u);
+}
+
+seal::agents::ScenarioConfig config(double rate_bps, double time_scale) {
+  seal::agents::ScenarioConfig c;
+  c.rate_hz = 2.0;
+  c.time_scale = time_scale;
+  c.rsu_to_vehicle.profile.name = "cap";
+  c.rsu_to_vehicle.profile.rate.rate_bps = rate_bps;
+  return c;
+}
+
+TEST(ScenarioTimeColumns, DivideWallRatesByTheTimeScale) {
+  auto m = seal::sweep::flatten_results(sample_results());
+  seal::sweep::add_scenario_time_columns(config(12e6, 2.0), m);
+  EXPECT_DOUBLE_EQ(m.at("cap_mbps"), 6.0);
+  EXPECT_DOUBLE_EQ(m.at("wire_mbps"), 4.0);
+  EXPECT_DOUBLE_EQ(m.at("payload_mbps"), 3.0);
+  EXPECT_DOUBLE_EQ(m.at("paper_mbps"), 8.0);  // bytes/s x 8
+  auto u = seal::sweep::flatten_results(sample_results());
+  seal::sweep::add_scenario_time_columns(config(0.0, 1.0), u);
+  EXPECT_TRUE(std::isinf(u.at("cap_mbps")));
+}
+
+TEST(Prediction, BytesPerTickFromBothSides) {
+  // RSU side: 1014400 B - 144 B x 100 datagrams = 1000000 B over 10 ticks.
+  EXPECT_DOUBLE_EQ(seal::sweep::offered_bytes_per_tick(sample_results()), 100000.0);
+  // Vehicle side: 6 Mbit/s x 5 s window / 8 / 10 ticks.
+  auto m = seal::sweep::flatten_results(sample_results());
+  m["run.window_s"] = 5.0;
+  EXPECT_DOUBLE_EQ(seal::sweep::received_bytes_per_tick(m), 375000.0);
+  m.erase("bps_payload");
+  EXPECT_TRUE(std::isnan(seal::sweep::received_bytes_per_tick(m)));
+  auto r = sample_results();
+  r.erase("channel");
+  EXPECT_TRUE(std::isnan(seal::sweep::offered_bytes_per_tick(r)));
+}
+
+TEST(Prediction, ScenarioTimeFiguresDoNotDependOnTheTimeScale) {
+  std::map<std::string, double> m;
+  seal::sweep::add_prediction(config(0.0, 1.0), 100000.0, m);
+  EXPECT_DOUBLE_EQ(m.at("pred.sample_bytes"), 100000.0);
+  EXPECT_DOUBLE_EQ(m.at("pred.sample_complete"), 1.0);
+  EXPECT_DOUBLE_EQ(m.at("pred.delivered_hz"), 2.0);
+  EXPECT_GT(m.at("pred.wire_mbps"), 1.6);  // 100 kB x 2 Hz = 1.6 Mbit/s payload, plus headers
+  EXPECT_LT(m.at("pred.wire_mbps"), 1.7);
+  // Same stream at time scale 2 on a link twice as fast (wall): the same scenario-time figures.
+  std::map<std::string, double> m2;
+  seal::sweep::add_prediction(config(0.0, 2.0), 100000.0, m2);
+  EXPECT_NEAR(m2.at("pred.wire_mbps"), m.at("pred.wire_mbps"), 1e-9);
+  EXPECT_NEAR(m2.at("pred.delivered_hz"), 2.0, 1e-9);
+  // A cap below the offered load saturates.
+  std::map<std::string, double> m3;
+  seal::sweep::add_prediction(config(1e6, 1.0), 100000.0, m3);
+  EXPECT_DOUBLE_EQ(m3.at("pred.saturated"), 1.0);
+  EXPECT_LE(m3.at("pred.wire_mbps"), 1.0 + 1e-9);
+  EXPECT_NEAR(seal::sweep::predicted_wire_mbps(config(0.0, 1.0), 100000.0, 1.0), m3.at("pred.wire_mbps"), 1e-9);
+  std::map<std::string, double> none;
+  seal::sweep::add_prediction(config(1e6, 1.0), std::nan(""), none);
+  EXPECT_TRUE(none.empty());
+}
+
+TEST(Csv, HeaderAxesAndMetricsInFixedOrder) {
+  seal::sweep::PointRecord a;
+  a.index = 0;
+  a.id = "bw1";
+  a.status = "ok";
+  a.exit_code = 0;
+  a.run_dir = "runs/bw1";
+  a.axes["bandwidth_mbps"] = "1";
+  a.metrics = {{"snow.l2_at.4.5", 3.0}, {"l2_at.4.5", 2.0}, {"pred.wire_mbps", 0.9}, {"wire_mbps", 1.0}};
+  seal::sweep::PointRecord b;
+  b.index = 1;
+  b.id = "bw2";
+  b.axes["bandwidth_mbps"] = "2";
+  const std::string csv = seal::sweep::to_csv({"bandwidth_mbps"}, {a, b});
+  std::istringstream in(csv);
+  std::string header, r1, r2;
+  std::getline(in, header);
+  std::getline(in, r1);
+  std::getline(in, r2);
+  EXPECT_EQ(header, "index,id,status,exit_code,run_dir,bandwidth_mbps,l2_at.4.5,wire_mbps,pred.wire_mbps,snow.l2_at.4.5");
+  EXPECT_EQ(r1, "0,bw1,ok,0,runs/bw1,1,2,1,0.9,3");
+  EXPECT_EQ(r2, "1,bw2,pending,-1,,2,,,,");
+  const auto j = seal::sweep::to_json("s", {"bandwidth_mbps"}, {a, b});
+  EXPECT_EQ(j["points"][0]["metrics"]["l2_at.4.5"], 2.0);
+  EXPECT_EQ(j["points"][1]["status"], "pending");
+}
+
+}  // namespace

@@ -1,0 +1,177 @@
+// Sweep files: grid and list expansion, point ids and overrides, scenario-time conversion, and
+// errors naming the sweep file, line and field for invalid axis values.
+#include <unistd.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include <gtest/gtest.h>
+
+#include "seal/sweep/sweep_spec.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+using seal::sweep::SweepError;
+using seal::sweep::SweepSpec;
+
+class SweepSpecTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() / ("seal-sweep-spec-" + std::to_string(::getpid()));
+    fs::create_directories(dir_);
+    std::ofstream(dir_ / "base.yaml") << "name: base\nrate_hz: 2\ntime_scale: 1\n"
+                                         "dataset: {path: data/x, resolution: 320x180}\n"
+                                         "vehicle: {model: m.pt}\n";
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+
+  SweepSpec parse(const std::string& body, bool validate = true) const {
+    seal::sweep::LoadOptions o;
+    o.base_dir = dir_;
+    o.validate_points = validate;
+    return seal::sweep::parse_sweep("name: t\nscenario: base.yaml\n" + body, dir_ / "t.yaml", o);
+  }
+
+  // Expects a SweepError at `line` naming `field`, whose message contains `text`.
+  void expect_error(const std::string& body, int line, const std::string& field, const std::string& text) const {
+    try {
+      (void)parse(body);
+      FAIL() << "no error for:\n" << body;
+    } catch (const SweepError& e) {
+      EXPECT_EQ(e.file(), (dir_ / "t.yaml").string());
+      EXPECT_EQ(e.line(), line) << e.what();
+      EXPECT_EQ(e.field(), field) << e.what();
+      EXPECT_NE(std::string(e.what()).find(text), std::string::npos) << e.what();
+    }
+  }
+
+  static bool has(const std::vector<std::string>& v, const std::string& s) {
+    return std::find(v.begin(), v.end(), s) != v.end();
+  }
+
+  fs::path dir_;
+};
+
+TEST_F(SweepSpecTest, GridIsTheCartesianProductFirstAxisSlowest) {
+  const auto s = parse("axes:\n  bandwidth_mbps: [1, 6]\n  encoding: [jpeg-stored, png, {encoding: jpeg, scale: 0.5, quality: 50}]\n");
+  ASSERT_EQ(s.points.size(), 6u);
+  EXPECT_EQ(s.axes, (std::vector<std::string>{"bandwidth_mbps", "encoding"}));
+  EXPECT_EQ(s.points[0].id, "bw1_jpeg-stored");
+  EXPECT_EQ(s.points[1].id, "bw1_png");
+  EXPECT_EQ(s.points[2].id, "bw1_jpeg-s0.5-q50");
+  EXPECT_EQ(s.points[3].id, "bw6_jpeg-stored");
+  EXPECT_EQ(s.points[2].value("encoding")->label, "jpeg s0.5 q50");
+  EXPECT_DOUBLE_EQ(*s.points[3].value("bandwidth_mbps")->number, 6.0);
+  EXPECT_TRUE(has(s.points[2].overrides, "rsu.encoding=jpeg"));
+  EXPECT_TRUE(has(s.points[2].overrides, "rsu.scale=0.5"));
+  EXPECT_TRUE(has(s.points[2].overrides, "rsu.quality=50"));
+}
+
+TEST_F(SweepSpecTest, ExplicitPointsKeepTheirOrderAndAxisUnion) {
+  const auto s = parse("points:\n  - {bandwidth_mbps: 2}\n  - {encoding: no-rsu}\n  - {bandwidth_mbps: 0.5, weather: snow}\n");
+  ASSERT_EQ(s.points.size(), 3u);
+  EXPECT_EQ(s.axes, (std::vector<std::string>{"bandwidth_mbps", "encoding", "weather"}));
+  EXPECT_EQ(s.points[1].id, "no-rsu");
+  EXPECT_TRUE(has(s.points[1].overrides, "rsu.enabled=false"));
+  EXPECT_EQ(s.points[2].id, "bw0.5_snow");
+  EXPECT_TRUE(has(s.points[2].overrides, "dataset.weathers=[snow]"));
+}
+
+TEST_F(SweepSpecTest, BandwidthBecomesAnInlineLinkWithTheTemplate) {
+  const auto s = parse("link: {rate: {overhead_bytes: 28, queue_packets: 100}}\naxes: {bandwidth_mbps: [6, unlimited]}\n");
+  ASSERT_EQ(s.points.size(), 2u);
+  const std::string& link = s.points[0].overrides.back();
+  EXPECT_EQ(link.rfind("links.rsu_to_vehicle=", 0), 0u) << link;
+  EXPECT_NE(link.find("rate_bps: 6000000"), std::string::npos) << link;
+  EXPECT_NE(link.find("queue_packets: 100"), std::string::npos) << link;
+  EXPECT_NE(s.points[1].overrides.back().find("rate_bps: 0"), std::string::npos) << s.points[1].overrides.back();
+  EXPECT_EQ(s.points[1].id, "bw-unlimited");
+}
+
+TEST_F(SweepSpecTest, TimeScaleMultipliesRatesAndDividesDelays) {
+  const auto s = parse("set: {time_scale: 4}\naxes:\n  bandwidth_mbps: [1]\n  delay_ms: [100]\n");
+  ASSERT_EQ(s.points.size(), 1u);
+  EXPECT_DOUBLE_EQ(s.base.time_scale, 4.0);
+  const std::string& link = s.points[0].overrides.back();
+  EXPECT_NE(link.find("rate_bps: 4000000"), std::string::npos) << link;
+  EXPECT_NE(link.find("delay_ms: 25"), std::string::npos) << link;
+  EXPECT_TRUE(has(s.set, "time_scale=4"));
+}
+
+TEST_F(SweepSpecTest, StartsFromANamedProfile) {
+  const auto s = parse("axes: {profile: [dsrc-6mbps], bandwidth_mbps: [3]}\n");
+  const std::string& link = s.points[0].overrides.back();
+  EXPECT_NE(link.find("overhead_bytes: 252"), std::string::npos) << link;  // from dsrc-6mbps.yaml
+  EXPECT_NE(link.find("rate_bps: 3000000"), std::string::npos) << link;
+}
+
+TEST_F(SweepSpecTest, RawScenarioFieldAxesAndSeeds) {
+  const auto s = parse("axes:\n  vehicle.staleness_ms: [100, 1000]\n  seed: [1, 2]\n");
+  ASSERT_EQ(s.points.size(), 4u);
+  EXPECT_EQ(s.points[0].id, "staleness_ms-100_seed1");
+  EXPECT_TRUE(has(s.points[0].overrides, "vehicle.staleness_ms=100"));
+  EXPECT_TRUE(has(s.points[3].overrides, "seed=2"));
+}
+
+TEST_F(SweepSpecTest, NegativeBandwidthIsRejectedWithLineAndField) {
+  expect_error("axes:\n  bandwidth_mbps: [1, -2, 6]\n", 4, "axes.bandwidth_mbps[1]", "bandwidth must be > 0");
+}
+
+TEST_F(SweepSpecTest, ZeroBandwidthIsRejected) {
+  expect_error("points:\n  - {bandwidth_mbps: 0}\n", 4, "points[0].bandwidth_mbps", "bandwidth must be > 0");
+}
+
+TEST_F(SweepSpecTest, UnknownEncodingIsRejectedWithLineAndField) {
+  expect_error("axes:\n  encoding:\n    - jpeg\n    - webp\n", 6, "axes.encoding[1]", "unknown encoding 'webp'");
+  expect_error("axes:\n  encoding: [{encoding: avif, scale: 0.5}]\n", 4, "axes.encoding[0].encoding", "unknown encoding 'avif'");
+}
+
+TEST_F(SweepSpecTest, OtherBadValuesAreRejected) {
+  expect_error("axes: {loss: [1.5]}\n", 3, "axes.loss[0]", "loss probability must be in [0, 1]");
+  expect_error("axes: {delay_ms: [-1]}\n", 3, "axes.delay_ms[0]", "delay must be >= 0");
+  expect_error("axes: {weather: [rain]}\n", 3, "axes.weather[0]", "unknown weather 'rain'");
+  expect_error("axes: {encoding: [{encoding: jpeg, quality: 0}]}\n", 3, "axes.encoding[0].quality", "quality must be 1..100");
+  expect_error("axes: {bandwith_mbps: [1]}\n", 3, "axes.bandwith_mbps", "unknown axis");
+  expect_error("axes: {profile: [no-such-profile]}\n", 3, "axes.profile[0]", "no such link profile");
+  expect_error("axes: {loss: [{model: gilbert, p: 0.1}]}\n", 3, "axes.loss[0]", "not a valid link profile");
+  expect_error("bogus: 1\naxes: {seed: [1]}\n", 3, "bogus", "unknown field");
+}
+
+TEST_F(SweepSpecTest, PointsAreValidatedAsScenarios) {
+  // vehicle.threads 0 is outside the scenario schema: caught per point, blamed on the axis value.
+  expect_error("axes:\n  vehicle.threads: [1, 0]\n", 4, "axes.vehicle.threads[1]", "is not a valid scenario");
+}
+
+TEST_F(SweepSpecTest, BadSetIsReported) {
+  expect_error("set:\n  vehicle.device: tpu\naxes: {seed: [1]}\n", 4, "set.vehicle.device", "base scenario");
+}
+
+TEST_F(SweepSpecTest, DuplicatePointsAreRejected) {
+  expect_error("points:\n  - {seed: 1}\n  - {seed: 1}\n", 5, "points[1].seed", "duplicate point");
+}
+
+TEST_F(SweepSpecTest, ConfigHashChangesWithOverrides) {
+  const auto a = parse("axes: {seed: [1, 2]}\n");
+  EXPECT_NE(seal::sweep::point_config_sha256(a, a.points[0]), seal::sweep::point_config_sha256(a, a.points[1]));
+  const auto b = parse("axes: {seed: [1, 2]}\n");
+  EXPECT_EQ(seal::sweep::point_config_sha256(a, a.points[0]), seal::sweep::point_config_sha256(b, b.points[0]));
+}
+
+TEST_F(SweepSpecTest, ShippedSweepsParse) {
+  const fs::path src = SEAL_SOURCE_DIR_FOR_TESTS;
+  for (const char* f : {"smoke.yaml", "bandwidth.yaml", "encodings.yaml"}) {
+    seal::sweep::LoadOptions o;
+    o.base_dir = src;
+    const auto s = seal::sweep::load_sweep(src / "sweeps" / f, o);
+    EXPECT_FALSE(s.points.empty()) << f;
+  }
+  seal::sweep::LoadOptions o;
+  o.base_dir = src;
+  EXPECT_EQ(seal::sweep::load_sweep(src / "sweeps" / "bandwidth.yaml", o).points.size(), 7u);
+  EXPECT_EQ(seal::sweep::load_sweep(src / "sweeps" / "smoke.yaml", o).points.size(), 3u);
+}
+
+}  // namespace

@@ -1,0 +1,887 @@
+#include "seal/sweep/report.hpp"
+
+#include <fcntl.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <limits>
+#include <map>
+#include <optional>
+#include <set>
+#include <sstream>
+
+#include "seal/sweep/analysis.hpp"
+
+namespace seal::sweep {
+
+namespace fs = std::filesystem;
+
+const std::vector<PaperRow>& paper_rows() {
+  // SEAL-METHOD.md "The paper's results": comm. cost [B/s], L2 at 4.5 s [m], collision at 4.5 s [%].
+  static const std::vector<PaperRow> rows = {
+      {"V2X-VLM", 1.24e7, 0.7656, 0.0993},
+      {"UniV2X", 8.09e5, 3.0398, 0.3262},
+      {"CooperNaut", 8.19e7, 1.2990, 0.3404},
+      {"SEAL", 1.24e7, 0.6885, 0.0851},
+  };
+  return rows;
+}
+
+std::string base64(const std::string& bytes) {
+  static const char* kTable = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+  std::string out;
+  out.reserve((bytes.size() + 2) / 3 * 4);
+  std::size_t i = 0;
+  for (; i + 2 < bytes.size(); i += 3) {
+    const unsigned v = (static_cast<unsigned char>(bytes[i]) << 16) | (static_cast<unsigned char>(bytes[i + 1]) << 8) |
+                       static_cast<unsigned char>(bytes[i + 2]);
+    out += kTable[(v >> 18) & 63];
+    out += kTable[(v >> 12) & 63];
+    out += kTable[(v >> 6) & 63];
+    out += kTable[v & 63];
+  }
+  if (i + 1 == bytes.size()) {
+    const unsigned v = static_cast<unsigned char>(bytes[i]) << 16;
+    out += kTable[(v >> 18) & 63];
+    out += kTable[(v >> 12) & 63];
+    out += "==";
+  } else if (i + 2 == bytes.size()) {
+    const unsigned v = (static_cast<unsigned char>(bytes[i]) << 16) | (static_cast<unsigned char>(bytes[i + 1]) << 8);
+    out += kTable[(v >> 18) & 63];
+    out += kTable[(v >> 12) & 63];
+    out += kTable[(v >> 6) & 63];
+    out += '=';
+  }
+  return out;
+}
+
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+const char* const kWeathers[] = {"normal", "snow", "fog"};
+const char* const kL2 = "l2_at.4.5";
+const char* const kCol = "col_any.4.5";
+const char* const kFresh = "infra_fresh_fraction";
+
+std::string num(double v, int prec = 3) {
+  if (std::isnan(v)) return "-";
+  if (std::isinf(v)) return "unlimited";
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.*g", prec, v);
+  return buf;
+}
+
+std::string fixed(double v, int prec) {
+  if (std::isnan(v)) return "-";
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.*f", prec, v);
+  return buf;
+}
+
+std::string html_escape(const std::string& s) {
+  std::string out;
+  for (char c : s) {
+    switch (c) {
+      case '&': out += "&amp;"; break;
+      case '<': out += "&lt;"; break;
+      case '>': out += "&gt;"; break;
+      case '"': out += "&quot;"; break;
+      default: out += c;
+    }
+  }
+  return out;
+}
+
+std::string gp_quote(const std::string& s) {
+  std::string out = "'";
+  for (char c : s) {
+    if (c == '\'') out += "''";
+    else out += c;
+  }
+  return out + "'";
+}
+
+void write_text(const fs::path& p, const std::string& text) {
+  const fs::path tmp = p.string() + ".tmp";
+  {
+    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+    if (!out) throw std::runtime_error("cannot write " + tmp.string());
+    out << text;
+    if (!out) throw std::runtime_error("write failed: " + tmp.string());
+  }
+  fs::rename(tmp, p);
+}
+
+std::string read_bytes(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+// The x axis of the curve plots.
+struct XAxis {
+  std::string axis;
+  std::string title;     // for axis labels
+  std::string unit;      // for sentences
+  bool log = false;
+  bool bandwidth = false;
+};
+
+std::optional<XAxis> pick_x(const SweepSpec& spec, const std::vector<PointRecord>& rows) {
+  auto distinct = [&](const std::string& a) {
+    std::set<double> v;
+    for (const auto& r : rows) {
+      const auto it = r.axis_numbers.find(a);
+      if (it != r.axis_numbers.end()) v.insert(it->second);
+    }
+    return v;
+  };
+  std::vector<std::string> order = {"bandwidth_mbps", "loss", "delay_ms"};
+  for (const auto& a : spec.axes) {
+    if (a.find('.') != std::string::npos || a == "seed") order.push_back(a);
+  }
+  for (const auto& a : order) {
+    if (std::find(spec.axes.begin(), spec.axes.end(), a) == spec.axes.end()) continue;
+    const auto v = distinct(a);
+    if (v.size() < 2) continue;
+    XAxis x;
+    x.axis = a;
+    if (a == "bandwidth_mbps") {
+      x.title = "RSU->vehicle link cap [Mbit/s, scenario time]";
+      x.unit = " Mbit/s";
+      x.log = true;
+      x.bandwidth = true;
+    } else if (a == "loss") {
+      x.title = "RSU->vehicle loss probability";
+    } else if (a == "delay_ms") {
+      x.title = "RSU->vehicle delay [ms, scenario time]";
+      x.unit = " ms";
+    } else {
+      x.title = a;
+    }
+    if (!x.bandwidth && *v.begin() > 0 && *v.rbegin() / *v.begin() > 50) x.log = true;
+    return x;
+  }
+  return std::nullopt;
+}
+
+struct Series {
+  std::string label;
+  std::vector<std::size_t> rows;  // ok rows, in row order
+};
+
+// Groups ok rows by the labels of every axis except `x_axis`.
+std::vector<Series> group_series(const SweepSpec& spec, const std::vector<PointRecord>& rows, const std::string& x_axis) {
+  std::vector<Series> out;
+  std::map<std::string, std::size_t> at;
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    if (rows[i].status != "ok") continue;
+    std::string label;
+    for (const auto& a : spec.axes) {
+      if (a == x_axis) continue;
+      const auto it = rows[i].axes.find(a);
+      label += (label.empty() ? "" : " / ") + (it == rows[i].axes.end() ? std::string("base") : it->second);
+    }
+    if (label.empty()) label = "all";
+    if (!at.count(label)) {
+      at[label] = out.size();
+      out.push_back({label, {}});
+    }
+    out[at[label]].rows.push_back(i);
+  }
+  return out;
+}
+
+double xval(const PointRecord& r, const std::string& axis) {
+  const auto it = r.axis_numbers.find(axis);
+  return it == r.axis_numbers.end() ? kNaN : it->second;
+}
+
+Curve curve_of(const std::vector<PointRecord>& rows, const Series& s, const std::string& axis, const std::string& metric,
+               double scale = 1.0) {
+  Curve c;
+  for (std::size_t i : s.rows) {
+    const double x = xval(rows[i], axis), y = rows[i].metric(metric);
+    if (std::isnan(x) || std::isnan(y)) continue;
+    c.x.push_back(x);
+    c.y.push_back(y * scale);
+  }
+  return c;
+}
+
+std::vector<std::string> weathers_present(const std::vector<PointRecord>& rows) {
+  std::vector<std::string> out;
+  for (const char* w : kWeathers) {
+    for (const auto& r : rows) {
+      if (r.metrics.count(std::string(w) + "." + kL2)) {
+        out.push_back(w);
+        break;
+      }
+    }
+  }
+  return out;
+}
+
+struct PlotSeries {
+  std::string title;
+  std::string style;  // gnuplot "with ..." clause
+  std::vector<std::pair<double, double>> xy;
+  std::vector<std::string> text;  // for "labels"
+};
+
+struct PlotDef {
+  std::string name;
+  std::string title;
+  std::string xlabel;
+  std::string ylabel;
+  bool logx = false;
+  bool logy = false;
+  std::optional<std::pair<double, double>> xrange;
+  std::optional<std::pair<double, double>> yrange;
+  std::vector<std::string> extra;
+  std::vector<PlotSeries> series;
+};
+
+bool run_gnuplot(const std::string& gnuplot, const std::string& setup, const fs::path& script, const fs::path& log) {
+  const pid_t pid = fork();
+  if (pid < 0) return false;
+  if (pid == 0) {
+    const int fd = open(log.c_str(), O_WRONLY | O_CREAT | O_APPEND, 0644);
+    if (fd >= 0) {
+      dup2(fd, STDOUT_FILENO);
+      dup2(fd, STDERR_FILENO);
+      close(fd);
+    }
+    execlp(gnuplot.c_str(), gnuplot.c_str(), "-e", setup.c_str(), script.c_str(), static_cast<char*>(nullptr));
+    std::perror("exec gnuplot");
+    _exit(127);
+  }
+  int status = 0;
+  waitpid(pid, &status, 0);
+  return WIFEXITED(status) && WEXITSTATUS(status) == 0;
+}
+
+bool render(const PlotDef& p, const fs::path& dir, const std::string& gnuplot, std::vector<std::string>& warnings) {
+  std::string dat, plot;
+  int index = 0;
+  for (const auto& s : p.series) {
+    if (s.xy.empty()) continue;
+    dat += "# " + s.title + "\n";
+    for (std::size_t i = 0; i < s.xy.size(); ++i) {
+      dat += num(s.xy[i].first, 10) + " " + num(s.xy[i].second, 10);
+      if (i < s.text.size()) dat += " \"" + s.text[i] + "\"";
+      dat += "\n";
+    }
+    dat += "\n\n";
+    const bool labels = s.style.rfind("labels", 0) == 0;
+    plot += std::string(plot.empty() ? "plot " : ", \\\n     ") + gp_quote((dir / (p.name + ".dat")).string()) +
+            " index " + std::to_string(index) + (labels ? " using 1:2:3" : " using 1:2") + " with " + s.style +
+            (labels || s.title.empty() ? " notitle" : " title " + gp_quote(s.title));
+    ++index;
+  }
+  if (plot.empty()) return false;
+  std::string gp = "# " + p.title + " (generated by seal-sweep; data in " + p.name + ".dat)\n";
+  gp += "set title " + gp_quote(p.title) + "\nset xlabel " + gp_quote(p.xlabel) + "\nset ylabel " + gp_quote(p.ylabel) + "\n";
+  gp += "set grid\nset key below box maxrows 4\nset pointsize 1.2\n";
+  if (p.logx) gp += "set logscale x\n";
+  if (p.logy) gp += "set logscale y\n";
+  if (p.xrange) gp += "set xrange [" + num(p.xrange->first, 10) + ":" + num(p.xrange->second, 10) + "]\n";
+  if (p.yrange) gp += "set yrange [" + num(p.yrange->first, 10) + ":" + num(p.yrange->second, 10) + "]\n";
+  for (const auto& e : p.extra) gp += e + "\n";
+  gp += plot + "\n";
+  write_text(dir / (p.name + ".dat"), dat);
+  write_text(dir / (p.name + ".gp"), gp);
+  if (gnuplot.empty()) return false;
+  const fs::path log = dir / (p.name + ".log");
+  fs::remove(log);
+  bool ok = true;
+  const std::string font = " noenhanced font 'DejaVu Sans,10'";
+  ok &= run_gnuplot(gnuplot, "set terminal pngcairo size 1000,680" + font + "; set output " + gp_quote((dir / (p.name + ".png")).string()),
+                    dir / (p.name + ".gp"), log);
+  ok &= run_gnuplot(gnuplot, "set terminal svg size 1000,680 dynamic background '#ffffff'" + font + "; set output " +
+                                 gp_quote((dir / (p.name + ".svg")).string()),
+                    dir / (p.name + ".gp"), log);
+  if (!ok) warnings.push_back("gnuplot failed for " + p.name + " (see plots/" + p.name + ".log)");
+  return ok;
+}
+
+const char* kStyles[] = {"linespoints lw 2 pt 7", "linespoints lw 2 pt 5", "linespoints lw 2 pt 9", "linespoints lw 2 pt 11",
+                         "linespoints lw 2 pt 13", "linespoints lw 2 pt 3", "linespoints lw 2 pt 1", "linespoints lw 2 pt 2"};
+std::string style(std::size_t i) { return kStyles[i % (sizeof kStyles / sizeof kStyles[0])]; }
+
+PlotSeries series_from(const Curve& c, const std::string& title, const std::string& st) {
+  PlotSeries s;
+  s.title = title;
+  s.style = st;
+  std::vector<std::pair<double, double>> xy;
+  for (std::size_t i = 0; i < c.x.size(); ++i) xy.emplace_back(c.x[i], c.y[i]);
+  std::sort(xy.begin(), xy.end());
+  s.xy = xy;
+  return s;
+}
+
+std::pair<double, double> x_extent(const std::vector<PointRecord>& rows, const std::string& axis) {
+  double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+  for (const auto& r : rows) {
+    const double x = xval(r, axis);
+    if (std::isnan(x)) continue;
+    lo = std::min(lo, x);
+    hi = std::max(hi, x);
+  }
+  return {lo, hi};
+}
+
+// "L2 at 4.5 s (jpeg-stored / snow) falls from ..."
+std::string knee_sentence(const std::string& what, const std::string& series, const Curve& c, const XAxis& x,
+                          double min_distance, const std::string& unit, int prec) {
+  const Knee k = find_knee(c, x.log, min_distance, std::pow(10.0, -prec) / 2.0);
+  if (c.x.empty()) return "";
+  double x0 = *std::min_element(c.x.begin(), c.x.end()), x1 = *std::max_element(c.x.begin(), c.x.end());
+  const std::string who = what + (series == "all" ? "" : " (" + series + ")");
+  const std::string from = fixed(k.y_first, prec) + unit + " at " + num(x0) + x.unit;
+  const std::string to = fixed(k.y_last, prec) + unit + " at " + num(x1) + x.unit;
+  switch (k.shape) {
+    case KneeShape::kTooFewPoints:
+      return who + " goes from " + from + " to " + to + " (too few points for a knee).";
+    case KneeShape::kFlat:
+      return who + " stays at " + fixed(k.y_first, prec) + unit + " from " + num(x0) + " to " + num(x1) + x.unit +
+             ": this axis does not change it.";
+    case KneeShape::kNoKnee:
+      return who + " goes from " + from + " to " + to + " with no pronounced knee (largest distance from the chord " +
+             fixed(k.distance, 2) + " < " + fixed(min_distance, 2) + ").";
+    case KneeShape::kKnee:
+      return who + " goes from " + from + " to " + to + "; knee at " + num(k.x) + x.unit + " (" + fixed(k.y, prec) + unit +
+             "): beyond it the change is only " + fixed(std::fabs(k.y_last - k.y), prec) + unit + " of " +
+             fixed(std::fabs(k.y_last - k.y_first), prec) + unit + " in all.";
+  }
+  return "";
+}
+
+// Paper references on a Mbit/s axis: vertical lines + points at (comm cost, L2 at 4.5 s).
+void add_paper_refs(PlotDef& p, bool l2_points) {
+  std::map<double, std::string> lines;
+  for (const auto& r : paper_rows()) {
+    const double mbps = r.comm_bytes_per_s * 8.0 / 1e6;
+    lines[mbps] += (lines[mbps].empty() ? "" : " / ") + std::string(r.method);
+  }
+  int i = 0;
+  for (const auto& [mbps, who] : lines) {
+    p.extra.push_back("set arrow from " + num(mbps, 6) + ", graph 0 to " + num(mbps, 6) + ", graph 1 nohead dt 3 lc rgb '#999999'");
+    p.extra.push_back("set label " + std::to_string(100 + i) + " " + gp_quote("paper comm. cost " + who + " = " + num(mbps, 3) + " Mbit/s") +
+                      " at " + num(mbps, 6) + ", graph 0.98 right rotate by 90 offset -0.7,0 font ',8' tc rgb '#666666'");
+    ++i;
+  }
+  if (l2_points) {
+    PlotSeries s;
+    s.title = "paper (DAIR-V2X): L2 at 4.5 s vs its comm. cost (raw-image bytes, not traffic)";
+    s.style = "points pt 6 ps 2 lc rgb '#777777'";
+    std::map<double, int> seen;
+    for (const auto& r : paper_rows()) {
+      const double x = r.comm_bytes_per_s * 8.0 / 1e6;
+      s.xy.emplace_back(x, r.l2_45);
+      const bool left = seen[x]++ % 2 == 0;
+      p.extra.push_back("set label " + std::to_string(200 + i++) + " " + gp_quote(std::string(r.method) + " " + fixed(r.l2_45, 2)) +
+                        " at " + num(x, 6) + ", " + num(r.l2_45, 6) + (left ? " right offset -1.2,0" : " left offset 1.2,0") +
+                        " font ',8' tc rgb '#555555'");
+    }
+    p.series.push_back(s);
+  }
+}
+
+struct Built {
+  std::vector<PlotDef> plots;
+  std::vector<std::string> sentences;
+};
+
+Built build(const ReportInput& in) {
+  Built b;
+  const SweepSpec& spec = *in.spec;
+  const auto& rows = in.rows;
+  std::size_t ok = 0, failed = 0, pending = 0;
+  for (const auto& r : rows) {
+    if (r.status == "ok") ++ok;
+    else if (r.status == "failed") ++failed;
+    else ++pending;
+  }
+  {
+    std::string s = std::to_string(rows.size()) + " points: " + std::to_string(ok) + " measured";
+    if (failed) s += ", " + std::to_string(failed) + " failed";
+    if (pending) s += ", " + std::to_string(pending) + " not run yet";
+    s += "; each runs " + (spec.base.frames > 0 ? std::to_string(spec.base.frames) : std::string("all")) +
+         " planning ticks at " + num(spec.base.rate_hz) + " Hz of scenario time with time scale " + num(spec.base.time_scale) +
+         " (" + num(spec.base.time_scale) + " scenario s per wall s), " + fixed(in.elapsed_s / 60.0, 1) +
+         " min of seal-launch wall time in all.";
+    b.sentences.push_back(s);
+  }
+  const auto x = pick_x(spec, rows);
+  const auto weathers = weathers_present(rows);
+  const bool weather_axis = std::find(spec.axes.begin(), spec.axes.end(), "weather") != spec.axes.end();
+
+  if (x) {
+    const auto series = group_series(spec, rows, x->axis);
+    auto [lo, hi] = x_extent(rows, x->axis);
+    std::pair<double, double> xr = x->log ? std::make_pair(lo / 1.6, hi * 1.6) : std::make_pair(lo - 0.05 * (hi - lo), hi + 0.05 * (hi - lo));
+    std::pair<double, double> xr_paper = xr;
+    if (x->bandwidth) {
+      for (const auto& r : paper_rows()) {
+        xr_paper.first = std::min(xr_paper.first, r.comm_bytes_per_s * 8e-6 / 1.6);
+        xr_paper.second = std::max(xr_paper.second, r.comm_bytes_per_s * 8e-6 * 1.6);
+      }
+    }
+    const std::string xname = x->bandwidth ? "bandwidth" : x->axis;
+
+    // L2 per weather.
+    {
+      PlotDef p;
+      p.name = "l2-vs-" + xname + "-weather";
+      p.title = "L2 at 4.5 s (l2_at) vs " + xname + ", per weather" + (series.size() > 1 ? " and series" : "");
+      p.xlabel = x->title;
+      p.ylabel = "L2 at 4.5 s [m]";
+      p.logx = x->log;
+      p.xrange = x->bandwidth ? xr_paper : xr;
+      std::size_t k = 0;
+      for (const auto& s : series) {
+        if (weather_axis || weathers.empty()) {
+          const Curve c = curve_of(rows, s, x->axis, kL2);
+          p.series.push_back(series_from(c, s.label, style(k++)));
+          b.sentences.push_back(knee_sentence("L2 at 4.5 s", s.label, c, *x, spec.knee_min_distance, " m", 2));
+        } else {
+          for (const auto& w : weathers) {
+            const Curve c = curve_of(rows, s, x->axis, w + "." + kL2);
+            const std::string label = s.label == "all" ? w : s.label + " / " + w;
+            p.series.push_back(series_from(c, label, style(k++)));
+            b.sentences.push_back(knee_sentence("L2 at 4.5 s", label, c, *x, spec.knee_min_distance, " m", 2));
+          }
+        }
+      }
+      // Constant-velocity baseline (network-independent) as a reference line.
+      for (const auto& r : rows) {
+        if (r.status == "ok" && r.metrics.count(std::string("cv.") + kL2)) {
+          p.extra.push_back("set arrow from graph 0, first " + num(r.metric(std::string("cv.") + kL2), 6) + " to graph 1, first " +
+                            num(r.metric(std::string("cv.") + kL2), 6) + " nohead dt 2 lw 1.5 lc rgb '#cc6666'");
+          p.extra.push_back("set label 1 " + gp_quote("constant velocity " + fixed(r.metric(std::string("cv.") + kL2), 2) + " m") +
+                            " at graph 0.01, first " + num(r.metric(std::string("cv.") + kL2), 6) + " offset 0,0.6 font ',8' tc rgb '#cc6666'");
+          break;
+        }
+      }
+      if (x->bandwidth) add_paper_refs(p, true);
+      b.plots.push_back(p);
+    }
+    // L2 per series (encodings), overall.
+    if (series.size() > 1) {
+      PlotDef p;
+      p.name = "l2-vs-" + xname + "-encoding";
+      p.title = "L2 at 4.5 s (l2_at, all weathers) vs " + xname + ", per " + (spec.axes.size() == 2 ? spec.axes[0] == x->axis ? spec.axes[1] : spec.axes[0] : "series");
+      p.xlabel = x->title;
+      p.ylabel = "L2 at 4.5 s [m]";
+      p.logx = x->log;
+      p.xrange = x->bandwidth ? xr_paper : xr;
+      std::size_t k = 0;
+      for (const auto& s : series) {
+        const Curve c = curve_of(rows, s, x->axis, kL2);
+        p.series.push_back(series_from(c, s.label, style(k++)));
+        if (!(weather_axis || weathers.empty())) {
+          b.sentences.push_back(knee_sentence("L2 at 4.5 s, all weathers", s.label, c, *x, spec.knee_min_distance, " m", 2));
+        }
+      }
+      if (x->bandwidth) add_paper_refs(p, true);
+      b.plots.push_back(p);
+    }
+    // Collision rate.
+    {
+      PlotDef p;
+      p.name = "collision-vs-" + xname;
+      p.title = "Collision rate at 4.5 s (col_any) vs " + xname;
+      p.xlabel = x->title;
+      p.ylabel = "collision rate at 4.5 s [%]";
+      p.logx = x->log;
+      p.xrange = xr;
+      std::size_t k = 0;
+      for (const auto& s : series) {
+        const Curve c = curve_of(rows, s, x->axis, kCol, 100.0);
+        p.series.push_back(series_from(c, s.label, style(k++)));
+        b.sentences.push_back(knee_sentence("Collision rate at 4.5 s", s.label, c, *x, spec.knee_min_distance, " %", 2));
+      }
+      b.plots.push_back(p);
+    }
+    // Delivered vs cap, with the model's line.
+    if (x->bandwidth) {
+      PlotDef p;
+      p.name = "delivered-vs-cap";
+      p.title = "Delivered RSU->vehicle wire rate vs link cap (points measured, lines: bandwidth model)";
+      p.xlabel = x->title;
+      p.ylabel = "delivered wire rate [Mbit/s, scenario time]";
+      p.logx = true;
+      p.logy = true;
+      p.xrange = xr;
+      PlotSeries cap;
+      cap.title = "cap (delivered = cap)";
+      cap.style = "lines dt 2 lc rgb '#999999'";
+      cap.xy = {{xr.first, xr.first}, {xr.second, xr.second}};
+      p.series.push_back(cap);
+      std::size_t k = 0;
+      std::vector<double> rel_err;
+      std::string worst;
+      double worst_err = -1.0;
+      for (const auto& s : series) {
+        const Curve c = curve_of(rows, s, x->axis, "wire_mbps");
+        PlotSeries m = series_from(c, s.label + " measured", "points pt 7 ps 1.5 lc " + std::to_string(k + 1));
+        for (auto& xy : m.xy) xy.second = std::max(xy.second, 1e-6);
+        p.series.push_back(m);
+        // Model line: the series' median sample size through the point's link at every cap.
+        std::vector<double> sizes;
+        const seal::agents::ScenarioConfig* cfg = nullptr;
+        for (std::size_t i : s.rows) {
+          const double sb = rows[i].metric("pred.sample_bytes");
+          if (!std::isnan(sb)) sizes.push_back(sb);
+          if (i < in.configs.size()) cfg = &in.configs[i];
+          const double pm = rows[i].metric("pred.wire_mbps"), mm = rows[i].metric("wire_mbps");
+          if (!std::isnan(pm) && mm > 0) {
+            const double e = std::fabs(pm - mm) / mm;
+            rel_err.push_back(e);
+            if (e > worst_err) {
+              worst_err = e;
+              worst = rows[i].id;
+            }
+          }
+        }
+        if (!sizes.empty() && cfg) {
+          std::sort(sizes.begin(), sizes.end());
+          const double sb = sizes[sizes.size() / 2];
+          PlotSeries line;
+          line.title = s.label + " model (" + num(sb / 1e3, 3) + " kB/tick)";
+          line.style = "lines lw 1.5 lc " + std::to_string(k + 1);
+          for (int i = 0; i <= 80; ++i) {
+            const double cap_mbps = xr.first * std::pow(xr.second / xr.first, i / 80.0);
+            line.xy.emplace_back(cap_mbps, std::max(predicted_wire_mbps(*cfg, sb, cap_mbps), 1e-6));
+          }
+          p.series.push_back(line);
+        }
+        ++k;
+      }
+      b.plots.push_back(p);
+      if (!rel_err.empty()) {
+        std::sort(rel_err.begin(), rel_err.end());
+        b.sentences.push_back("The bandwidth model (seal::channel::predict, offered the bytes per tick the least impaired point of each series received) "
+                              "puts the delivered wire rate within " + fixed(100.0 * rel_err[rel_err.size() / 2], 0) +
+                              " % of the measured one at the median point (worst " + fixed(100.0 * worst_err, 0) + " %, " + worst + ").");
+      }
+    }
+    // Freshness.
+    {
+      PlotDef p;
+      p.name = "freshness-vs-" + xname;
+      p.title = "Infrastructure freshness (fraction of plans with a fresh RSU frame) vs " + xname;
+      p.xlabel = x->title;
+      p.ylabel = "infra_fresh_fraction";
+      p.logx = x->log;
+      p.xrange = xr;
+      p.yrange = std::make_pair(-0.05, 1.05);
+      std::size_t k = 0;
+      for (const auto& s : series) {
+        const Curve c = curve_of(rows, s, x->axis, kFresh);
+        p.series.push_back(series_from(c, s.label, style(k++)));
+        b.sentences.push_back(knee_sentence("Infrastructure freshness", s.label, c, *x, spec.knee_min_distance, "", 2));
+      }
+      b.plots.push_back(p);
+    }
+  }
+
+  // Best encoding per bandwidth (or per other axes' values).
+  if (std::find(spec.axes.begin(), spec.axes.end(), "encoding") != spec.axes.end()) {
+    const auto groups = group_series(spec, rows, "encoding");
+    std::set<std::string> encodings;
+    for (const auto& r : rows) {
+      if (r.axes.count("encoding")) encodings.insert(r.axes.at("encoding"));
+    }
+    if (encodings.size() > 1) {
+      std::string s = "Best encoding by L2 at 4.5 s";
+      std::vector<std::string> parts;
+      for (const auto& g : groups) {
+        std::vector<double> l2;
+        for (std::size_t i : g.rows) l2.push_back(rows[i].metric(kL2));
+        const auto best = argmin(l2);
+        if (!best) continue;
+        const auto& r = rows[g.rows[*best]];
+        std::string part = (g.label == "all" ? std::string() : g.label + (x && x->bandwidth && spec.axes.size() == 2 ? " Mbit/s" : "") + ": ") +
+                           r.axes.at("encoding") + " (" + fixed(l2[*best], 2) + " m";
+        if (!std::isnan(r.metric("wire_mbps"))) part += ", " + num(r.metric("wire_mbps")) + " Mbit/s on the wire";
+        part += ")";
+        if (g.rows.size() > 1) {
+          // Runner-up margin.
+          double second = std::numeric_limits<double>::infinity();
+          for (std::size_t j = 0; j < l2.size(); ++j) {
+            if (j != *best && !std::isnan(l2[j])) second = std::min(second, l2[j]);
+          }
+          if (std::isfinite(second)) part += " by " + fixed(second - l2[*best], 2) + " m";
+        }
+        parts.push_back(part);
+      }
+      for (std::size_t i = 0; i < parts.size(); ++i) s += (i == 0 ? ": " : "; ") + parts[i];
+      if (!parts.empty()) b.sentences.push_back(s + ".");
+    }
+  }
+
+  // Pareto front: L2 vs measured wire rate.
+  {
+    std::vector<double> cost, err;
+    std::vector<std::size_t> idx;
+    std::vector<std::size_t> zero_bits;
+    for (std::size_t i = 0; i < rows.size(); ++i) {
+      if (rows[i].status != "ok" || std::isnan(rows[i].metric(kL2))) continue;
+      const double w = rows[i].metric("wire_mbps");
+      if (std::isnan(w) || w <= 0) {
+        zero_bits.push_back(i);
+        continue;
+      }
+      idx.push_back(i);
+      cost.push_back(w);
+      err.push_back(rows[i].metric(kL2));
+    }
+    if (idx.size() + zero_bits.size() >= 2) {
+      const auto front = pareto_front(cost, err);
+      PlotDef p;
+      p.name = "pareto-l2-vs-bits";
+      p.title = "Accuracy vs bits: L2 at 4.5 s vs measured RSU->vehicle wire rate (front: non-dominated points)";
+      p.xlabel = "measured wire rate [Mbit/s, scenario time]";
+      p.ylabel = "L2 at 4.5 s [m]";
+      p.logx = true;
+      PlotSeries all, fr, labels;
+      all.title = "points";
+      all.style = "points pt 7 ps 1.3 lc rgb '#4477aa'";
+      fr.title = "Pareto front";
+      fr.style = "linespoints lw 2 pt 7 ps 1.6 lc rgb '#cc3311'";
+      labels.style = "labels offset 0.8,0.6 left font ',8'";
+      for (std::size_t k = 0; k < idx.size(); ++k) {
+        all.xy.emplace_back(cost[k], err[k]);
+        labels.xy.emplace_back(cost[k], err[k]);
+        labels.text.push_back(rows[idx[k]].id);
+      }
+      std::string sentence = "Accuracy-vs-bits Pareto front (L2 at 4.5 s against measured wire Mbit/s): ";
+      for (std::size_t k = 0; k < front.size(); ++k) {
+        fr.xy.emplace_back(cost[front[k]], err[front[k]]);
+        sentence += (k ? ", " : "") + rows[idx[front[k]]].id + " (" + num(cost[front[k]]) + " Mbit/s, " + fixed(err[front[k]], 2) + " m)";
+      }
+      std::sort(fr.xy.begin(), fr.xy.end());
+      p.series = {all, fr, labels};
+      int lab = 10;
+      for (std::size_t i : zero_bits) {
+        const double y = rows[i].metric(kL2);
+        p.extra.push_back("set arrow from graph 0, first " + num(y, 6) + " to graph 1, first " + num(y, 6) + " nohead dt 2 lc rgb '#228833'");
+        p.extra.push_back("set label " + std::to_string(lab++) + " " + gp_quote(rows[i].id + " (no image bits) " + fixed(y, 2) + " m") +
+                          " at graph 0.01, first " + num(y, 6) + " offset 0,0.6 font ',8' tc rgb '#228833'");
+        sentence += "; " + rows[i].id + " sends no image bits (" + fixed(y, 2) + " m)";
+      }
+      if (!idx.empty()) {
+        add_paper_refs(p, false);
+        double lo = *std::min_element(cost.begin(), cost.end()), hi = *std::max_element(cost.begin(), cost.end());
+        for (const auto& r : paper_rows()) hi = std::max(hi, r.comm_bytes_per_s * 8e-6);
+        p.xrange = std::make_pair(lo / 2.0, hi * 2.0);
+        b.plots.push_back(p);
+        b.sentences.push_back(sentence + ".");
+      }
+    }
+  }
+
+  // Paper reference, converted.
+  {
+    // The measured wire rate of the point with the largest cap.
+    double best_w = kNaN, best_cap = kNaN;
+    std::string at;
+    for (const auto& r : rows) {
+      if (r.status != "ok") continue;
+      const double w = r.metric("wire_mbps");
+      if (!std::isnan(w) && (std::isnan(best_w) || r.metric("cap_mbps") >= best_cap)) {
+        best_w = w;
+        best_cap = r.metric("cap_mbps");
+        at = r.id;
+      }
+    }
+    std::string s = "For reference, the paper's comm. cost counts raw infrastructure image bytes (s^2*W*H*C*f, not traffic): ";
+    bool first = true;
+    for (const auto& r : paper_rows()) {
+      s += (first ? "" : ", ") + std::string(r.method) + " " + num(r.comm_bytes_per_s) + " B/s = " + num(r.comm_bytes_per_s * 8e-6) + " Mbit/s";
+      first = false;
+    }
+    if (!std::isnan(best_w)) s += "; here the RSU stream of " + at + " measured " + num(best_w) + " Mbit/s on the wire";
+    b.sentences.push_back(s + ".");
+  }
+  return b;
+}
+
+std::string md_table(const ReportInput& in) {
+  const SweepSpec& spec = *in.spec;
+  std::string t = "| point |";
+  std::string sep = "|---|";
+  for (const auto& a : spec.axes) {
+    t += " " + a + " |";
+    sep += "---|";
+  }
+  t += " L2 2.5/3.5/4.5 s [m] (l2_at) | L2 avg 4.5 s [m] | collision 4.5 s [%] | wire Mbit/s measured | wire Mbit/s model | payload Mbit/s | infra fresh | infra age p50 [ms] | ticks | status |\n";
+  sep += "---|---|---|---|---|---|---|---|---|---|\n";
+  t += sep;
+  for (const auto& r : in.rows) {
+    t += "| " + r.id + " |";
+    for (const auto& a : spec.axes) t += " " + (r.axes.count(a) ? r.axes.at(a) : std::string("-")) + " |";
+    t += " " + fixed(r.metric("l2_at.2.5"), 3) + " / " + fixed(r.metric("l2_at.3.5"), 3) + " / " + fixed(r.metric("l2_at.4.5"), 3) + " |";
+    t += " " + fixed(r.metric("l2_avg.4.5"), 3) + " | " + fixed(100.0 * r.metric("col_any.4.5"), 2) + " |";
+    t += " " + num(r.metric("wire_mbps")) + " | " + num(r.metric("pred.wire_mbps")) + " | " + num(r.metric("payload_mbps")) + " |";
+    t += " " + fixed(r.metric("infra_fresh_fraction"), 2) + " | " + fixed(r.metric("infra_age_ms.p50"), 0) + " |";
+    t += " " + (std::isnan(r.metric("run.ticks_planned")) ? std::string("-") : fixed(r.metric("run.ticks_planned"), 0) + "/" + fixed(r.metric("run.ticks_expected"), 0)) +
+         " | " + r.status + (r.exit_code > 0 ? " (exit " + std::to_string(r.exit_code) + ")" : "") + " |\n";
+  }
+  return t;
+}
+
+std::string weather_table(const ReportInput& in) {
+  const auto ws = weathers_present(in.rows);
+  if (ws.empty()) return "";
+  std::string t = "| point |";
+  std::string sep = "|---|";
+  for (const auto& w : ws) {
+    t += " L2 4.5 s " + w + " [m] | collision " + w + " [%] | fresh " + w + " |";
+    sep += "---|---|---|";
+  }
+  t += "\n" + sep + "\n";
+  for (const auto& r : in.rows) {
+    t += "| " + r.id + " |";
+    for (const auto& w : ws) {
+      t.append(" ").append(fixed(r.metric(w + ".l2_at.4.5"), 3)).append(" | ");
+      t.append(fixed(100.0 * r.metric(w + ".col_any.4.5"), 2)).append(" | ");
+      t.append(fixed(r.metric(w + ".infra_fresh_fraction"), 2)).append(" |");
+    }
+    t += "\n";
+  }
+  return t;
+}
+
+std::string paper_table() {
+  std::string t = "| method (paper, DAIR-V2X) | comm. cost [B/s] | = [Mbit/s] | L2 4.5 s [m] | collision 4.5 s [%] |\n|---|---|---|---|---|\n";
+  for (const auto& r : paper_rows()) {
+    t += "| " + std::string(r.method) + " | " + num(r.comm_bytes_per_s) + " | " + num(r.comm_bytes_per_s * 8e-6) + " | " +
+         fixed(r.l2_45, 4) + " | " + fixed(r.col_45_percent, 4) + " |\n";
+  }
+  return t;
+}
+
+// Minimal Markdown table -> HTML table.
+std::string html_table(const std::string& md) {
+  std::string out = "<table>\n";
+  std::istringstream in(md);
+  std::string line;
+  int row = 0;
+  while (std::getline(in, line)) {
+    if (line.empty()) continue;
+    if (line.rfind("|---", 0) == 0) continue;
+    std::vector<std::string> cells;
+    std::string cell;
+    for (std::size_t i = 1; i < line.size(); ++i) {
+      if (line[i] == '|') {
+        cells.push_back(cell);
+        cell.clear();
+      } else {
+        cell += line[i];
+      }
+    }
+    const char* tag = row == 0 ? "th" : "td";
+    out += "<tr>";
+    for (auto& c : cells) {
+      while (!c.empty() && c.front() == ' ') c.erase(0, 1);
+      while (!c.empty() && c.back() == ' ') c.pop_back();
+      out += std::string("<") + tag + ">" + html_escape(c) + "</" + tag + ">";
+    }
+    out += "</tr>\n";
+    ++row;
+  }
+  return out + "</table>\n";
+}
+
+std::string details(const ReportInput& in) {
+  const SweepSpec& spec = *in.spec;
+  std::string d;
+  d += "- sweep file: `" + spec.file.string() + "`; base scenario: `" + spec.scenario.string() + "`\n";
+  d += "- applied to every point (`set`): ";
+  if (spec.set.empty()) d += "nothing";
+  for (std::size_t i = 0; i < spec.set.size(); ++i) d += (i ? ", " : "") + std::string("`") + spec.set[i] + "`";
+  d += "\n- time scale " + num(spec.base.time_scale) + ": link rates are multiplied and link delays divided by it, and measured bit rates divided by it, so every Mbit/s and ms here is scenario time; compute latencies are wall time.\n";
+  d += "- model (`wire Mbit/s model`): seal::channel::predict on the point's link profile, offered one best-effort sample per tick of the size the least impaired point with the same non-link axes received (column pred.sample_bytes); measured rates count the ticks' window only.\n";
+  d += "- L2 is `l2_at` (error at the instant, UniAD convention); `l2_avg` is the ST-P3 average; collision is `col_any`.\n";
+  d += "- every point's run folder (results.json, frames.csv, logs, resolved.yaml) is under `runs/<point>/`; all columns are in `points.csv` / `points.json`.\n";
+  return d;
+}
+
+}  // namespace
+
+std::vector<std::string> summarise(const ReportInput& in) {
+  auto s = build(in).sentences;
+  s.erase(std::remove(s.begin(), s.end(), std::string()), s.end());
+  return s;
+}
+
+ReportOutput write_report(const ReportInput& in, const fs::path& out_dir, const std::string& gnuplot) {
+  ReportOutput out;
+  Built b = build(in);
+  b.sentences.erase(std::remove(b.sentences.begin(), b.sentences.end(), std::string()), b.sentences.end());
+  out.summary = b.sentences;
+  const fs::path plots = out_dir / "plots";
+  fs::create_directories(plots);
+  for (const auto& p : b.plots) {
+    if (render(p, plots, gnuplot, out.warnings)) out.plots.push_back(p.name);
+  }
+  if (gnuplot.empty()) out.warnings.push_back("gnuplot not found: plot data and scripts written to plots/, no images");
+  const SweepSpec& spec = *in.spec;
+
+  std::string md = "# Sweep " + spec.name + "\n\n";
+  if (!spec.description.empty()) md += spec.description + "\n\n";
+  md += "## Summary\n\n";
+  for (const auto& s : out.summary) md += "- " + s + "\n";
+  for (const auto& w : out.warnings) md += "- warning: " + w + "\n";
+  md += "\n## Plots\n\n";
+  std::map<std::string, std::string> titles;
+  for (const auto& p : b.plots) titles[p.name] = p.title;
+  for (const auto& p : out.plots) md += "### " + titles[p] + "\n\n![" + p + "](plots/" + p + ".png)\n\n([SVG](plots/" + p + ".svg))\n\n";
+  const std::string table = md_table(in), wtable = weather_table(in), ptable = paper_table();
+  md += "## Points\n\n" + table + "\n";
+  if (!wtable.empty()) md += "### Per weather\n\n" + wtable + "\n";
+  md += "### The paper's figures (reference, not measured here)\n\n" + ptable + "\n";
+  md += "## How this was measured\n\n" + details(in);
+  write_text(out_dir / "report.md", md);
+
+  std::string html = "<!DOCTYPE html>\n<html><head><meta charset=\"utf-8\"><title>Sweep " + html_escape(spec.name) +
+                     "</title>\n<style>body{font-family:sans-serif;max-width:1100px;margin:2em auto;padding:0 1em;color:#222}"
+                     "table{border-collapse:collapse;font-size:13px;margin:1em 0}td,th{border:1px solid #bbb;padding:3px 6px;text-align:right}"
+                     "th{background:#eee}td:first-child{text-align:left}img{max-width:100%;border:1px solid #ddd}code{background:#f4f4f4}</style>"
+                     "</head><body>\n<h1>Sweep " + html_escape(spec.name) + "</h1>\n";
+  if (!spec.description.empty()) html += "<p>" + html_escape(spec.description) + "</p>\n";
+  html += "<h2>Summary</h2>\n<ul>\n";
+  for (const auto& s : out.summary) html += "<li>" + html_escape(s) + "</li>\n";
+  for (const auto& w : out.warnings) html += "<li>warning: " + html_escape(w) + "</li>\n";
+  html += "</ul>\n<h2>Plots</h2>\n";
+  for (const auto& p : out.plots) {
+    html += "<h3>" + html_escape(titles[p]) + "</h3>\n<img alt=\"" + p + "\" src=\"data:image/png;base64," +
+            base64(read_bytes(plots / (p + ".png"))) + "\">\n";
+  }
+  html += "<h2>Points</h2>\n" + html_table(table);
+  if (!wtable.empty()) html += "<h3>Per weather</h3>\n" + html_table(wtable);
+  html += "<h3>The paper's figures (reference, not measured here)</h3>\n" + html_table(ptable);
+  html += "<h2>How this was measured</h2>\n<ul>\n";
+  std::istringstream dl(details(in));
+  for (std::string line; std::getline(dl, line);) {
+    if (line.rfind("- ", 0) == 0) line.erase(0, 2);
+    std::string clean;
+    for (char c : line) {
+      if (c != '`') clean += c;
+    }
+    html += "<li>" + html_escape(clean) + "</li>\n";
+  }
+  html += "</ul>\n</body></html>\n";
+  write_text(out_dir / "report.html", html);
+  return out;
+}
+
+}  // namespace seal::sweep
