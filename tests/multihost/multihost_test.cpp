@@ -6,10 +6,12 @@
 // All on real UDP traffic between real processes. Needs root; otherwise skipped with the reason.
 // Checkpoint: $SEAL_MULTIHOST_MODEL, else $SEAL_E2E_MODEL, else models/seal-base.pt.
 #include <fcntl.h>
+#include <signal.h>
 #include <spawn.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <cerrno>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -79,7 +81,24 @@ class MultiHost : public ::testing::Test {
  protected:
   static constexpr int kHosts = 4;  // h1 discovery server / intruder, h2 RSU, h3 vehicle, h4 intruder
 
+  // Namespaces of an earlier run of this test that was killed before its teardown (its folder
+  // seal-multihost-<pid> is left and <pid> is gone).
+  static void remove_stale_runs() {
+    for (const auto& e : fs::directory_iterator(fs::temp_directory_path())) {
+      const std::string n = e.path().filename().string();
+      if (n.rfind("seal-multihost-", 0) != 0) continue;
+      const std::string pid_text = n.substr(std::string("seal-multihost-").size());
+      if (pid_text.empty() || pid_text.find_first_not_of("0123456789") != std::string::npos) continue;
+      const pid_t pid = static_cast<pid_t>(std::stol(pid_text));
+      if (pid == getpid() || kill(pid, 0) == 0 || errno != ESRCH) continue;
+      run({(kSource / "deploy/netns/netns-down.sh").string(), "--prefix", "sealmh" + pid_text, "--state-dir",
+           (e.path() / "netns").string()});
+      fs::remove_all(e.path());
+    }
+  }
+
   static void SetUpTestSuite() {
+    if (geteuid() == 0) remove_stale_runs();
     root_ = fs::temp_directory_path() / ("seal-multihost-" + std::to_string(getpid()));
     fs::remove_all(root_);
     fs::create_directories(root_);
@@ -348,7 +367,9 @@ TEST_F(MultiHost, ParticipantWithoutValidIdentityReceivesNothingAndReachesNoOne)
         EXPECT_EQ(received(rsu_p, t, who), rsu_p["readers"].contains(t) ? 0 : -1) << who << " reached the RSU on " << t;
       }
       // Its own endpoints work (it hears itself): the silence above is the others refusing it.
-      if (has_reader && has_writer) EXPECT_GT(in["readers"][t]["received_self"].get<int>(), 0) << who << " " << t;
+      if (has_reader && has_writer) {
+        EXPECT_GT(in["readers"][t]["received_self"].get<int>(), 0) << who << " " << t;
+      }
     }
     EXPECT_GE(readers, 2) << who;
     EXPECT_GE(writers, 2) << who;
