@@ -353,7 +353,9 @@ int main(int argc, char** argv) {
                    c.dataset.path.c_str());
       return 3;
     }
-    const fs::path tmp = c.dataset.path.string() + ".partial";
+    // A private temporary folder: two launches of scenarios sharing a dataset (a sweep, a demo)
+    // may generate at the same time; the first to finish wins, the other discards its copy.
+    const fs::path tmp = c.dataset.path.string() + ".partial-" + std::to_string(getpid());
     fs::remove_all(tmp);
     ScenarioConfig gc = c;
     gc.dataset.path = tmp;
@@ -361,11 +363,19 @@ int main(int argc, char** argv) {
       const int rc = run_blocking(g, run_dir / "dataset.log");
       if (rc != 0) {
         std::fprintf(stderr, "seal-launch: dataset generation failed (exit %d), see %s\n", rc, (run_dir / "dataset.log").c_str());
+        fs::remove_all(tmp);
         return rc == 130 ? 130 : 3;
       }
     }
     fs::create_directories(c.dataset.path.parent_path());
-    fs::rename(tmp, c.dataset.path);
+    std::error_code ec;
+    fs::rename(tmp, c.dataset.path, ec);  // fails when another launch finished first
+    if (ec && dataset_present(c.dataset.path)) {
+      fs::remove_all(tmp);
+    } else if (ec) {
+      std::fprintf(stderr, "seal-launch: cannot move %s to %s: %s\n", tmp.c_str(), c.dataset.path.c_str(), ec.message().c_str());
+      return 3;
+    }
   }
   seal::agents::write_file_atomic(run_dir / "resolved.yaml", c.resolved_yaml);
 
