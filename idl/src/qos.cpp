@@ -19,50 +19,34 @@ QosPreset default_preset(TopicKind kind) {
   throw std::invalid_argument("default_preset: unknown TopicKind");
 }
 
-dds::DataWriterQos writer_qos(const QosPreset& preset) {
-  if (preset.depth < 1) throw std::invalid_argument("writer_qos: depth must be >= 1");
-  dds::DataWriterQos qos = dds::DATAWRITER_QOS_DEFAULT;
+namespace {
+
+// History, memory policy, reliability and durability are the same for both endpoint kinds.
+template <class EndpointQos>
+void apply_preset(EndpointQos& qos, const QosPreset& preset) {
   qos.history().kind = dds::KEEP_LAST_HISTORY_QOS;
   qos.history().depth = preset.depth;
   qos.endpoint().history_memory_policy = rtps::PREALLOCATED_WITH_REALLOC_MEMORY_MODE;
+  const bool reliable = preset.kind != TopicKind::kSensor;
+  qos.reliability().kind = reliable ? dds::RELIABLE_RELIABILITY_QOS : dds::BEST_EFFORT_RELIABILITY_QOS;
+  qos.durability().kind = preset.kind == TopicKind::kControl ? dds::TRANSIENT_LOCAL_DURABILITY_QOS
+                                                             : dds::VOLATILE_DURABILITY_QOS;
+}
+
+}  // namespace
+
+dds::DataWriterQos writer_qos(const QosPreset& preset) {
+  if (preset.depth < 1) throw std::invalid_argument("writer_qos: depth must be >= 1");
+  dds::DataWriterQos qos = dds::DATAWRITER_QOS_DEFAULT;
+  apply_preset(qos, preset);
   qos.publish_mode().kind = dds::ASYNCHRONOUS_PUBLISH_MODE;
-  switch (preset.kind) {
-    case TopicKind::kSensor:
-      qos.reliability().kind = dds::BEST_EFFORT_RELIABILITY_QOS;
-      qos.durability().kind = dds::VOLATILE_DURABILITY_QOS;
-      break;
-    case TopicKind::kReliable:
-      qos.reliability().kind = dds::RELIABLE_RELIABILITY_QOS;
-      qos.durability().kind = dds::VOLATILE_DURABILITY_QOS;
-      break;
-    case TopicKind::kControl:
-      qos.reliability().kind = dds::RELIABLE_RELIABILITY_QOS;
-      qos.durability().kind = dds::TRANSIENT_LOCAL_DURABILITY_QOS;
-      break;
-  }
   return qos;
 }
 
 dds::DataReaderQos reader_qos(const QosPreset& preset) {
   if (preset.depth < 1) throw std::invalid_argument("reader_qos: depth must be >= 1");
   dds::DataReaderQos qos = dds::DATAREADER_QOS_DEFAULT;
-  qos.history().kind = dds::KEEP_LAST_HISTORY_QOS;
-  qos.history().depth = preset.depth;
-  qos.endpoint().history_memory_policy = rtps::PREALLOCATED_WITH_REALLOC_MEMORY_MODE;
-  switch (preset.kind) {
-    case TopicKind::kSensor:
-      qos.reliability().kind = dds::BEST_EFFORT_RELIABILITY_QOS;
-      qos.durability().kind = dds::VOLATILE_DURABILITY_QOS;
-      break;
-    case TopicKind::kReliable:
-      qos.reliability().kind = dds::RELIABLE_RELIABILITY_QOS;
-      qos.durability().kind = dds::VOLATILE_DURABILITY_QOS;
-      break;
-    case TopicKind::kControl:
-      qos.reliability().kind = dds::RELIABLE_RELIABILITY_QOS;
-      qos.durability().kind = dds::TRANSIENT_LOCAL_DURABILITY_QOS;
-      break;
-  }
+  apply_preset(qos, preset);
   return qos;
 }
 

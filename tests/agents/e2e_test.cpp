@@ -19,7 +19,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
-extern char** environ;
+#include "../common/process.hpp"
 
 namespace {
 
@@ -29,44 +29,10 @@ using nlohmann::json;
 const fs::path kBin = SEAL_BIN_DIR;
 const fs::path kSource = SEAL_SOURCE_DIR;
 
-pid_t start(const std::vector<std::string>& args, const fs::path& out) {
-  posix_spawn_file_actions_t fa;
-  posix_spawn_file_actions_init(&fa);
-  posix_spawn_file_actions_addopen(&fa, 1, out.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  posix_spawn_file_actions_adddup2(&fa, 1, 2);
-  std::vector<char*> argv;
-  for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
-  argv.push_back(nullptr);
-  pid_t pid = 0;
-  const int rc = posix_spawn(&pid, argv[0], &fa, nullptr, argv.data(), environ);
-  posix_spawn_file_actions_destroy(&fa);
-  return rc == 0 ? pid : -1;
-}
-
-int wait_exit(pid_t pid) {
-  int status = 0;
-  waitpid(pid, &status, 0);
-  return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-}
-
-// Runs a command; returns its exit code, output in `output`.
-int run(const std::vector<std::string>& args, std::string* output = nullptr) {
-  const fs::path out = fs::temp_directory_path() / ("seal-e2e-" + std::to_string(getpid()) + ".out");
-  const pid_t pid = start(args, out);
-  if (pid < 0) return -1;
-  const int rc = wait_exit(pid);
-  std::ifstream in(out);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  if (output) *output = ss.str();
-  fs::remove(out);
-  return rc;
-}
-
-json read_json(const fs::path& p) {
-  std::ifstream in(p);
-  return json::parse(in);
-}
+using seal::test::read_json;
+using seal::test::run;
+using seal::test::start;
+using seal::test::wait_exit;
 
 class EndToEnd : public ::testing::Test {
  protected:
