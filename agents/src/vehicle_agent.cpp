@@ -42,16 +42,9 @@ struct ReceivedDescriptor : Received {
   idl::SceneDescriptor descriptor;
 };
 
+// Each map keeps the newest 64 entries (memory stays bounded).
 class Inbox {
  public:
-  template <class Map, class Item>
-  void put(Map& map, std::uint32_t index, Item item) {
-    std::lock_guard lock(mutex_);
-    map[index] = std::move(item);
-    // Keep memory bounded: drop entries far behind the newest.
-    while (map.size() > 64) map.erase(map.begin());
-    cv_.notify_all();
-  }
   std::mutex mutex_;
   std::condition_variable cv_;
   std::map<std::uint32_t, ReceivedFrame> frames;
@@ -188,9 +181,7 @@ int run_vehicle(const ScenarioConfig& c, const VehicleOptions& options, const Cl
   // Wire bytes: every datagram the shim delivers to this participant inside the window.
   std::atomic<std::uint64_t> wire_bytes{0};
   std::atomic<bool> counting{false};
-  auto accept = [&](const Received& r, std::size_t bytes) {
-    return bytes <= options.max_sample_bytes && r.receive_wall_ns >= 0;
-  };
+  auto accept = [&](std::size_t bytes) { return bytes <= options.max_sample_bytes; };
   Listener<idl::CameraFrame> frame_listener([&](idl::CameraFrame&& f, const dds::SampleInfo&) {
     ReceivedFrame r;
     r.receive_wall_ns = clock.now_ns();
@@ -198,7 +189,7 @@ int run_vehicle(const ScenarioConfig& c, const VehicleOptions& options, const Cl
     r.serialized_bytes = idl::CameraFrame::getCdrSerializedSize(f);
     std::lock_guard lock(inbox.mutex_);
     if (inbox.counting) inbox.payload_bytes_in_window += r.serialized_bytes;
-    if (!accept(r, f.data().size())) {
+    if (!accept(f.data().size())) {
       ++inbox.oversized;
       return;
     }
@@ -215,7 +206,7 @@ int run_vehicle(const ScenarioConfig& c, const VehicleOptions& options, const Cl
     r.serialized_bytes = idl::VisualTokens::getCdrSerializedSize(t);
     std::lock_guard lock(inbox.mutex_);
     if (inbox.counting) inbox.payload_bytes_in_window += r.serialized_bytes;
-    if (!accept(r, t.data().size())) {
+    if (!accept(t.data().size())) {
       ++inbox.oversized;
       return;
     }
@@ -354,11 +345,12 @@ int run_vehicle(const ScenarioConfig& c, const VehicleOptions& options, const Cl
     write_file_atomic(options.run_dir / "frames.csv", csv);
   };
 
+  // The measurement window (bps) runs from scenario time 0 to the last tick.
+  clock.sleep_until_ns(tl.wall_ns(0));
   {
     std::lock_guard lock(inbox.mutex_);
     inbox.counting = true;
   }
-  clock.sleep_until_ns(tl.wall_ns(0));
   counting = true;
   const bool wants_tokens = c.rsu.encoding == RsuEncoding::kTokensFp16 || c.rsu.encoding == RsuEncoding::kTokensInt8;
   const bool wants_image = c.rsu.enabled && !wants_tokens && c.rsu.encoding != RsuEncoding::kNone &&
@@ -596,6 +588,10 @@ int run_vehicle(const ScenarioConfig& c, const VehicleOptions& options, const Cl
     if (ticks_done % 10 == 0) write_results(false);
   }
   counting = false;
+  {
+    std::lock_guard lock(inbox.mutex_);
+    inbox.counting = false;
+  }
   if (ap.shim) ap.shim->set_ingress_tap({});
   write_results(true);
   traj_w->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(1, 0));
