@@ -9,7 +9,7 @@ scenario: ../scenarios/default.yaml
 set:
   frames: 60
 link:
-  rate: {overhead_bytes: 28, mtu_bytes: 1472, queue_packets: 1000}
+  rate: {overhead_bytes: 28, mtu_bytes: 1472, queue_bytes: 1500000}
 axes:
   bandwidth_mbps: [1, 6, 27]
   encoding:

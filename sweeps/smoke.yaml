@@ -13,7 +13,7 @@ set:
   vehicle.wait_ms: 400
   vehicle.barrier_timeout_s: 15
 link:
-  rate: {overhead_bytes: 28, mtu_bytes: 1472, queue_packets: 200}
+  rate: {overhead_bytes: 28, mtu_bytes: 1472, queue_bytes: 300000}
 points:
   - {bandwidth_mbps: 0.1, encoding: jpeg-stored}
   - {bandwidth_mbps: 20, encoding: jpeg-stored}

@@ -58,6 +58,7 @@ TEST(ScenarioTimeColumns, DivideWallRatesByTheTimeScale) {
   EXPECT_DOUBLE_EQ(m.at("wire_mbps"), 4.0);
   EXPECT_DOUBLE_EQ(m.at("payload_mbps"), 3.0);
   EXPECT_DOUBLE_EQ(m.at("paper_mbps"), 8.0);  // bytes/s x 8
+  EXPECT_DOUBLE_EQ(m.at("link_wire_mbps"), 910000.0 * 8.0 * 2.0 / 10.0 / 1e6);  // 10 ticks at 2 Hz
   auto u = seal::sweep::flatten_results(sample_results());
   seal::sweep::add_scenario_time_columns(config(0.0, 1.0), u);
   EXPECT_TRUE(std::isinf(u.at("cap_mbps")));

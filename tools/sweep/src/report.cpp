@@ -351,9 +351,20 @@ std::string knee_sentence(const std::string& what, const std::string& series, co
     case KneeShape::kFlat:
       return who + " stays at " + fixed(k.y_first, prec) + unit + " from " + num(x0) + " to " + num(x1) + x.unit +
              ": this axis does not change it.";
-    case KneeShape::kNoKnee:
-      return who + " goes from " + from + " to " + to + " with no pronounced knee (largest distance from the chord " +
-             fixed(k.distance, 2) + " < " + fixed(min_distance, 2) + ").";
+    case KneeShape::kNoKnee: {
+      // Where the change happens instead: the largest step between neighbouring x.
+      std::vector<std::pair<double, double>> pts;
+      for (std::size_t i = 0; i < c.x.size(); ++i) pts.emplace_back(c.x[i], c.y[i]);
+      std::sort(pts.begin(), pts.end());
+      std::size_t at = 1;
+      for (std::size_t i = 1; i < pts.size(); ++i) {
+        if (std::fabs(pts[i].second - pts[i - 1].second) > std::fabs(pts[at].second - pts[at - 1].second)) at = i;
+      }
+      const double step = pts[at].second - pts[at - 1].second;
+      return who + " goes from " + from + " to " + to + " with no knee of diminishing returns (largest distance from the chord " +
+             fixed(k.distance, 2) + " < " + fixed(min_distance, 2) + "); the largest step, " + (step >= 0 ? "+" : "") +
+             fixed(step, prec) + unit + ", is between " + num(pts[at - 1].first) + " and " + num(pts[at].first) + x.unit + ".";
+    }
     case KneeShape::kKnee:
       return who + " goes from " + from + " to " + to + "; knee at " + num(k.x) + x.unit + " (" + fixed(k.y, prec) + unit +
              "): beyond it the change is only " + fixed(std::fabs(k.y_last - k.y), prec) + unit + " of " +
@@ -391,6 +402,15 @@ void add_paper_refs(PlotDef& p, bool l2_points) {
     }
     p.series.push_back(s);
   }
+}
+
+// y range [0, 1.1 max] over every series and `extra` (reference lines gnuplot does not autoscale to).
+void fit_y_from_zero(PlotDef& p, double extra) {
+  double hi = std::isnan(extra) ? 0.0 : extra;
+  for (const auto& s : p.series) {
+    for (const auto& xy : s.xy) hi = std::max(hi, xy.second);
+  }
+  if (hi > 0.0) p.yrange = std::make_pair(0.0, hi * 1.1);
 }
 
 struct Built {
@@ -470,6 +490,14 @@ Built build(const ReportInput& in) {
         }
       }
       if (x->bandwidth) add_paper_refs(p, true);
+      double cv = kNaN;
+      for (const auto& r : rows) {
+        if (r.status == "ok" && r.metrics.count(std::string("cv.") + kL2)) {
+          cv = r.metric(std::string("cv.") + kL2);
+          break;
+        }
+      }
+      fit_y_from_zero(p, cv);
       b.plots.push_back(p);
     }
     // L2 per series (encodings), overall.
@@ -490,6 +518,7 @@ Built build(const ReportInput& in) {
         }
       }
       if (x->bandwidth) add_paper_refs(p, true);
+      fit_y_from_zero(p, kNaN);
       b.plots.push_back(p);
     }
     // Collision rate.
@@ -529,8 +558,13 @@ Built build(const ReportInput& in) {
       std::string worst;
       double worst_err = -1.0;
       for (const auto& s : series) {
+        const std::string name = s.label == "all" ? std::string() : s.label + ": ";
+        const Curve link = curve_of(rows, s, x->axis, "link_wire_mbps");
+        PlotSeries ml = series_from(link, name + "link delivered (RSU egress counter)", "points pt 7 ps 1.5 lc " + std::to_string(k + 1));
+        for (auto& xy : ml.xy) xy.second = std::max(xy.second, 1e-6);
+        p.series.push_back(ml);
         const Curve c = curve_of(rows, s, x->axis, "wire_mbps");
-        PlotSeries m = series_from(c, s.label + " measured", "points pt 7 ps 1.5 lc " + std::to_string(k + 1));
+        PlotSeries m = series_from(c, name + "received by the vehicle (bps_wire)", "points pt 4 ps 1.5 lc " + std::to_string(k + 1));
         for (auto& xy : m.xy) xy.second = std::max(xy.second, 1e-6);
         p.series.push_back(m);
         // Model line: the series' median sample size through the point's link at every cap.
@@ -540,7 +574,7 @@ Built build(const ReportInput& in) {
           const double sb = rows[i].metric("pred.sample_bytes");
           if (!std::isnan(sb)) sizes.push_back(sb);
           if (i < in.configs.size()) cfg = &in.configs[i];
-          const double pm = rows[i].metric("pred.wire_mbps"), mm = rows[i].metric("wire_mbps");
+          const double pm = rows[i].metric("pred.wire_mbps"), mm = rows[i].metric("link_wire_mbps");
           if (!std::isnan(pm) && mm > 0) {
             const double e = std::fabs(pm - mm) / mm;
             rel_err.push_back(e);
@@ -554,7 +588,7 @@ Built build(const ReportInput& in) {
           std::sort(sizes.begin(), sizes.end());
           const double sb = sizes[sizes.size() / 2];
           PlotSeries line;
-          line.title = s.label + " model (" + num(sb / 1e3, 3) + " kB/tick)";
+          line.title = name + "model, " + num(sb / 1e3, 3) + " kB offered per tick";
           line.style = "lines lw 1.5 lc " + std::to_string(k + 1);
           for (int i = 0; i <= 80; ++i) {
             const double cap_mbps = xr.first * std::pow(xr.second / xr.first, i / 80.0);
@@ -567,8 +601,8 @@ Built build(const ReportInput& in) {
       b.plots.push_back(p);
       if (!rel_err.empty()) {
         std::sort(rel_err.begin(), rel_err.end());
-        b.sentences.push_back("The bandwidth model (seal::channel::predict, offered the bytes per tick the least impaired point of each series received) "
-                              "puts the delivered wire rate within " + fixed(100.0 * rel_err[rel_err.size() / 2], 0) +
+        b.sentences.push_back("The bandwidth model (seal::channel::predict, offered the bytes per tick the RSU put on its link) "
+                              "puts the link's delivered wire rate within " + fixed(100.0 * rel_err[rel_err.size() / 2], 0) +
                               " % of the measured one at the median point (worst " + fixed(100.0 * worst_err, 0) + " %, " + worst + ").");
       }
     }
@@ -722,15 +756,16 @@ std::string md_table(const ReportInput& in) {
     t += " " + a + " |";
     sep += "---|";
   }
-  t += " L2 2.5/3.5/4.5 s [m] (l2_at) | L2 avg 4.5 s [m] | collision 4.5 s [%] | wire Mbit/s measured | wire Mbit/s model | payload Mbit/s | infra fresh | infra age p50 [ms] | ticks | status |\n";
-  sep += "---|---|---|---|---|---|---|---|---|---|\n";
+  t += " L2 2.5/3.5/4.5 s [m] (l2_at) | L2 avg 4.5 s [m] | collision 4.5 s [%] | wire Mbit/s measured (vehicle) | link wire Mbit/s | link wire Mbit/s model | payload Mbit/s | infra fresh | infra age p50 [ms] | ticks | status |\n";
+  sep += "---|---|---|---|---|---|---|---|---|---|---|\n";
   t += sep;
   for (const auto& r : in.rows) {
     t += "| " + r.id + " |";
     for (const auto& a : spec.axes) t += " " + (r.axes.count(a) ? r.axes.at(a) : std::string("-")) + " |";
     t += " " + fixed(r.metric("l2_at.2.5"), 3) + " / " + fixed(r.metric("l2_at.3.5"), 3) + " / " + fixed(r.metric("l2_at.4.5"), 3) + " |";
     t += " " + fixed(r.metric("l2_avg.4.5"), 3) + " | " + fixed(100.0 * r.metric("col_any.4.5"), 2) + " |";
-    t += " " + num(r.metric("wire_mbps")) + " | " + num(r.metric("pred.wire_mbps")) + " | " + num(r.metric("payload_mbps")) + " |";
+    t += " " + num(r.metric("wire_mbps")) + " | " + num(r.metric("link_wire_mbps")) + " | " + num(r.metric("pred.wire_mbps")) + " | " +
+         num(r.metric("payload_mbps")) + " |";
     t += " " + fixed(r.metric("infra_fresh_fraction"), 2) + " | " + fixed(r.metric("infra_age_ms.p50"), 0) + " |";
     t += " " + (std::isnan(r.metric("run.ticks_planned")) ? std::string("-") : fixed(r.metric("run.ticks_planned"), 0) + "/" + fixed(r.metric("run.ticks_expected"), 0)) +
          " | " + r.status + (r.exit_code > 0 ? " (exit " + std::to_string(r.exit_code) + ")" : "") + " |\n";
@@ -809,7 +844,7 @@ std::string details(const ReportInput& in) {
   if (spec.set.empty()) d += "nothing";
   for (std::size_t i = 0; i < spec.set.size(); ++i) d += (i ? ", " : "") + std::string("`") + spec.set[i] + "`";
   d += "\n- time scale " + num(spec.base.time_scale) + ": link rates are multiplied and link delays divided by it, and measured bit rates divided by it, so every Mbit/s and ms here is scenario time; compute latencies are wall time.\n";
-  d += "- model (`wire Mbit/s model`): seal::channel::predict on the point's link profile, offered one best-effort sample per tick of the size the least impaired point with the same non-link axes received (column pred.sample_bytes); measured rates count the ticks' window only.\n";
+  d += "- model (`wire Mbit/s model`): seal::channel::predict on the point's link profile, offered one best-effort sample per tick of what the RSU put on its link per tick (RSU egress offered bytes less 144 B RTPS header per datagram, column pred.sample_bytes; discovery traffic included, which matters only in very short runs). `link wire` is the link's own delivered counter over the ticks' window, `wire measured` the vehicle's bps_wire (what its transport received).\n";
   d += "- L2 is `l2_at` (error at the instant, UniAD convention); `l2_avg` is the ST-P3 average; collision is `col_any`.\n";
   d += "- every point's run folder (results.json, frames.csv, logs, resolved.yaml) is under `runs/<point>/`; all columns are in `points.csv` / `points.json`.\n";
   return d;

@@ -65,7 +65,9 @@ std::string csv_field(const std::string& s) {
 
 int column_rank(const std::string& c) {
   const auto starts = [&](const std::string& p) { return c.rfind(p, 0) == 0; };
-  if (starts("cap_mbps") || starts("wire_mbps") || starts("payload_mbps") || starts("paper_mbps")) return 1;
+  if (starts("cap_mbps") || starts("wire_mbps") || starts("link_wire_mbps") || starts("payload_mbps") || starts("paper_mbps")) {
+    return 1;
+  }
   if (starts("pred.")) return 2;
   for (int i = 0; i < 3; ++i) {
     if (starts(std::string(kWeathers[i]) + ".")) return 3 + i;
@@ -124,6 +126,10 @@ void add_scenario_time_columns(const seal::agents::ScenarioConfig& c, std::map<s
   if (m.count("bps_wire")) m["wire_mbps"] = m["bps_wire"] / t / 1e6;
   if (m.count("bps_payload")) m["payload_mbps"] = m["bps_payload"] / t / 1e6;
   if (m.count("bps_paper")) m["paper_mbps"] = m["bps_paper"] * 8.0 / 1e6;  // bps_paper is bytes/s
+  // The link's own counter: wire bytes the RSU egress delivered per tick window (scenario time).
+  if (m.count("channel.delivered_wire_bytes") && m.count("run.ticks_expected") && m["run.ticks_expected"] > 0) {
+    m["link_wire_mbps"] = m["channel.delivered_wire_bytes"] * 8.0 * c.rate_hz / m["run.ticks_expected"] / 1e6;
+  }
 }
 
 double received_bytes_per_tick(const std::map<std::string, double>& m) {

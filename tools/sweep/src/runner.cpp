@@ -355,8 +355,8 @@ int run_sweep(const SweepSpec& spec, const RunOptions& o) {
     }
     in.rows.push_back(std::move(r));
   }
-  // Predictions: the offered sample size of points that differ only in their link is the
-  // largest size any of them received (the least impaired one received all of it).
+  // Predictions: offered per tick = what the RSU put on its link; without RSU counters, the
+  // largest size any point differing only in its link received (the least impaired one).
   {
     std::map<std::string, double> offered;
     auto group = [&](const Point& p) {
@@ -376,8 +376,8 @@ int run_sweep(const SweepSpec& spec, const RunOptions& o) {
     for (const auto& p : spec.points) {
       auto& r = in.rows[p.index];
       if (r.metrics.empty()) continue;
-      double s = offered.count(group(p)) ? offered[group(p)] : 0.0;
-      if (!(s > 0.0)) s = r.metric("channel.offered_bytes_per_tick");
+      double s = r.metric("channel.offered_bytes_per_tick");
+      if (!(s > 0.0) && offered.count(group(p))) s = offered[group(p)];
       try {
         add_prediction(configs[p.index], s, r.metrics);
       } catch (const std::exception& ex) {

@@ -8,6 +8,8 @@
 //   run.<key>, launch.wall_s, channel.<key>  run bookkeeping and RSU-egress channel counters
 //   cap_mbps, wire_mbps, payload_mbps, paper_mbps   [Mbit/s, scenario time]: the link cap, measured
 //                         bps_wire / bps_payload, and the paper's raw-image figure bps_paper (B/s) x 8
+//   link_wire_mbps        [Mbit/s, scenario time] the RSU egress link's delivered wire bytes over the
+//                         ticks' window (the link's own counter: everything the RSU sent, whoever read it)
 //   pred.*                the bandwidth model (see add_prediction)
 #pragma once
 
@@ -51,9 +53,9 @@ void add_scenario_time_columns(const seal::agents::ScenarioConfig& config, std::
 [[nodiscard]] double offered_bytes_per_tick(const nlohmann::json& results);
 
 // The analytic model (seal::channel::predict) for the point's RSU->vehicle link, offered one
-// best-effort sample of `sample_bytes` per tick (the runner uses the largest
-// received_bytes_per_tick among points that differ only in their link, i.e. the offered size;
-// offered_bytes_per_tick when nothing was received). Adds pred.sample_bytes, pred.wire_mbps,
+// best-effort sample of `sample_bytes` per tick (the runner uses offered_bytes_per_tick, what the
+// RSU put on the link; the largest received_bytes_per_tick among points that differ only in
+// their link when the RSU's counters are missing). Adds pred.sample_bytes, pred.wire_mbps,
 // pred.goodput_mbps, pred.sample_complete, pred.delivered_hz, pred.utilisation, pred.saturated
 // and pred.latency_mean_ms (scenario time); nothing when sample_bytes is NaN or <= 0.
 void add_prediction(const seal::agents::ScenarioConfig& config, double sample_bytes, std::map<std::string, double>& metrics);
