@@ -281,6 +281,16 @@ int main(int argc, char** argv) {
   auto agent_bin = [&](const seal::agents::HostSpec& h) { return h.kind == HostKind::kSsh ? remote_bin : bin; };
   std::vector<std::string> common = {"--config", (run_dir / "resolved.yaml").string(), "--run-dir", run_dir.string(),
                                      "--domain", std::to_string(domain)};
+  // Both agents on this host without addresses: keep the traffic on loopback. Otherwise each
+  // participant announces one unicast locator per interface and every datagram crosses the
+  // shim once per locator (twice here: lo and eth0), doubling the link's load.
+  const bool both_local = c.vehicle.placement.host.kind == HostKind::kLocal &&
+                          c.rsu.placement.host.kind == HostKind::kLocal && c.vehicle.placement.address.empty() &&
+                          c.rsu.placement.address.empty() && c.discovery.mode != seal::agents::DiscoverySetting::kServer;
+  if (both_local) {
+    common.push_back("--interface");
+    common.push_back("127.0.0.1");
+  }
   std::vector<std::string> vehicle_cmd = {(agent_bin(c.vehicle.placement.host) / "seal-vehicle").string()};
   vehicle_cmd.insert(vehicle_cmd.end(), common.begin(), common.end());
   std::vector<std::string> rsu_cmd = {(agent_bin(c.rsu.placement.host) / "seal-rsu").string()};
