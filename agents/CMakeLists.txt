@@ -5,6 +5,7 @@ find_package(OpenSSL REQUIRED)
 find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc)
 add_library(seal_agents STATIC
   src/participant.cpp
+  src/process.cpp
   src/scenario.cpp
   src/run.cpp
   src/rsu_agent.cpp

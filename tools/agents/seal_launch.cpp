@@ -14,8 +14,6 @@
 //
 // Exit codes: 0 ok, 2 bad command line or scenario, 3 dataset missing / generation failed,
 // 4 an agent failed, 5 timeout, 7 the discovery server did not start, 130 interrupted.
-#include <fcntl.h>
-#include <sys/prctl.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -36,6 +34,7 @@
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
+#include "seal/agents/process.hpp"
 #include "seal/agents/run.hpp"
 #include "seal/agents/scenario.hpp"
 
@@ -53,49 +52,13 @@ std::string join(const std::vector<std::string>& v, const char* sep = " ") {
   return out;
 }
 
-// Starts `args` (argv[0] looked up in PATH) with stdout+stderr appended to `log`; the child gets
-// SIGTERM if we die. `own_group`: the child leads a new process group (kill(-pid) reaches the
-// helpers it starts itself).
-pid_t spawn(const std::vector<std::string>& args, const fs::path& log, bool own_group = false) {
-  const pid_t parent = getpid();
-  const pid_t pid = fork();
-  if (pid < 0) throw std::runtime_error("fork failed");
-  if (pid == 0) {
-    prctl(PR_SET_PDEATHSIG, SIGTERM);
-    if (getppid() != parent) _exit(127);
-    if (own_group) setpgid(0, 0);
-    const int fd = open(log.c_str(), O_WRONLY | O_CREAT | O_APPEND, 0644);
-    if (fd >= 0) {
-      dup2(fd, STDOUT_FILENO);
-      dup2(fd, STDERR_FILENO);
-      close(fd);
-    }
-    std::vector<char*> argv;
-    for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
-    argv.push_back(nullptr);
-    execvp(argv[0], argv.data());
-    std::perror("exec");
-    _exit(127);
-  }
-  return pid;
-}
+using seal::agents::spawn_logged;
 
-// Runs a command to completion (for dataset generation); returns its exit status.
+// Runs a command to completion (dataset generation, ssh/scp); returns its exit status, 130 on
+// Ctrl-C.
 int run_blocking(const std::vector<std::string>& args, const fs::path& log) {
   std::fprintf(stderr, "seal-launch: %s\n", join(args).c_str());
-  const pid_t pid = spawn(args, log);
-  int status = 0;
-  while (true) {
-    const pid_t r = waitpid(pid, &status, WNOHANG);
-    if (r == pid) break;
-    if (g_stop) {
-      kill(pid, SIGTERM);
-      waitpid(pid, &status, 0);
-      return 130;
-    }
-    std::this_thread::sleep_for(std::chrono::milliseconds(100));
-  }
-  return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+  return seal::agents::run_to_completion(args, log, g_stop);
 }
 
 // Quotes one word for a POSIX shell (ssh runs the remote command through one).
@@ -426,7 +389,7 @@ int main(int argc, char** argv) {
   if (run_server) {
     const fs::path slog = run_dir / "discovery-server.log";
     std::fprintf(stderr, "seal-launch: %s\n", join(server_cmd).c_str());
-    server_pid = spawn(server_cmd, slog, true);
+    server_pid = spawn_logged(server_cmd, slog, true);
     bool up = false;
     for (int i = 0; i < 100 && !up && !g_stop; ++i) {
       std::this_thread::sleep_for(std::chrono::milliseconds(100));
@@ -450,8 +413,8 @@ int main(int argc, char** argv) {
   const auto t_start = std::chrono::steady_clock::now();
   std::map<pid_t, std::string> children;
   std::map<std::string, int> exit_codes;
-  children[spawn(vehicle_cmd, run_dir / "vehicle.log")] = "vehicle";
-  if (c.rsu.enabled) children[spawn(rsu_cmd, run_dir / "rsu.log")] = "rsu";
+  children[spawn_logged(vehicle_cmd, run_dir / "vehicle.log")] = "vehicle";
+  if (c.rsu.enabled) children[spawn_logged(rsu_cmd, run_dir / "rsu.log")] = "rsu";
   {
     nlohmann::json pids;
     for (const auto& [pid, name] : children) pids[name] = pid;
@@ -474,7 +437,7 @@ int main(int argc, char** argv) {
     }
     if (pid > 0) {
       const std::string name = children[pid];
-      exit_codes[name] = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+      exit_codes[name] = seal::agents::exit_code(status);
       children.erase(pid);
       if (name == "vehicle") vehicle_done = std::chrono::steady_clock::now();
       continue;

@@ -1,7 +1,5 @@
 #include "seal/sweep/runner.hpp"
 
-#include <fcntl.h>
-#include <sys/prctl.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -17,6 +15,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "seal/agents/process.hpp"
 #include "seal/agents/run.hpp"
 #include "seal/sweep/report.hpp"
 #include "seal/sweep/results.hpp"
@@ -30,47 +29,15 @@ namespace {
 
 bool stopping(const RunOptions& o) { return o.stop && o.stop->load(); }
 
-pid_t spawn(const std::vector<std::string>& args, const fs::path& log) {
-  const pid_t parent = getpid();
-  const pid_t pid = fork();
-  if (pid < 0) throw std::runtime_error("fork failed");
-  if (pid == 0) {
-    prctl(PR_SET_PDEATHSIG, SIGTERM);
-    if (getppid() != parent) _exit(127);
-    const int fd = open(log.c_str(), O_WRONLY | O_CREAT | O_APPEND, 0644);
-    if (fd >= 0) {
-      dup2(fd, STDOUT_FILENO);
-      dup2(fd, STDERR_FILENO);
-      close(fd);
-    }
-    std::vector<char*> argv;
-    for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
-    argv.push_back(nullptr);
-    execv(argv[0], argv.data());
-    std::perror("exec");
-    _exit(127);
-  }
-  return pid;
-}
-
-int exit_code(int status) { return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status); }
+using seal::agents::exit_code;
 
 // Runs to completion (dataset generation); SIGTERM on stop.
 int run_blocking(const std::vector<std::string>& args, const fs::path& log, const RunOptions& o) {
+  static const std::atomic<bool> kNever{false};
   std::string line;
   for (const auto& a : args) line += (line.empty() ? "" : " ") + a;
   std::fprintf(stderr, "seal-sweep: %s\n", line.c_str());
-  const pid_t pid = spawn(args, log);
-  int status = 0;
-  while (true) {
-    if (waitpid(pid, &status, WNOHANG) == pid) return exit_code(status);
-    if (stopping(o)) {
-      kill(pid, SIGTERM);
-      waitpid(pid, &status, 0);
-      return 130;
-    }
-    std::this_thread::sleep_for(std::chrono::milliseconds(100));
-  }
+  return seal::agents::run_to_completion(args, log, o.stop ? *o.stop : kNever);
 }
 
 std::string duration(double s) {
@@ -258,7 +225,7 @@ int run_sweep(const SweepSpec& spec, const RunOptions& o) {
         std::ofstream cmd(dir / "sweep-command.txt");
         for (const auto& a : args) cmd << a << "\n";
       }
-      const pid_t pid = spawn(args, dir / "launch.log");
+      const pid_t pid = seal::agents::spawn_logged(args, dir / "launch.log");
       running[pid] = {idx, Clock::now(), slot};
       e = {{"status", "running"}, {"exit_code", -1}, {"run_dir", rel.string()}, {"config_sha256", sha[idx]}, {"attempts", attempts + 1}};
       save_manifest();
