@@ -11,7 +11,8 @@ add_library(seal_model STATIC
   src/losses.cpp
   src/checkpoint.cpp
   src/trainer.cpp
-  src/planner.cpp)
+  src/planner.cpp
+  src/image_network.cpp)
 add_library(seal::model ALIAS seal_model)
 target_include_directories(seal_model PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
                                       PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)

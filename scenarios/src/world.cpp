@@ -215,15 +215,21 @@ WorldConfig random_world_config(std::mt19937_64& rng) {
   const double ri = uni(rng, 0, 1);
   c.intention = ri < 0.33 ? Intention::kLeft : (ri < 0.67 ? Intention::kStraight : Intention::kRight);
   if (c.layout == Layout::kStraight) c.intention = Intention::kStraight;
-  c.vehicles = uni_int(rng, 3, 12);
+  c.vehicles = uni_int(rng, 2, 9);
   c.cyclists = uni_int(rng, 0, 2);
-  c.pedestrians = uni_int(rng, 0, 6);
+  c.pedestrians = uni_int(rng, 0, 4);
   c.occluders = uni_int(rng, 0, 3);
   c.jaywalker = chance(rng, 0.3);
   c.ego_speed = uni(rng, 7.0, 14.0);
-  c.ego_start_distance = uni(rng, 18.0, 60.0);
+  // The ego starts 6-32 m before its stop line so that, within 2.5 s of history + the recorded
+  // frames + the 5 s future, most egos reach the junction (18-60 m left most of them queued or
+  // yielding before it: seed 101's 36 worlds had no turning future at all).
+  c.ego_start_distance = uni(rng, 6.0, 32.0);
   c.ego_start_speed = c.ego_speed * uni(rng, 0.3, 1.0);
-  c.signal_offset = uni(rng, 0, 36);
+  // Phase at t = 0 for the ego's arm: green with 4-14 s left (60 %), or red turning green within
+  // 10 s. A uniform phase left a third of the signalised egos waiting at red for the whole
+  // recorded window, so the training sets held almost no turns through signalised junctions.
+  c.signal_offset = chance(rng, 0.6) ? uni(rng, 0, 10) : uni(rng, 26, 36);
   return c;
 }
 
@@ -510,10 +516,11 @@ void World::spawn_agents(std::mt19937_64& rng) {
     }
     return best;
   };
-  // For a T junction the ego arm 0 is a through arm; its options are straight or right (into
-  // the stem at 3pi/2). Rotate the intention to one the arm offers.
+  // For a T junction the ego arm 0 is a through arm; its options are straight or left (the
+  // ego drives towards -x, so the stem at 3pi/2 is on its left). A turn the arm does not offer
+  // becomes the other turn, so T junctions keep their share of turning routes.
   Intention want = cfg_.intention;
-  if (find_path(0, want, 0) < 0) want = cfg_.intention == Intention::kLeft ? Intention::kRight : Intention::kStraight;
+  if (find_path(0, want, 0) < 0 && want != Intention::kStraight) want = want == Intention::kLeft ? Intention::kRight : Intention::kLeft;
   if (find_path(0, want, 0) < 0) want = Intention::kStraight;
   cfg_.intention = want;
   ego_path_ = find_path(0, want, n > 1 && want == Intention::kStraight ? uni_int(rng, 0, 1) : 0);
@@ -811,9 +818,15 @@ void World::plan_vehicle(Agent& a) {
       if (sbf - b.length > c.s_other + 3.0) continue;  // b passed the conflict
       if (c.s_other - sbf > 80) continue;
       const Path& pb = map_.paths[b.path];
-      const double tb_in = t_reach(c.s_other - 2.5 - sbf, b.v, b.v_desired, 1.5);
-      const double tb_out = t_reach(c.s_other + 2.5 + b.length - sbf, b.v, b.v_desired, 1.5);
+      double tb_in = t_reach(c.s_other - 2.5 - sbf, b.v, b.v_desired, 1.5);
+      double tb_out = t_reach(c.s_other + 2.5 + b.length - sbf, b.v, b.v_desired, 1.5);
       const bool b_in_box = pb.box_enter_s >= 0 && sbf > pb.box_enter_s;
+      if (is_ego && b.yielding && b.v < 1.0 && !b_in_box) {
+        // b is itself waiting (for someone else): it will not leave at once. Without this hold
+        // time the expert waited behind every queued car and rarely made its turn.
+        tb_in += 2.0;
+        tb_out += 2.0;
+      }
       const bool a_in_box = p.box_enter_s >= 0 && s_front > p.box_enter_s;
       const bool b_held = b.yielding && b.v < 2.0 && (b.yield_reason == "signal" || b.yield_to == a.id);
       bool yield = false;

@@ -10,3 +10,12 @@ seal_add_test(NAME model_torch_test
   LIBS seal::model_internal
   LABELS unit TIMEOUT 240)
 target_precompile_headers(model_torch_test PRIVATE <torch/torch.h> <torch/script.h>)
+
+# TorchScript image networks (ImageNetwork) and seal-weather's --lpips-model / --fid-model /
+# --seg-model run end to end on TorchScript files the test writes.
+find_package(nlohmann_json REQUIRED)
+seal_add_test(NAME model_image_network_test
+  SOURCES image_network_test.cpp
+  LIBS seal::model_internal nlohmann_json::nlohmann_json
+  LABELS unit TIMEOUT 240)
+add_dependencies(model_image_network_test seal-gen seal-weather)

@@ -3,6 +3,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -65,6 +66,42 @@ TEST(World, ExpertRarelyCollidesAndBehaviourVaries) {
   EXPECT_GT(turns[0], 0);
   EXPECT_GT(turns[1], 0);
   EXPECT_GT(turns[2], 0);
+}
+
+// A training set must teach turns: over random worlds simulated like the generator does (2.5 s
+// history, 4 s of recorded frames, 5 s future), a real share of the frames must have a 5 s future
+// that leaves the ego's lane sideways, and a third of the turning worlds must show their turn (the rest wait: also worth learning). Session 1's
+// worlds (ego 18-60 m out, uniform signal phase) had 0 such frames in 36 worlds of seed 101.
+TEST(World, RecordedFuturesContainTurns) {
+  constexpr int kHistory = 25, kFrames = 40, kFuture = 50;
+  int frames = 0, lateral = 0, turning_worlds = 0, turned = 0;
+  for (std::uint64_t seed = 300; seed < 340; ++seed) {
+    World w(config_for(seed), seed);
+    std::vector<WorldSnapshot> steps;
+    for (int k = 0; k < kHistory + kFrames + kFuture; ++k) {
+      steps.push_back(w.snapshot());
+      w.step();
+    }
+    const bool turning = w.config().intention != Intention::kStraight;
+    turning_worlds += turning;
+    bool any = false;
+    for (int k = kHistory; k < kHistory + kFrames; ++k) {
+      const AgentState& e = steps[static_cast<std::size_t>(k)].agents[0];
+      const AgentState& f = steps[static_cast<std::size_t>(k + kFuture)].agents[0];
+      const double lat = -std::sin(e.yaw) * (f.x - e.x) + std::cos(e.yaw) * (f.y - e.y);
+      ++frames;
+      if (std::abs(lat) > 1.0) {
+        ++lateral;
+        any = true;
+      }
+    }
+    turned += any && turning;
+  }
+  std::printf("frames %d, 5 s future > 1 m sideways: %d (%.1f %%); turning worlds %d, turned %d\n", frames, lateral,
+              100.0 * lateral / frames, turning_worlds, turned);
+  EXPECT_GE(lateral, frames / 10);
+  EXPECT_GE(turning_worlds, 15);
+  EXPECT_GE(3 * turned, turning_worlds);
 }
 
 TEST(World, PathProjectionRoundTrip) {

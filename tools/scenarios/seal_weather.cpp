@@ -16,6 +16,7 @@
 
 #include "seal/scenarios/spd.hpp"
 #include "seal/scenarios/weather_run.hpp"
+#include "network_metrics.hpp"
 
 namespace {
 
@@ -41,8 +42,14 @@ int main(int argc, char** argv) {
       "seal-weather: adds snow and fog copies of the normal (label 0) sequences of a V2X-Seq-SPD "
       "dataset as new sequences (scenario labels 1 snow / 2 fog in seal/sequences.json), one shared "
       "parameter set for the vehicle and infrastructure views of each frame, and scores every "
-      "generated frame (BRISQUE, FADE, and the stand-ins ssim_distance / frechet_edge_stats / "
-      "edge_iou for LPIPS / FID / Semantic IoU) with the paper's composite score."};
+      "generated frame (BRISQUE, FADE, LPIPS / FID / Semantic IoU from TorchScript networks when "
+      "--lpips-model / --fid-model / --seg-model are given, else the stand-ins ssim_distance / "
+      "frechet_edge_stats / edge_iou, named as such in every output) with the paper's composite score. "
+      "Network conventions: tools/scenarios/network_metrics.hpp and docs/notes/weather.md."};
+  std::string lpips_model;
+  std::string fid_model;
+  std::string seg_model;
+  std::string network_device = "auto";
   std::string in;
   std::string out;
   std::string weathers = "snow,fog";
@@ -97,6 +104,19 @@ int main(int argc, char** argv) {
   app.add_flag("--keep-descriptions", keep_descriptions,
                "Copy scene descriptions unchanged (default: prefix 'Weather: fog, visibility about N m.')");
   app.add_flag("--no-progress", no_progress, "Do not draw the progress bar");
+  app.add_option("--lpips-model", lpips_model,
+                 "TorchScript LPIPS network: forward(x, y) on [1,3,H,W] RGB in [-1,1] -> distance (mean of the output)")
+      ->check(CLI::ExistingFile);
+  app.add_option("--fid-model", fid_model,
+                 "TorchScript FID feature network: forward(x) on [1,3,H,W] RGB in [0,1] -> [1,D] (set-level FID) "
+                 "or [1,D,h,w] (also per-frame FID)")
+      ->check(CLI::ExistingFile);
+  app.add_option("--seg-model", seg_model,
+                 "TorchScript segmentation network: forward(x) on [1,3,H,W] RGB in [0,1] -> [1,C,h,w] scores or "
+                 "[1,h,w] class ids; Semantic IoU = mean IoU of original vs transformed segmentation")
+      ->check(CLI::ExistingFile);
+  app.add_option("--network-device", network_device, "Device of the networks: auto (CUDA when present), cpu, cuda")
+      ->check(CLI::IsMember({"auto", "cpu", "cuda"}));
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp&) {
@@ -114,6 +134,12 @@ int main(int argc, char** argv) {
     std::cerr << "seal-weather: " << e.what() << "\n";
     return 2;
   } catch (const std::invalid_argument& e) {
+    std::cerr << "seal-weather: " << e.what() << "\n";
+    return 2;
+  }
+  try {
+    opt.networks = seal::tools::load_network_metrics({lpips_model, fid_model, seg_model, network_device});
+  } catch (const std::exception& e) {
     std::cerr << "seal-weather: " << e.what() << "\n";
     return 2;
   }

@@ -3,9 +3,11 @@
 
 #include <cmath>
 #include <limits>
+#include <map>
 #include <stdexcept>
 
 #include <Eigen/Dense>
+#include <opencv2/core.hpp>
 #include <opencv2/imgproc.hpp>
 
 namespace seal::scenarios {
@@ -186,6 +188,78 @@ double frechet_edge_stats(const cv::Mat& reference, const cv::Mat& test) {
   return a.frechet(b);
 }
 
+double frechet_distance(const cv::Mat& rows_a, const cv::Mat& rows_b) {
+  if (rows_a.cols != rows_b.cols || rows_a.cols <= 0 || rows_a.channels() != 1 || rows_b.channels() != 1) {
+    throw std::invalid_argument("frechet_distance: expected two one-channel matrices with the same column count");
+  }
+  if (rows_a.rows < 2 || rows_b.rows < 2) return kNaN;
+  using Dyn = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+  auto to_eigen = [](const cv::Mat& m) {
+    cv::Mat d;
+    m.convertTo(d, CV_64F);
+    Dyn e(d.rows, d.cols);
+    for (int r = 0; r < d.rows; ++r)
+      for (int c = 0; c < d.cols; ++c) e(r, c) = d.at<double>(r, c);
+    return e;
+  };
+  Dyn xa = to_eigen(rows_a);
+  Dyn xb = to_eigen(rows_b);
+  const Eigen::RowVectorXd ma = xa.colwise().mean();
+  const Eigen::RowVectorXd mb = xb.colwise().mean();
+  xa.rowwise() -= ma;
+  xb.rowwise() -= mb;
+  const double na1 = static_cast<double>(xa.rows() - 1);
+  const double nb1 = static_cast<double>(xb.rows() - 1);
+  const double tr_a = xa.squaredNorm() / na1;
+  const double tr_b = xb.squaredNorm() / nb1;
+  double tr_cross;
+  const Eigen::Index d = xa.cols();
+  if (d <= std::min(xa.rows(), xb.rows())) {
+    // D x D: tr sqrt(S_a S_b) = tr sqrt(sqrt(S_a) S_b sqrt(S_a)) (symmetric PSD).
+    auto sqrt_psd_dyn = [](const Eigen::MatrixXd& m) {
+      Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(0.5 * (m + m.transpose()));
+      const Eigen::VectorXd ev = es.eigenvalues().cwiseMax(0.0).cwiseSqrt();
+      return Eigen::MatrixXd(es.eigenvectors() * ev.asDiagonal() * es.eigenvectors().transpose());
+    };
+    const Eigen::MatrixXd sa = xa.transpose() * xa / na1;
+    const Eigen::MatrixXd sb = xb.transpose() * xb / nb1;
+    const Eigen::MatrixXd r = sqrt_psd_dyn(sa);
+    const Eigen::MatrixXd inner = r * sb * r;
+    Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(0.5 * (inner + inner.transpose()), Eigen::EigenvaluesOnly);
+    tr_cross = es.eigenvalues().cwiseMax(0.0).cwiseSqrt().sum();
+  } else {
+    // S_a S_b = Xa^T Xa Xb^T Xb / (na1 nb1) has the non-zero eigenvalues of M M^T, M = Xa Xb^T.
+    const Eigen::MatrixXd m = xa * xb.transpose();
+    Eigen::BDCSVD<Eigen::MatrixXd> svd(m);
+    tr_cross = svd.singularValues().sum() / std::sqrt(na1 * nb1);
+  }
+  return (ma - mb).squaredNorm() + tr_a + tr_b - 2.0 * tr_cross;
+}
+
+double mean_label_iou(const cv::Mat& labels_a, const cv::Mat& labels_b) {
+  if (labels_a.type() != CV_32SC1 || labels_b.type() != CV_32SC1 || labels_a.size() != labels_b.size()) {
+    throw std::invalid_argument("mean_label_iou: expected two CV_32S label maps of one size");
+  }
+  std::map<int, std::pair<long, long>> counts;  // class -> (intersection, union)
+  for (int r = 0; r < labels_a.rows; ++r) {
+    const int* a = labels_a.ptr<int>(r);
+    const int* b = labels_b.ptr<int>(r);
+    for (int c = 0; c < labels_a.cols; ++c) {
+      if (a[c] == b[c]) {
+        ++counts[a[c]].first;
+        ++counts[a[c]].second;
+      } else {
+        ++counts[a[c]].second;
+        ++counts[b[c]].second;
+      }
+    }
+  }
+  if (counts.empty()) return 1.0;
+  double sum = 0.0;
+  for (const auto& [cls, iu] : counts) sum += static_cast<double>(iu.first) / static_cast<double>(iu.second);
+  return sum / static_cast<double>(counts.size());
+}
+
 QualityScorer::QualityScorer(const QualityOptions& options)
     : options_(options), brisque_(options.brisque_dir), fade_(load_fade_models(options.fade_models)) {
   if (options.score_width <= 0) throw std::invalid_argument("QualityOptions.score_width must be > 0");
@@ -231,6 +305,36 @@ FrameQuality QualityScorer::score(WeatherKind weather, std::span<const cv::Mat> 
   if (transformed_edge_features != nullptr) *transformed_edge_features = fb;
   q.values = {q.ssim_distance, q.brisque, q.frechet_edge_stats, q.fade, q.edge_iou};
   q.inputs = {"ssim_distance", "brisque", "frechet_edge_stats", "fade", "edge_iou"};
+  const NetworkMetrics& net = options_.networks;
+  auto slot = [&](QualityMetric m, double v, const char* name) {
+    if (!std::isfinite(v)) return;
+    q.values[static_cast<std::size_t>(m)] = v;
+    q.inputs[static_cast<std::size_t>(m)] = name;
+  };
+  if (net.lpips) {
+    q.lpips = net.lpips(a, b);
+    slot(QualityMetric::kLpips, *q.lpips, "lpips");
+  }
+  if (net.fid_features) {
+    const cv::Mat na = net.fid_features(a);
+    const cv::Mat nb = net.fid_features(b);
+    q.fid = frechet_distance(na, nb);
+    slot(QualityMetric::kFid, *q.fid, "fid");
+    auto row_mean = [](const cv::Mat& m) {
+      cv::Mat mean;
+      cv::reduce(m, mean, 0, cv::REDUCE_AVG, CV_32F);
+      return std::vector<float>(mean.ptr<float>(0), mean.ptr<float>(0) + mean.cols);
+    };
+    q.fid_original_mean = row_mean(na);
+    q.fid_transformed_mean = row_mean(nb);
+  }
+  if (net.segment) {
+    cv::Mat sa = net.segment(a);
+    cv::Mat sb = net.segment(b);
+    if (sb.size() != sa.size()) cv::resize(sb, sb, sa.size(), 0, 0, cv::INTER_NEAREST);
+    q.semantic_iou = mean_label_iou(sa, sb);
+    slot(QualityMetric::kSemanticIou, *q.semantic_iou, "semantic_iou");
+  }
   q.composite = composite_score(weather, q.values);
   return q;
 }

@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <fstream>
 #include <iomanip>
+#include <limits>
 #include <sstream>
 
 #include <nlohmann/json.hpp>
@@ -73,13 +74,13 @@ void write_quality_csv(const std::filesystem::path& file, const std::vector<Qual
 
 void write_quality_summary(const std::filesystem::path& file, const std::vector<QualityRecord>& records,
                            const std::map<WeatherKind, WeatherSetStats>& sets, double threshold,
-                           int score_width) {
+                           int score_width, const NetworkMetrics& networks) {
   json by = json::object();
   for (WeatherKind w : {WeatherKind::kSnow, WeatherKind::kFog}) {
     long attempts = 0;
     long selected = 0;
-    double sums[6] = {};
-    long finite[6] = {};
+    double sums[9] = {};
+    long finite[9] = {};
     double sel_sum = 0.0;
     std::string inputs;
     std::string preset;
@@ -87,9 +88,11 @@ void write_quality_summary(const std::filesystem::path& file, const std::vector<
       if (r.weather != w) continue;
       ++attempts;
       const FrameQuality& q = r.quality;
-      const double vals[6] = {q.brisque, q.fade, q.ssim_distance, q.frechet_edge_stats, q.edge_iou,
-                              q.composite};
-      for (int i = 0; i < 6; ++i) {
+      constexpr double nan = std::numeric_limits<double>::quiet_NaN();
+      const double vals[9] = {q.brisque, q.fade, q.ssim_distance, q.frechet_edge_stats, q.edge_iou,
+                              q.composite, q.lpips.value_or(nan), q.fid.value_or(nan),
+                              q.semantic_iou.value_or(nan)};
+      for (int i = 0; i < 9; ++i) {
         if (std::isfinite(vals[i])) {
           sums[i] += vals[i];
           ++finite[i];
@@ -112,44 +115,98 @@ void write_quality_summary(const std::filesystem::path& file, const std::vector<
                          {"ssim_distance", mean(2)},
                          {"frechet_edge_stats", mean(3)},
                          {"edge_iou", mean(4)},
-                         {"composite", mean(5)}}},
+                         {"composite", mean(5)},
+                         {"lpips", mean(6)},
+                         {"fid", mean(7)},
+                         {"semantic_iou", mean(8)}}},
                {"mean_selected_composite", selected > 0 ? json(sel_sum / selected) : json(nullptr)},
                {"composite_inputs", inputs}};
     if (auto it = sets.find(w); it != sets.end()) {
       entry["dropped"] = it->second.dropped;
       entry["set_frechet_edge_stats"] = finite_or_null(it->second.original.frechet(it->second.transformed));
+      if (!it->second.fid_original.empty()) {
+        entry["set_fid"] = finite_or_null(frechet_distance(it->second.fid_original, it->second.fid_transformed));
+        entry["set_fid_frames"] = it->second.fid_original.rows;
+      }
     }
     by[weather_kind_name(w)] = entry;
   }
+  // A stand-in is listed when it fed a composite slot of any record (no network, or the
+  // network's value was not finite for that frame, e.g. FID of a pooled feature vector).
+  json stand_ins = json::object();
+  auto used = [&](QualityMetric m, const char* name) {
+    for (const QualityRecord& r : records)
+      if (r.quality.inputs[static_cast<std::size_t>(m)] == name) return true;
+    return false;
+  };
+  if (used(QualityMetric::kLpips, "ssim_distance"))
+    stand_ins["lpips"] = "ssim_distance (1 - mean SSIM vs the original; LPIPS network not supplied)";
+  if (used(QualityMetric::kFid, "frechet_edge_stats"))
+    stand_ins["fid"] = networks.fid_features
+                           ? "frechet_edge_stats (per-frame FID undefined: the FID network gives one pooled "
+                             "vector per image; set_fid is the real set-level FID)"
+                           : "frechet_edge_stats (Frechet distance of patch edge statistics vs the original; "
+                             "Inception network not supplied)";
+  if (used(QualityMetric::kSemanticIou, "edge_iou"))
+    stand_ins["semantic_iou"] = "edge_iou (IoU of dilated Canny edges vs the original; segmentation network "
+                                "not supplied)";
+  auto source = [](bool on, const std::string& s) { return on ? json(s.empty() ? "supplied" : s) : json(nullptr); };
   json root{{"score_width", score_width},
             {"threshold", threshold},
-            {"stand_ins",
-             {{"lpips", "ssim_distance (1 - mean SSIM vs the original; LPIPS network not supplied)"},
-              {"fid", "frechet_edge_stats (Frechet distance of patch edge statistics vs the original; "
-                      "Inception network not supplied)"},
-              {"semantic_iou", "edge_iou (IoU of dilated Canny edges vs the original; segmentation "
-                               "network not supplied)"}}},
+            {"networks",
+             {{"lpips", source(static_cast<bool>(networks.lpips), networks.lpips_source)},
+              {"fid", source(static_cast<bool>(networks.fid_features), networks.fid_source)},
+              {"semantic_iou", source(static_cast<bool>(networks.segment), networks.segment_source)}}},
+            {"stand_ins", stand_ins},
             {"by_weather", by}};
   write_text_atomic(file, root.dump(2) + "\n");
 }
 
 std::string format_quality_table(const std::vector<QualityRecord>& records) {
+  bool has_net[3] = {false, false, false};
+  for (const QualityRecord& r : records) {
+    has_net[0] = has_net[0] || r.quality.lpips.has_value();
+    has_net[1] = has_net[1] || r.quality.fid.has_value();
+    has_net[2] = has_net[2] || r.quality.semantic_iou.has_value();
+  }
   std::ostringstream s;
-  s << "weather  frames  BRISQUE   FADE  ssim_distance  frechet_edge_stats  edge_iou  composite\n";
+  s << "weather  frames  BRISQUE   FADE  ssim_distance  frechet_edge_stats  edge_iou";
+  if (has_net[0]) s << "     LPIPS";
+  if (has_net[1]) s << "        FID";
+  if (has_net[2]) s << "  SemanticIoU";
+  s << "  composite\n";
   for (WeatherKind w : {WeatherKind::kSnow, WeatherKind::kFog}) {
     double sum[6] = {};
+    double net_sum[3] = {};
+    long net_n[3] = {};
     long n = 0;
     for (const QualityRecord& r : records) {
       if (r.weather != w || !r.selected) continue;
       const FrameQuality& q = r.quality;
       const double v[6] = {q.brisque, q.fade, q.ssim_distance, q.frechet_edge_stats, q.edge_iou, q.composite};
       for (int i = 0; i < 6; ++i) sum[i] += v[i];
+      const std::optional<double> nv[3] = {q.lpips, q.fid, q.semantic_iou};
+      for (int i = 0; i < 3; ++i) {
+        if (nv[i] && std::isfinite(*nv[i])) {
+          net_sum[i] += *nv[i];
+          ++net_n[i];
+        }
+      }
       ++n;
     }
     if (n == 0) continue;
-    char line[160];
-    std::snprintf(line, sizeof line, "%-7s %7ld %8.2f %6.3f %14.4f %19.3f %9.4f %10.4f\n", weather_kind_name(w), n,
-                  sum[0] / n, sum[1] / n, sum[2] / n, sum[3] / n, sum[4] / n, sum[5] / n);
+    char line[200];
+    std::snprintf(line, sizeof line, "%-7s %7ld %8.2f %6.3f %14.4f %19.3f %9.4f", weather_kind_name(w), n,
+                  sum[0] / n, sum[1] / n, sum[2] / n, sum[3] / n, sum[4] / n);
+    s << line;
+    const int widths[3] = {10, 11, 13};
+    for (int i = 0; i < 3; ++i) {
+      if (!has_net[i]) continue;
+      if (net_n[i] > 0) std::snprintf(line, sizeof line, "%*.4f", widths[i], net_sum[i] / net_n[i]);
+      else std::snprintf(line, sizeof line, "%*s", widths[i], "-");
+      s << line;
+    }
+    std::snprintf(line, sizeof line, " %10.4f\n", sum[5] / n);
     s << line;
   }
   return s.str();

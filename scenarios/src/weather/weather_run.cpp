@@ -211,7 +211,9 @@ WeatherRunResult run_weather_generation(const WeatherRunOptions& o) {
   }
   const fs::path root = o.out;
   // Quality models load first so that a missing model file fails before any output is written.
-  const QualityOptions qopt{o.score_width};
+  QualityOptions qopt;
+  qopt.score_width = o.score_width;
+  qopt.networks = o.networks;
   (void)QualityScorer(qopt);
 
   std::vector<Item> items;
@@ -408,8 +410,14 @@ WeatherRunResult run_weather_generation(const WeatherRunOptions& o) {
         io_cpu += thread_cpu_seconds() - c2;
         std::lock_guard lock(mu);
         if (out.written) {
-          sets[it.weather].original.add(fa);
-          sets[it.weather].transformed.add(fb);
+          WeatherSetStats& set = sets[it.weather];
+          set.original.add(fa);
+          set.transformed.add(fb);
+          const FrameQuality& fq = final_rec.quality;
+          if (!fq.fid_original_mean.empty()) {
+            set.fid_original.push_back(cv::Mat(fq.fid_original_mean, true).reshape(1, 1));
+            set.fid_transformed.push_back(cv::Mat(fq.fid_transformed_mean, true).reshape(1, 1));
+          }
           ++seq_frames[it.new_seq];
         } else {
           ++sets[it.weather].dropped;
@@ -464,7 +472,7 @@ WeatherRunResult run_weather_generation(const WeatherRunOptions& o) {
   res.summary = report / "summary.json";
   res.contact_sheet = report / "contact_sheet.png";
   write_quality_csv(res.csv, res.records);
-  write_quality_summary(res.summary, res.records, sets, o.threshold, o.score_width);
+  write_quality_summary(res.summary, res.records, sets, o.threshold, o.score_width, o.networks);
   if (!contacts.empty()) {
     write_contact_sheet(res.contact_sheet, contacts);
   } else {

@@ -6,7 +6,10 @@
 // composite, composite_inputs ("lpips=ssim_distance;brisque=brisque;...").
 // Summary JSON: {"score_width", "threshold", "stand_ins": {...}, "by_weather": {"snow": {frames,
 // selected, dropped, attempts, mean {brisque, fade, ssim_distance, frechet_edge_stats,
-// edge_iou, composite}, mean_selected_composite, set_frechet_edge_stats, composite_inputs}}}.
+// edge_iou, composite, lpips, fid, semantic_iou (null without the network)},
+// mean_selected_composite, set_frechet_edge_stats, set_fid (with an FID network),
+// composite_inputs}}, "networks": {lpips, fid, semantic_iou: source or null}}; `stand_ins` lists
+// only the stand-ins that fed a composite slot because their network was not supplied.
 // Files are written atomically (temp file + rename); errors throw std::runtime_error naming the
 // file. Not thread-safe: the caller serialises access.
 #pragma once
@@ -46,12 +49,13 @@ void write_quality_csv(const std::filesystem::path& file, const std::vector<Qual
 struct WeatherSetStats {
   EdgeStatsGaussian original;
   EdgeStatsGaussian transformed;
+  cv::Mat fid_original, fid_transformed;  // CV_32F, one row (FID feature mean) per written frame
   long dropped = 0;  // frames without any attempt at or above the threshold
 };
 
 void write_quality_summary(const std::filesystem::path& file, const std::vector<QualityRecord>& records,
                            const std::map<WeatherKind, WeatherSetStats>& sets, double threshold,
-                           int score_width);
+                           int score_width, const NetworkMetrics& networks = {});
 
 // One row of the contact sheet.
 struct ContactSample {

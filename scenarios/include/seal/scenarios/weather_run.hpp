@@ -51,6 +51,7 @@ struct WeatherRunOptions {
   std::vector<std::string> sequences;  // source vehicle sequences; empty = every label-0 sequence
   long max_frames = 0;                 // per source sequence; 0 = all
   int score_width = 640;               // [px] per view for the quality metrics
+  NetworkMetrics networks;             // optional LPIPS / FID / segmentation networks (quality.hpp)
   int jobs = 2;                        // worker threads >= 1
   int jpeg_quality = 95;               // for JPEG sources; PNG sources stay PNG
   bool describe_weather = true;        // prepend the weather to the sidecar descriptions
