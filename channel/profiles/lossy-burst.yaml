@@ -10,7 +10,7 @@ sources:
   - "Values are this project's synthetic stress parameters (not a measurement)."
 rate:
   rate_bps: 10.0e6
-  queue_packets: 1000
+  queue_bytes: 1500000   # 1000 x 1500-B frames (txqueuelen 1000); no mtu here, so loss draws stay per datagram
 delay:
   delay_ms: 20.0
   jitter_ms: 5.0

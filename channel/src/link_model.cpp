@@ -26,20 +26,21 @@ RateQueue::RateQueue(double rate_bps, std::uint64_t burst_bytes, std::uint64_t q
       tokens_(static_cast<double>(burst_bytes)) {}
 
 void RateQueue::release(double now) {
-  while (!inflight_.empty() && inflight_.front().first <= now) {
-    backlog_ -= inflight_.front().second;
+  while (!inflight_.empty() && inflight_.front().finish <= now) {
+    backlog_ -= inflight_.front().bytes;
+    backlog_frames_ -= inflight_.front().frames;
     inflight_.pop_front();
   }
 }
 
-std::optional<RateQueue::Slot> RateQueue::offer(Nanos now_ns, std::uint64_t wire_bytes) {
+std::optional<RateQueue::Slot> RateQueue::offer(Nanos now_ns, std::uint64_t wire_bytes, std::uint32_t frames) {
   double now = std::max(static_cast<double>(now_ns), last_arrival_);
   last_arrival_ = now;
   if (bytes_per_ns_ <= 0.0) {
     return Slot{static_cast<Nanos>(now), static_cast<Nanos>(now)};
   }
   release(now);
-  if (queue_packets_ != 0 && inflight_.size() + 1 > queue_packets_) return std::nullopt;
+  if (queue_packets_ != 0 && backlog_frames_ + frames > queue_packets_) return std::nullopt;
   if (queue_bytes_ != 0 && backlog_ + wire_bytes > queue_bytes_) return std::nullopt;
   const double start = std::max(now, free_at_);
   double tokens = std::min(burst_, tokens_ + (start - tokens_at_) * bytes_per_ns_);
@@ -55,8 +56,9 @@ std::optional<RateQueue::Slot> RateQueue::offer(Nanos now_ns, std::uint64_t wire
   tokens_ = tokens;
   tokens_at_ = finish;
   free_at_ = finish;
-  inflight_.emplace_back(finish, wire_bytes);
+  inflight_.push_back({finish, wire_bytes, frames});
   backlog_ += wire_bytes;
+  backlog_frames_ += frames;
   return Slot{static_cast<Nanos>(std::llround(start)), static_cast<Nanos>(std::llround(finish))};
 }
 
@@ -67,7 +69,7 @@ std::uint64_t RateQueue::backlog_bytes(Nanos now_ns) {
 
 std::size_t RateQueue::backlog_packets(Nanos now_ns) {
   release(static_cast<double>(now_ns));
-  return inflight_.size();
+  return backlog_frames_;
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -298,7 +300,7 @@ Verdict Link::offer(Nanos now_ns, std::uint64_t bytes, const LinkInputs& inputs)
   }
 
   // 2-3. rate stage and shared medium.
-  const auto slot = rate_.offer(now_ns, ws.wire_bytes);
+  const auto slot = rate_.offer(now_ns, ws.wire_bytes, ws.frames);
   if (!slot) return drop(DropCause::kQueueFull);
   Nanos queue_ns = slot->start_ns - now_ns;
   Nanos finish = slot->finish_ns;

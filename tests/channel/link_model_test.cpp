@@ -66,6 +66,30 @@ TEST(RateQueue, DropTailByPacketsAndBytes) {
   EXPECT_EQ(qb.backlog_packets(1500'000), 0u);
 }
 
+TEST(RateQueue, PacketLimitCountsLinkFrames) {
+  // queue_packets = 4 frames: a 3-frame datagram fits, a 2-frame one then does not, a 1-frame one
+  // fills the FIFO exactly (txqueuelen counts the IP fragments of a large UDP datagram).
+  sc::RateQueue q(8e6, 0, 0, 4);
+  EXPECT_TRUE(q.offer(0, 3000, 3));
+  EXPECT_FALSE(q.offer(0, 1000, 2));
+  EXPECT_TRUE(q.offer(0, 1000, 1));
+  EXPECT_EQ(q.backlog_packets(0), 4u);
+  EXPECT_EQ(q.backlog_packets(3 * kMs), 1u);  // the 3-frame datagram finished at 3 ms
+  // Through a Link: a 64 KiB datagram is 45 frames at mtu 1472 and cannot enter a 10-frame FIFO,
+  // while 1472-byte datagrams queue up to 10.
+  sc::LinkProfile p;
+  p.name = "frames";
+  p.rate.rate_bps = 1e6;
+  p.rate.mtu_bytes = 1472;
+  p.rate.queue_packets = 10;
+  sc::Link link(p, std::make_unique<sc::SeededUniform>(1));
+  EXPECT_FALSE(link.offer(0, 65536).delivered);
+  EXPECT_EQ(link.offer(0, 65536).cause, sc::DropCause::kQueueFull);
+  int admitted = 0;
+  for (int i = 0; i < 12; ++i) admitted += link.offer(0, 1472).delivered ? 1 : 0;
+  EXPECT_EQ(admitted, 10);
+}
+
 TEST(RateQueue, TokenBucketBurst) {
   sc::RateQueue q(8e6, 2000, 0, 0);
   auto a = q.offer(0, 1500);  // 2000 tokens: instant, 500 left

@@ -39,6 +39,9 @@ struct WireSize {
 // starts serialising at s = max(t, end of the previous one); with T tokens available at s
 // (T <= burst) it finishes at s when T >= B, else at s + (B - T) / rate. Backlog = datagrams
 // whose finish is after the arrival time. rate_bps = 0: no limit (finish = arrival).
+// queue_packets counts link frames (a datagram of F frames, see wire_size, takes F places), as a
+// device's txqueuelen counts the IP fragments of a large UDP datagram; queue_bytes counts wire
+// bytes.
 // Arrival times before the previous arrival are clamped to it (monotone virtual time).
 class RateQueue {
  public:
@@ -48,11 +51,12 @@ class RateQueue {
     Nanos start_ns;
     Nanos finish_ns;
   };
-  // Admits the datagram or returns nullopt when the FIFO limit would be exceeded.
-  std::optional<Slot> offer(Nanos now_ns, std::uint64_t wire_bytes);
+  // Admits the datagram (`frames` link frames) or returns nullopt when a FIFO limit would be
+  // exceeded.
+  std::optional<Slot> offer(Nanos now_ns, std::uint64_t wire_bytes, std::uint32_t frames = 1);
   // Backlog at `now_ns` (after releasing finished datagrams).
   [[nodiscard]] std::uint64_t backlog_bytes(Nanos now_ns);
-  [[nodiscard]] std::size_t backlog_packets(Nanos now_ns);
+  [[nodiscard]] std::size_t backlog_packets(Nanos now_ns);  // in link frames
 
  private:
   void release(double now);
@@ -64,8 +68,14 @@ class RateQueue {
   double tokens_at_ = 0.0;  // virtual time of tokens_
   double free_at_ = 0.0;    // end of the last serialisation
   double last_arrival_ = 0.0;
-  std::deque<std::pair<double, std::uint64_t>> inflight_;  // (finish, bytes)
+  struct Inflight {
+    double finish;
+    std::uint64_t bytes;
+    std::uint32_t frames;
+  };
+  std::deque<Inflight> inflight_;
   std::uint64_t backlog_ = 0;
+  std::uint64_t backlog_frames_ = 0;
 };
 
 // A capacity shared by several links (thread-safe).

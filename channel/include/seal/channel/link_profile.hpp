@@ -39,7 +39,7 @@ struct RateConfig {
   double rate_bps = 0.0;               // [bit/s] link capacity; 0 = unlimited
   std::uint64_t burst_bytes = 0;       // [B] token-bucket depth; 0 = pure serialisation
   std::uint64_t queue_bytes = 0;       // [B] FIFO limit (wire bytes, incl. overhead); 0 = none
-  std::uint32_t queue_packets = 0;     // FIFO limit in datagrams; 0 = none
+  std::uint32_t queue_packets = 0;     // FIFO limit in link frames (ceil(datagram / mtu_bytes)); 0 = none
   std::uint32_t overhead_bytes = 28;   // [B] per frame (28 = UDP 8 + IPv4 20); counts on the wire
   std::uint32_t mtu_bytes = 0;         // [B] frame payload limit; 0 = one frame per datagram
 };
