@@ -483,6 +483,8 @@ int run_vehicle(const ScenarioConfig& c, const VehicleOptions& options, const Cl
       in.scenario_label = label;
       in.label_source = source;
       in.ego_speed = s.ego_speed;
+      in.ego_accel = s.ego_accel;
+      in.ego_yaw_rate = s.ego_yaw_rate;
       const auto r = planner.plan(in);
       if (r.ok()) {
         planned = true;

@@ -213,6 +213,7 @@ std::string to_text(const ModelConfig& c) {
     << "text_max_tokens=" << c.text_max_tokens << "\n"
     << "projection_dim=" << c.projection_dim << "\n"
     << "dropout=" << c.dropout << "\n"
+    << "ego_motion=" << (c.ego_motion ? 1 : 0) << "\n"
     << "trajectory.x_min=" << c.trajectory.x_min << "\n"
     << "trajectory.x_max=" << c.trajectory.x_max << "\n"
     << "trajectory.x_bins=" << c.trajectory.x_bins << "\n"
@@ -260,6 +261,7 @@ ModelConfig model_config_from_text(const std::string& text) {
   c.text_max_tokens = parse_int("text_max_tokens", get("text_max_tokens"));
   c.projection_dim = parse_int("projection_dim", get("projection_dim"));
   c.dropout = parse_double("dropout", get("dropout"));
+  c.ego_motion = kv.count("ego_motion") != 0 && parse_bool("ego_motion", get("ego_motion"));  // absent: older checkpoint
   c.trajectory.x_min = parse_double("trajectory.x_min", get("trajectory.x_min"));
   c.trajectory.x_max = parse_double("trajectory.x_max", get("trajectory.x_max"));
   c.trajectory.x_bins = parse_int("trajectory.x_bins", get("trajectory.x_bins"));

@@ -279,7 +279,7 @@ SealNetImpl::SealNetImpl(const ModelConfig& c, std::int64_t tv) : config(c), tex
         "text_encoder", TextEncoder(tv, c.text_max_tokens, d, c.heads, c.text_layers, ffn, c.dropout));
     text_head = register_module("text_head", mlp(d, d, c.projection_dim));
   }
-  ego_mlp = register_module("ego_mlp", torch::nn::Sequential(torch::nn::Linear(2, d), torch::nn::GELU(),
+  ego_mlp = register_module("ego_mlp", torch::nn::Sequential(torch::nn::Linear(c.ego_motion ? 4 : 2, d), torch::nn::GELU(),
                                                              torch::nn::Linear(d, d)));
   type_embedding = register_parameter("type_embedding", torch::randn({3, d}) * 0.02);
   for (int i = 0; i < c.fusion_layers; ++i)
@@ -348,7 +348,18 @@ NetEncoded SealNetImpl::encode(const NetInputs& in) {
     pads.push_back(in.text_padding);
   }
   const auto v = in.ego_speed.to(vt.scalar_type()) / 10.0;
-  auto ego = ego_mlp->forward(torch::stack({v, v * v}, 1)).unsqueeze(1) + type_embedding[2];
+  std::vector<torch::Tensor> ego_features{v, v * v};
+  if (config.ego_motion) {
+    // Scaled to O(1): accelerations of a few m/s^2, yaw rates up to ~0.5 rad/s in turns.
+    auto feature = [&](const torch::Tensor& t, double scale, const char* what) {
+      if (!t.defined()) return torch::zeros_like(v);
+      TORCH_CHECK(t.sizes() == torch::IntArrayRef({b}), "SealNet: expected ", what, " [", b, "]");
+      return t.to(vt.scalar_type()) * scale;
+    };
+    ego_features.push_back(feature(in.ego_accel, 1.0 / 3.0, "ego accel"));
+    ego_features.push_back(feature(in.ego_yaw_rate, 2.0, "ego yaw rate"));
+  }
+  auto ego = ego_mlp->forward(torch::stack(ego_features, 1)).unsqueeze(1) + type_embedding[2];
   parts.push_back(ego);
   pads.push_back(torch::zeros({b, 1}, vt.options().dtype(torch::kBool)));
   auto x = torch::cat(parts, 1);

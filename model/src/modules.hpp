@@ -168,6 +168,8 @@ struct NetInputs {
   torch::Tensor text_padding;    // [B,M] bool
   torch::Tensor labels;          // [B] int64 in {0,1,2} or -1 (predicted)
   torch::Tensor ego_speed;       // [B] float [m/s]
+  torch::Tensor ego_accel;       // [B] float [m/s^2]; undefined = 0 (used when config.ego_motion)
+  torch::Tensor ego_yaw_rate;    // [B] float [rad/s]; undefined = 0 (used when config.ego_motion)
 };
 
 struct NetEncoded {

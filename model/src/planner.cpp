@@ -148,6 +148,10 @@ class Planner::Impl {
       return fail("scenario label " + std::to_string(in.scenario_label) + " is not -1, 0, 1 or 2");
     if (!std::isfinite(in.ego_speed) || in.ego_speed < -1.0 || in.ego_speed > kMaxEgoSpeed)
       return fail("ego speed " + std::to_string(in.ego_speed) + " m/s is not finite or outside [-1, 70]");
+    if (!std::isfinite(in.ego_accel) || std::abs(in.ego_accel) > 30.0)
+      return fail("ego acceleration " + std::to_string(in.ego_accel) + " m/s^2 is not finite or outside [-30, 30]");
+    if (!std::isfinite(in.ego_yaw_rate) || std::abs(in.ego_yaw_rate) > 5.0)
+      return fail("ego yaw rate " + std::to_string(in.ego_yaw_rate) + " rad/s is not finite or outside [-5, 5]");
     if (script) return plan_script(in, t0);
 
     c10::InferenceMode guard;
@@ -170,6 +174,8 @@ class Planner::Impl {
     net_in.text_padding = torch::zeros({1, static_cast<std::int64_t>(ids.size())}, torch::kBool).to(device);
     net_in.labels = torch::full({1}, predicted ? -1 : in.scenario_label, torch::kLong).to(device);
     net_in.ego_speed = torch::full({1}, static_cast<float>(in.ego_speed), torch::kFloat).to(device);
+    net_in.ego_accel = torch::full({1}, static_cast<float>(in.ego_accel), torch::kFloat).to(device);
+    net_in.ego_yaw_rate = torch::full({1}, static_cast<float>(in.ego_yaw_rate), torch::kFloat).to(device);
     plan.timing.preprocess_ms = ms_since(t0);
 
     const auto t1 = Clock::now();

@@ -59,6 +59,8 @@ struct Tensors {
   torch::Tensor has_infra;                     // [N] bool
   torch::Tensor labels;                        // [N] int64
   torch::Tensor speed;                         // [N] float
+  torch::Tensor accel;                         // [N] float
+  torch::Tensor yaw_rate;                      // [N] float
   torch::Tensor targets;                       // [N,K] int64
   std::vector<std::vector<std::int64_t>> text;  // token ids per sample
   std::vector<std::vector<std::int64_t>> teacher_text;
@@ -82,6 +84,7 @@ void check_samples(const ModelConfig& c, const std::vector<TrainSample>& data, c
       bad("infrastructure image has the wrong size");
     if (s.scenario_label < 0 || s.scenario_label >= kNumScenarios) bad("scenario label not 0, 1 or 2");
     if (!std::isfinite(s.ego_speed)) bad("ego speed not finite");
+    if (!std::isfinite(s.ego_accel) || !std::isfinite(s.ego_yaw_rate)) bad("ego acceleration / yaw rate not finite");
     for (const auto& w : s.future)
       if (!std::isfinite(w.x) || !std::isfinite(w.y)) bad("future waypoint not finite");
   }
@@ -98,6 +101,8 @@ Tensors to_tensors(const ModelConfig& c, const std::vector<TrainSample>& data, c
   t.has_infra = torch::empty({n}, torch::kBool);
   t.labels = torch::empty({n}, torch::kLong);
   t.speed = torch::empty({n}, torch::kFloat);
+  t.accel = torch::empty({n}, torch::kFloat);
+  t.yaw_rate = torch::empty({n}, torch::kFloat);
   t.targets = torch::empty({n, kTrajectoryTokens}, torch::kLong);
   const TrajectoryTokenizer traj(c.trajectory);
   auto* vi = t.vehicle_images.data_ptr<std::uint8_t>();
@@ -109,6 +114,8 @@ Tensors to_tensors(const ModelConfig& c, const std::vector<TrainSample>& data, c
     t.has_infra[i] = !s.infra.empty();
     t.labels[i] = s.scenario_label;
     t.speed[i] = static_cast<float>(s.ego_speed);
+    t.accel[i] = static_cast<float>(s.ego_accel);
+    t.yaw_rate[i] = static_cast<float>(s.ego_yaw_rate);
     const auto tokens = traj.encode(s.future, s.ego_speed);
     for (int k = 0; k < kTrajectoryTokens; ++k) t.targets[i][k] = tokens[k];
     t.text.push_back(tok.encode(s.description, static_cast<std::size_t>(c.text_max_tokens)));
@@ -168,6 +175,8 @@ nn::NetInputs make_inputs(nn::SealNet& net, const Tensors& t, const torch::Tenso
   in.text_padding = pad.to(dev);
   in.labels = t.labels.index_select(0, index).to(dev);
   in.ego_speed = t.speed.index_select(0, index).to(dev);
+  in.ego_accel = t.accel.index_select(0, index).to(dev);
+  in.ego_yaw_rate = t.yaw_rate.index_select(0, index).to(dev);
   return in;
 }
 

@@ -50,6 +50,13 @@ TEST(Config, TextRoundTripKeepsEveryField) {
   auto text = to_text(c);
   text.replace(text.find("d_model=160"), 11, "d_model=abc");
   EXPECT_THROW(model_config_from_text(text), ConfigError);
+  // ego_motion round-trips; a config written before the field existed loads as speed-only.
+  EXPECT_TRUE(preset("base").ego_motion);
+  c.ego_motion = false;
+  EXPECT_FALSE(model_config_from_text(to_text(c)).ego_motion);
+  auto old = to_text(preset("base"));
+  old.erase(old.find("ego_motion=1\n"), 13);
+  EXPECT_FALSE(model_config_from_text(old).ego_motion);
 }
 
 TEST(Config, AblationSwitchesByName) {

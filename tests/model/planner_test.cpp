@@ -111,6 +111,37 @@ TEST_F(PlannerTest, VisualTokensAndMissingInfrastructure) {
   EXPECT_THROW((void)p.encode_view({infra_.data(), 16, 64}), std::invalid_argument);
 }
 
+TEST_F(PlannerTest, EgoMotionReachesTheNetwork) {
+  // The tiny preset has ego_motion: acceleration and yaw rate feed the fusion encoder, so the
+  // (untrained) network's token logits move with them; plans must stay deterministic.
+  torch::manual_seed(5);
+  auto cfg = preset("tiny");
+  ASSERT_TRUE(cfg.ego_motion);
+  const auto tok = TextTokenizer::build({"clear road", "snowy junction"});
+  nn::SealNet net(cfg, static_cast<std::int64_t>(tok.vocab_size()));
+  net->eval();
+  nn::NetInputs in;
+  in.vehicle_tokens = torch::randn({2, cfg.tokens_per_view(), cfg.encoder_dim()});
+  in.infra_tokens = torch::randn({2, cfg.tokens_per_view(), cfg.encoder_dim()});
+  in.infra_present = torch::ones({2}, torch::kBool);
+  in.text_ids = torch::ones({2, 3}, torch::kLong);
+  in.text_padding = torch::zeros({2, 3}, torch::kBool);
+  in.labels = torch::zeros({2}, torch::kLong);
+  in.ego_speed = torch::full({2}, 6.0);
+  torch::NoGradGuard ng;
+  const auto base = net->encode(in).memory;
+  in.ego_accel = torch::tensor({0.0f, 0.0f});
+  in.ego_yaw_rate = torch::tensor({0.0f, 0.0f});
+  EXPECT_TRUE(torch::allclose(net->encode(in).memory, base));  // undefined == zeros
+  in.ego_accel = torch::tensor({-2.0f, 0.0f});
+  in.ego_yaw_rate = torch::tensor({0.0f, 0.3f});
+  const auto moved = net->encode(in).memory;
+  EXPECT_GT((moved[0] - base[0]).abs().max().item<float>(), 1e-4f);
+  EXPECT_GT((moved[1] - base[1]).abs().max().item<float>(), 1e-4f);
+  in.ego_yaw_rate = torch::zeros({3});
+  EXPECT_THROW((void)net->encode(in), c10::Error);
+}
+
 TEST_F(PlannerTest, BadInputGivesErrorsNotCrashes) {
   Planner p({.model_path = path_, .device = Device::kCpu});
   auto expect_error = [&](PlanInput in, const std::string& fragment) {
@@ -133,6 +164,12 @@ TEST_F(PlannerTest, BadInputGivesErrorsNotCrashes) {
   in = input();
   in.ego_speed = std::nan("");
   expect_error(in, "ego speed");
+  in = input();
+  in.ego_accel = 45.0;
+  expect_error(in, "ego acceleration");
+  in = input();
+  in.ego_yaw_rate = std::nan("");
+  expect_error(in, "ego yaw rate");
   in = input();
   const auto tokens = p.encode_view({infra_.data(), 32, 64});
   in.infra_tokens = &tokens;

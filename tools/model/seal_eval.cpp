@@ -158,6 +158,8 @@ int main(int argc, char** argv) {
       in.scenario_label = source == sm::LabelSource::kPredicted ? -1 : s.scenario_label;
       in.label_source = source;
       in.ego_speed = s.ego_speed;
+      in.ego_accel = s.ego_accel;
+      in.ego_yaw_rate = s.ego_yaw_rate;
       const auto r = planner.plan(in);
       const auto truth = poses(s.future);
       const auto weather = static_cast<mt::Weather>(std::clamp(s.scenario_label, 0, 2));

@@ -49,6 +49,8 @@ LoadedSet load_spd(const std::vector<std::string>& roots, int view_height, int v
       t.description = s.description;
       t.scenario_label = s.scenario_label;
       t.ego_speed = s.ego_speed;
+      t.ego_accel = s.ego_accel;
+      t.ego_yaw_rate = s.ego_yaw_rate;
       t.future = to_trajectory(s);
       ok[i] = 1;
       const auto d = ++done;

@@ -100,6 +100,10 @@ struct ModelConfig {
   int text_max_tokens = 40;  // including the leading [CLS]
   int projection_dim = 64;   // MSCL projection heads
   double dropout = 0.1;
+  // Ego state fed to the fusion encoder: speed only (false), or speed, longitudinal
+  // acceleration and yaw rate (true; the vehicle's own CAN-bus state, "the ego state may be part
+  // of the prompt" in SEAL-METHOD). Checkpoints written before this field load as false.
+  bool ego_motion = true;
   TrajectoryQuantisation trajectory;
   Ablations ablations;
 

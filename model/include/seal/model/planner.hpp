@@ -85,6 +85,8 @@ struct PlanInput {
   int scenario_label = -1;                    // 0 normal, 1 snow, 2 fog, -1 unknown
   LabelSource label_source = LabelSource::kOracle;  // what scenario_label is
   double ego_speed = 0.0;                     // [m/s]
+  double ego_accel = 0.0;                     // [m/s^2] longitudinal (models with ego_motion)
+  double ego_yaw_rate = 0.0;                  // [rad/s] (models with ego_motion)
 };
 
 struct PlanTiming {

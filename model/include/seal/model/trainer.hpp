@@ -43,6 +43,8 @@ struct TrainSample {
   std::string description;
   int scenario_label = 0;    // 0 normal, 1 snow, 2 fog
   double ego_speed = 0.0;    // [m/s]
+  double ego_accel = 0.0;    // [m/s^2] longitudinal
+  double ego_yaw_rate = 0.0; // [rad/s]
   Trajectory future{};       // ground-truth waypoints in the ego frame
 };
 
