@@ -9,7 +9,7 @@ packages=(
   libfastrtps-dev libfastcdr-dev fastddsgen fastdds-tools
   cyclonedds-dev cyclonedds-tools
   libtorch-dev libopenblas0-openmp
-  libopencv-dev libeigen3-dev libboost-dev libyaml-cpp-dev
+  libopencv-dev libjpeg62-turbo-dev libeigen3-dev libboost-dev libyaml-cpp-dev
   libgtest-dev libgmock-dev libbenchmark-dev libcli11-dev libspdlog-dev
   nlohmann-json3-dev libssl-dev openssl
   gnuplot-nox iproute2

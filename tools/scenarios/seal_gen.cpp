@@ -14,13 +14,49 @@
 #include "seal/scenarios/image_io.hpp"
 #include "seal/scenarios/renderer.hpp"
 #include "seal/scenarios/world.hpp"
+#include <csetjmp>
 #include <ctime>
 #include <random>
+#include <vector>
+
+#include <jpeglib.h>
 
 #include "seal/scenarios/generator.hpp"
 #include "seal/scenarios/spd.hpp"
 
 namespace {
+
+// Baseline for the decode figure: bare libjpeg-turbo at 1/8 DCT scaling into an RGB buffer (what
+// decode_rgb asks OpenCV for at 1080p -> model size), no OpenCV, no resize. Returns false on error.
+bool libjpeg_decode_eighth(const std::vector<std::uint8_t>& bytes, std::vector<std::uint8_t>& out) {
+  struct ErrorMgr {
+    jpeg_error_mgr pub;
+    std::jmp_buf jump;
+  };
+  jpeg_decompress_struct c{};
+  ErrorMgr err{};
+  c.err = jpeg_std_error(&err.pub);
+  err.pub.error_exit = [](j_common_ptr info) { std::longjmp(reinterpret_cast<ErrorMgr*>(info->err)->jump, 1); };
+  if (setjmp(err.jump)) {
+    jpeg_destroy_decompress(&c);
+    return false;
+  }
+  jpeg_create_decompress(&c);
+  jpeg_mem_src(&c, bytes.data(), static_cast<unsigned long>(bytes.size()));
+  jpeg_read_header(&c, TRUE);
+  c.scale_num = 1;
+  c.scale_denom = 8;
+  c.out_color_space = JCS_RGB;
+  jpeg_start_decompress(&c);
+  out.resize(static_cast<std::size_t>(c.output_width) * c.output_height * 3);
+  while (c.output_scanline < c.output_height) {
+    JSAMPROW row = out.data() + static_cast<std::size_t>(c.output_scanline) * c.output_width * 3;
+    jpeg_read_scanlines(&c, &row, 1);
+  }
+  jpeg_finish_decompress(&c);
+  jpeg_destroy_decompress(&c);
+  return true;
+}
 
 bool parse_resolution(const std::string& s, int& w, int& h) {
   const auto x = s.find('x');
@@ -210,6 +246,17 @@ int main(int argc, char** argv) {
       std::printf("decode two %dx%d JPEGs (%.0f + %.0f KiB) to 160x96 RGB: %.2f ms wall, %.2f ms CPU per pair "
                   "(1 thread, %d reps, %zu bytes out)\n",
                   w, h, vj.size() / 1024.0, ij.size() / 1024.0, 1000.0 * wall / reps, 1000.0 * cpu / reps, reps, bytes);
+      // Same images through bare libjpeg-turbo at 1/8 scale: the entropy-decoding floor.
+      std::vector<std::uint8_t> buf;
+      const std::clock_t c1 = std::clock();
+      for (int r = 0; r < reps; ++r) {
+        if (!libjpeg_decode_eighth(vj, buf) || !libjpeg_decode_eighth(ij, buf))
+          throw std::runtime_error("bench: libjpeg baseline decode failed");
+      }
+      const double cpu_base = static_cast<double>(std::clock() - c1) / CLOCKS_PER_SEC;
+      std::printf("baseline, bare libjpeg-turbo %d at 1/8 scale (no OpenCV, no resize): %.2f ms CPU per pair; "
+                  "decode_rgb / baseline = %.3f\n",
+                  LIBJPEG_TURBO_VERSION_NUMBER, 1000.0 * cpu_base / reps, cpu / cpu_base);
       return 0;
     }
     if (out.empty()) {
