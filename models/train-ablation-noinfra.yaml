@@ -10,7 +10,7 @@ data:
 stages:
   - name: student_noinfra
     preset: base
-    epochs: 4
+    epochs: 8
     batch_size: 32
     lr: 1.0e-3
     encoder_from: runs/train-base/teacher.pt

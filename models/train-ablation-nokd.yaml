@@ -1,6 +1,7 @@
-# Diagnostic run: the full base student (infrastructure view on) without distillation, with a
-# higher infrastructure dropout, to separate the effect of the 1-epoch teacher from the effect of
-# the infrastructure view. Reuses the teacher encoder of train-base.yaml (run that first).
+# The full base student (infrastructure view on) without distillation: the like-for-like twin
+# of train-ablation-noinfra.yaml (which cannot distil from a teacher that saw the infrastructure
+# view), so "w/o infrastructure images" is judged against this row as well as against the shipped
+# model. Reuses the teacher encoder of train-base.yaml (run that first).
 seed: 1
 threads: 1
 device: auto
@@ -10,9 +11,9 @@ data:
 stages:
   - name: student_nokd
     preset: base
-    epochs: 4
+    epochs: 8
     batch_size: 32
     lr: 1.0e-3
-    infra_dropout: 0.3
+    infra_dropout: 0.15
     encoder_from: runs/train-base/teacher.pt
     freeze_encoder: true

@@ -1,6 +1,6 @@
 # Training config of the shipped checkpoint models/seal-base.pt (see models/README.md).
-# Data: data/train = seal-gen --seed 101 --sequences 36 --frames-per-sequence 40 --resolution 640x360,
-# plus seal-weather --seed 11 snow + fog versions of sequences 0000-0017.
+# Data: data/train = seal-gen --seed 101 --sequences 100 --frames-per-sequence 24 --resolution 640x360,
+# plus seal-weather --seed 11 snow + fog versions of sequences 0000-0049 (commands in models/README.md).
 seed: 1
 threads: 1                 # one LibTorch thread: on the shared 2-core machine 2 threads were 30x slower
 device: auto
@@ -12,13 +12,12 @@ stages:
   - name: teacher            # larger model; trains (pre-trains) the image encoder end to end
     preset: teacher
     epochs: 3
-    stop_after_epoch: 1      # CPU budget: the schedule spans 3 epochs, training stops after the first
     batch_size: 32
     lr: 5.0e-4
     infra_dropout: 0.15
   - name: student            # shipped model: frozen teacher encoder (token cache) + distillation
     preset: base
-    epochs: 4
+    epochs: 8
     batch_size: 32
     lr: 1.0e-3
     infra_dropout: 0.15
