@@ -145,6 +145,12 @@ TEST(SealWeatherNetworks, ReportsNetworkMetricsFromTorchScriptFiles) {
   // A missing model file is a usage error (exit 2) that names the file.
   EXPECT_EQ(run(weather + " --lpips-model " + temp_path("absent.pt").string()), 2);
   EXPECT_NE(read_all(temp_path("cmd.log")).find("absent.pt"), std::string::npos);
+  // So is a module with the wrong signature (a one-argument forward as LPIPS), caught by the
+  // probe run before any frame is processed.
+  EXPECT_EQ(run(weather + " --lpips-model " + write_pool_module().string()), 2);
+  EXPECT_NE(read_all(temp_path("cmd.log")).find("pool.pt: forward() failed"), std::string::npos)
+      << read_all(temp_path("cmd.log"));
+  EXPECT_FALSE(fs::exists(data / "seal/weather_report/summary.json"));
   ASSERT_EQ(run(weather + " --lpips-model " + write_mse_module().string() + " --fid-model " +
                 write_pool_module().string() + " --seg-model " + write_seg_module().string()),
             0)

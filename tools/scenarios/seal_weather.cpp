@@ -2,6 +2,7 @@
 // (labels 1 / 2 in the seal/ sidecar), scores every generated frame with the paper's quality
 // pipeline and writes the per-image CSV, per-weather summary JSON and a contact sheet.
 // Exit codes: 0 done, 1 dataset / runtime error, 2 bad option or preset, 130 interrupted.
+#include <algorithm>
 #include <atomic>
 #include <csignal>
 #include <cstdio>
@@ -139,6 +140,12 @@ int main(int argc, char** argv) {
   }
   try {
     opt.networks = seal::tools::load_network_metrics({lpips_model, fid_model, seg_model, network_device});
+    // Run each supplied network once on a grey dual-view image of the scoring size (16:9 views),
+    // so a module with the wrong signature or output shape fails here, not on every frame.
+    const cv::Mat probe(std::max(1, score_width * 9 / 16), 2 * score_width, CV_8UC3, cv::Scalar(128, 128, 128));
+    if (opt.networks.lpips) (void)opt.networks.lpips(probe, probe);
+    if (opt.networks.fid_features) (void)opt.networks.fid_features(probe);
+    if (opt.networks.segment) (void)opt.networks.segment(probe);
   } catch (const std::exception& e) {
     std::cerr << "seal-weather: " << e.what() << "\n";
     return 2;
