@@ -38,9 +38,12 @@ void check_pair(const cv::Mat& a, const cv::Mat& b, const char* what) {
 using Vec = Eigen::Matrix<double, kEdgeStatsDims, 1>;
 using Mat = Eigen::Matrix<double, kEdgeStatsDims, kEdgeStatsDims>;
 
-Mat sqrt_psd(const Mat& m) {
-  Eigen::SelfAdjointEigenSolver<Mat> es(0.5 * (m + m.transpose()));
-  Vec ev = es.eigenvalues().cwiseMax(0.0).cwiseSqrt();
+// Square root of a symmetric PSD matrix (fixed 8x8 for the edge statistics, dynamic for FID).
+template <typename Derived>
+typename Derived::PlainObject sqrt_psd(const Eigen::MatrixBase<Derived>& m) {
+  using M = typename Derived::PlainObject;
+  Eigen::SelfAdjointEigenSolver<M> es(M(0.5 * (m + m.transpose())));
+  const auto ev = es.eigenvalues().cwiseMax(0.0).cwiseSqrt().eval();
   return es.eigenvectors() * ev.asDiagonal() * es.eigenvectors().transpose();
 }
 
@@ -216,14 +219,9 @@ double frechet_distance(const cv::Mat& rows_a, const cv::Mat& rows_b) {
   const Eigen::Index d = xa.cols();
   if (d <= std::min(xa.rows(), xb.rows())) {
     // D x D: tr sqrt(S_a S_b) = tr sqrt(sqrt(S_a) S_b sqrt(S_a)) (symmetric PSD).
-    auto sqrt_psd_dyn = [](const Eigen::MatrixXd& m) {
-      Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(0.5 * (m + m.transpose()));
-      const Eigen::VectorXd ev = es.eigenvalues().cwiseMax(0.0).cwiseSqrt();
-      return Eigen::MatrixXd(es.eigenvectors() * ev.asDiagonal() * es.eigenvectors().transpose());
-    };
     const Eigen::MatrixXd sa = xa.transpose() * xa / na1;
     const Eigen::MatrixXd sb = xb.transpose() * xb / nb1;
-    const Eigen::MatrixXd r = sqrt_psd_dyn(sa);
+    const Eigen::MatrixXd r = sqrt_psd(sa);
     const Eigen::MatrixXd inner = r * sb * r;
     Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(0.5 * (inner + inner.transpose()), Eigen::EigenvaluesOnly);
     tr_cross = es.eigenvalues().cwiseMax(0.0).cwiseSqrt().sum();
