@@ -72,6 +72,20 @@ torch::Tensor label_loss(const torch::Tensor& scenario_logits, const torch::Tens
   return (omega * -logp.gather(1, labels.unsqueeze(1)).squeeze(1)).sum();
 }
 
+torch::Tensor semantic_loss(const torch::Tensor& logits, const torch::Tensor& targets, const torch::Tensor& mask) {
+  TORCH_CHECK(logits.dim() == 3 && logits.sizes() == targets.sizes(),
+              "semantic_loss: expected logits and targets of the same shape [B,T,G], got ", logits.sizes(), " and ",
+              targets.sizes());
+  TORCH_CHECK(mask.dim() == 1 && mask.size(0) == logits.size(0) && mask.scalar_type() == torch::kBool,
+              "semantic_loss: expected a bool mask [", logits.size(0), "], got ", mask.sizes(), " ", mask.scalar_type());
+  auto x = upcast(logits);
+  const auto n = mask.sum();
+  if (n.item<std::int64_t>() == 0) return torch::zeros({}, x.options());
+  auto bce = torch::binary_cross_entropy_with_logits(x, targets.to(x.scalar_type()), {}, {}, at::Reduction::None);
+  auto per_sample = bce.mean({1, 2});                                   // [B]
+  return (per_sample * mask.to(x.scalar_type())).sum() / n.to(x.scalar_type());
+}
+
 LossTerms total_loss(const LossSwitches& s, const torch::Tensor& logits, const torch::Tensor& targets,
                      const torch::Tensor& omega, const torch::Tensor& v, const torch::Tensor& h,
                      const torch::Tensor& labels, const torch::Tensor& teacher_logits,

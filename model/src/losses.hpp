@@ -39,8 +39,13 @@ torch::Tensor distillation_loss(const torch::Tensor& student, const torch::Tenso
 torch::Tensor label_loss(const torch::Tensor& scenario_logits, const torch::Tensor& labels,
                          const torch::Tensor& omega);
 
+// Project addition (encoder pre-training): mean binary cross-entropy between per-token group
+// logits and soft targets in [0,1], over the samples with mask true, their tokens and groups;
+// logits, targets [B,T,G], mask [B] bool; 0 when no sample is masked in.
+torch::Tensor semantic_loss(const torch::Tensor& logits, const torch::Tensor& targets, const torch::Tensor& mask);
+
 struct LossTerms {
-  torch::Tensor total, gen, mscl, mod, scenario, kd, label;  // undefined terms are off
+  torch::Tensor total, gen, mscl, mod, scenario, kd, label, semantic;  // undefined terms are off
 };
 
 // Which terms are on (from the ablation switches and the training stage).

@@ -62,6 +62,8 @@ struct Tensors {
   torch::Tensor accel;                         // [N] float
   torch::Tensor yaw_rate;                      // [N] float
   torch::Tensor targets;                       // [N,K] int64
+  torch::Tensor vehicle_semantic, infra_semantic;  // [N,T,G] float (semantic pre-training only)
+  torch::Tensor has_vehicle_semantic, has_infra_semantic;  // [N] bool
   std::vector<std::vector<std::int64_t>> text;  // token ids per sample
   std::vector<std::vector<std::int64_t>> teacher_text;
   std::int64_t size = 0;
@@ -83,6 +85,13 @@ void check_samples(const ModelConfig& c, const std::vector<TrainSample>& data, c
          s.infra.rgb.size() != static_cast<std::size_t>(3 * c.view_height * c.view_width)))
       bad("infrastructure image has the wrong size");
     if (s.scenario_label < 0 || s.scenario_label >= kNumScenarios) bad("scenario label not 0, 1 or 2");
+    const auto per_view = static_cast<std::size_t>(c.tokens_per_view() * kSemanticGroups);
+    if (!s.vehicle_semantic.empty() && s.vehicle_semantic.size() != per_view)
+      bad("vehicle semantic target has " + std::to_string(s.vehicle_semantic.size()) + " values, the model expects " +
+          std::to_string(per_view) + " (tokens x groups)");
+    if (!s.infra_semantic.empty() && s.infra_semantic.size() != per_view)
+      bad("infrastructure semantic target has " + std::to_string(s.infra_semantic.size()) + " values, expected " +
+          std::to_string(per_view));
     if (!std::isfinite(s.ego_speed)) bad("ego speed not finite");
     if (!std::isfinite(s.ego_accel) || !std::isfinite(s.ego_yaw_rate)) bad("ego acceleration / yaw rate not finite");
     for (const auto& w : s.future)
@@ -91,7 +100,7 @@ void check_samples(const ModelConfig& c, const std::vector<TrainSample>& data, c
 }
 
 Tensors to_tensors(const ModelConfig& c, const std::vector<TrainSample>& data, const TextTokenizer& tok,
-                   const TextTokenizer* teacher_tok, int teacher_max_tokens) {
+                   const TextTokenizer* teacher_tok, int teacher_max_tokens, bool semantic) {
   Tensors t;
   const auto n = static_cast<std::int64_t>(data.size());
   t.size = n;
@@ -105,6 +114,13 @@ Tensors to_tensors(const ModelConfig& c, const std::vector<TrainSample>& data, c
   t.yaw_rate = torch::empty({n}, torch::kFloat);
   t.targets = torch::empty({n, kTrajectoryTokens}, torch::kLong);
   const TrajectoryTokenizer traj(c.trajectory);
+  const std::int64_t tv = c.tokens_per_view(), per_view = tv * kSemanticGroups;
+  if (semantic) {
+    t.vehicle_semantic = torch::zeros({n, tv, kSemanticGroups}, torch::kFloat);
+    t.infra_semantic = torch::zeros({n, tv, kSemanticGroups}, torch::kFloat);
+    t.has_vehicle_semantic = torch::zeros({n}, torch::kBool);
+    t.has_infra_semantic = torch::zeros({n}, torch::kBool);
+  }
   auto* vi = t.vehicle_images.data_ptr<std::uint8_t>();
   auto* ii = t.infra_images.data_ptr<std::uint8_t>();
   for (std::int64_t i = 0; i < n; ++i) {
@@ -116,6 +132,15 @@ Tensors to_tensors(const ModelConfig& c, const std::vector<TrainSample>& data, c
     t.speed[i] = static_cast<float>(s.ego_speed);
     t.accel[i] = static_cast<float>(s.ego_accel);
     t.yaw_rate[i] = static_cast<float>(s.ego_yaw_rate);
+    if (semantic) {
+      auto copy = [&](const std::vector<float>& v, torch::Tensor& dst, torch::Tensor& has) {
+        if (v.empty()) return;
+        std::memcpy(dst.data_ptr<float>() + i * per_view, v.data(), static_cast<std::size_t>(per_view) * sizeof(float));
+        has[i] = true;
+      };
+      copy(s.vehicle_semantic, t.vehicle_semantic, t.has_vehicle_semantic);
+      copy(s.infra_semantic, t.infra_semantic, t.has_infra_semantic);
+    }
     const auto tokens = traj.encode(s.future, s.ego_speed);
     for (int k = 0; k < kTrajectoryTokens; ++k) t.targets[i][k] = tokens[k];
     t.text.push_back(tok.encode(s.description, static_cast<std::size_t>(c.text_max_tokens)));
@@ -238,12 +263,13 @@ struct Accum {
     sum.scenario += v(t.scenario);
     sum.kd += v(t.kd);
     sum.label += v(t.label);
+    sum.semantic += v(t.semantic);
     ++n;
   }
   LossStats mean() const {
     LossStats m = sum;
     const double k = n > 0 ? 1.0 / n : 0.0;
-    m.total *= k; m.gen *= k; m.mscl *= k; m.mod *= k; m.scenario *= k; m.kd *= k; m.label *= k;
+    m.total *= k; m.gen *= k; m.mscl *= k; m.mod *= k; m.scenario *= k; m.kd *= k; m.label *= k; m.semantic *= k;
     return m;
   }
 };
@@ -257,7 +283,7 @@ LossStats to_stats(const nn::LossTerms& t) {
 void csv_row(std::ofstream& csv, const std::string& kind, const std::string& stage, int epoch, long step,
              double lr, const LossStats& s, double val, double sps, double elapsed) {
   csv << kind << "," << stage << "," << epoch << "," << step << "," << lr << "," << s.total << "," << s.gen << ","
-      << s.mscl << "," << s.mod << "," << s.scenario << "," << s.kd << "," << s.label << ",";
+      << s.mscl << "," << s.mod << "," << s.scenario << "," << s.kd << "," << s.label << "," << s.semantic << ",";
   if (val >= 0) csv << val;
   csv << "," << sps << "," << elapsed << "\n";
   csv.flush();
@@ -277,6 +303,16 @@ TrainReport train(const ModelConfig& config, const std::vector<TrainSample>& dat
   if (o.out_dir.empty()) throw ConfigError("training needs an output directory");
   if (o.freeze_encoder && o.encoder_from.empty())
     throw ConfigError("freeze_encoder needs encoder_from (a pre-trained encoder)");
+  if (!(o.semantic_weight >= 0)) throw ConfigError("semantic_weight must be >= 0");
+  const bool semantic = o.semantic_weight > 0;
+  if (semantic && o.freeze_encoder)
+    throw ConfigError("semantic_weight trains the image encoder; it cannot be used with freeze_encoder");
+  if (semantic)
+    for (std::size_t i = 0; i < data.size(); ++i)
+      if (data[i].vehicle_semantic.empty() || (!data[i].infra.empty() && data[i].infra_semantic.empty()))
+        throw ConfigError("semantic_weight > 0 but training sample " + std::to_string(i) + " (" + data[i].sequence_id +
+                          "/" + std::to_string(data[i].frame_index) +
+                          ") has no semantic target (SPD folders need seal/semantic maps: seal-gen without --no-maps)");
   check_samples(config, data, "training");
   check_samples(config, validation, "validation");
   fs::create_directories(o.out_dir);
@@ -309,12 +345,20 @@ TrainReport train(const ModelConfig& config, const std::vector<TrainSample>& dat
   }
   if (o.freeze_encoder)
     for (auto& p : net->image_encoder->parameters()) p.set_requires_grad(false);
+  // Semantic pre-training head: training only, not part of the model file (saved beside the
+  // epoch checkpoints for resume).
+  torch::nn::Linear semantic_head(nullptr);
+  if (semantic) semantic_head = torch::nn::Linear(config.encoder_dim(), kSemanticGroups);
 
   // Optimiser: AdamW, weight decay on matrices only.
   std::vector<torch::Tensor> decay, no_decay;
   for (auto& p : net->parameters()) {
     if (!p.requires_grad()) continue;
     (p.dim() >= 2 ? decay : no_decay).push_back(p);
+  }
+  if (semantic) {
+    semantic_head->to(dev);
+    for (auto& p : semantic_head->parameters()) (p.dim() >= 2 ? decay : no_decay).push_back(p);
   }
   net->to(dev);
   std::vector<torch::optim::OptimizerParamGroup> groups;
@@ -335,6 +379,13 @@ TrainReport train(const ModelConfig& config, const std::vector<TrainSample>& dat
       if (to_text(ck.config) != to_text(config))
         throw ConfigError("resume: " + path + " was trained with another model config");
       copy_module_state(*ck.net, *net, "resume " + path);
+      if (semantic) {
+        if (!fs::exists(path + ".semantic"))
+          throw ConfigError("resume: " + path + " has no semantic head file " + path + ".semantic");
+        torch::serialize::InputArchive sa;
+        sa.load_from(path + ".semantic", dev);
+        semantic_head->load(sa);
+      }
       torch::serialize::InputArchive oa;
       oa.load_from(path + ".optim", dev);
       optimizer.load(oa);
@@ -345,9 +396,9 @@ TrainReport train(const ModelConfig& config, const std::vector<TrainSample>& dat
 
   // Data as tensors, token caches.
   Tensors train_t = to_tensors(config, data, tokenizer, teacher ? &teacher->tokenizer : nullptr,
-                               teacher ? teacher->config.text_max_tokens : 0);
+                               teacher ? teacher->config.text_max_tokens : 0, semantic);
   Tensors val_t;
-  if (!validation.empty()) val_t = to_tensors(config, validation, tokenizer, nullptr, 0);
+  if (!validation.empty()) val_t = to_tensors(config, validation, tokenizer, nullptr, 0, false);
   TrainReport report;
   const auto t_cache = Clock::now();
   torch::Tensor veh_cache, inf_cache, val_veh_cache, val_inf_cache, t_veh_cache, t_inf_cache;
@@ -393,7 +444,7 @@ TrainReport train(const ModelConfig& config, const std::vector<TrainSample>& dat
   const bool append = o.resume && start_epoch > 1 && fs::exists(report.log_csv);
   std::ofstream csv(report.log_csv, append ? std::ios::app : std::ios::trunc);
   if (!csv) throw ConfigError("cannot write training log " + report.log_csv);
-  if (!append) csv << "kind,stage,epoch,step,lr,total,gen,mscl,mod,scenario,kd,label,val_gen,samples_per_s,elapsed_s\n";
+  if (!append) csv << "kind,stage,epoch,step,lr,total,gen,mscl,mod,scenario,kd,label,semantic,val_gen,samples_per_s,elapsed_s\n";
   const bool tty = isatty(fileno(stderr)) != 0;
   const auto t_train = Clock::now();
   long steps_this_run = 0;
@@ -449,6 +500,18 @@ TrainReport train(const ModelConfig& config, const std::vector<TrainSample>& dat
       }
       auto terms = nn::total_loss(sw, logits, targets, omega, v, h, labels, teacher_logits,
                                   enc.scenario_logits);
+      if (semantic) {
+        // Both views' raw encoder tokens (the infrastructure view where it exists, dropped or not).
+        auto sv = nn::semantic_loss(semantic_head(in.vehicle_tokens), train_t.vehicle_semantic.index_select(0, index).to(dev),
+                                    train_t.has_vehicle_semantic.index_select(0, index).to(dev));
+        terms.semantic = sv;
+        if (in.infra_tokens.defined()) {
+          auto mask = (train_t.has_infra_semantic.index_select(0, index) & train_t.has_infra.index_select(0, index)).to(dev);
+          terms.semantic = 0.5 * (sv + nn::semantic_loss(semantic_head(in.infra_tokens),
+                                                         train_t.infra_semantic.index_select(0, index).to(dev), mask));
+        }
+        terms.total = terms.total + o.semantic_weight * terms.semantic;
+      }
       if (amp) {
         at::autocast::set_enabled(false);
         at::autocast::clear_cache();
@@ -482,10 +545,10 @@ TrainReport train(const ModelConfig& config, const std::vector<TrainSample>& dat
         const double frac = static_cast<double>(b1) / static_cast<double>(train_t.size);
         const int bar = static_cast<int>(frac * 20);
         const auto m = epoch_acc.mean();
-        std::fprintf(stderr, "%s[%s] epoch %d/%d |%s%s| %3.0f%% loss %.3f gen %.3f mscl %.3f kd %.3f | %.0f samples/s ETA %s%s",
+        std::fprintf(stderr, "%s[%s] epoch %d/%d |%s%s| %3.0f%% loss %.3f gen %.3f mscl %.3f kd %.3f sem %.3f | %.0f samples/s ETA %s%s",
                      tty ? "\r" : "", o.stage.c_str(), epoch, o.epochs, std::string(static_cast<std::size_t>(bar), '#').c_str(),
                      std::string(static_cast<std::size_t>(20 - bar), ' ').c_str(), 100.0 * frac, m.total, m.gen,
-                     m.mscl, m.kd, sps, hms(eta).c_str(), tty ? "" : "\n");
+                     m.mscl, m.kd, m.semantic, sps, hms(eta).c_str(), tty ? "" : "\n");
       }
     }
     // Validation: teacher-forced L_gen (mean per sample), infrastructure as recorded.
@@ -529,6 +592,11 @@ TrainReport train(const ModelConfig& config, const std::vector<TrainSample>& dat
     torch::serialize::OutputArchive oa;
     optimizer.save(oa);
     oa.save_to(ep + ".optim");
+    if (semantic) {
+      torch::serialize::OutputArchive sa;
+      semantic_head->save(sa);
+      sa.save_to(ep + ".semantic");
+    }
     completed = epoch;
     if (o.stop_after_epoch > 0 && epoch >= o.stop_after_epoch) stop = true;
   }

@@ -19,3 +19,12 @@ seal_add_test(NAME model_image_network_test
   LIBS seal::model_internal nlohmann_json::nlohmann_json
   LABELS unit TIMEOUT 240)
 add_dependencies(model_image_network_test seal-gen seal-weather)
+
+# Semantic pre-training targets from SPD folders (tools/model/spd_dataset); needs seal-gen.
+if(TARGET seal_model_tools)
+  seal_add_test(NAME model_dataset_test
+    SOURCES dataset_test.cpp
+    LIBS seal_model_tools
+    LABELS unit TIMEOUT 120)
+  add_dependencies(model_dataset_test seal-gen)
+endif()

@@ -87,5 +87,21 @@ TEST(Losses, ShapeErrors) {
                c10::Error);
 }
 
+TEST(Losses, SemanticBceOverMaskedSamples) {
+  // Sample 0: logits {0, ln 3} against targets {1, 0.5}:
+  //   BCE(0, 1) = ln 2 = 0.693147; BCE(ln 3, 0.5): sigma = 0.75,
+  //   -(0.5 ln 0.75 + 0.5 ln 0.25) = 0.836988; mean over T x G = 0.765068.
+  // Sample 1 is masked out, so its (huge) error does not count.
+  auto logits = torch::tensor({0.0, std::log(3.0), 50.0, -50.0}, torch::kDouble).view({2, 1, 2});
+  auto targets = torch::tensor({1.0, 0.5, 0.0, 1.0}, torch::kDouble).view({2, 1, 2});
+  auto mask = torch::tensor({true, false});
+  EXPECT_NEAR(semantic_loss(logits, targets, mask).item<double>(), 0.765068, 1e-6);
+  // Both in: sample 1 has BCE(50, 0) = 50 and BCE(-50, 1) = 50 (to 1e-20): mean (0.765068 + 50) / 2.
+  EXPECT_NEAR(semantic_loss(logits, targets, torch::tensor({true, true})).item<double>(), (0.765068 + 50.0) / 2, 1e-6);
+  EXPECT_EQ(semantic_loss(logits, targets, torch::tensor({false, false})).item<double>(), 0.0);
+  EXPECT_THROW((void)semantic_loss(logits, targets.view({2, 2, 1}), mask), c10::Error);
+  EXPECT_THROW((void)semantic_loss(logits, targets, torch::tensor({1, 0})), c10::Error);
+}
+
 }  // namespace
 }  // namespace seal::model::nn

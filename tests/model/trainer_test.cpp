@@ -119,5 +119,67 @@ TEST(Trainer, BadOptionsAndDataAreConfigErrors) {
   EXPECT_THROW((void)train(cfg, data, {}, f), ConfigError);
 }
 
+// Semantic targets for the synthetic frames: group 8 (road users) where the bright bar is.
+void add_bar_semantics(std::vector<TrainSample>& data, const ModelConfig& cfg) {
+  const int stride = 1 << static_cast<int>(cfg.encoder_channels.size());
+  const int rows = cfg.view_height / stride, cols = cfg.view_width / stride;
+  auto targets = [&](const Image& im) {
+    std::vector<float> t(static_cast<std::size_t>(rows * cols * kSemanticGroups), 0.0f);
+    for (int r = 0; r < rows; ++r)
+      for (int c = 0; c < cols; ++c) {
+        bool bar = false;
+        for (int x = c * stride; x < (c + 1) * stride; ++x)
+          bar = bar || im.rgb[static_cast<std::size_t>(3 * (r * stride * im.width + x))] == 250;
+        t[static_cast<std::size_t>((r * cols + c) * kSemanticGroups + (bar ? 8 : 1))] = 1.0f;
+      }
+    return t;
+  };
+  for (auto& s : data) {
+    s.vehicle_semantic = targets(s.vehicle);
+    s.infra_semantic = targets(s.infra);
+  }
+}
+
+TEST(Trainer, SemanticPreTrainingLearnsWhereTheBarsAre) {
+  const auto cfg = preset("tiny");
+  auto data = testing::synthetic_samples(160, cfg.view_height, cfg.view_width, 3);
+  add_bar_semantics(data, cfg);
+  auto o = tiny_options(temp_dir("semantic"));
+  o.epochs = 10;  // 10 steps per epoch
+  o.semantic_weight = 1.0;
+  const auto r = train(cfg, data, {}, o);
+  ASSERT_EQ(r.steps.size(), 100u);
+  double first = 0, last = 0;
+  for (std::size_t i = 0; i < 5; ++i) first += r.steps[i].semantic / 5;
+  for (std::size_t i = 95; i < 100; ++i) last += r.steps[i].semantic / 5;
+  EXPECT_GT(first, 0.3);  // about ln 2 for an untrained head
+  EXPECT_LT(last, 0.5 * first) << "semantic loss: first 5 steps " << first << ", last 5 " << last;
+  // Resume needs the head's file, written beside every epoch checkpoint.
+  EXPECT_TRUE(fs::exists(o.out_dir + "/teacher_epoch010.pt.semantic"));
+}
+
+TEST(Trainer, SemanticPreTrainingNeedsTargetsAndATrainableEncoder) {
+  const auto cfg = preset("tiny");
+  auto data = testing::synthetic_samples(8, cfg.view_height, cfg.view_width, 1);
+  auto o = tiny_options(temp_dir("semantic_bad"));
+  o.epochs = 1;
+  o.semantic_weight = 0.5;
+  EXPECT_THROW((void)train(cfg, data, {}, o), ConfigError);  // no targets at all
+  add_bar_semantics(data, cfg);
+  data[2].infra_semantic.clear();
+  EXPECT_THROW((void)train(cfg, data, {}, o), ConfigError);  // one view without a target
+  add_bar_semantics(data, cfg);
+  data[5].vehicle_semantic.pop_back();
+  EXPECT_THROW((void)train(cfg, data, {}, o), ConfigError);  // wrong size
+  add_bar_semantics(data, cfg);
+  auto f = o;
+  f.freeze_encoder = true;
+  f.encoder_from = "unused.pt";
+  EXPECT_THROW((void)train(cfg, data, {}, f), ConfigError);
+  auto n = o;
+  n.semantic_weight = -1;
+  EXPECT_THROW((void)train(cfg, data, {}, n), ConfigError);
+}
+
 }  // namespace
 }  // namespace seal::model

@@ -11,6 +11,7 @@
 //       preset: teacher     (tiny | base | teacher | florence-base)
 //       epochs: 4  batch_size: 16  lr: 5e-4  weight_decay: 0.01  warmup_fraction: 0.05
 //       final_lr_fraction: 0.05  infra_dropout: 0.15  aux_label_weight: 0.1  grad_clip: 1.0
+//       semantic_weight: 0  (> 0: dense encoder pre-training on seal/semantic maps, trainer.hpp)
 //       max_steps: 0
 //       stop_after_epoch: 0 (end the stage after that epoch, keeping the schedule of `epochs`)
 //       encoder_from: ""    ("" | a stage name | a checkpoint path)
@@ -147,7 +148,7 @@ Config read_config(const std::string& path) {
     if (!s.IsMap()) r.fail(s, at, "expected a map");
     check_keys(r, s, at,
                {"name", "preset", "epochs", "batch_size", "lr", "weight_decay", "warmup_fraction", "final_lr_fraction",
-                "infra_dropout", "aux_label_weight", "grad_clip", "max_steps", "stop_after_epoch", "encoder_from", "freeze_encoder",
+                "infra_dropout", "aux_label_weight", "semantic_weight", "grad_clip", "max_steps", "stop_after_epoch", "encoder_from", "freeze_encoder",
                 "distill_from", "ablations"});
     Stage st;
     r.get(s, "name", at + "name", st.name);
@@ -174,6 +175,8 @@ Config read_config(const std::string& path) {
     r.get(s, "infra_dropout", at + "infra_dropout", o.infra_dropout);
     if (!(o.infra_dropout >= 0 && o.infra_dropout <= 1)) r.fail(s["infra_dropout"], at + "infra_dropout", "must be in [0, 1]");
     r.get(s, "aux_label_weight", at + "aux_label_weight", o.aux_label_weight);
+    r.get(s, "semantic_weight", at + "semantic_weight", o.semantic_weight);
+    if (!(o.semantic_weight >= 0)) r.fail(s["semantic_weight"], at + "semantic_weight", "must be >= 0");
     r.get(s, "grad_clip", at + "grad_clip", o.grad_clip);
     r.get(s, "max_steps", at + "max_steps", o.max_steps);
     r.get(s, "stop_after_epoch", at + "stop_after_epoch", o.stop_after_epoch);
@@ -184,6 +187,8 @@ Config read_config(const std::string& path) {
     r.get(s, "distill_from", at + "distill_from", st.distill_from);
     if (o.freeze_encoder && st.encoder_from.empty())
       r.fail(s["freeze_encoder"], at + "freeze_encoder", "needs encoder_from (a pre-trained encoder)");
+    if (o.freeze_encoder && o.semantic_weight > 0)
+      r.fail(s["semantic_weight"], at + "semantic_weight", "trains the image encoder: not with freeze_encoder");
     if (const auto ab = s["ablations"]) {
       if (!ab.IsMap()) r.fail(ab, at + "ablations", "expected a map of switch: true|false");
       for (const auto& kv : ab) {
@@ -218,8 +223,8 @@ void plot(const std::string& csv, const std::string& png, const std::string& tit
      << "set logscale y\nset grid\n"
      << "plot '< grep ^step, " << csv << "' using 4:6 with lines title 'L_total', "
      << "'' using 4:7 with lines title 'L_gen', '' using 4:8 with lines title 'L_mscl', "
-     << "'' using 4:11 with lines title 'L_kd', "
-     << "'< grep ^epoch, " << csv << "' using 4:13 with linespoints title 'val L_gen'\n";
+     << "'' using 4:11 with lines title 'L_kd', '' using 4:13 with lines title 'L_semantic', "
+     << "'< grep ^epoch, " << csv << "' using 4:14 with linespoints title 'val L_gen'\n";
   gp.close();
   const std::string cmd = "gnuplot '" + script + "' 2>/dev/null";
   if (std::system(cmd.c_str()) != 0)
@@ -261,8 +266,14 @@ int main(int argc, char** argv) {
       if (p.view_height != first.view_height || p.view_width != first.view_width)
         throw sm::ConfigError("stages '" + cfg.stages.front().name + "' and '" + s.name + "' use different view sizes");
     }
-    std::fprintf(stderr, "seal-train: loading data (%dx%d per view)\n", first.view_width, first.view_height);
-    auto train = seal::model::tools::load_spd(cfg.train, first.view_height, first.view_width, cfg.threads, cfg.max_train, !quiet);
+    bool semantic = false;
+    for (const auto& s : cfg.stages) semantic = semantic || s.options.semantic_weight > 0;
+    seal::model::tools::SemanticGrid grid;
+    if (semantic) grid = seal::model::tools::token_grid(first);
+    std::fprintf(stderr, "seal-train: loading data (%dx%d per view%s)\n", first.view_width, first.view_height,
+                 semantic ? ", semantic targets" : "");
+    auto train = seal::model::tools::load_spd(cfg.train, first.view_height, first.view_width, cfg.threads, cfg.max_train,
+                                              !quiet, grid);
     seal::model::tools::LoadedSet val;
     if (!cfg.val.empty())
       val = seal::model::tools::load_spd(cfg.val, first.view_height, first.view_width, cfg.threads, cfg.max_val, !quiet);

@@ -1,8 +1,12 @@
 // SPD folders -> model samples (see spd_dataset.hpp).
 #include "spd_dataset.hpp"
 
+#include <algorithm>
+#include <array>
+#include <filesystem>
 #include <atomic>
 #include <cstdio>
+#include <stdexcept>
 #include <thread>
 
 #include "seal/scenarios/image_io.hpp"
@@ -16,19 +20,84 @@ Trajectory to_trajectory(const seal::scenarios::Sample& s) {
   return t;
 }
 
+SemanticGrid token_grid(const ModelConfig& config) {
+  const int stride = 1 << static_cast<int>(config.encoder_channels.size());
+  SemanticGrid g{config.view_height / stride, config.view_width / stride};
+  if (g.rows * g.cols != config.tokens_per_view())
+    throw ConfigError("token grid " + std::to_string(g.rows) + "x" + std::to_string(g.cols) + " does not give the " +
+                      std::to_string(config.tokens_per_view()) + " tokens per view of preset " + config.preset);
+  return g;
+}
+
+int semantic_group(std::uint8_t id) {
+  using C = seal::scenarios::SemanticClass;
+  switch (static_cast<C>(id)) {
+    case C::kSky: return 0;
+    case C::kRoad: return 1;
+    case C::kLaneMarking: return 2;
+    case C::kSidewalk: case C::kKerb: return 3;
+    case C::kBuilding: case C::kVegetation: return 4;
+    case C::kPole: case C::kTrafficLight: return 5;
+    case C::kCar: case C::kVan: return 6;
+    case C::kTruck: case C::kBus: return 7;
+    case C::kCyclist: case C::kPedestrian: return 8;
+    default: return -1;
+  }
+}
+
+std::vector<float> semantic_token_targets(const std::vector<std::uint8_t>& ids, int width, int height,
+                                          SemanticGrid grid) {
+  if (grid.rows < 1 || grid.cols < 1 || width < grid.cols || height < grid.rows)
+    throw std::invalid_argument("semantic map " + std::to_string(width) + "x" + std::to_string(height) +
+                                " is smaller than the token grid " + std::to_string(grid.cols) + "x" +
+                                std::to_string(grid.rows));
+  if (ids.size() != static_cast<std::size_t>(width) * static_cast<std::size_t>(height))
+    throw std::invalid_argument("semantic map has " + std::to_string(ids.size()) + " ids, expected " +
+                                std::to_string(width) + "x" + std::to_string(height));
+  constexpr double kSaturation = 0.02;  // a group covering 2 % of a cell counts fully
+  std::vector<float> out(static_cast<std::size_t>(grid.rows * grid.cols * kSemanticGroups), 0.0f);
+  for (int r = 0; r < grid.rows; ++r) {
+    const int y0 = r * height / grid.rows, y1 = (r + 1) * height / grid.rows;
+    for (int c = 0; c < grid.cols; ++c) {
+      const int x0 = c * width / grid.cols, x1 = (c + 1) * width / grid.cols;
+      std::array<int, kSemanticGroups> count{};
+      for (int y = y0; y < y1; ++y)
+        for (int x = x0; x < x1; ++x) {
+          const int g = semantic_group(ids[static_cast<std::size_t>(y) * static_cast<std::size_t>(width) +
+                                           static_cast<std::size_t>(x)]);
+          if (g >= 0) ++count[static_cast<std::size_t>(g)];
+        }
+      const double cell = static_cast<double>((y1 - y0) * (x1 - x0));
+      float* dst = out.data() + static_cast<std::size_t>((r * grid.cols + c) * kSemanticGroups);
+      for (int g = 0; g < kSemanticGroups; ++g)
+        dst[g] = static_cast<float>(std::min(1.0, count[static_cast<std::size_t>(g)] / cell / kSaturation));
+    }
+  }
+  return out;
+}
+
 LoadedSet load_spd(const std::vector<std::string>& roots, int view_height, int view_width, int threads,
-                   std::size_t max_samples, bool progress) {
+                   std::size_t max_samples, bool progress, SemanticGrid semantic) {
   std::vector<seal::scenarios::Sample> all;
-  for (const auto& root : roots) {
-    auto s = seal::scenarios::load_samples(root);
+  std::vector<std::size_t> root_of;  // index into roots, per sample
+  for (std::size_t r = 0; r < roots.size(); ++r) {
+    auto s = seal::scenarios::load_samples(roots[r]);
     all.insert(all.end(), std::make_move_iterator(s.begin()), std::make_move_iterator(s.end()));
+    root_of.resize(all.size(), r);
   }
   if (max_samples > 0 && all.size() > max_samples) {
     std::vector<seal::scenarios::Sample> kept;
+    std::vector<std::size_t> kept_root;
     const double stride = static_cast<double>(all.size()) / static_cast<double>(max_samples);
-    for (std::size_t i = 0; i < max_samples; ++i) kept.push_back(std::move(all[static_cast<std::size_t>(i * stride)]));
+    for (std::size_t i = 0; i < max_samples; ++i) {
+      const auto k = static_cast<std::size_t>(static_cast<double>(i) * stride);
+      kept.push_back(std::move(all[k]));
+      kept_root.push_back(root_of[k]);
+    }
     all = std::move(kept);
+    root_of = std::move(kept_root);
   }
+  const bool with_semantic = semantic.rows > 0 && semantic.cols > 0;
   std::vector<TrainSample> out(all.size());
   std::vector<char> ok(all.size(), 0);
   std::atomic<std::size_t> next{0}, done{0};
@@ -52,6 +121,20 @@ LoadedSet load_spd(const std::vector<std::string>& roots, int view_height, int v
       t.ego_accel = s.ego_accel;
       t.ego_yaw_rate = s.ego_yaw_rate;
       t.future = to_trajectory(s);
+      if (with_semantic) {
+        namespace sc = seal::scenarios;
+        const std::filesystem::path root = roots[root_of[i]];
+        try {
+          if (auto m = sc::read_semantic(root, sc::Side::kVehicle, s.vehicle_frame_id))
+            t.vehicle_semantic = semantic_token_targets(m->ids, m->width, m->height, semantic);
+          if (!s.infra_frame_id.empty())
+            if (auto m = sc::read_semantic(root, sc::Side::kInfrastructure, s.infra_frame_id))
+              t.infra_semantic = semantic_token_targets(m->ids, m->width, m->height, semantic);
+        } catch (const std::exception& e) {  // a broken map drops the frame like a broken image
+          std::fprintf(stderr, "\nskipping %s frame %s: %s\n", root.string().c_str(), s.vehicle_frame_id.c_str(), e.what());
+          continue;
+        }
+      }
       ok[i] = 1;
       const auto d = ++done;
       if (progress && (d % 500 == 0 || d == all.size()))

@@ -3,6 +3,7 @@
 // vehicle agent see the same pixels. Helper of the model tools (not a component library).
 #pragma once
 
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -10,6 +11,25 @@
 #include "seal/scenarios/sample.hpp"
 
 namespace seal::model::tools {
+
+// Token grid of a model's image encoder (rows x cols of visual tokens per view); 0 x 0 = none.
+struct SemanticGrid {
+  int rows = 0;
+  int cols = 0;
+};
+// The grid of `config` (view size / encoder stride). Throws ConfigError if it does not tile.
+SemanticGrid token_grid(const ModelConfig& config);
+
+// Group (0..kSemanticGroups-1, trainer.hpp) of a seal::scenarios::SemanticClass id; -1 for
+// unknown ids (255 and unused values), which count toward no group.
+int semantic_group(std::uint8_t class_id);
+
+// Pre-training targets of one view (TrainSample::vehicle_semantic layout) from a semantic map
+// of any size: the map is cut into grid.rows x grid.cols cells (cell r spans rows
+// [r*h/rows, (r+1)*h/rows)), and each group's value is min(1, fraction of the cell's pixels / 0.02).
+// Throws std::invalid_argument when the map is smaller than the grid or ids.size() != w*h.
+std::vector<float> semantic_token_targets(const std::vector<std::uint8_t>& ids, int width, int height,
+                                          SemanticGrid grid);
 
 struct LoadedSet {
   std::vector<TrainSample> samples;            // images at the model input size
@@ -21,8 +41,10 @@ struct LoadedSet {
 // views to view_width x view_height with `threads` workers. `max_samples` > 0 keeps every
 // k-th sample so that at most that many remain (deterministic). Throws SpdError (bad folder).
 // A frame whose image fails to decode is dropped and counted.
+// With a non-empty `semantic` grid, each view's seal/semantic map becomes its pre-training
+// target (semantic_token_targets); a view without a map gets none.
 LoadedSet load_spd(const std::vector<std::string>& roots, int view_height, int view_width, int threads,
-                   std::size_t max_samples = 0, bool progress = true);
+                   std::size_t max_samples = 0, bool progress = true, SemanticGrid semantic = {});
 
 // Waypoints of a scenarios sample in the model's type.
 Trajectory to_trajectory(const seal::scenarios::Sample& s);

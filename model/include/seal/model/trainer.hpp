@@ -26,6 +26,11 @@
 
 namespace seal::model {
 
+// Semantic groups of the image encoder's pre-training target (TrainOptions::semantic_weight):
+// 0 sky, 1 road, 2 lane marking, 3 sidewalk / kerb, 4 building / vegetation, 5 pole / traffic
+// light, 6 car / van, 7 truck / bus, 8 cyclist / pedestrian.
+inline constexpr int kSemanticGroups = 9;
+
 // An owned RGB8 HWC image; empty (height 0) means "no image".
 struct Image {
   int height = 0;
@@ -46,6 +51,11 @@ struct TrainSample {
   double ego_accel = 0.0;    // [m/s^2] longitudinal
   double ego_yaw_rate = 0.0; // [rad/s]
   Trajectory future{};       // ground-truth waypoints in the ego frame
+  // Encoder pre-training targets, one row of kSemanticGroups values in [0,1] per visual token
+  // of the view (row-major over the token grid): how much of the token's image cell each group
+  // covers, saturating at 2 % of the cell. Empty: no semantic map for this view.
+  std::vector<float> vehicle_semantic;
+  std::vector<float> infra_semantic;
 };
 
 struct TrainOptions {
@@ -62,6 +72,12 @@ struct TrainOptions {
   bool amp = true;               // bf16 autocast on CUDA (ignored on CPU)
   double infra_dropout = 0.15;   // probability of blanking + flagging the infrastructure view
   double aux_label_weight = 0.1;
+  // Project addition: weight of the image encoder's dense pre-training loss (a linear head on
+  // every visual token predicts TrainSample::*_semantic, binary cross-entropy), so the encoder
+  // that is later frozen for the student knows where the road users are in both views, as
+  // Florence-2's encoder does from its detection pre-training. 0 = off. Needs a trainable
+  // encoder (not freeze_encoder) and semantic targets on every training sample.
+  double semantic_weight = 0.0;
   double grad_clip = 1.0;        // max global gradient norm (<= 0: off)
   std::string out_dir;           // epoch checkpoints, final model, log CSV (created)
   bool resume = false;           // continue from the newest epoch checkpoint in out_dir
@@ -77,7 +93,7 @@ struct TrainOptions {
 
 // Mean losses over a span of steps.
 struct LossStats {
-  double total = 0.0, gen = 0.0, mscl = 0.0, mod = 0.0, scenario = 0.0, kd = 0.0, label = 0.0;
+  double total = 0.0, gen = 0.0, mscl = 0.0, mod = 0.0, scenario = 0.0, kd = 0.0, label = 0.0, semantic = 0.0;
 };
 
 struct EpochReport {
