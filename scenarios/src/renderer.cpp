@@ -278,8 +278,10 @@ Renderer::Renderer(int width, int height, std::uint64_t seed) : width_(width), h
   const int c1 = std::max(1, static_cast<int>(std::lround(1 * scale)));
   const int c2 = std::max(2, static_cast<int>(std::lround(3 * scale)));
   const int c3 = std::max(4, static_cast<int>(std::lround(12 * scale)));
+  // (Session 3: a further per-pixel grain of 4 DN at widths >= 1280 was dropped. On top of the
+  // 2.5 DN sensor noise it made 1920x1080 q90 JPEGs 550-600 KiB, the top of the range of real
+  // road images; without it they are 390-440 KiB. docs/notes/world.md "Session 3".)
   cv::Mat lum = octave_noise(w, h, rng, {{c1, 5.0}, {c2, 5.0}, {c3, 6.0}});
-  if (width >= 1280) lum += octave_noise(w, h, rng, {{1, 4.0}});
   std::vector<cv::Mat> ch(3);
   for (int k = 0; k < 3; ++k) ch[k] = lum + octave_noise(w, h, rng, {{c2, 1.5}});
   cv::Mat tex;

@@ -158,6 +158,30 @@ TEST(Trainer, SemanticPreTrainingLearnsWhereTheBarsAre) {
   EXPECT_TRUE(fs::exists(o.out_dir + "/teacher_epoch010.pt.semantic"));
 }
 
+TEST(Trainer, SemanticPreTrainingResumesExactly) {
+  const auto cfg = preset("tiny");
+  auto data = testing::synthetic_samples(48, cfg.view_height, cfg.view_width, 8);
+  add_bar_semantics(data, cfg);
+  auto a = tiny_options(temp_dir("sem_a"));
+  a.epochs = 2;
+  a.semantic_weight = 1.0;
+  const auto ra = train(cfg, data, {}, a);
+  auto b = tiny_options(temp_dir("sem_b"));
+  b.epochs = 2;
+  b.semantic_weight = 1.0;
+  b.stop_after_epoch = 1;
+  (void)train(cfg, data, {}, b);
+  b.stop_after_epoch = 0;
+  b.resume = true;
+  const auto rb = train(cfg, data, {}, b);
+  ASSERT_EQ(rb.epochs.size(), 1u);
+  EXPECT_DOUBLE_EQ(ra.epochs[1].train.semantic, rb.epochs[0].train.semantic);  // the head was restored
+  EXPECT_DOUBLE_EQ(ra.epochs[1].train.total, rb.epochs[0].train.total);
+  // Without the head's file the resume is refused rather than silently re-initialised.
+  fs::remove(b.out_dir + "/teacher_epoch002.pt.semantic");
+  EXPECT_THROW((void)train(cfg, data, {}, b), ConfigError);
+}
+
 TEST(Trainer, SemanticPreTrainingNeedsTargetsAndATrainableEncoder) {
   const auto cfg = preset("tiny");
   auto data = testing::synthetic_samples(8, cfg.view_height, cfg.view_width, 1);
