@@ -1,6 +1,6 @@
 # Training config of the shipped checkpoint models/seal-base.pt (see models/README.md).
-# Data: data/train = seal-gen --seed 101 --sequences 100 --frames-per-sequence 24 --resolution 640x360,
-# plus seal-weather --seed 11 snow + fog versions of sequences 0000-0049 (commands in models/README.md).
+# Data: data/train = seal-gen --seed 301 --sequences 300 --frames-per-sequence 16 --resolution 640x360,
+# plus seal-weather --seed 31 snow + fog versions of sequences 0000-0099 (commands in models/README.md).
 seed: 1
 threads: 1                 # one LibTorch thread: on the shared 2-core machine 2 threads were 30x slower
 device: auto
@@ -15,6 +15,7 @@ stages:
     batch_size: 32
     lr: 5.0e-4
     infra_dropout: 0.15
+    semantic_weight: 10      # dense pre-training of the encoder on seal/semantic maps (both views)
   - name: student            # shipped model: frozen teacher encoder (token cache) + distillation
     preset: base
     epochs: 8
