@@ -62,8 +62,8 @@ struct Tensors {
   torch::Tensor accel;                         // [N] float
   torch::Tensor yaw_rate;                      // [N] float
   torch::Tensor targets;                       // [N,K] int64
-  torch::Tensor vehicle_semantic, infra_semantic;  // [N,T,G] float (semantic pre-training only)
-  torch::Tensor has_vehicle_semantic, has_infra_semantic;  // [N] bool
+  // [N,T,G] float (semantic pre-training only; train() requires a target for every view present)
+  torch::Tensor vehicle_semantic, infra_semantic;
   std::vector<std::vector<std::int64_t>> text;  // token ids per sample
   std::vector<std::vector<std::int64_t>> teacher_text;
   std::int64_t size = 0;
@@ -118,8 +118,6 @@ Tensors to_tensors(const ModelConfig& c, const std::vector<TrainSample>& data, c
   if (semantic) {
     t.vehicle_semantic = torch::zeros({n, tv, kSemanticGroups}, torch::kFloat);
     t.infra_semantic = torch::zeros({n, tv, kSemanticGroups}, torch::kFloat);
-    t.has_vehicle_semantic = torch::zeros({n}, torch::kBool);
-    t.has_infra_semantic = torch::zeros({n}, torch::kBool);
   }
   auto* vi = t.vehicle_images.data_ptr<std::uint8_t>();
   auto* ii = t.infra_images.data_ptr<std::uint8_t>();
@@ -133,13 +131,12 @@ Tensors to_tensors(const ModelConfig& c, const std::vector<TrainSample>& data, c
     t.accel[i] = static_cast<float>(s.ego_accel);
     t.yaw_rate[i] = static_cast<float>(s.ego_yaw_rate);
     if (semantic) {
-      auto copy = [&](const std::vector<float>& v, torch::Tensor& dst, torch::Tensor& has) {
-        if (v.empty()) return;
-        std::memcpy(dst.data_ptr<float>() + i * per_view, v.data(), static_cast<std::size_t>(per_view) * sizeof(float));
-        has[i] = true;
+      auto copy = [&](const std::vector<float>& v, torch::Tensor& dst) {
+        if (!v.empty())
+          std::memcpy(dst.data_ptr<float>() + i * per_view, v.data(), static_cast<std::size_t>(per_view) * sizeof(float));
       };
-      copy(s.vehicle_semantic, t.vehicle_semantic, t.has_vehicle_semantic);
-      copy(s.infra_semantic, t.infra_semantic, t.has_infra_semantic);
+      copy(s.vehicle_semantic, t.vehicle_semantic);
+      copy(s.infra_semantic, t.infra_semantic);
     }
     const auto tokens = traj.encode(s.future, s.ego_speed);
     for (int k = 0; k < kTrajectoryTokens; ++k) t.targets[i][k] = tokens[k];
@@ -502,11 +499,12 @@ TrainReport train(const ModelConfig& config, const std::vector<TrainSample>& dat
                                   enc.scenario_logits);
       if (semantic) {
         // Both views' raw encoder tokens (the infrastructure view where it exists, dropped or not).
+        // Every vehicle view has a target, every recorded infrastructure view too (checked above).
         auto sv = nn::semantic_loss(semantic_head(in.vehicle_tokens), train_t.vehicle_semantic.index_select(0, index).to(dev),
-                                    train_t.has_vehicle_semantic.index_select(0, index).to(dev));
+                                    torch::ones({static_cast<std::int64_t>(idx.size())}, torch::kBool).to(dev));
         terms.semantic = sv;
         if (in.infra_tokens.defined()) {
-          auto mask = (train_t.has_infra_semantic.index_select(0, index) & train_t.has_infra.index_select(0, index)).to(dev);
+          auto mask = train_t.has_infra.index_select(0, index).to(dev);
           terms.semantic = 0.5 * (sv + nn::semantic_loss(semantic_head(in.infra_tokens),
                                                          train_t.infra_semantic.index_select(0, index).to(dev), mask));
         }
