@@ -27,4 +27,10 @@ if(TARGET seal_model_tools)
     LIBS seal_model_tools
     LABELS unit TIMEOUT 120)
   add_dependencies(model_dataset_test seal-gen)
+  # seal-train end to end on a YAML config (stage keys reach the model; bad values rejected).
+  seal_add_test(NAME model_train_cli_test
+    SOURCES train_cli_test.cpp
+    LIBS seal::model
+    LABELS unit TIMEOUT 240)
+  add_dependencies(model_train_cli_test seal-gen seal-train)
 endif()

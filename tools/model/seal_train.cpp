@@ -13,6 +13,7 @@
 //       final_lr_fraction: 0.05  infra_dropout: 0.15  aux_label_weight: 0.1  grad_clip: 1.0
 //       semantic_weight: 0  (> 0: dense encoder pre-training on seal/semantic maps, trainer.hpp)
 //       max_steps: 0
+//       text_max_tokens: 0  (> 0: overrides the preset's description length in tokens, [CLS] included)
 //       stop_after_epoch: 0 (end the stage after that epoch, keeping the schedule of `epochs`)
 //       encoder_from: ""    ("" | a stage name | a checkpoint path)
 //       freeze_encoder: false
@@ -51,6 +52,7 @@ struct Stage {
   std::string preset = "base";
   sm::TrainOptions options;
   std::string encoder_from, distill_from;
+  int text_max_tokens = 0;  // 0: the preset's
   std::map<std::string, bool> ablations;
 };
 
@@ -148,7 +150,7 @@ Config read_config(const std::string& path) {
     if (!s.IsMap()) r.fail(s, at, "expected a map");
     check_keys(r, s, at,
                {"name", "preset", "epochs", "batch_size", "lr", "weight_decay", "warmup_fraction", "final_lr_fraction",
-                "infra_dropout", "aux_label_weight", "semantic_weight", "grad_clip", "max_steps", "stop_after_epoch", "encoder_from", "freeze_encoder",
+                "infra_dropout", "aux_label_weight", "semantic_weight", "grad_clip", "max_steps", "stop_after_epoch", "text_max_tokens", "encoder_from", "freeze_encoder",
                 "distill_from", "ablations"});
     Stage st;
     r.get(s, "name", at + "name", st.name);
@@ -182,6 +184,9 @@ Config read_config(const std::string& path) {
     r.get(s, "stop_after_epoch", at + "stop_after_epoch", o.stop_after_epoch);
     if (o.stop_after_epoch < 0 || o.stop_after_epoch > o.epochs)
       r.fail(s["stop_after_epoch"], at + "stop_after_epoch", "must be in [0, epochs]");
+    r.get(s, "text_max_tokens", at + "text_max_tokens", st.text_max_tokens);
+    if (st.text_max_tokens != 0 && (st.text_max_tokens < 2 || st.text_max_tokens > 1024))
+      r.fail(s["text_max_tokens"], at + "text_max_tokens", "must be 0 (the preset's) or in [2, 1024]");
     r.get(s, "encoder_from", at + "encoder_from", st.encoder_from);
     r.get(s, "freeze_encoder", at + "freeze_encoder", o.freeze_encoder);
     r.get(s, "distill_from", at + "distill_from", st.distill_from);
@@ -286,6 +291,7 @@ int main(int argc, char** argv) {
     for (const auto& st : cfg.stages) {
       auto mc = sm::preset(st.preset);
       for (const auto& [name, value] : st.ablations) sm::set_ablation(mc.ablations, name, value);
+      if (st.text_max_tokens > 0) mc.text_max_tokens = st.text_max_tokens;
       auto o = st.options;
       o.seed = cfg.seed;
       o.threads = cfg.threads;

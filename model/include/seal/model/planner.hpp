@@ -122,6 +122,7 @@ struct PlannerInfo {
   int view_width = 0;
   int tokens_per_view = 0;  // 0 for TorchScript
   int token_dim = 0;        // 0 for TorchScript
+  int text_max_tokens = 0;  // description length in tokens, [CLS] included (0 for TorchScript)
   Ablations ablations;
 };
 

@@ -1,0 +1,87 @@
+// seal-train as a user runs it: a real YAML config on real seal-gen frames, the stage keys
+// reaching the trained model (text_max_tokens, checked through the Planner that loads the
+// result), and a bad value rejected with file, line, field and value.
+#include <gtest/gtest.h>
+
+#include <unistd.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include "seal/model/planner.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+
+class TrainCli : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    const char* bin = std::getenv("SEAL_BIN_DIR");
+    ASSERT_NE(bin, nullptr);
+    bin_ = bin;
+    dir_ = fs::temp_directory_path() / ("seal_train_cli_test_" + std::to_string(::getpid()));
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+    const std::string cmd = bin_ + "/seal-gen --out " + (dir_ / "spd").string() +
+                            " --sequences 1 --frames-per-sequence 4 --seed 7 --resolution 320x180 --threads 1 --no-maps"
+                            " > /dev/null 2>&1";
+    ASSERT_EQ(std::system(cmd.c_str()), 0) << cmd;
+  }
+  static void TearDownTestSuite() { fs::remove_all(dir_); }
+
+  // Writes `yaml` to a config file, runs seal-train on it; returns the exit status and the
+  // combined output in `out`.
+  static int run(const std::string& name, const std::string& yaml, std::string& out) {
+    const auto cfg = dir_ / (name + ".yaml");
+    std::ofstream(cfg) << yaml;
+    const auto log = dir_ / (name + ".log");
+    const std::string cmd = "cd " + dir_.string() + " && " + bin_ + "/seal-train --quiet --config " + cfg.string() +
+                            " > " + log.string() + " 2>&1";
+    const int rc = std::system(cmd.c_str());
+    std::ifstream in(log);
+    std::stringstream ss;
+    ss << in.rdbuf();
+    out = ss.str();
+    return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
+  }
+
+  static std::string config(const std::string& text_max_tokens_line) {
+    return "seed: 3\nthreads: 1\nout_dir: run\ndata:\n  train: [spd]\nstages:\n"
+           "  - name: student\n    preset: tiny\n" +
+           text_max_tokens_line +
+           "    epochs: 1\n    batch_size: 2\n    max_steps: 2\n";
+  }
+
+  static inline std::string bin_;
+  static inline fs::path dir_;
+};
+
+TEST_F(TrainCli, TextMaxTokensReachesTheTrainedModel) {
+  std::string out;
+  ASSERT_EQ(run("long_text", config("    text_max_tokens: 24\n"), out), 0) << out;
+  seal::model::PlannerOptions o;
+  o.model_path = (dir_ / "run" / "student.pt").string();
+  seal::model::Planner planner(o);
+  EXPECT_EQ(planner.info().preset, "tiny");
+  EXPECT_EQ(planner.info().text_max_tokens, 24);
+
+  // Without the key the preset's length stays (tiny: 16).
+  ASSERT_EQ(run("preset_text", config(""), out), 0) << out;
+  seal::model::Planner plain(o);
+  EXPECT_EQ(plain.info().text_max_tokens, seal::model::preset("tiny").text_max_tokens);
+}
+
+TEST_F(TrainCli, BadTextMaxTokensNamesFileLineFieldAndValue) {
+  std::string out;
+  EXPECT_EQ(run("bad_text", config("    text_max_tokens: 1\n"), out), 2) << out;
+  EXPECT_NE(out.find("bad_text.yaml:9: field 'stages[0].text_max_tokens' = '1'"), std::string::npos) << out;
+  EXPECT_EQ(run("word_text", config("    text_max_tokens: long\n"), out), 2) << out;
+  EXPECT_NE(out.find("stages[0].text_max_tokens"), std::string::npos) << out;
+  EXPECT_NE(out.find("'long'"), std::string::npos) << out;
+}
+
+}  // namespace
