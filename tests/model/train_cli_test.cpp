@@ -1,6 +1,7 @@
 // seal-train as a user runs it: a real YAML config on real seal-gen frames, the stage keys
 // reaching the trained model (text_max_tokens, checked through the Planner that loads the
-// result), and a bad value rejected with file, line, field and value.
+// result and through seal-eval's count of descriptions longer than the model reads), and a bad
+// value rejected with file, line, field and value.
 #include <gtest/gtest.h>
 
 #include <unistd.h>
@@ -10,6 +11,8 @@
 #include <fstream>
 #include <sstream>
 #include <string>
+
+#include <nlohmann/json.hpp>
 
 #include "seal/model/planner.hpp"
 
@@ -49,6 +52,16 @@ class TrainCli : public ::testing::Test {
     return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
   }
 
+  // seal-eval of `checkpoint` on the generated frames; returns its results JSON.
+  static nlohmann::json eval(const fs::path& checkpoint, const std::string& name) {
+    const auto json_path = dir_ / (name + ".json");
+    const std::string cmd = bin_ + "/seal-eval --quiet --threads 1 --checkpoint " + checkpoint.string() + " --data " +
+                            (dir_ / "spd").string() + " --json " + json_path.string() + " > " +
+                            (dir_ / (name + ".log")).string() + " 2>&1";
+    EXPECT_EQ(std::system(cmd.c_str()), 0) << cmd;
+    return nlohmann::json::parse(std::ifstream(json_path));
+  }
+
   static std::string config(const std::string& text_max_tokens_line) {
     return "seed: 3\nthreads: 1\nout_dir: run\ndata:\n  train: [spd]\nstages:\n"
            "  - name: student\n    preset: tiny\n" +
@@ -68,6 +81,16 @@ TEST_F(TrainCli, TextMaxTokensReachesTheTrainedModel) {
   seal::model::Planner planner(o);
   EXPECT_EQ(planner.info().preset, "tiny");
   EXPECT_EQ(planner.info().text_max_tokens, 24);
+  // seal-gen descriptions are 40-121 tokens: every one is longer than 24.
+  const auto short_eval = eval(o.model_path, "eval_short");
+  EXPECT_EQ(short_eval["model"]["text_max_tokens"], 24);
+  EXPECT_EQ(short_eval["model"]["descriptions_cut"], short_eval["overall"]["frames"]);
+  EXPECT_EQ(short_eval["overall"]["frames"], 4);
+
+  ASSERT_EQ(run("whole_text", config("    text_max_tokens: 160\n"), out), 0) << out;
+  const auto whole_eval = eval(o.model_path, "eval_whole");
+  EXPECT_EQ(whole_eval["model"]["text_max_tokens"], 160);
+  EXPECT_EQ(whole_eval["model"]["descriptions_cut"], 0);
 
   // Without the key the preset's length stays (tiny: 16).
   ASSERT_EQ(run("preset_text", config(""), out), 0) << out;

@@ -21,6 +21,7 @@
 #include "seal/metrics/planning.hpp"
 #include "seal/metrics/summary.hpp"
 #include "seal/model/planner.hpp"
+#include "seal/model/text_tokenizer.hpp"
 #include "spd_dataset.hpp"
 
 namespace {
@@ -121,14 +122,15 @@ int main(int argc, char** argv) {
     std::ostringstream csv;
     csv << "sequence,frame,weather,infra_used,used_label,predicted_label,model_l2_avg_4.5,cv_l2_avg_4.5,model_l2_at_2.5,"
            "model_l2_at_3.5,model_l2_at_4.5,model_col_any_4.5,cv_col_any_4.5,excluded_from_collision,inference_ms\n";
-    std::size_t failures = 0, label_correct = 0, evaluated = 0;
+    std::size_t failures = 0, label_correct = 0, evaluated = 0, cut = 0;
     auto finish = [&]() {
       nlohmann::json out;
       out["scenario"] = "seal-eval";
       out["versions"] = {{"seal", "0.1.0"}, {"libtorch", sm::libtorch_version()}};
       out["model"] = {{"checkpoint", checkpoint}, {"preset", info.preset}, {"device", info.device},
                       {"label_source", label_source}, {"infra", infra}, {"parameters", info.parameters},
-                      {"plan_failures", failures},
+                      {"plan_failures", failures}, {"text_max_tokens", info.text_max_tokens},
+                      {"descriptions_cut", cut},
                       {"predicted_label_accuracy", evaluated ? static_cast<double>(label_correct) / evaluated : 0.0}};
       auto m = model_summary.to_json();
       out["overall"] = m["overall"];
@@ -141,6 +143,9 @@ int main(int argc, char** argv) {
       const auto cvj = out["baselines"]["constant_velocity"];
       print_tables("constant velocity (same frames)", cvj["overall"], cvj.value("by_weather", nlohmann::json::object()));
       if (failures) std::printf("\n%zu frames had no plan (errors counted, not scored)\n", failures);
+      if (cut)
+        std::printf("\n%zu of %zu descriptions were longer than the model reads (%d tokens with [CLS]) and were cut\n",
+                    cut, evaluated + failures, info.text_max_tokens);
     };
     for (std::size_t i = 0; i < set.samples.size() && !g_stop; ++i) {
       const auto& s = set.samples[i];
@@ -155,6 +160,9 @@ int main(int argc, char** argv) {
         in.infra_tokens = &tokens;
       }
       in.description = s.description;
+      if (info.text_max_tokens > 0 &&
+          sm::TextTokenizer::split(s.description).size() + 1 > static_cast<std::size_t>(info.text_max_tokens))
+        ++cut;
       in.scenario_label = source == sm::LabelSource::kPredicted ? -1 : s.scenario_label;
       in.label_source = source;
       in.ego_speed = s.ego_speed;
