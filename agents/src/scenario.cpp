@@ -405,13 +405,15 @@ ScenarioConfig parse_scenario(const std::string& yaml_text, const std::string& f
 
   const YAML::Node ds = root["dataset"];
   if (!ds.IsDefined() || !ds.IsMap()) r.fail(ds.IsDefined() ? ds : root, "dataset", "missing mapping (needs at least path)");
-  r.only_keys(ds, "dataset", {"path", "generate", "sequences", "frames_per_sequence", "resolution", "seed", "weathers"});
+  r.only_keys(ds, "dataset", {"path", "generate", "sequences", "frames_per_sequence", "resolution", "seed", "hidden_hazards",
+                                  "weathers"});
   if (!ds["path"].IsDefined()) r.fail(ds, "dataset.path", "missing");
   c.dataset.path = r.path_of(ds, "dataset", "path", {});
   c.dataset.generate = r.scalar<bool>(ds, "dataset", "generate", true, "true or false");
   c.dataset.sequences = static_cast<int>(r.integer(ds, "dataset", "sequences", 6, 1, 10000));
   c.dataset.frames_per_sequence = static_cast<int>(r.integer(ds, "dataset", "frames_per_sequence", 20, 1, 10000));
   c.dataset.seed = static_cast<std::uint64_t>(r.integer(ds, "dataset", "seed", 7, 0, (1ll << 62)));
+  c.dataset.hidden_hazards = r.number(ds, "dataset", "hidden_hazards", 0.0, 0.0, 1.0);
   {
     const std::string res = r.scalar<std::string>(ds, "dataset", "resolution", "1920x1080", "WxH");
     int w = 0, h = 0;

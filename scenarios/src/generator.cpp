@@ -116,9 +116,9 @@ struct Recorded {
 };
 
 // Simulates one sequence; returns nothing when the expert collides (caller re-draws).
-std::optional<Recorded> simulate(std::uint64_t seed, int frames) {
+std::optional<Recorded> simulate(std::uint64_t seed, int frames, double hidden_hazard_rate) {
   std::mt19937_64 rng(seed);
-  const WorldConfig cfg = random_world_config(rng);
+  const WorldConfig cfg = random_world_config(rng, hidden_hazard_rate);
   World world(cfg, splitmix(seed ^ 0xABCDEFull));
   Recorded rec;
   const int total = kWarmupSteps + frames + kFutureSteps;
@@ -181,7 +181,7 @@ void run_sequence(const GenOptions& opt, int seq, const Renderer& renderer, SpdW
   const int M = opt.frames_per_sequence;
   std::optional<Recorded> rec;
   for (int attempt = 0; !rec; ++attempt) {
-    rec = simulate(splitmix(opt.seed * 1000003ull + static_cast<std::uint64_t>(seq) * 7919ull + attempt * 104729ull), M);
+    rec = simulate(splitmix(opt.seed * 1000003ull + static_cast<std::uint64_t>(seq) * 7919ull + attempt * 104729ull), M, opt.hidden_hazard_rate);
     if (!rec) ++res.stats.rejected_sequences;
   }
   const WorldMap& map = rec->map;
@@ -329,6 +329,27 @@ void run_sequence(const GenOptions& opt, int seq, const Renderer& renderer, SpdW
       res.stats.cv_l2_at_3s_mean += err;
       res.stats.cv_l2_over_2m += err > 2.0;
       res.stats.yield_frames += vs.ego_yielding && vs.ego_yield_reason != "leader";
+      // Whom the expert yields to over the future, and whether either camera sees them now.
+      std::vector<int> yielded;
+      for (int j = 1; j <= 5 * static_cast<int>(fut.size()); ++j) {
+        const WorldSnapshot& fs = rec->steps[static_cast<std::size_t>(k + j)];
+        if (fs.ego_yielding && fs.ego_yield_to > 0 && fs.ego_yield_reason != "signal" &&
+            std::find(yielded.begin(), yielded.end(), fs.ego_yield_to) == yielded.end())
+          yielded.push_back(fs.ego_yield_to);
+      }
+      bool hidden = false, hidden_infra = false;
+      for (const int id : yielded) {
+        for (std::size_t a = 1; a < vs.agents.size(); ++a) {
+          if (vs.agents[a].id != id) continue;
+          const bool sv = vs.agents[a].active && vr.visibility[a].visible(opt.width, opt.height);
+          const bool si = vs.agents[a].active && a < ir.visibility.size() && ir.visibility[a].visible(opt.width, opt.height);
+          if (!sv) hidden = true;
+          if (!sv && si) hidden_infra = true;
+        }
+      }
+      res.stats.future_yield_hidden += hidden;
+      res.stats.future_yield_hidden_infra_seen += hidden_infra;
+      sc.future_yield_hidden = hidden_infra ? 2 : (hidden ? 1 : 0);
       switch (rec->cfg.intention) {
         case Intention::kLeft: ++res.stats.intention_left; break;
         case Intention::kStraight: ++res.stats.intention_straight; break;
@@ -384,6 +405,8 @@ void accumulate(GenStats& t, const GenStats& s) {
   t.cv_l2_at_3s_mean += s.cv_l2_at_3s_mean;
   t.cv_l2_over_2m += s.cv_l2_over_2m;
   t.yield_frames += s.yield_frames;
+  t.future_yield_hidden += s.future_yield_hidden;
+  t.future_yield_hidden_infra_seen += s.future_yield_hidden_infra_seen;
 }
 
 }  // namespace
@@ -459,6 +482,8 @@ std::string format_stats(const GenStats& s) {
   os << "frames with >= 1 infrastructure-only relevant agent: " << 100.0 * s.frames_with_infra_only / f << " %\n";
   os << "ego behaviour over 5 s: stop " << 100.0 * s.behaviour_stop / f << " %, slow " << 100.0 * s.behaviour_slow / f
      << " %, go " << 100.0 * s.behaviour_go / f << " %; expert yielding now " << 100.0 * s.yield_frames / f << " %\n";
+  os << "future yields to a road user the vehicle camera does not see now: " << 100.0 * s.future_yield_hidden / f
+     << " % of frames; the RSU camera sees it: " << 100.0 * s.future_yield_hidden_infra_seen / f << " %\n";
   os << "intention: left " << 100.0 * s.intention_left / f << " %, straight " << 100.0 * s.intention_straight / f
      << " %, right " << 100.0 * s.intention_right / f << " %; layouts (sequences): 4way " << s.layout_4way << ", T "
      << s.layout_t << ", straight " << s.layout_straight << "\n";

@@ -408,6 +408,11 @@ SidecarFrame parse_sidecar_frame(const json& j, const fs::path& file) {
   if (j.contains("infra_only_agents")) {
     f.infra_only_agents = static_cast<int>(get_number(j, "infra_only_agents", file, ""));
   }
+  if (j.contains("future_yield_hidden")) {
+    f.future_yield_hidden = static_cast<int>(get_number(j, "future_yield_hidden", file, ""));
+    if (f.future_yield_hidden < 0 || f.future_yield_hidden > 2)
+      throw SpdError(file, "future_yield_hidden", "must be 0, 1 or 2, got " + std::to_string(f.future_yield_hidden));
+  }
   return f;
 }
 
@@ -437,6 +442,7 @@ json sidecar_frame_json(const SidecarFrame& f) {
     j["future_obstacles"] = std::move(fo);
   }
   if (f.infra_only_agents >= 0) j["infra_only_agents"] = f.infra_only_agents;
+  if (f.future_yield_hidden >= 0) j["future_yield_hidden"] = f.future_yield_hidden;
   return j;
 }
 

@@ -206,7 +206,7 @@ double Path::project(Vec2 p, double lo, double hi, double* lateral) const {
   return best_s;
 }
 
-WorldConfig random_world_config(std::mt19937_64& rng) {
+WorldConfig random_world_config(std::mt19937_64& rng, double hidden_hazard_rate) {
   WorldConfig c;
   const double r = uni(rng, 0, 1);
   c.layout = r < 0.5 ? Layout::kFourWay : (r < 0.8 ? Layout::kTJunction : Layout::kStraight);
@@ -230,6 +230,13 @@ WorldConfig random_world_config(std::mt19937_64& rng) {
   // 10 s. A uniform phase left a third of the signalised egos waiting at red for the whole
   // recorded window, so the training sets held almost no turns through signalised junctions.
   c.signal_offset = chance(rng, 0.6) ? uni(rng, 0, 10) : uni(rng, 26, 36);
+  // Drawn last and only when asked for, so rate 0 leaves every earlier draw (and world) unchanged.
+  if (hidden_hazard_rate > 0 && c.layout == Layout::kFourWay && chance(rng, hidden_hazard_rate)) {
+    c.hidden_hazard = true;
+    c.signalised = false;
+    c.occluders = std::max(c.occluders, 1);
+    c.ego_start_distance = uni(rng, 40.0, 70.0);
+  }
   return c;
 }
 
@@ -476,7 +483,13 @@ void World::build_map(std::mt19937_64& rng) {
   const Vec2 de = dir(m.arm_angles[ego_arm]), nle = dir(m.arm_angles[ego_arm] + kPi / 2);
   const double h = uni(rng, 6.0, 8.0);
   Vec2 pos, target;
-  if (junction) {
+  if (junction && cfg_.hidden_hazard) {
+    // Near-left corner, looking across the box up the arm on the ego's right (arm 1 at +y).
+    const Vec2 da = dir(m.arm_angles[1]);
+    const double cd = m.box_half + 3.5;
+    pos = cd * de - cd * da;
+    target = uni(rng, 14.0, 22.0) * da + 0.5 * w * dir(m.arm_angles[1] + kPi / 2) + uni(rng, -1, 1) * de;  // inbound lanes
+  } else if (junction) {
     const int corner = uni_int(rng, 0, 2);
     const double cd = m.box_half + 3.5;
     if (corner == 0) pos = -cd * de + (wr + 1.5) * nle;       // far right
@@ -606,7 +619,8 @@ void World::spawn_agents(std::mt19937_64& rng) {
     double yaw;
     const double stop_dist = junction ? m.box_half + 4.0 : 3.0;
     if (k == 0 || !junction) {
-      const double front = stop_dist + uni(rng, 1.0, 7.0) + (k > 0 ? 14.0 * k : 0.0);
+      const double front = stop_dist + (k == 0 && cfg_.hidden_hazard ? uni(rng, 0.5, 3.0) : uni(rng, 1.0, 7.0)) +
+                           (k > 0 ? 14.0 * k : 0.0);
       c = (front + a.length / 2) * de + (n * m.lane_width + m.shoulder / 2) * nle;
       yaw = m.arm_angles[0] + kPi;
       if (k == 0) truck_front = front;
@@ -630,7 +644,39 @@ void World::spawn_agents(std::mt19937_64& rng) {
   const WorldConflicts tables = build_conflicts(m);
   const auto& ego_conf = tables.vconf[ego_path_];
   const double ego_t_stop = t_reach(ref_stop - ego.s, ego.v, ego.v_desired, 1.5);
-  if (!ego_conf.empty() && chance(rng, 0.55)) {
+  // In half of the hidden-hazard worlds the arm stays empty of it (and of the ordinary critical
+  // crossing vehicle): the parked truck and the RSU's aim look the same either way, so only the
+  // RSU image tells whether the ego will have to yield.
+  bool hazard_placed = false;
+  const bool hazard_present = cfg_.hidden_hazard && chance(rng, 0.5);
+  if (cfg_.hidden_hazard && !hazard_present) hazard_placed = true;  // suppresses the critical vehicle
+  if (hazard_present) {
+    // The hidden hazard: a vehicle entering from arm 1 (the ego's right) on a path crossing the
+    // ego's, reaching the conflict 0-1.5 s before the ego would (so it has priority and the expert
+    // yields), at t >= 3.2 s, i.e. inside the futures of the recorded frames.
+    std::vector<const Conflict*> cand;
+    for (const Conflict& c : ego_conf)
+      if (m.paths[c.other].arm_in == 1 && !m.paths[c.other].pedestrian) cand.push_back(&c);
+    if (!cand.empty()) {
+      const Conflict& c = *cand[uni_int(rng, 0, static_cast<int>(cand.size()) - 1)];
+      const double vdes = uni(rng, 8, 13);
+      const double ego_t_conf = t_reach(c.s_self - ego.s - ego.length / 2, ego.v, ego.v_desired, 2.0);
+      const double t_arr = std::max(ego_t_conf - uni(rng, 0.0, 1.5), uni(rng, 3.2, 5.0));
+      const double r = uni(rng, 0, 1);
+      const ObstacleClass cls = r < 0.6 ? ObstacleClass::kCar : (r < 0.85 ? ObstacleClass::kVan : ObstacleClass::kTruck);
+      const double s_arr = c.s_other - 2.5;  // its front at the conflict
+      const double s0 = s_arr - vdes * t_arr - 2.5;
+      const std::size_t before = agents_.size();
+      if (s0 >= 3.0) {
+        hazard_placed = add_vehicle(c.other, s0, cls, vdes, vdes);
+      } else if (add_vehicle(c.other, 3.0, cls, vdes, vdes) && agents_.size() > before) {
+        agents_.back().active = false;  // enters later from the far end of the arm
+        agents_.back().start_time = std::max(0.1, t_arr - (s_arr - 5.5) / vdes);
+        hazard_placed = true;
+      }
+    }
+  }
+  if (!hazard_placed && !ego_conf.empty() && chance(rng, 0.55)) {
     const Conflict& c = ego_conf[uni_int(rng, 0, static_cast<int>(ego_conf.size()) - 1)];
     const double vdes = uni(rng, 7, 13);
     const double t_arr = ego_t_stop + uni(rng, -1.5, 3.5);
@@ -846,6 +892,15 @@ void World::plan_vehicle(Agent& a) {
       }
       if (!yield) continue;
       const double s_stop = (before_stop && p.stop_s < c.s_self - 2.0) ? p.stop_s : c.s_self - 3.0 - b.width / 2;
+      // Hidden-hazard worlds: the expert keeps its speed until a firm stop (kLateBrake) is
+      // needed, like a driver who brakes when it must. Otherwise it brakes the moment it knows,
+      // and its own deceleration (in the ego state and history every planner reads) would tell
+      // a vehicle-only planner about a vehicle only the RSU can see.
+      if (is_ego && cfg_.hidden_hazard) {
+        constexpr double kLateBrake = 2.2;  // [m/s^2]
+        const double d = s_stop - s_front;
+        if (d > 3.0 && a.v * a.v / (2 * d) < kLateBrake) continue;
+      }
       stop_at(s_stop, "vehicle", b.id);
     }
   }

@@ -51,6 +51,9 @@ TEST(Scenario, MinimalFileGetsDocumentedDefaults) {
   EXPECT_EQ(c.dataset.weathers.size(), 3u);
   EXPECT_TRUE(c.rsu_to_vehicle.profile.is_ideal());
   EXPECT_EQ(c.transport, seal::agents::TransportSetting::kShim);
+  EXPECT_EQ(c.dataset.hidden_hazards, 0.0);
+  const auto h = parse_scenario("name: t\ndataset: {path: d, hidden_hazards: 0.7}\nvehicle: {model: m}\n", "s.yaml", {}, "/b");
+  EXPECT_DOUBLE_EQ(h.dataset.hidden_hazards, 0.7);
 }
 
 TEST(Scenario, ResolvedYamlReadsBackToTheSameConfig) {
@@ -101,6 +104,10 @@ TEST(ScenarioErrors, NameFileLineAndField) {
                "unknown weather");
   expect_error("name: t\ndataset:\n  path: d\n  resolution: 1920-1080\nvehicle: {model: m}\n", 4,
                "dataset.resolution", "WxH");
+  expect_error("name: t\ndataset:\n  path: d\n  hidden_hazards: 1.5\nvehicle: {model: m}\n", 4,
+               "dataset.hidden_hazards", "out of range [0, 1]");
+  expect_error("name: t\ndataset:\n  path: d\n  hidden_hazards: many\nvehicle: {model: m}\n", 4,
+               "dataset.hidden_hazards", "a number");
   expect_error("name: bad name\ndataset: {path: d}\nvehicle: {model: m}\n", 1, "name", "letters");
   expect_error(std::string(kMinimal) + "transport: udp\nlinks: {rsu_to_vehicle: dsrc-6mbps}\n", 6, "transport",
                "need transport: shim");

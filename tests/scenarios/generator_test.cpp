@@ -88,6 +88,49 @@ TEST(Generator, EveryFrameIsASampleAndTheExpertNeverCollides) {
   fs::remove_all(root);
 }
 
+// --hidden-hazards: more frames whose future the RSU view decides (the expert yields to a road
+// user only the RSU camera sees now), each frame's sidecar says which kind it is, consistent
+// with the printed statistics, and in most of those frames the ego is not yet braking (the
+// expert brakes late in hidden-hazard worlds: its deceleration, which every planner reads in the
+// ego state, must not give the hidden vehicle away; braking at once, it did in 84 %).
+TEST(Generator, HiddenHazardsAddFramesOnlyTheRsuCanDecide) {
+  std::size_t rsu_braking = 0;
+  auto run = [&rsu_braking](double rate, const fs::path& root) {
+    GenOptions o = small(root, 2);
+    o.sequences = 24;
+    o.frames_per_sequence = 6;
+    o.seed = 21;
+    o.width = 320;
+    o.height = 180;
+    o.maps = false;
+    o.hidden_hazard_rate = rate;
+    const GenStats st = generate_dataset(o);
+    SpdReader r(root);
+    std::size_t hidden = 0, rsu = 0;
+    for (const auto& vf : r.index(Side::kVehicle)) {
+      const auto sc = r.read_sidecar_frame(vf.frame_id);
+      EXPECT_TRUE(sc && sc->future_yield_hidden >= 0 && sc->future_yield_hidden <= 2) << vf.frame_id;
+      if (!sc) continue;
+      hidden += sc->future_yield_hidden >= 1;
+      rsu += sc->future_yield_hidden == 2;
+      if (rate > 0) rsu_braking += sc->future_yield_hidden == 2 && sc->ego_accel < -0.3;
+    }
+    EXPECT_EQ(hidden, st.future_yield_hidden);
+    EXPECT_EQ(rsu, st.future_yield_hidden_infra_seen);
+    fs::remove_all(root);
+    return st;
+  };
+  const GenStats plain = run(0.0, tmp("hazard0")), hazards = run(1.0, tmp("hazard1"));
+  std::printf("RSU-decided frames: %zu of %d without hidden hazards, %zu of %d with\n",
+              plain.future_yield_hidden_infra_seen, plain.frames, hazards.future_yield_hidden_infra_seen, hazards.frames);
+  EXPECT_EQ(plain.frames, hazards.frames);
+  EXPECT_GT(hazards.future_yield_hidden_infra_seen, plain.future_yield_hidden_infra_seen * 3 / 2);
+  EXPECT_GE(hazards.future_yield_hidden_infra_seen, static_cast<std::size_t>(hazards.frames / 8));
+  std::printf("of the RSU-decided frames with hidden hazards, the ego already brakes (< -0.3 m/s^2) in %zu\n",
+              rsu_braking);
+  EXPECT_LT(2 * rsu_braking, hazards.future_yield_hidden_infra_seen);
+}
+
 // With sequences longer than 5 s, the reader's label/pose path and the sidecar agree.
 TEST(Generator, LabelBasedFutureMatchesSidecar) {
   const fs::path root = tmp("consistency");

@@ -2,6 +2,8 @@
 #include "seal/scenarios/spd.hpp"
 
 #include <fstream>
+#include <iterator>
+#include <string>
 #include <random>
 
 #include <gtest/gtest.h>
@@ -164,6 +166,7 @@ TEST(Spd, SidecarRoundTripAndMaps) {
     s.future = fut;
     s.future_obstacles = fob;
     s.infra_only_agents = 2;
+    s.future_yield_hidden = 2;
     w.add_sidecar_frame(s);
     DepthMap d{4, 2, {1, 2, 3, 65535, 5, 6, 7, 8}};
     SemanticMap m{4, 2, {0, 1, 2, 3, 10, 11, 15, 255}};
@@ -184,6 +187,7 @@ TEST(Spd, SidecarRoundTripAndMaps) {
   EXPECT_EQ((*s->future_obstacles)[3][0].box.cls, seal::metrics::ObstacleClass::kVan);
   EXPECT_EQ((*s->future_obstacles)[3][0].track_id, "9");
   EXPECT_EQ(s->infra_only_agents, 2);
+  EXPECT_EQ(s->future_yield_hidden, 2);
   const auto d = read_depth(root, Side::kVehicle, "000000");
   ASSERT_TRUE(d);
   EXPECT_EQ(d->cm, (std::vector<std::uint16_t>{1, 2, 3, 65535, 5, 6, 7, 8}));
@@ -199,6 +203,27 @@ TEST(Spd, SidecarRoundTripAndMaps) {
   EXPECT_EQ(samples[0].weather_preset, "fog_light");
   EXPECT_EQ(samples[0].infra_only_agents, 2);
   EXPECT_EQ(samples[0].description, "desc");
+  // future_yield_hidden is 0, 1 or 2; anything else names the file and the field.
+  {
+    const fs::path f = root / "seal" / "frames" / "000000.json";
+    std::ifstream in(f);
+    std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    in.close();
+    const auto key = text.find("\"future_yield_hidden\"");
+    ASSERT_NE(key, std::string::npos) << text;
+    const auto digit = text.find('2', key + 21);
+    ASSERT_NE(digit, std::string::npos);
+    text[digit] = '7';
+    std::ofstream(f, std::ios::trunc) << text;
+    try {
+      (void)SpdReader(root).read_sidecar_frame("000000");
+      FAIL() << "future_yield_hidden 7 accepted";
+    } catch (const SpdError& e) {
+      EXPECT_EQ(e.file(), f) << e.what();
+      EXPECT_EQ(e.field(), "future_yield_hidden") << e.what();
+      EXPECT_NE(std::string(e.what()).find("got 7"), std::string::npos) << e.what();
+    }
+  }
   fs::remove_all(root);
 }
 

@@ -104,6 +104,70 @@ TEST(World, RecordedFuturesContainTurns) {
   EXPECT_GE(3 * turned, turning_worlds);
 }
 
+// Rate 0 must leave the draws of earlier releases untouched (datasets regenerate byte for byte).
+TEST(World, HiddenHazardRateZeroKeepsTheEarlierDraws) {
+  for (std::uint64_t seed = 1; seed < 60; ++seed) {
+    std::mt19937_64 a(seed), b(seed);
+    const WorldConfig x = random_world_config(a), y = random_world_config(b, 0.0);
+    EXPECT_EQ(x.layout, y.layout);
+    EXPECT_EQ(x.vehicles, y.vehicles);
+    EXPECT_EQ(x.ego_start_distance, y.ego_start_distance);
+    EXPECT_FALSE(y.hidden_hazard);
+    EXPECT_EQ(a(), b()) << "rate 0 consumed extra random numbers, seed " << seed;
+  }
+}
+
+// Rate 1: every four-way world (and no other) is a hidden-hazard world: unsignalised, an occluder,
+// the RSU pole at the near-left corner looking towards the right arm (+y in the local frame, the
+// ego arriving on arm 0 driving towards -x), a parked vehicle at the ego's right kerb before the
+// junction. In part of them (the hazard comes in half; it may also pass before the ego needs to
+// brake, and background traffic adds some) the expert yields to a vehicle entering from that
+// arm. That the hazard adds frames only the RSU can decide, without the ego's deceleration
+// giving it away, is checked on generated data in generator_test.
+TEST(World, HiddenHazardWorldsMakeTheExpertYieldToTheRightArm) {
+  auto yields_to_right_arm = [](World& w) {
+    for (int k = 0; k < 110; ++k) {
+      w.step();
+      const WorldSnapshot s = w.snapshot();
+      if (!s.ego_yielding || s.ego_yield_reason != "vehicle") continue;
+      for (const auto& a : w.agents())
+        if (a.id == s.ego_yield_to && a.path >= 0 && w.map().paths[static_cast<std::size_t>(a.path)].arm_in == 1) return true;
+    }
+    return false;
+  };
+  int four_way = 0, with_hazard_setup = 0, yielded = 0;
+  for (std::uint64_t seed = 500; seed < 580; ++seed) {
+    std::mt19937_64 r1(seed);
+    const WorldConfig c = random_world_config(r1, 1.0);
+    if (c.layout != Layout::kFourWay) {
+      EXPECT_FALSE(c.hidden_hazard);
+      continue;
+    }
+    ++four_way;
+    ASSERT_TRUE(c.hidden_hazard);
+    EXPECT_FALSE(c.signalised);
+    EXPECT_GE(c.occluders, 1);
+    EXPECT_GE(c.ego_start_distance, 40.0);
+    EXPECT_LE(c.ego_start_distance, 70.0);
+    World w(c, seed);
+    const auto& m = w.map();
+    EXPECT_GT(m.infra_position[0], 0.0);
+    EXPECT_LT(m.infra_position[1], 0.0);
+    EXPECT_GT(std::sin(m.infra_yaw), 0.5) << "RSU not looking towards the right arm, seed " << seed;
+    bool kerb_occluder = false;
+    for (const auto& a : w.agents())
+      if (a.parked && a.x > m.box_half && a.x < m.box_half + 20 && a.y > 0) kerb_occluder = true;
+    with_hazard_setup += kerb_occluder;
+    yielded += yields_to_right_arm(w);
+  }
+  std::printf("four-way worlds %d, parked vehicle at the ego's right kerb %d, expert yields to a right-arm vehicle %d\n",
+              four_way, with_hazard_setup, yielded);
+  EXPECT_GE(four_way, 25);
+  EXPECT_GE(with_hazard_setup, four_way * 9 / 10);
+  EXPECT_GE(yielded, four_way / 4);
+  EXPECT_LE(yielded, four_way * 4 / 5) << "the hazard must be absent from part of the worlds";
+}
+
 TEST(World, PathProjectionRoundTrip) {
   World w(config_for(5), 5);
   for (const auto& p : w.map().paths) {

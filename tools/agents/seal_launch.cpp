@@ -118,6 +118,11 @@ std::vector<std::vector<std::string>> generation_commands(const ScenarioConfig& 
                   std::to_string(c.dataset.sequences), "--frames-per-sequence",
                   std::to_string(c.dataset.frames_per_sequence), "--seed", std::to_string(c.dataset.seed),
                   "--resolution", std::to_string(c.dataset.width) + "x" + std::to_string(c.dataset.height)});
+  if (c.dataset.hidden_hazards > 0) {
+    std::ostringstream hh;
+    hh << c.dataset.hidden_hazards;
+    cmds.back().insert(cmds.back().end(), {"--hidden-hazards", hh.str()});
+  }
   const auto w = weather_list(c);
   if (!w.empty()) {
     cmds.push_back({(bin / "seal-weather").string(), "--in", c.dataset.path.string(), "--out",

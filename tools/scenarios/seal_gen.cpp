@@ -155,6 +155,7 @@ int main(int argc, char** argv) {
   int sequences = 10, frames = 50, threads = 2, quality = 90, bench_frames = 40;
   std::uint64_t seed = 1;
   bool no_maps = false, stats = false, bench = false;
+  double hidden_hazards = 0.0;
   app.add_option("--out", out, "Output SPD folder (created; must not exist or be empty)");
   app.add_option("--sequences", sequences, "Number of sequences (each a new random world)")->check(CLI::Range(1, 100000));
   app.add_option("--frames-per-sequence", frames, "Recorded 10 Hz frames per sequence; every frame gets a 5 s future")
@@ -163,6 +164,11 @@ int main(int argc, char** argv) {
   app.add_option("--resolution", resolution, "Image size WxH for both cameras (intrinsics scale with it)");
   app.add_option("--quality", quality, "JPEG quality of the images")->check(CLI::Range(1, 100));
   app.add_option("--threads", threads, "Worker threads (sequences generated in parallel)")->check(CLI::Range(1, 64));
+  app.add_option("--hidden-hazards", hidden_hazards,
+                 "Share of four-way worlds with a hidden hazard: a vehicle from the ego's right, behind a parked "
+                 "truck, that the expert must yield to and only the RSU camera (aimed up that arm) sees; 0 keeps "
+                 "the worlds of earlier releases")
+      ->check(CLI::Range(0.0, 1.0));
   app.add_flag("--no-maps", no_maps, "Do not write seal/depth and seal/semantic PNGs (faster)");
   app.add_flag("--stats", stats, "Print occlusion, behaviour and JPEG-size statistics after generating");
   app.add_option("--check", check_dir, "Validate an SPD folder (synthetic or real DAIR-V2X) and exit");
@@ -205,6 +211,7 @@ int main(int argc, char** argv) {
     opt.threads = threads;
     opt.seed = seed;
     opt.maps = !no_maps;
+    opt.hidden_hazard_rate = hidden_hazards;
     if (bench) {
       opt.write = false;
       opt.frames_per_sequence = std::min(bench_frames, 20);

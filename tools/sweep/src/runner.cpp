@@ -79,6 +79,11 @@ int prepare_datasets(const std::vector<seal::agents::ScenarioConfig>& configs, c
     cmds.push_back({(o.bin_dir / "seal-gen").string(), "--out", tmp.string(), "--sequences", std::to_string(d.sequences),
                     "--frames-per-sequence", std::to_string(d.frames_per_sequence), "--seed", std::to_string(d.seed),
                     "--resolution", std::to_string(d.width) + "x" + std::to_string(d.height)});
+    if (d.hidden_hazards > 0) {
+      std::ostringstream hh;
+      hh << d.hidden_hazards;
+      cmds.back().insert(cmds.back().end(), {"--hidden-hazards", hh.str()});
+    }
     std::string w;
     if (weathers.count(1)) w += "snow";
     if (weathers.count(2)) w += std::string(w.empty() ? "" : ",") + "fog";

@@ -74,6 +74,7 @@ struct DatasetConfig {
   int width = 1920;                   // [px] seal-gen --resolution
   int height = 1080;
   std::uint64_t seed = 7;             // seal-gen --seed
+  double hidden_hazards = 0.0;        // seal-gen --hidden-hazards (share of four-way worlds)
   std::vector<Weather> weathers = {Weather::kNormal, Weather::kSnow, Weather::kFog};
 };
 

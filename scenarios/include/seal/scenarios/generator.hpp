@@ -24,6 +24,7 @@ struct GenOptions {
   bool maps = true;      // write seal/depth and seal/semantic PNGs
   int threads = 2;       // worker threads (sequences in parallel)
   bool write = true;     // false: render and encode only (benchmark of the pipeline without disk)
+  double hidden_hazard_rate = 0.0;  // share of four-way worlds with a hidden hazard (WorldConfig)
 };
 
 struct SizeStats {
@@ -46,6 +47,10 @@ struct GenStats {
   double cv_l2_at_3s_mean = 0;         // constant-velocity extrapolation error at 3.0 s [m]
   std::size_t cv_l2_over_2m = 0;       // frames where it exceeds 2 m
   std::size_t yield_frames = 0;        // frames where the expert is yielding (vehicle/ped/signal)
+  // Frames whose 5 s future has the expert yield to a road user (not the signal) that the
+  // vehicle camera does not see in the frame itself; of those, the ones the RSU camera sees:
+  // the frames where only the infrastructure view can tell the planner the ego will slow down.
+  std::size_t future_yield_hidden = 0, future_yield_hidden_infra_seen = 0;
 };
 
 // Generates a dataset into options.out (created; must not exist or be empty when write).

@@ -178,6 +178,10 @@ struct SidecarFrame {
   std::optional<std::array<seal::metrics::Pose2, seal::metrics::kNumWaypoints>> future;
   std::optional<std::array<std::vector<TrackedBox>, seal::metrics::kNumWaypoints>> future_obstacles;
   int infra_only_agents = -1;  // -1: not stored
+  // Whom the expert yields to (not the signal) over the 5 s future: 0 only road users the
+  // vehicle camera sees now (or nobody), 1 someone neither camera sees now, 2 someone only the
+  // RSU camera sees now (the frames the infrastructure view can decide). -1: not stored.
+  int future_yield_hidden = -1;
 };
 
 // Semantic class ids of seal/semantic/*.png.

@@ -133,10 +133,22 @@ struct WorldConfig {
   double ego_start_distance = 40;  // [m] to the stop line / crosswalk
   double ego_start_speed = 8;      // [m/s]
   double signal_offset = 0;        // [s] phase offset
+  // Hidden hazard (four-way junctions only): in half of these worlds a vehicle from the arm on the
+  // ego's right (in the other half none, nor the ordinary critical crossing vehicle), timed to
+  // reach the ego's path first so that the expert must yield, behind a parked truck / bus at the
+  // ego's right kerb; the RSU pole stands at the near-left corner looking up that arm. The
+  // vehicle camera (47 deg wide, looking down its lane) cannot see the hazard until the ego is at
+  // the junction; the RSU camera can. Unsignalised. The expert keeps its speed towards such a
+  // conflict until it needs 2.2 m/s^2 to stop, so its own deceleration does not give the hazard
+  // away before then.
+  bool hidden_hazard = false;
 };
 
-// Draws a diverse configuration (layout, intention, densities, speeds) from rng.
-[[nodiscard]] WorldConfig random_world_config(std::mt19937_64& rng);
+// Draws a diverse configuration (layout, intention, densities, speeds) from rng. With
+// hidden_hazard_rate > 0, that share of the four-way worlds gets a hidden hazard (and an ego
+// starting 40-70 m before its stop line, so the hazard falls into the recorded futures); with
+// 0 (the default) the draws and worlds are exactly those of earlier releases.
+[[nodiscard]] WorldConfig random_world_config(std::mt19937_64& rng, double hidden_hazard_rate = 0.0);
 
 // Snapshot of all agents at one instant (interpolated between steps when needed).
 struct AgentState {

@@ -1,0 +1,27 @@
+# Session 5: the shipped pipeline (models/train-base.yaml) on the hidden-hazard data.
+# Data: data/s5b-train = seal-gen --seed 301 --sequences 300 --frames-per-sequence 16 --resolution 640x360
+# --hidden-hazards 0.7, plus seal-weather --seed 31 snow + fog of sequences 0000-0099 (models/README.md).
+seed: 1
+threads: 1                 # one LibTorch thread: on the shared 2-core machine 2 threads were 30x slower
+device: auto
+out_dir: runs/s5b-base
+final: runs/s5b-base/seal-base.pt
+data:
+  train: [data/s5b-train]
+stages:
+  - name: teacher            # larger model; trains (pre-trains) the image encoder end to end
+    preset: teacher
+    epochs: 3
+    batch_size: 32
+    lr: 5.0e-4
+    infra_dropout: 0.15
+    semantic_weight: 10      # dense pre-training of the encoder on seal/semantic maps (both views)
+  - name: student            # shipped model: frozen teacher encoder (token cache) + distillation
+    preset: base
+    epochs: 8
+    batch_size: 32
+    lr: 1.0e-3
+    infra_dropout: 0.15
+    encoder_from: teacher
+    freeze_encoder: true
+    distill_from: teacher
