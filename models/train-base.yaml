@@ -1,11 +1,11 @@
-# Training config of the shipped checkpoint models/seal-base.pt (see models/README.md).
+# Training config of the session 3-4 checkpoint (superseded in session 5 by models/train-s5-base.yaml; see models/README.md).
 # Data: data/train = seal-gen --seed 301 --sequences 300 --frames-per-sequence 16 --resolution 640x360,
 # plus seal-weather --seed 31 snow + fog versions of sequences 0000-0099 (commands in models/README.md).
 seed: 1
 threads: 1                 # one LibTorch thread: on the shared 2-core machine 2 threads were 30x slower
 device: auto
 out_dir: runs/train-base
-final: models/seal-base.pt
+final: runs/train-base/seal-base.pt   # the shipped file comes from train-s5-base.yaml now
 data:
   train: [data/train]
 stages:

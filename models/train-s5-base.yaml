@@ -1,11 +1,12 @@
-# Session 5: the shipped pipeline (models/train-base.yaml) on the hidden-hazard data.
+# Training config of the shipped checkpoint models/seal-base.pt (session 5; see models/README.md):
+# the pipeline of models/train-base.yaml on the hidden-hazard data.
 # Data: data/s5b-train = seal-gen --seed 301 --sequences 300 --frames-per-sequence 16 --resolution 640x360
 # --hidden-hazards 0.7, plus seal-weather --seed 31 snow + fog of sequences 0000-0099 (models/README.md).
 seed: 1
 threads: 1                 # one LibTorch thread: on the shared 2-core machine 2 threads were 30x slower
 device: auto
 out_dir: runs/s5b-base
-final: runs/s5b-base/seal-base.pt
+final: models/seal-base.pt
 data:
   train: [data/s5b-train]
 stages:

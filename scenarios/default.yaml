@@ -15,7 +15,8 @@ dataset:
   sequences: 6
   frames_per_sequence: 20
   resolution: 1920x1080
-  seed: 7             # training data uses seed 1: this set is held out
+  seed: 7             # training data uses seed 301: this set is held out
+  hidden_hazards: 0.7 # as the shipped checkpoint's training data (seal-gen --hidden-hazards)
   weathers: [normal, snow, fog]
 rsu:
   encoding: jpeg-stored
