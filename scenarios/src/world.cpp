@@ -664,16 +664,9 @@ void World::spawn_agents(std::mt19937_64& rng) {
       const double t_arr = std::max(ego_t_conf - uni(rng, 0.0, 1.5), uni(rng, 3.2, 5.0));
       const double r = uni(rng, 0, 1);
       const ObstacleClass cls = r < 0.6 ? ObstacleClass::kCar : (r < 0.85 ? ObstacleClass::kVan : ObstacleClass::kTruck);
-      const double s_arr = c.s_other - 2.5;  // its front at the conflict
-      const double s0 = s_arr - vdes * t_arr - 2.5;
-      const std::size_t before = agents_.size();
-      if (s0 >= 3.0) {
-        hazard_placed = add_vehicle(c.other, s0, cls, vdes, vdes);
-      } else if (add_vehicle(c.other, 3.0, cls, vdes, vdes) && agents_.size() > before) {
-        agents_.back().active = false;  // enters later from the far end of the arm
-        agents_.back().start_time = std::max(0.1, t_arr - (s_arr - 5.5) / vdes);
-        hazard_placed = true;
-      }
+      // Its rear at s0 (the 160 m arm leaves room: vdes * t_arr stays well under it).
+      const double s0 = c.s_other - 2.5 - vdes * t_arr - 2.5;
+      hazard_placed = add_vehicle(c.other, s0, cls, vdes, vdes);
     }
   }
   if (!hazard_placed && !ego_conf.empty() && chance(rng, 0.55)) {
