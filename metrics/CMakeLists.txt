@@ -1,6 +1,8 @@
-# seal::metrics — planning metrics (L2, collision) and the results format; plain C++.
+# seal::metrics — planning metrics (L2, collision), the results format and the statistics that
+# compare two arms (seal-compare); plain C++.
 find_package(nlohmann_json REQUIRED)
 add_library(seal_metrics STATIC
+  src/compare.cpp
   src/planning.cpp
   src/summary.cpp)
 add_library(seal::metrics ALIAS seal_metrics)

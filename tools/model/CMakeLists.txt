@@ -25,3 +25,9 @@ seal_set_warnings(seal-train)
 add_executable(seal-eval seal_eval.cpp)
 target_link_libraries(seal-eval PRIVATE seal_model_tools seal::metrics nlohmann_json::nlohmann_json CLI11::CLI11)
 seal_set_warnings(seal-eval)
+
+# seal-compare: two arms of seal-eval per-frame CSVs (seeds x arms) -> permutation test across
+# seeds, bootstrap over worlds. No LibTorch.
+add_executable(seal-compare seal_compare.cpp)
+target_link_libraries(seal-compare PRIVATE seal::metrics seal::scenarios nlohmann_json::nlohmann_json CLI11::CLI11)
+seal_set_warnings(seal-compare)

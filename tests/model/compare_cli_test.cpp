@@ -1,0 +1,194 @@
+// seal-compare as a user runs it: seal-eval-format CSVs of two arms (two seeds each) on a real
+// seal-gen + seal-weather folder. Checks the numbers against hand-computed values, that the fog
+// copies are grouped with the world they were derived from, that collision means skip the
+// excluded frames, and that bad input names file, line, field and value (exit 2).
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <nlohmann/json.hpp>
+#include <set>
+#include <sstream>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "seal/scenarios/spd.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+
+using Frame = std::pair<std::string, std::string>;  // (sequence, vehicle frame id)
+
+class CompareCli : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    const char* bin = std::getenv("SEAL_BIN_DIR");
+    ASSERT_NE(bin, nullptr);
+    bin_ = bin;
+    dir_ = fs::temp_directory_path() / ("seal_compare_cli_test_" + std::to_string(::getpid()));
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+    const fs::path spd = dir_ / "spd";
+    std::string cmd =
+        bin_ + "/seal-gen --out " + spd.string() +
+        " --sequences 2 --frames-per-sequence 3 --seed 5 --resolution 320x180 --threads 1 --no-maps"
+        " --hidden-hazards 1 > /dev/null 2>&1";
+    ASSERT_EQ(std::system(cmd.c_str()), 0) << cmd;
+    cmd = bin_ + "/seal-weather --in " + spd.string() + " --out " + spd.string() +
+          " --weather fog --score-width 64 --jobs 1 --no-progress > /dev/null 2>&1";
+    ASSERT_EQ(std::system(cmd.c_str()), 0) << cmd;
+    seal::scenarios::SpdReader reader(spd);
+    for (const auto& f : reader.index(seal::scenarios::Side::kVehicle))
+      frames_.emplace_back(f.sequence_id, f.frame_id);
+  }
+  static void TearDownTestSuite() { fs::remove_all(dir_); }
+
+  // A seal-eval --csv file: l2 / col values per frame from the callbacks; frame 0 is excluded
+  // from the collision rate.
+  static std::string write_csv(const std::string& name,
+                               const std::function<double(std::size_t)>& l2,
+                               const std::function<int(std::size_t)>& col,
+                               std::size_t skip = SIZE_MAX) {
+    const fs::path p = dir_ / (name + ".csv");
+    std::ofstream o(p);
+    o << "sequence,frame,weather,infra_used,used_label,predicted_label,model_l2_avg_4.5,cv_l2_avg_"
+         "4.5,model_l2_at_2.5,"
+         "model_l2_at_3.5,model_l2_at_4.5,model_col_any_4.5,cv_col_any_4.5,excluded_from_collision,"
+         "inference_ms\n";
+    for (std::size_t i = 0; i < frames_.size(); ++i) {
+      if (i == skip) continue;
+      o << frames_[i].first << "," << frames_[i].second << ",normal,1,0,0," << l2(i) << ",9,"
+        << l2(i) << "," << l2(i) << "," << 2 * l2(i) << "," << col(i) << ",0," << (i == 0 ? 1 : 0)
+        << ",10\n";
+    }
+    return p.string();
+  }
+
+  static int run(const std::string& args, std::string& out) {
+    const auto log = dir_ / "run.log";
+    const std::string cmd = bin_ + "/seal-compare --data " + (dir_ / "spd").string() + " " + args +
+                            " > " + log.string() + " 2>&1";
+    const int rc = std::system(cmd.c_str());
+    std::ifstream in(log);
+    std::stringstream ss;
+    ss << in.rdbuf();
+    out = ss.str();
+    return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
+  }
+
+  static inline std::string bin_;
+  static inline fs::path dir_;
+  static inline std::vector<Frame> frames_;
+};
+
+TEST_F(CompareCli, HandComputedMeansPermutationAndWorldGrouping) {
+  ASSERT_EQ(frames_.size(), 12u);  // 2 worlds x 3 frames, normal + fog
+  // Seeds: A = 1.0 and 2.0 everywhere, B = 3.0 and 4.0: B - A = 2 on every frame, so every
+  // bootstrap draw is 2; the observed split of C(4, 2) = 6 is the only one reaching 2.
+  // Collisions: only B's first seed, on frames 0 (excluded), 1 and 2.
+  const auto a1 = write_csv(
+      "a1", [](std::size_t) { return 1.0; }, [](std::size_t) { return 0; });
+  const auto a2 = write_csv(
+      "a2", [](std::size_t) { return 2.0; }, [](std::size_t) { return 0; });
+  const auto b1 = write_csv(
+      "b1", [](std::size_t) { return 3.0; }, [](std::size_t i) { return i <= 2 ? 1 : 0; });
+  const auto b2 = write_csv(
+      "b2", [](std::size_t) { return 4.0; }, [](std::size_t) { return 0; });
+  const auto json = dir_ / "cmp.json";
+  std::string out;
+  ASSERT_EQ(run("--a with=" + a1 + "," + a2 + " --b without=" + b1 + "," + b2 + " --json " +
+                    json.string(),
+                out),
+            0)
+      << out;
+  const auto j = nlohmann::json::parse(std::ifstream(json));
+  EXPECT_EQ(j["a"]["name"], "with");
+  const auto& l2 = j["metrics"]["l2_avg_4.5"];
+  EXPECT_EQ(l2["frames"], 12);
+  EXPECT_EQ(l2["worlds"], 2) << "the fog copies belong to the world they were made from";
+  EXPECT_DOUBLE_EQ(l2["a"]["mean"].get<double>(), 1.5);
+  EXPECT_DOUBLE_EQ(l2["b"]["mean"].get<double>(), 3.5);
+  EXPECT_DOUBLE_EQ(l2["b_minus_a"].get<double>(), 2.0);
+  EXPECT_DOUBLE_EQ(l2["permutation"]["p_b_greater"].get<double>(), 1.0 / 6.0);
+  EXPECT_EQ(l2["permutation"]["splits"], 6);
+  EXPECT_DOUBLE_EQ(l2["bootstrap"]["lo"].get<double>(), 2.0);
+  EXPECT_DOUBLE_EQ(l2["bootstrap"]["hi"].get<double>(), 2.0);
+  EXPECT_EQ(l2["bootstrap"]["worlds_b_higher"], 2);
+  EXPECT_DOUBLE_EQ(j["metrics"]["l2_at_4.5"]["b_minus_a"].get<double>(), 4.0);
+  // Collision over the 11 frames not excluded: B's first seed 2/11, the second 0.
+  const auto& col = j["metrics"]["col_any_4.5"];
+  EXPECT_EQ(col["frames"], 11);
+  EXPECT_DOUBLE_EQ(col["b"]["seeds"][0].get<double>(), 2.0 / 11.0);
+  EXPECT_DOUBLE_EQ(col["b"]["mean"].get<double>(), 1.0 / 11.0);
+  EXPECT_DOUBLE_EQ(col["a"]["mean"].get<double>(), 0.0);
+  // Seeds a = {0, 0}, b = {2/11, 0}: the 3 a-sets of two zeros leave 2/11 in b and reach the
+  // observed 1/11; the 3 holding 2/11 give -1/11. p = 3/6.
+  EXPECT_DOUBLE_EQ(col["permutation"]["p_b_greater"].get<double>(), 0.5);
+  // The classes cover every frame (fog copies take their source frame's flag).
+  std::size_t in_classes = 0;
+  for (const auto& [cls, v] : l2["by_future_yield_hidden"].items()) {
+    EXPECT_TRUE(cls == "0" || cls == "1" || cls == "2") << cls;
+    in_classes += v["frames"].get<std::size_t>();
+  }
+  EXPECT_EQ(in_classes, 12u);
+  EXPECT_NE(out.find("beyond the seed spread (p <= 0.05): no"), std::string::npos) << out;
+}
+
+TEST_F(CompareCli, BadInputNamesFileLineFieldAndValue) {
+  const auto ok = write_csv(
+      "ok", [](std::size_t) { return 1.0; }, [](std::size_t) { return 0; });
+  std::string out;
+  // Not a number.
+  const fs::path bad = dir_ / "bad.csv";
+  {
+    std::ifstream in(ok);
+    std::ofstream o(bad);
+    std::string line;
+    for (int n = 1; std::getline(in, line); ++n) {
+      if (n == 3)
+        line = frames_[1].first + "," + frames_[1].second + ",normal,1,0,0,abc,9,1,1,2,0,0,0,10";
+      o << line << "\n";
+    }
+  }
+  EXPECT_EQ(run("--a " + ok + " --b " + bad.string(), out), 2);
+  EXPECT_NE(out.find(bad.string() + ":3: field 'model_l2_avg_4.5' = 'abc'"), std::string::npos)
+      << out;
+  // Missing column.
+  const fs::path nocol = dir_ / "nocol.csv";
+  std::ofstream(nocol) << "sequence,frame,model_l2_avg_4.5\n0000,000000,1\n";
+  EXPECT_EQ(run("--a " + ok + " --b " + nocol.string(), out), 2);
+  EXPECT_NE(out.find(nocol.string() + ":1: no column 'model_l2_at_4.5'"), std::string::npos) << out;
+  // A frame missing from one arm.
+  const auto short_csv = write_csv(
+      "short", [](std::size_t) { return 1.0; }, [](std::size_t) { return 0; }, 4);
+  EXPECT_EQ(run("--a " + ok + " --b " + short_csv, out), 2);
+  EXPECT_NE(out.find("frame " + frames_[4].first + "/" + frames_[4].second), std::string::npos)
+      << out;
+  // Collision flag outside {0, 1}.
+  const auto col2 = write_csv(
+      "col2", [](std::size_t) { return 1.0; }, [](std::size_t i) { return i == 5 ? 2 : 0; });
+  EXPECT_EQ(run("--a " + ok + " --b " + col2, out), 2);
+  EXPECT_NE(out.find("field 'model_col_any_4.5' = '2': must be 0 or 1"), std::string::npos) << out;
+  // --data that is not the folder the CSVs were scored on.
+  const fs::path other = dir_ / "other";
+  const std::string gen =
+      bin_ + "/seal-gen --out " + other.string() +
+      " --sequences 1 --frames-per-sequence 2 --seed 6 --resolution 320x180 --threads 1 --no-maps"
+      " > /dev/null 2>&1";
+  ASSERT_EQ(std::system(gen.c_str()), 0);
+  const std::string cmd = bin_ + "/seal-compare --data " + other.string() + " --a " + ok + " --b " +
+                          ok + " > " + (dir_ / "other.log").string() + " 2>&1";
+  const int rc = std::system(cmd.c_str());
+  EXPECT_EQ(WIFEXITED(rc) ? WEXITSTATUS(rc) : -1, 2);
+  std::ifstream in(dir_ / "other.log");
+  std::stringstream ss;
+  ss << in.rdbuf();
+  EXPECT_NE(ss.str().find("is --data the folder seal-eval scored?"), std::string::npos) << ss.str();
+}
+
+}  // namespace

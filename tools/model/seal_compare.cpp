@@ -1,0 +1,419 @@
+// seal-compare: is arm B (e.g. the planner trained without infrastructure images) worse than
+// arm A on the same frames, beyond the spread between training seeds and beyond the luck of the
+// test worlds? Reads seal-eval's per-frame CSVs (one per arm and training seed), groups the
+// weather copies of a sequence with the world they were derived from (seal/sequences.json
+// source_sequence), and reports for l2_avg_4.5, l2_at_4.5 and col_any_4.5:
+//   - each seed's mean and the arms' means, B - A;
+//   - an exact one-sided permutation test across the seeds (seal::metrics::permutation_p_greater);
+//   - a bootstrap over worlds of the seed-averaged per-frame differences (cluster_bootstrap);
+//   - the same per future_yield_hidden class (0: whom the ego yields to is in its own camera or
+//     nobody, 1: in neither camera, 2: only in the RSU camera) when the sidecars store it.
+// Collision means are over the frames seal-eval did not exclude (ground truth colliding).
+// Bad input (missing column, non-number, frames that differ between the CSVs, a sequence the
+// dataset does not have) exits 2 naming file, line, field and value.
+#include <CLI/CLI.hpp>
+#include <algorithm>
+#include <charconv>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "seal/metrics/compare.hpp"
+#include "seal/scenarios/spd.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+namespace mt = seal::metrics;
+namespace sc = seal::scenarios;
+
+struct InputError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+// The per-frame values seal-compare reads from one CSV row.
+struct FrameValues {
+  double l2_avg = 0.0, l2_at = 0.0, col_any = 0.0;
+  bool excluded = false;
+};
+using FrameKey = std::pair<std::string, std::string>;  // (sequence, vehicle frame id)
+using Run = std::map<FrameKey, FrameValues>;
+
+struct Metric {
+  const char* key;   // JSON key and column stem
+  const char* unit;  // for printing
+  double scale;      // printed value = stored value * scale
+  double FrameValues::*field;
+  bool collision;  // only frames not excluded from the collision rate
+};
+constexpr Metric kMetrics[] = {
+    {"l2_avg_4.5", "m", 1.0, &FrameValues::l2_avg, false},
+    {"l2_at_4.5", "m", 1.0, &FrameValues::l2_at, false},
+    {"col_any_4.5", "%", 100.0, &FrameValues::col_any, true},
+};
+
+std::vector<std::string> split(const std::string& s, char sep) {
+  std::vector<std::string> out;
+  std::string cur;
+  std::istringstream in(s);
+  while (std::getline(in, cur, sep)) out.push_back(cur);
+  if (!s.empty() && s.back() == sep) out.emplace_back();
+  return out;
+}
+
+double parse_number(const std::string& text, const std::string& where, const std::string& field) {
+  double v = 0.0;
+  const auto [ptr, ec] = std::from_chars(text.data(), text.data() + text.size(), v);
+  if (ec != std::errc() || ptr != text.data() + text.size() || !std::isfinite(v))
+    throw InputError(where + ": field '" + field + "' = '" + text + "': not a finite number");
+  return v;
+}
+
+Run read_csv(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw InputError(path + ": cannot open");
+  std::string line;
+  if (!std::getline(in, line))
+    throw InputError(path + ":1: empty file (expected seal-eval's per-frame CSV header)");
+  const auto header = split(line, ',');
+  auto column = [&](const std::string& name) {
+    const auto it = std::find(header.begin(), header.end(), name);
+    if (it == header.end())
+      throw InputError(path + ":1: no column '" + name + "' (is this a seal-eval --csv file?)");
+    return static_cast<std::size_t>(it - header.begin());
+  };
+  const std::size_t c_seq = column("sequence"), c_frame = column("frame"),
+                    c_l2avg = column("model_l2_avg_4.5"), c_l2at = column("model_l2_at_4.5"),
+                    c_col = column("model_col_any_4.5"), c_excl = column("excluded_from_collision");
+  Run run;
+  for (int n = 2; std::getline(in, line); ++n) {
+    if (line.empty()) continue;
+    const std::string where = path + ":" + std::to_string(n);
+    const auto f = split(line, ',');
+    if (f.size() != header.size())
+      throw InputError(where + ": " + std::to_string(f.size()) + " fields, the header has " +
+                       std::to_string(header.size()));
+    FrameValues v;
+    v.l2_avg = parse_number(f[c_l2avg], where, "model_l2_avg_4.5");
+    v.l2_at = parse_number(f[c_l2at], where, "model_l2_at_4.5");
+    v.col_any = parse_number(f[c_col], where, "model_col_any_4.5");
+    if (v.col_any != 0.0 && v.col_any != 1.0)
+      throw InputError(where + ": field 'model_col_any_4.5' = '" + f[c_col] + "': must be 0 or 1");
+    if (f[c_excl] != "0" && f[c_excl] != "1")
+      throw InputError(where + ": field 'excluded_from_collision' = '" + f[c_excl] +
+                       "': must be 0 or 1");
+    v.excluded = f[c_excl] == "1";
+    if (!run.emplace(FrameKey{f[c_seq], f[c_frame]}, v).second)
+      throw InputError(where + ": frame " + f[c_seq] + "/" + f[c_frame] + " appears twice");
+  }
+  if (run.empty()) throw InputError(path + ": no frames");
+  return run;
+}
+
+struct Arm {
+  std::string name;
+  std::vector<std::string> files;
+  std::vector<Run> runs;
+};
+
+Arm parse_arm(const std::string& spec, const std::string& default_name) {
+  Arm arm;
+  std::string list = spec;
+  if (const auto eq = spec.find('='); eq != std::string::npos) {
+    arm.name = spec.substr(0, eq);
+    list = spec.substr(eq + 1);
+  }
+  if (arm.name.empty()) arm.name = default_name;
+  for (const auto& f : split(list, ','))
+    if (!f.empty()) arm.files.push_back(f);
+  if (arm.files.empty()) throw InputError("arm '" + arm.name + "': no CSV files in '" + spec + "'");
+  for (const auto& f : arm.files) arm.runs.push_back(read_csv(f));
+  return arm;
+}
+
+// All runs must score the same frames with the same collision exclusions.
+void check_same_frames(const Arm& a, const Arm& b) {
+  const Run& ref = a.runs.front();
+  const std::string& ref_file = a.files.front();
+  for (const Arm* arm : {&a, &b}) {
+    for (std::size_t i = 0; i < arm->runs.size(); ++i) {
+      const Run& r = arm->runs[i];
+      const std::string& file = arm->files[i];
+      for (const auto& [k, v] : ref) {
+        const auto it = r.find(k);
+        if (it == r.end())
+          throw InputError(file + ": frame " + k.first + "/" + k.second + " of " + ref_file +
+                           " is missing (evaluate every arm on the same frames)");
+        if (it->second.excluded != v.excluded)
+          throw InputError(file + ": frame " + k.first + "/" + k.second +
+                           ": excluded_from_collision differs from " + ref_file +
+                           " (different ground truth: not the same dataset?)");
+      }
+      if (r.size() != ref.size())
+        for (const auto& [k, v] : r)
+          if (!ref.count(k))
+            throw InputError(file + ": frame " + k.first + "/" + k.second + " is not in " +
+                             ref_file);
+    }
+  }
+}
+
+// World and future_yield_hidden class of every frame, from the dataset the CSVs were scored on.
+struct FrameInfo {
+  std::string world;
+  int cls = -1;  // -1: not stored
+};
+
+std::map<FrameKey, FrameInfo> frame_info(const fs::path& root, const Run& frames) {
+  sc::SpdReader reader(root);
+  const auto& seqs = reader.sidecar_sequences();
+  std::map<std::string, std::vector<std::string>> by_sequence;  // frame ids in time order
+  for (const auto& f : reader.index(sc::Side::kVehicle))
+    by_sequence[f.sequence_id].push_back(f.frame_id);
+  auto world_of = [&](const std::string& seq) {
+    const auto it = seqs.find(seq);
+    if (it == seqs.end() || it->second.source_sequence.empty()) return seq;
+    return it->second.source_sequence;
+  };
+  std::map<std::string, int> cls_cache;
+  auto cls_of = [&](const std::string& frame) {
+    const auto it = cls_cache.find(frame);
+    if (it != cls_cache.end()) return it->second;
+    const auto s = reader.read_sidecar_frame(frame);
+    const int c = s ? s->future_yield_hidden : -1;
+    cls_cache[frame] = c;
+    return c;
+  };
+  std::map<FrameKey, FrameInfo> out;
+  for (const auto& [k, v] : frames) {
+    const auto seq = by_sequence.find(k.first);
+    if (seq == by_sequence.end())
+      throw InputError("sequence '" + k.first + "' of the CSVs is not in " +
+                       (root / "vehicle-side/data_info.json").string() +
+                       " (is --data the folder seal-eval scored?)");
+    const auto pos = std::find(seq->second.begin(), seq->second.end(), k.second);
+    if (pos == seq->second.end())
+      throw InputError("frame '" + k.second + "' of the CSVs is not in sequence " + k.first +
+                       " of " + root.string() + " (is --data the folder seal-eval scored?)");
+    FrameInfo fi;
+    fi.world = world_of(k.first);
+    fi.cls = cls_of(k.second);
+    if (fi.cls < 0 && fi.world != k.first) {
+      // A weather copy written before seal-weather kept the flag: the frame at the same
+      // position of the source sequence has it.
+      const auto src = by_sequence.find(fi.world);
+      const auto i = static_cast<std::size_t>(pos - seq->second.begin());
+      if (src != by_sequence.end() && i < src->second.size()) fi.cls = cls_of(src->second[i]);
+    }
+    out[k] = fi;
+  }
+  return out;
+}
+
+double mean(const std::vector<double>& v) {
+  double s = 0.0;
+  for (const double x : v) s += x;
+  return v.empty() ? std::nan("") : s / static_cast<double>(v.size());
+}
+
+struct Options {
+  int resamples = 4000;
+  double level = 0.95;
+  std::uint64_t seed = 1;
+};
+
+// One metric over a subset of frames: per-seed means, permutation test, bootstrap over worlds.
+nlohmann::json compare(const Metric& m, const Arm& a, const Arm& b,
+                       const std::vector<FrameKey>& keys, const std::map<FrameKey, FrameInfo>& info,
+                       const Options& opt) {
+  std::vector<FrameKey> used;
+  for (const auto& k : keys)
+    if (!m.collision || !a.runs.front().at(k).excluded) used.push_back(k);
+  nlohmann::json j;
+  j["frames"] = used.size();
+  if (used.empty()) return j;
+  auto seed_means = [&](const Arm& arm) {
+    std::vector<double> s;
+    for (const Run& r : arm.runs) {
+      double sum = 0.0;
+      for (const auto& k : used) sum += r.at(k).*m.field;
+      s.push_back(sum / static_cast<double>(used.size()));
+    }
+    return s;
+  };
+  const auto sa = seed_means(a), sb = seed_means(b);
+  std::map<std::string, std::vector<double>> by_world;
+  for (const auto& k : used) {
+    double va = 0.0, vb = 0.0;
+    for (const Run& r : a.runs) va += r.at(k).*m.field;
+    for (const Run& r : b.runs) vb += r.at(k).*m.field;
+    by_world[info.at(k).world].push_back(vb / static_cast<double>(b.runs.size()) -
+                                         va / static_cast<double>(a.runs.size()));
+  }
+  std::vector<std::vector<double>> clusters;
+  for (auto& [w, d] : by_world) clusters.push_back(std::move(d));
+  const auto boot = mt::cluster_bootstrap(clusters, opt.resamples, opt.level, opt.seed);
+  const double ma = mean(sa), mb = mean(sb);
+  j["worlds"] = boot.clusters;
+  j["a"] = {{"seeds", sa}, {"mean", ma}};
+  j["b"] = {{"seeds", sb}, {"mean", mb}};
+  j["b_minus_a"] = mb - ma;
+  j["b_minus_a_relative"] = ma != 0.0 ? (mb - ma) / ma : std::nan("");
+  j["permutation"] = {{"p_b_greater", mt::permutation_p_greater(sa, sb)},
+                      {"splits", mt::permutation_splits(sa.size(), sb.size())}};
+  j["bootstrap"] = {{"level", opt.level},
+                    {"resamples", opt.resamples},
+                    {"seed", opt.seed},
+                    {"mean", boot.mean},
+                    {"lo", boot.lo},
+                    {"hi", boot.hi},
+                    {"worlds_b_higher", boot.clusters_positive},
+                    {"worlds_a_higher", boot.clusters_negative}};
+  return j;
+}
+
+std::string seeds_text(const nlohmann::json& s, double scale) {
+  std::string out;
+  char buf[32];
+  for (const auto& v : s) {
+    std::snprintf(buf, sizeof buf, "%s%.4f", out.empty() ? "" : " ", v.get<double>() * scale);
+    out += buf;
+  }
+  return out;
+}
+
+void print_metric(const Metric& m, const nlohmann::json& j, const Arm& a, const Arm& b,
+                  double level) {
+  const double s = m.scale;
+  std::printf("\n%s [%s]: %zu frames, %zu worlds\n", m.key, m.unit, j["frames"].get<std::size_t>(),
+              j.value("worlds", std::size_t{0}));
+  if (!j.contains("a")) return;
+  std::printf("  A %-18s seeds %s  mean %.4f\n", a.name.c_str(),
+              seeds_text(j["a"]["seeds"], s).c_str(), j["a"]["mean"].get<double>() * s);
+  std::printf("  B %-18s seeds %s  mean %.4f\n", b.name.c_str(),
+              seeds_text(j["b"]["seeds"], s).c_str(), j["b"]["mean"].get<double>() * s);
+  const auto& p = j["permutation"];
+  const auto& bs = j["bootstrap"];
+  const double p_value = p["p_b_greater"].get<double>();
+  const auto splits = p["splits"].get<std::uint64_t>();
+  std::printf(
+      "  B - A %+.4f (%+.1f %%); seeds: one-sided permutation p = %.0f/%llu = %.3f; worlds: %.0f "
+      "%% interval "
+      "[%+.4f, %+.4f], B higher in %zu, A higher in %zu\n",
+      j["b_minus_a"].get<double>() * s, 100.0 * j["b_minus_a_relative"].get<double>(),
+      std::round(p_value * static_cast<double>(splits)), static_cast<unsigned long long>(splits),
+      p_value, 100.0 * level, bs["lo"].get<double>() * s, bs["hi"].get<double>() * s,
+      bs["worlds_b_higher"].get<std::size_t>(), bs["worlds_a_higher"].get<std::size_t>());
+  const bool seeds_apart = p_value <= 1.0 - level;
+  const bool worlds_apart = bs["lo"].get<double>() > 0.0;
+  std::printf(
+      "  B higher than A beyond the seed spread (p <= %.2f): %s; beyond the test worlds (interval "
+      "above 0): %s\n",
+      1.0 - level, seeds_apart ? "yes" : "no", worlds_apart ? "yes" : "no");
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{
+      "seal-compare: is arm B worse than arm A on the same frames, beyond the training-seed spread "
+      "and the test "
+      "worlds? Reads seal-eval --csv files (one per seed) of both arms.\n"
+      "Example: seal-compare --data data/s5b-test --a with-view=a1.csv,a2.csv,a3.csv "
+      "--b vehicle-only=b1.csv,b2.csv,b3.csv --json out/compare.json"};
+  std::string data, a_spec, b_spec, json_path;
+  Options opt;
+  app.add_option("--data", data,
+                 "SPD folder the CSVs were evaluated on (worlds and future_yield_hidden classes)")
+      ->required();
+  app.add_option("--a", a_spec,
+                 "Arm A: [NAME=]CSV[,CSV...] (one seal-eval --csv per training seed)")
+      ->required();
+  app.add_option("--b", b_spec,
+                 "Arm B, the one tested for being higher (worse): [NAME=]CSV[,CSV...]")
+      ->required();
+  app.add_option("--resamples", opt.resamples, "Bootstrap draws over worlds")
+      ->check(CLI::Range(100, 1000000));
+  app.add_option("--level", opt.level, "Interval level and 1 - the permutation threshold")
+      ->check(CLI::Range(0.5, 0.999));
+  app.add_option("--seed", opt.seed, "Bootstrap random seed");
+  app.add_option("--json", json_path, "Write the comparison here");
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    std::cerr << "seal-compare: " << e.what() << "\n";
+    return 2;
+  }
+  try {
+    const Arm a = parse_arm(a_spec, "A");
+    const Arm b = parse_arm(b_spec, "B");
+    check_same_frames(a, b);
+    const auto info = frame_info(data, a.runs.front());
+    std::vector<FrameKey> keys;
+    std::map<int, std::vector<FrameKey>> by_class;
+    for (const auto& [k, v] : a.runs.front()) {
+      keys.push_back(k);
+      by_class[info.at(k).cls].push_back(k);
+    }
+    nlohmann::json out;
+    out["data"] = data;
+    out["a"] = {{"name", a.name}, {"csv", a.files}};
+    out["b"] = {{"name", b.name}, {"csv", b.files}};
+    std::printf("A = %s (%zu seeds), B = %s (%zu seeds), %s: %zu frames\n", a.name.c_str(),
+                a.runs.size(), b.name.c_str(), b.runs.size(), data.c_str(), keys.size());
+    for (const Metric& m : kMetrics) {
+      auto j = compare(m, a, b, keys, info, opt);
+      print_metric(m, j, a, b, opt.level);
+      for (const auto& [cls, ks] : by_class) {
+        if (cls < 0) continue;
+        auto jc = compare(m, a, b, ks, info, opt);
+        if (jc.contains("a"))
+          std::printf(
+              "    future_yield_hidden %d: %5zu frames  A %.4f  B %.4f  B - A %+.4f  interval "
+              "[%+.4f, %+.4f]\n",
+              cls, jc["frames"].get<std::size_t>(), jc["a"]["mean"].get<double>() * m.scale,
+              jc["b"]["mean"].get<double>() * m.scale, jc["b_minus_a"].get<double>() * m.scale,
+              jc["bootstrap"]["lo"].get<double>() * m.scale,
+              jc["bootstrap"]["hi"].get<double>() * m.scale);
+        j["by_future_yield_hidden"][std::to_string(cls)] = std::move(jc);
+      }
+      out["metrics"][m.key] = std::move(j);
+    }
+    if (by_class.count(-1))
+      std::printf("\n%zu frames carry no future_yield_hidden flag (not in the class breakdown)\n",
+                  by_class[-1].size());
+    if (!json_path.empty()) {
+      if (const auto parent = fs::path(json_path).parent_path(); !parent.empty())
+        fs::create_directories(parent);
+      const std::string tmp = json_path + ".tmp";
+      {
+        std::ofstream o(tmp, std::ios::trunc);
+        o << out.dump(2) << "\n";
+        if (!o) throw std::runtime_error("cannot write " + tmp);
+      }
+      fs::rename(tmp, json_path);
+    }
+    return 0;
+  } catch (const InputError& e) {
+    std::cerr << "seal-compare: " << e.what() << "\n";
+    return 2;
+  } catch (const sc::SpdError& e) {
+    std::cerr << "seal-compare: " << e.what() << "\n";
+    return 2;
+  } catch (const std::exception& e) {
+    std::cerr << "seal-compare: " << e.what() << "\n";
+    return 1;
+  }
+}
