@@ -262,6 +262,8 @@ PinholeCamera vehicle_camera(double ego_x, double ego_y, double ego_yaw, int wid
 
 PinholeCamera infra_camera(const WorldMap& map, int width, int height) {
   PinholeCamera c = scaled_camera(width, height);
+  c.fx *= map.infra_zoom;
+  c.fy *= map.infra_zoom;
   c.local_to_camera = camera_pose_to_transform(map.infra_position, map.infra_yaw, map.infra_pitch);
   return c;
 }

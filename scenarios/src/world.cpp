@@ -484,11 +484,16 @@ void World::build_map(std::mt19937_64& rng) {
   const double h = uni(rng, 6.0, 8.0);
   Vec2 pos, target;
   if (junction && cfg_.hidden_hazard) {
-    // Near-left corner, looking across the box up the arm on the ego's right (arm 1 at +y).
+    // Near-left corner, looking across the box up the arm on the ego's right (arm 1 at +y),
+    // through a 2x longer lens (26 deg) aimed 30-45 m up its inbound lanes: where the hidden
+    // vehicle is while the ego still decides (it reaches the conflict 3.2-5 s later at 8-13 m/s).
+    // Session 5 aimed the normal lens 14-22 m up the arm; the vehicle then covered ~4 px of the
+    // planner's 112x64 input (docs/notes/world.md, session 6). Same draws as before.
     const Vec2 da = dir(m.arm_angles[1]);
     const double cd = m.box_half + 3.5;
     pos = cd * de - cd * da;
-    target = uni(rng, 14.0, 22.0) * da + 0.5 * w * dir(m.arm_angles[1] + kPi / 2) + uni(rng, -1, 1) * de;  // inbound lanes
+    target = uni(rng, 30.0, 45.0) * da + 0.5 * w * dir(m.arm_angles[1] + kPi / 2) + uni(rng, -1, 1) * de;  // inbound lanes
+    m.infra_zoom = 2.0;
   } else if (junction) {
     const int corner = uni_int(rng, 0, 2);
     const double cd = m.box_half + 3.5;

@@ -1,11 +1,15 @@
 // World simulation: determinism, expert safety, behaviour variety.
 #include "seal/scenarios/world.hpp"
 
+#include <gtest/gtest.h>
+
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <utility>
 #include <vector>
 
-#include <gtest/gtest.h>
+#include "seal/scenarios/renderer.hpp"
 
 namespace seal::scenarios {
 namespace {
@@ -59,8 +63,10 @@ TEST(World, ExpertRarelyCollidesAndBehaviourVaries) {
     stops += vmin < 0.5;
     ++turns[static_cast<int>(w.config().intention)];
   }
-  std::printf("raw simulations: %d, expert collisions: %d, stopped at some point: %d, left/straight/right %d/%d/%d\n",
-              runs, collisions, stops, turns[0], turns[1], turns[2]);
+  std::printf(
+      "raw simulations: %d, expert collisions: %d, stopped at some point: %d, left/straight/right "
+      "%d/%d/%d\n",
+      runs, collisions, stops, turns[0], turns[1], turns[2]);
   EXPECT_LE(collisions, runs / 10);
   EXPECT_GE(stops, runs / 10);
   EXPECT_GT(turns[0], 0);
@@ -70,8 +76,9 @@ TEST(World, ExpertRarelyCollidesAndBehaviourVaries) {
 
 // A training set must teach turns: over random worlds simulated like the generator does (2.5 s
 // history, 4 s of recorded frames, 5 s future), a real share of the frames must have a 5 s future
-// that leaves the ego's lane sideways, and a third of the turning worlds must show their turn (the rest wait: also worth learning). Session 1's
-// worlds (ego 18-60 m out, uniform signal phase) had 0 such frames in 36 worlds of seed 101.
+// that leaves the ego's lane sideways, and a third of the turning worlds must show their turn (the
+// rest wait: also worth learning). Session 1's worlds (ego 18-60 m out, uniform signal phase) had 0
+// such frames in 36 worlds of seed 101.
 TEST(World, RecordedFuturesContainTurns) {
   constexpr int kHistory = 25, kFrames = 40, kFuture = 50;
   int frames = 0, lateral = 0, turning_worlds = 0, turned = 0;
@@ -97,8 +104,8 @@ TEST(World, RecordedFuturesContainTurns) {
     }
     turned += any && turning;
   }
-  std::printf("frames %d, 5 s future > 1 m sideways: %d (%.1f %%); turning worlds %d, turned %d\n", frames, lateral,
-              100.0 * lateral / frames, turning_worlds, turned);
+  std::printf("frames %d, 5 s future > 1 m sideways: %d (%.1f %%); turning worlds %d, turned %d\n",
+              frames, lateral, 100.0 * lateral / frames, turning_worlds, turned);
   EXPECT_GE(lateral, frames / 10);
   EXPECT_GE(turning_worlds, 15);
   EXPECT_GE(3 * turned, turning_worlds);
@@ -125,17 +132,20 @@ TEST(World, HiddenHazardRateZeroKeepsTheEarlierDraws) {
 // arm. That the hazard adds frames only the RSU can decide, without the ego's deceleration
 // giving it away, is checked on generated data in generator_test.
 TEST(World, HiddenHazardWorldsMakeTheExpertYieldToTheRightArm) {
+  // Id and step of the first right-arm vehicle the expert yields to; id -1 when none.
   auto yields_to_right_arm = [](World& w) {
     for (int k = 0; k < 110; ++k) {
       w.step();
       const WorldSnapshot s = w.snapshot();
       if (!s.ego_yielding || s.ego_yield_reason != "vehicle") continue;
       for (const auto& a : w.agents())
-        if (a.id == s.ego_yield_to && a.path >= 0 && w.map().paths[static_cast<std::size_t>(a.path)].arm_in == 1) return true;
+        if (a.id == s.ego_yield_to && a.path >= 0 &&
+            w.map().paths[static_cast<std::size_t>(a.path)].arm_in == 1)
+          return std::pair<int, int>{a.id, k};
     }
-    return false;
+    return std::pair<int, int>{-1, 0};
   };
-  int four_way = 0, with_hazard_setup = 0, yielded = 0;
+  int four_way = 0, with_hazard_setup = 0, yielded = 0, rsu_shows_it = 0;
   for (std::uint64_t seed = 500; seed < 580; ++seed) {
     std::mt19937_64 r1(seed);
     const WorldConfig c = random_world_config(r1, 1.0);
@@ -158,10 +168,29 @@ TEST(World, HiddenHazardWorldsMakeTheExpertYieldToTheRightArm) {
     for (const auto& a : w.agents())
       if (a.parked && a.x > m.box_half && a.x < m.box_half + 20 && a.y > 0) kerb_occluder = true;
     with_hazard_setup += kerb_occluder;
-    yielded += yields_to_right_arm(w);
+    EXPECT_DOUBLE_EQ(m.infra_zoom, 2.0);
+    const auto [id, step] = yields_to_right_arm(w);
+    if (id < 0) continue;
+    ++yielded;
+    // One second before the expert starts yielding to it, the RSU camera shows that vehicle
+    // inside its image and at least 6 px wide at the planner's 112x64 input (7.6-16 px measured;
+    // session 5's normal lens aimed 14-22 m up the arm showed it at about half that size).
+    World w0(c, seed);
+    for (int k = 0; k < std::max(0, step - 10); ++k) w0.step();
+    const PinholeCamera cam = infra_camera(w0.map(), 112, 64);
+    for (const auto& a : w0.agents()) {
+      if (a.id != id) continue;
+      const auto p = cam.project({a.x, a.y, a.height / 2});
+      const bool in_view = p && (*p)[0] >= 0 && (*p)[0] < 112 && (*p)[1] >= 0 && (*p)[1] < 64;
+      rsu_shows_it += in_view && cam.fx * a.width / (*p)[2] >= 6.0;
+    }
   }
-  std::printf("four-way worlds %d, parked vehicle at the ego's right kerb %d, expert yields to a right-arm vehicle %d\n",
-              four_way, with_hazard_setup, yielded);
+  std::printf(
+      "four-way worlds %d, parked vehicle at the ego's right kerb %d, expert yields to a right-arm "
+      "vehicle %d, "
+      "RSU shows it >= 6 px wide at 112x64 1 s before %d\n",
+      four_way, with_hazard_setup, yielded, rsu_shows_it);
+  EXPECT_GE(rsu_shows_it, yielded * 3 / 4);
   EXPECT_GE(four_way, 25);
   EXPECT_GE(with_hazard_setup, four_way * 9 / 10);
   EXPECT_GE(yielded, four_way / 4);

@@ -95,6 +95,9 @@ struct WorldMap {
   std::array<double, 3> infra_position{0, 0, 6.5};
   double infra_yaw = 0.0;
   double infra_pitch = 0.3;  // down-tilt
+  // Focal-length factor of the infrastructure camera over the shared intrinsic (1: the 47.5 deg
+  // lens of both cameras; hidden-hazard worlds: a longer lens up the occluded arm).
+  double infra_zoom = 1.0;
 };
 
 struct Agent {
