@@ -2,6 +2,7 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <fstream>
@@ -519,6 +520,28 @@ ScenarioConfig load_scenario(const std::filesystem::path& file, const std::vecto
   std::stringstream ss;
   ss << in.rdbuf();
   return parse_scenario(ss.str(), file.string(), overrides, base_dir);
+}
+
+std::vector<std::vector<std::string>> dataset_commands(const DatasetConfig& d, const std::filesystem::path& out,
+                                                       const std::vector<Weather>& weathers,
+                                                       const std::filesystem::path& bin_dir) {
+  std::vector<std::vector<std::string>> cmds;
+  cmds.push_back({(bin_dir / "seal-gen").string(), "--out", out.string(), "--sequences", std::to_string(d.sequences),
+                  "--frames-per-sequence", std::to_string(d.frames_per_sequence), "--seed", std::to_string(d.seed),
+                  "--resolution", std::to_string(d.width) + "x" + std::to_string(d.height)});
+  if (d.hidden_hazards > 0) {
+    std::ostringstream hh;
+    hh << d.hidden_hazards;
+    cmds.back().insert(cmds.back().end(), {"--hidden-hazards", hh.str()});
+  }
+  const auto has = [&](Weather w) { return std::find(weathers.begin(), weathers.end(), w) != weathers.end(); };
+  std::string w;
+  if (has(Weather::kSnow)) w = "snow";
+  if (has(Weather::kFog)) w += std::string(w.empty() ? "" : ",") + "fog";
+  if (!w.empty())
+    cmds.push_back({(bin_dir / "seal-weather").string(), "--in", out.string(), "--out", out.string(), "--weather", w,
+                    "--seed", std::to_string(d.seed)});
+  return cmds;
 }
 
 }  // namespace seal::agents

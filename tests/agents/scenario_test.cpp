@@ -8,6 +8,7 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -260,6 +261,39 @@ TEST(ScenarioErrors, YamlSyntaxAndMissingFile) {
     EXPECT_NE(std::string(e.what()).find("YAML syntax"), std::string::npos);
   }
   EXPECT_THROW((void)seal::agents::load_scenario("/no/such/scenario.yaml"), ScenarioError);
+}
+
+}  // namespace
+
+namespace {
+
+// seal-launch and seal-sweep build their datasets through dataset_commands.
+TEST(DatasetCommands, GenerationThenWeatherWithEveryDatasetKey) {
+  seal::agents::DatasetConfig d;
+  d.sequences = 3;
+  d.frames_per_sequence = 12;
+  d.width = 640;
+  d.height = 360;
+  d.seed = 41;
+  d.hidden_hazards = 0.7;
+  using W = seal::agents::Weather;
+  const auto cmds = seal::agents::dataset_commands(d, "/tmp/x", {W::kFog, W::kNormal, W::kSnow, W::kFog}, "/opt/bin");
+  ASSERT_EQ(cmds.size(), 2u);
+  const std::vector<std::string> gen = {"/opt/bin/seal-gen", "--out", "/tmp/x", "--sequences", "3",
+                                        "--frames-per-sequence", "12", "--seed", "41", "--resolution", "640x360",
+                                        "--hidden-hazards", "0.7"};
+  EXPECT_EQ(cmds[0], gen);
+  const std::vector<std::string> weather = {"/opt/bin/seal-weather", "--in", "/tmp/x", "--out", "/tmp/x",
+                                            "--weather", "snow,fog", "--seed", "41"};
+  EXPECT_EQ(cmds[1], weather);
+  // No hidden hazards: no flag; only normal weather: no seal-weather run; fog alone.
+  d.hidden_hazards = 0.0;
+  const auto plain = seal::agents::dataset_commands(d, "/tmp/y", {W::kNormal}, "bin");
+  ASSERT_EQ(plain.size(), 1u);
+  EXPECT_EQ(std::find(plain[0].begin(), plain[0].end(), "--hidden-hazards"), plain[0].end());
+  const auto fog = seal::agents::dataset_commands(d, "/tmp/y", {W::kFog}, "bin");
+  ASSERT_EQ(fog.size(), 2u);
+  EXPECT_EQ(fog[1][6], "fog");
 }
 
 }  // namespace

@@ -103,32 +103,8 @@ std::string timestamp() {
 
 bool dataset_present(const fs::path& root) { return fs::exists(root / "cooperative" / "data_info.json"); }
 
-std::vector<std::string> weather_list(const ScenarioConfig& c) {
-  std::vector<std::string> out;
-  for (auto w : c.dataset.weathers) {
-    if (w == seal::agents::Weather::kSnow) out.push_back("snow");
-    if (w == seal::agents::Weather::kFog) out.push_back("fog");
-  }
-  return out;
-}
-
 std::vector<std::vector<std::string>> generation_commands(const ScenarioConfig& c, const fs::path& bin) {
-  std::vector<std::vector<std::string>> cmds;
-  cmds.push_back({(bin / "seal-gen").string(), "--out", c.dataset.path.string(), "--sequences",
-                  std::to_string(c.dataset.sequences), "--frames-per-sequence",
-                  std::to_string(c.dataset.frames_per_sequence), "--seed", std::to_string(c.dataset.seed),
-                  "--resolution", std::to_string(c.dataset.width) + "x" + std::to_string(c.dataset.height)});
-  if (c.dataset.hidden_hazards > 0) {
-    std::ostringstream hh;
-    hh << c.dataset.hidden_hazards;
-    cmds.back().insert(cmds.back().end(), {"--hidden-hazards", hh.str()});
-  }
-  const auto w = weather_list(c);
-  if (!w.empty()) {
-    cmds.push_back({(bin / "seal-weather").string(), "--in", c.dataset.path.string(), "--out",
-                    c.dataset.path.string(), "--weather", join(w, ","), "--seed", std::to_string(c.dataset.seed)});
-  }
-  return cmds;
+  return seal::agents::dataset_commands(c.dataset, c.dataset.path, c.dataset.weathers, bin);
 }
 
 std::string fmt(const nlohmann::json& j, const char* key, const char* h, double scale = 1.0, int prec = 4) {

@@ -74,23 +74,9 @@ int prepare_datasets(const std::vector<seal::agents::ScenarioConfig>& configs, c
     }
     const fs::path tmp = path + ".partial";
     fs::remove_all(tmp);
-    const auto& d = cfg->dataset;
-    std::vector<std::vector<std::string>> cmds;
-    cmds.push_back({(o.bin_dir / "seal-gen").string(), "--out", tmp.string(), "--sequences", std::to_string(d.sequences),
-                    "--frames-per-sequence", std::to_string(d.frames_per_sequence), "--seed", std::to_string(d.seed),
-                    "--resolution", std::to_string(d.width) + "x" + std::to_string(d.height)});
-    if (d.hidden_hazards > 0) {
-      std::ostringstream hh;
-      hh << d.hidden_hazards;
-      cmds.back().insert(cmds.back().end(), {"--hidden-hazards", hh.str()});
-    }
-    std::string w;
-    if (weathers.count(1)) w += "snow";
-    if (weathers.count(2)) w += std::string(w.empty() ? "" : ",") + "fog";
-    if (!w.empty()) {
-      cmds.push_back({(o.bin_dir / "seal-weather").string(), "--in", tmp.string(), "--out", tmp.string(), "--weather", w,
-                      "--seed", std::to_string(d.seed)});
-    }
+    std::vector<seal::agents::Weather> wanted;
+    for (const int w : weathers) wanted.push_back(static_cast<seal::agents::Weather>(w));
+    const auto cmds = seal::agents::dataset_commands(cfg->dataset, tmp, wanted, o.bin_dir);
     for (const auto& c : cmds) {
       const int rc = run_blocking(c, o.out_dir / "dataset.log", o);
       if (rc != 0) {

@@ -193,4 +193,14 @@ struct ScenarioConfig {
                                             const std::vector<std::string>& overrides = {},
                                             const std::filesystem::path& base_dir = {});
 
+// The command lines (argv, programs from `bin_dir`) that write the dataset `d` describes into
+// `out`: seal-gen with d's sequences, frames, seed, resolution and hidden-hazard share, then
+// seal-weather in place when `weathers` holds snow and/or fog (in that order, each once).
+// seal-launch passes d.path and d.weathers; seal-sweep a temporary folder and the union of the
+// weathers of every point sharing the dataset.
+[[nodiscard]] std::vector<std::vector<std::string>> dataset_commands(const DatasetConfig& d,
+                                                                     const std::filesystem::path& out,
+                                                                     const std::vector<Weather>& weathers,
+                                                                     const std::filesystem::path& bin_dir);
+
 }  // namespace seal::agents
