@@ -1,0 +1,19 @@
+# Student seed 2 (init, shuffling, infrastructure-dropout draws) of the student in
+# train-s6-base.yaml, from the same teacher (run train-s6-base.yaml first). Pairs with
+# train-s6-vehicle-only-seed2.yaml for the "w/o infrastructure images" comparison.
+seed: 2
+threads: 1
+device: auto
+out_dir: runs/s6-base-seed2
+data:
+  train: [data/s6-train]
+stages:
+  - name: student
+    preset: base
+    epochs: 8
+    batch_size: 32
+    lr: 1.0e-3
+    infra_dropout: 0.15
+    encoder_from: runs/s6-base/teacher.pt
+    freeze_encoder: true
+    distill_from: runs/s6-base/teacher.pt
