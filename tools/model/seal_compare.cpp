@@ -342,11 +342,11 @@ int main(int argc, char** argv) {
   app.add_option("--b", b_spec,
                  "Arm B, the one tested for being higher (worse): [NAME=]CSV[,CSV...]")
       ->required();
-  app.add_option("--resamples", opt.resamples, "Bootstrap draws over worlds")
+  app.add_option("--resamples", opt.resamples, "Bootstrap draws over worlds (default 4000)")
       ->check(CLI::Range(100, 1000000));
-  app.add_option("--level", opt.level, "Interval level and 1 - the permutation threshold")
+  app.add_option("--level", opt.level, "Interval level; 1 - level is the permutation-test threshold (default 0.95)")
       ->check(CLI::Range(0.5, 0.999));
-  app.add_option("--seed", opt.seed, "Bootstrap random seed");
+  app.add_option("--seed", opt.seed, "Bootstrap random seed (default 1)");
   app.add_option("--json", json_path, "Write the comparison here");
   try {
     app.parse(argc, argv);
