@@ -487,8 +487,8 @@ void World::build_map(std::mt19937_64& rng) {
     // Near-left corner, looking across the box up the arm on the ego's right (arm 1 at +y),
     // through a 2x longer lens (26 deg) aimed 30-45 m up its inbound lanes: where the hidden
     // vehicle is while the ego still decides (it reaches the conflict 3.2-5 s later at 8-13 m/s).
-    // Session 5 aimed the normal lens 14-22 m up the arm; the vehicle then covered ~4 px of the
-    // planner's 112x64 input (docs/notes/world.md, session 6). Same draws as before.
+    // Session 5 aimed the normal lens 14-22 m up the arm; the vehicle was then a median 5 px wide at the
+    // planner's 112x64 input a second before the expert yields (docs/notes/world.md, session 6). Same draws as before.
     const Vec2 da = dir(m.arm_angles[1]);
     const double cd = m.box_half + 3.5;
     pos = cd * de - cd * da;

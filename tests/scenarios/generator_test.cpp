@@ -129,7 +129,8 @@ TEST(Generator, HiddenHazardsAddFramesOnlyTheRsuCanDecide) {
   EXPECT_EQ(plain.frames, hazards.frames);
   // Session 6: 14 vs 11 of 144 (session 5: 20 vs 11). The RSU's longer lens up the hidden arm
   // covers less of the junction box, so fewer other road users are RSU-only; that it shows the
-  // hidden vehicle itself large enough for the planner is World.HiddenHazardWorlds...
+  // hidden vehicle itself large enough for the planner is checked by
+  // World.HiddenHazardWorldsMakeTheExpertYieldToTheRightArm.
   EXPECT_GT(hazards.future_yield_hidden_infra_seen, plain.future_yield_hidden_infra_seen);
   EXPECT_GE(hazards.future_yield_hidden_infra_seen, static_cast<std::size_t>(hazards.frames / 12));
   std::printf(
