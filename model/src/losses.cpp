@@ -86,6 +86,16 @@ torch::Tensor semantic_loss(const torch::Tensor& logits, const torch::Tensor& ta
   return (per_sample * mask.to(x.scalar_type())).sum() / n.to(x.scalar_type());
 }
 
+torch::Tensor masked_mean(const torch::Tensor& x, const torch::Tensor& padding) {
+  TORCH_CHECK(x.dim() == 3, "masked_mean: expected x [B,L,d], got ", x.sizes());
+  TORCH_CHECK(padding.dim() == 2 && padding.size(0) == x.size(0) && padding.size(1) == x.size(1) &&
+                  padding.scalar_type() == torch::kBool,
+              "masked_mean: expected a bool padding mask [", x.size(0), ",", x.size(1), "], got ", padding.sizes(), " ",
+              padding.scalar_type());
+  auto keep = (~padding).to(x.scalar_type()).unsqueeze(-1);  // [B,L,1]
+  return (x * keep).sum(1) / keep.sum(1).clamp_min(1.0);
+}
+
 LossTerms total_loss(const LossSwitches& s, const torch::Tensor& logits, const torch::Tensor& targets,
                      const torch::Tensor& omega, const torch::Tensor& v, const torch::Tensor& h,
                      const torch::Tensor& labels, const torch::Tensor& teacher_logits,

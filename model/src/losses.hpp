@@ -44,8 +44,13 @@ torch::Tensor label_loss(const torch::Tensor& scenario_logits, const torch::Tens
 // logits, targets [B,T,G], mask [B] bool; 0 when no sample is masked in.
 torch::Tensor semantic_loss(const torch::Tensor& logits, const torch::Tensor& targets, const torch::Tensor& mask);
 
+// Project addition (hazard head, TrainOptions::hazard_weight): mean over the positions of x
+// [B,L,d] whose padding [B,L] (bool, true = padded) is false -> [B,d]; a row with every
+// position padded gives zeros.
+torch::Tensor masked_mean(const torch::Tensor& x, const torch::Tensor& padding);
+
 struct LossTerms {
-  torch::Tensor total, gen, mscl, mod, scenario, kd, label, semantic;  // undefined terms are off
+  torch::Tensor total, gen, mscl, mod, scenario, kd, label, semantic, hazard;  // undefined terms are off
 };
 
 // Which terms are on (from the ablation switches and the training stage).

@@ -64,6 +64,7 @@ struct Tensors {
   torch::Tensor targets;                       // [N,K] int64
   // [N,T,G] float (semantic pre-training only; train() requires a target for every view present)
   torch::Tensor vehicle_semantic, infra_semantic;
+  torch::Tensor hazard, hazard_known;           // [N] float 0/1, [N] bool (TrainSample::rsu_hazard)
   std::vector<std::vector<std::int64_t>> text;  // token ids per sample
   std::vector<std::vector<std::int64_t>> teacher_text;
   std::int64_t size = 0;
@@ -92,6 +93,7 @@ void check_samples(const ModelConfig& c, const std::vector<TrainSample>& data, c
     if (!s.infra_semantic.empty() && s.infra_semantic.size() != per_view)
       bad("infrastructure semantic target has " + std::to_string(s.infra_semantic.size()) + " values, expected " +
           std::to_string(per_view));
+    if (s.rsu_hazard < -1 || s.rsu_hazard > 1) bad("rsu_hazard " + std::to_string(s.rsu_hazard) + " not -1, 0 or 1");
     if (!std::isfinite(s.ego_speed)) bad("ego speed not finite");
     if (!std::isfinite(s.ego_accel) || !std::isfinite(s.ego_yaw_rate)) bad("ego acceleration / yaw rate not finite");
     for (const auto& w : s.future)
@@ -113,6 +115,8 @@ Tensors to_tensors(const ModelConfig& c, const std::vector<TrainSample>& data, c
   t.accel = torch::empty({n}, torch::kFloat);
   t.yaw_rate = torch::empty({n}, torch::kFloat);
   t.targets = torch::empty({n, kTrajectoryTokens}, torch::kLong);
+  t.hazard = torch::empty({n}, torch::kFloat);
+  t.hazard_known = torch::empty({n}, torch::kBool);
   const TrajectoryTokenizer traj(c.trajectory);
   const std::int64_t tv = c.tokens_per_view(), per_view = tv * kSemanticGroups;
   if (semantic) {
@@ -130,6 +134,8 @@ Tensors to_tensors(const ModelConfig& c, const std::vector<TrainSample>& data, c
     t.speed[i] = static_cast<float>(s.ego_speed);
     t.accel[i] = static_cast<float>(s.ego_accel);
     t.yaw_rate[i] = static_cast<float>(s.ego_yaw_rate);
+    t.hazard[i] = s.rsu_hazard == 1 ? 1.0f : 0.0f;
+    t.hazard_known[i] = s.rsu_hazard >= 0;
     if (semantic) {
       auto copy = [&](const std::vector<float>& v, torch::Tensor& dst) {
         if (!v.empty())
@@ -261,12 +267,13 @@ struct Accum {
     sum.kd += v(t.kd);
     sum.label += v(t.label);
     sum.semantic += v(t.semantic);
+    sum.hazard += v(t.hazard);
     ++n;
   }
   LossStats mean() const {
     LossStats m = sum;
     const double k = n > 0 ? 1.0 / n : 0.0;
-    m.total *= k; m.gen *= k; m.mscl *= k; m.mod *= k; m.scenario *= k; m.kd *= k; m.label *= k; m.semantic *= k;
+    m.total *= k; m.gen *= k; m.mscl *= k; m.mod *= k; m.scenario *= k; m.kd *= k; m.label *= k; m.semantic *= k; m.hazard *= k;
     return m;
   }
 };
@@ -280,7 +287,8 @@ LossStats to_stats(const nn::LossTerms& t) {
 void csv_row(std::ofstream& csv, const std::string& kind, const std::string& stage, int epoch, long step,
              double lr, const LossStats& s, double val, double sps, double elapsed) {
   csv << kind << "," << stage << "," << epoch << "," << step << "," << lr << "," << s.total << "," << s.gen << ","
-      << s.mscl << "," << s.mod << "," << s.scenario << "," << s.kd << "," << s.label << "," << s.semantic << ",";
+      << s.mscl << "," << s.mod << "," << s.scenario << "," << s.kd << "," << s.label << "," << s.semantic << ","
+      << s.hazard << ",";
   if (val >= 0) csv << val;
   csv << "," << sps << "," << elapsed << "\n";
   csv.flush();
@@ -310,6 +318,11 @@ TrainReport train(const ModelConfig& config, const std::vector<TrainSample>& dat
         throw ConfigError("semantic_weight > 0 but training sample " + std::to_string(i) + " (" + data[i].sequence_id +
                           "/" + std::to_string(data[i].frame_index) +
                           ") has no semantic target (SPD folders need seal/semantic maps: seal-gen without --no-maps)");
+  if (!(o.hazard_weight >= 0)) throw ConfigError("hazard_weight must be >= 0");
+  const bool hazard = o.hazard_weight > 0;
+  if (hazard && std::none_of(data.begin(), data.end(), [](const TrainSample& s) { return s.rsu_hazard >= 0; }))
+    throw ConfigError("hazard_weight > 0 but no training sample has a known rsu_hazard (SPD sidecar frames without "
+                      "future_yield_hidden: data from a seal-gen older than session 5?)");
   check_samples(config, data, "training");
   check_samples(config, validation, "validation");
   fs::create_directories(o.out_dir);
@@ -346,6 +359,9 @@ TrainReport train(const ModelConfig& config, const std::vector<TrainSample>& dat
   // epoch checkpoints for resume).
   torch::nn::Linear semantic_head(nullptr);
   if (semantic) semantic_head = torch::nn::Linear(config.encoder_dim(), kSemanticGroups);
+  // Auxiliary hazard head (hazard_weight): training only, saved beside the epoch checkpoints.
+  torch::nn::Linear hazard_head(nullptr);
+  if (hazard) hazard_head = torch::nn::Linear(config.d_model, 1);
 
   // Optimiser: AdamW, weight decay on matrices only.
   std::vector<torch::Tensor> decay, no_decay;
@@ -356,6 +372,10 @@ TrainReport train(const ModelConfig& config, const std::vector<TrainSample>& dat
   if (semantic) {
     semantic_head->to(dev);
     for (auto& p : semantic_head->parameters()) (p.dim() >= 2 ? decay : no_decay).push_back(p);
+  }
+  if (hazard) {
+    hazard_head->to(dev);
+    for (auto& p : hazard_head->parameters()) (p.dim() >= 2 ? decay : no_decay).push_back(p);
   }
   net->to(dev);
   std::vector<torch::optim::OptimizerParamGroup> groups;
@@ -382,6 +402,13 @@ TrainReport train(const ModelConfig& config, const std::vector<TrainSample>& dat
         torch::serialize::InputArchive sa;
         sa.load_from(path + ".semantic", dev);
         semantic_head->load(sa);
+      }
+      if (hazard) {
+        if (!fs::exists(path + ".hazard"))
+          throw ConfigError("resume: " + path + " has no hazard head file " + path + ".hazard");
+        torch::serialize::InputArchive ha;
+        ha.load_from(path + ".hazard", dev);
+        hazard_head->load(ha);
       }
       torch::serialize::InputArchive oa;
       oa.load_from(path + ".optim", dev);
@@ -441,7 +468,7 @@ TrainReport train(const ModelConfig& config, const std::vector<TrainSample>& dat
   const bool append = o.resume && start_epoch > 1 && fs::exists(report.log_csv);
   std::ofstream csv(report.log_csv, append ? std::ios::app : std::ios::trunc);
   if (!csv) throw ConfigError("cannot write training log " + report.log_csv);
-  if (!append) csv << "kind,stage,epoch,step,lr,total,gen,mscl,mod,scenario,kd,label,semantic,val_gen,samples_per_s,elapsed_s\n";
+  if (!append) csv << "kind,stage,epoch,step,lr,total,gen,mscl,mod,scenario,kd,label,semantic,hazard,val_gen,samples_per_s,elapsed_s\n";
   const bool tty = isatty(fileno(stderr)) != 0;
   const auto t_train = Clock::now();
   long steps_this_run = 0;
@@ -510,6 +537,14 @@ TrainReport train(const ModelConfig& config, const std::vector<TrainSample>& dat
         }
         terms.total = terms.total + o.semantic_weight * terms.semantic;
       }
+      if (hazard) {
+        // Mean of the fused tokens -> one logit; samples whose hazard flag is unknown are masked out.
+        const auto b = static_cast<std::int64_t>(idx.size());
+        auto logit = hazard_head(nn::masked_mean(enc.memory, enc.memory_padding)).to(torch::kFloat).view({b, 1, 1});
+        terms.hazard = nn::semantic_loss(logit, train_t.hazard.index_select(0, index).to(dev).view({b, 1, 1}),
+                                         train_t.hazard_known.index_select(0, index).to(dev));
+        terms.total = terms.total + o.hazard_weight * terms.hazard;
+      }
       if (amp) {
         at::autocast::set_enabled(false);
         at::autocast::clear_cache();
@@ -543,10 +578,10 @@ TrainReport train(const ModelConfig& config, const std::vector<TrainSample>& dat
         const double frac = static_cast<double>(b1) / static_cast<double>(train_t.size);
         const int bar = static_cast<int>(frac * 20);
         const auto m = epoch_acc.mean();
-        std::fprintf(stderr, "%s[%s] epoch %d/%d |%s%s| %3.0f%% loss %.3f gen %.3f mscl %.3f kd %.3f sem %.3f | %.0f samples/s ETA %s%s",
+        std::fprintf(stderr, "%s[%s] epoch %d/%d |%s%s| %3.0f%% loss %.3f gen %.3f mscl %.3f kd %.3f sem %.3f haz %.3f | %.0f samples/s ETA %s%s",
                      tty ? "\r" : "", o.stage.c_str(), epoch, o.epochs, std::string(static_cast<std::size_t>(bar), '#').c_str(),
                      std::string(static_cast<std::size_t>(20 - bar), ' ').c_str(), 100.0 * frac, m.total, m.gen,
-                     m.mscl, m.kd, m.semantic, sps, hms(eta).c_str(), tty ? "" : "\n");
+                     m.mscl, m.kd, m.semantic, m.hazard, sps, hms(eta).c_str(), tty ? "" : "\n");
       }
     }
     // Validation: teacher-forced L_gen (mean per sample), infrastructure as recorded.
@@ -594,6 +629,11 @@ TrainReport train(const ModelConfig& config, const std::vector<TrainSample>& dat
       torch::serialize::OutputArchive sa;
       semantic_head->save(sa);
       sa.save_to(ep + ".semantic");
+    }
+    if (hazard) {
+      torch::serialize::OutputArchive ha;
+      hazard_head->save(ha);
+      ha.save_to(ep + ".hazard");
     }
     completed = epoch;
     if (o.stop_after_epoch > 0 && epoch >= o.stop_after_epoch) stop = true;

@@ -492,6 +492,7 @@ std::vector<Sample> SpdReader::load_samples(LoadReport* report_out) const {
         s.description = side->description;
         s.infra_description = side->infra_description;
         if (!side->intention.empty()) s.intention = side->intention;
+        s.future_yield_hidden = side->future_yield_hidden;
       } else {
         // Finite differences over neighbouring frames.
         auto pose_idx = [&](std::size_t j) { return pose_of(vframe(vehicle_[j].frame_id).sensor_pose_world()); };

@@ -95,6 +95,12 @@ TEST(SemanticTargets, LoadSpdAttachesTargetsOfBothViews) {
     double road = 0;
     for (int c = 0; c < 7; ++c) road += at(s.vehicle_semantic, 3 * 7 + c, 1);
     EXPECT_GT(road, 3.0);
+    // The hazard-head target comes from the sidecar's future_yield_hidden (2 -> 1, else 0).
+    const auto side = seal::scenarios::SpdReader(dir).read_sidecar_frame(set.meta[i].vehicle_frame_id);
+    ASSERT_TRUE(side.has_value());
+    ASSERT_GE(side->future_yield_hidden, 0);
+    EXPECT_EQ(set.meta[i].future_yield_hidden, side->future_yield_hidden);
+    EXPECT_EQ(s.rsu_hazard, side->future_yield_hidden == 2 ? 1 : 0);
   }
   const auto plain = load_spd({dir.string()}, cfg.view_height, cfg.view_width, 1, 0, false);
   EXPECT_TRUE(plain.samples[0].vehicle_semantic.empty());

@@ -103,5 +103,23 @@ TEST(Losses, SemanticBceOverMaskedSamples) {
   EXPECT_THROW((void)semantic_loss(logits, targets, torch::tensor({1, 0})), c10::Error);
 }
 
+TEST(Losses, MaskedMeanSkipsPaddedPositions) {
+  // x [2,3,2]: row 0 keeps positions 0 and 2 -> ((1+5)/2, (2+6)/2) = (3, 4); row 1 keeps only
+  // position 1 -> (30, 40); a fully padded row gives zeros.
+  auto x = torch::tensor({1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 10.0, 20.0, 30.0, 40.0, 50.0, 60.0}, torch::kDouble).view({2, 3, 2});
+  auto pad = torch::tensor({false, true, false, true, false, true}).view({2, 3});
+  auto m = masked_mean(x, pad);
+  ASSERT_EQ(m.sizes(), (std::vector<std::int64_t>{2, 2}));
+  EXPECT_DOUBLE_EQ(m[0][0].item<double>(), 3.0);
+  EXPECT_DOUBLE_EQ(m[0][1].item<double>(), 4.0);
+  EXPECT_DOUBLE_EQ(m[1][0].item<double>(), 30.0);
+  EXPECT_DOUBLE_EQ(m[1][1].item<double>(), 40.0);
+  auto all = masked_mean(x, torch::ones({2, 3}, torch::kBool));
+  EXPECT_DOUBLE_EQ(all.abs().sum().item<double>(), 0.0);
+  EXPECT_THROW((void)masked_mean(x, pad.to(torch::kLong)), c10::Error);
+  EXPECT_THROW((void)masked_mean(x, pad.view({3, 2})), c10::Error);
+  EXPECT_THROW((void)masked_mean(x.view({6, 2}), pad), c10::Error);
+}
+
 }  // namespace
 }  // namespace seal::model::nn

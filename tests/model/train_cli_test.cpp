@@ -107,4 +107,19 @@ TEST_F(TrainCli, BadTextMaxTokensNamesFileLineFieldAndValue) {
   EXPECT_NE(out.find("'long'"), std::string::npos) << out;
 }
 
+TEST_F(TrainCli, HazardWeightTrainsOnTheSidecarFlagAndRejectsBadValues) {
+  std::string out;
+  EXPECT_EQ(run("hazard", config("    hazard_weight: 0.5\n"), out), 0) << out;
+  // The four generated frames all carry the sidecar flag (seal-gen writes future_yield_hidden).
+  EXPECT_NE(out.find("of 4 training frames"), std::string::npos) << out;
+  EXPECT_NE(out.find("0 without the flag"), std::string::npos) << out;
+  EXPECT_TRUE(fs::exists(dir_ / "run" / "student_epoch001.pt.hazard"));
+  std::ifstream log(dir_ / "run" / "student_log.csv");
+  std::string header;
+  std::getline(log, header);
+  EXPECT_NE(header.find(",semantic,hazard,val_gen,"), std::string::npos) << header;
+  EXPECT_EQ(run("bad_hazard", config("    hazard_weight: -1\n"), out), 2) << out;
+  EXPECT_NE(out.find("bad_hazard.yaml:9: field 'stages[0].hazard_weight' = '-1'"), std::string::npos) << out;
+}
+
 }  // namespace

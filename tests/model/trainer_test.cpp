@@ -182,6 +182,87 @@ TEST(Trainer, SemanticPreTrainingResumesExactly) {
   EXPECT_THROW((void)train(cfg, data, {}, b), ConfigError);
 }
 
+// Hazard target of the synthetic frames: the infrastructure view's bar on the right (turn = +1),
+// which only that view shows; every fifth frame unknown (-1, masked out of the loss).
+void add_turn_hazard(std::vector<TrainSample>& data) {
+  for (std::size_t i = 0; i < data.size(); ++i) {
+    auto& s = data[i];
+    const int col = s.infra.width / 2 + s.infra.width / 3;
+    s.rsu_hazard = i % 5 == 4 ? -1 : (s.infra.rgb[static_cast<std::size_t>(3 * col)] == 250 ? 1 : 0);
+  }
+}
+
+TEST(Trainer, HazardHeadLearnsWhatOnlyTheInfraViewShows) {
+  const auto cfg = preset("tiny");
+  auto data = testing::synthetic_samples(160, cfg.view_height, cfg.view_width, 4);
+  add_turn_hazard(data);
+  int yes = 0;
+  for (const auto& s : data) yes += s.rsu_hazard == 1;
+  ASSERT_GT(yes, 20);  // about a third of the 128 known frames
+  auto o = tiny_options(temp_dir("hazard"));
+  o.epochs = 10;  // 10 steps per epoch
+  o.hazard_weight = 5.0;
+  o.infra_dropout = 0.0;
+  const auto r = train(cfg, data, {}, o);
+  ASSERT_EQ(r.steps.size(), 100u);
+  double first = 0, last = 0;
+  for (std::size_t i = 0; i < 5; ++i) first += r.steps[i].hazard / 5;
+  for (std::size_t i = 95; i < 100; ++i) last += r.steps[i].hazard / 5;
+  EXPECT_GT(first, 0.4);  // about ln 2 for an untrained head
+  EXPECT_LT(last, 0.5 * first) << "hazard loss: first 5 steps " << first << ", last 5 " << last;
+  EXPECT_TRUE(fs::exists(o.out_dir + "/teacher_epoch010.pt.hazard"));
+  // Without the infrastructure view the same training cannot get below the prior's entropy
+  // (about 0.64 for a third of positives).
+  auto vcfg = cfg;
+  vcfg.ablations.infrastructure = false;
+  o.out_dir = temp_dir("hazard_vonly");
+  const auto rv = train(vcfg, data, {}, o);
+  double vlast = 0;
+  for (std::size_t i = 95; i < 100; ++i) vlast += rv.steps[i].hazard / 5;
+  EXPECT_GT(vlast, 0.55) << "vehicle-only hazard loss, last 5 steps " << vlast << " (with the view " << last << ")";
+  EXPECT_GT(vlast, 1.5 * last);
+  // Off by default: no term, no head file.
+  auto off = tiny_options(temp_dir("hazard_off"));
+  off.epochs = 1;
+  const auto r0 = train(cfg, data, {}, off);
+  EXPECT_EQ(r0.steps.front().hazard, 0.0);
+  EXPECT_FALSE(fs::exists(off.out_dir + "/teacher_epoch001.pt.hazard"));
+}
+
+TEST(Trainer, HazardHeadResumesExactlyAndChecksItsTargets) {
+  const auto cfg = preset("tiny");
+  auto data = testing::synthetic_samples(48, cfg.view_height, cfg.view_width, 9);
+  add_turn_hazard(data);
+  auto a = tiny_options(temp_dir("haz_a"));
+  a.epochs = 2;
+  a.hazard_weight = 1.0;
+  const auto ra = train(cfg, data, {}, a);
+  auto b = a;
+  b.out_dir = temp_dir("haz_b");
+  b.stop_after_epoch = 1;
+  (void)train(cfg, data, {}, b);
+  b.stop_after_epoch = 0;
+  b.resume = true;
+  const auto rb = train(cfg, data, {}, b);
+  ASSERT_EQ(rb.epochs.size(), 1u);
+  EXPECT_DOUBLE_EQ(ra.epochs[1].train.hazard, rb.epochs[0].train.hazard);  // the head was restored
+  EXPECT_DOUBLE_EQ(ra.epochs[1].train.total, rb.epochs[0].train.total);
+  fs::remove(b.out_dir + "/teacher_epoch002.pt.hazard");
+  EXPECT_THROW((void)train(cfg, data, {}, b), ConfigError);  // refused, not re-initialised
+
+  auto o = tiny_options(temp_dir("haz_bad"));
+  o.epochs = 1;
+  o.hazard_weight = -0.5;
+  EXPECT_THROW((void)train(cfg, data, {}, o), ConfigError);
+  o.hazard_weight = 1.0;
+  auto unknown = data;
+  for (auto& s : unknown) s.rsu_hazard = -1;
+  EXPECT_THROW((void)train(cfg, unknown, {}, o), ConfigError);  // no known target at all
+  auto bad = data;
+  bad[3].rsu_hazard = 2;
+  EXPECT_THROW((void)train(cfg, bad, {}, o), ConfigError);
+}
+
 TEST(Trainer, SemanticPreTrainingNeedsTargetsAndATrainableEncoder) {
   const auto cfg = preset("tiny");
   auto data = testing::synthetic_samples(8, cfg.view_height, cfg.view_width, 1);

@@ -12,6 +12,7 @@
 //       epochs: 4  batch_size: 16  lr: 5e-4  weight_decay: 0.01  warmup_fraction: 0.05
 //       final_lr_fraction: 0.05  infra_dropout: 0.15  aux_label_weight: 0.1  grad_clip: 1.0
 //       semantic_weight: 0  (> 0: dense encoder pre-training on seal/semantic maps, trainer.hpp)
+//       hazard_weight: 0    (> 0: auxiliary "yield to someone only the RSU sees" target, trainer.hpp)
 //       max_steps: 0
 //       text_max_tokens: 0  (> 0: overrides the preset's description length in tokens, [CLS] included)
 //       stop_after_epoch: 0 (end the stage after that epoch, keeping the schedule of `epochs`)
@@ -150,7 +151,7 @@ Config read_config(const std::string& path) {
     if (!s.IsMap()) r.fail(s, at, "expected a map");
     check_keys(r, s, at,
                {"name", "preset", "epochs", "batch_size", "lr", "weight_decay", "warmup_fraction", "final_lr_fraction",
-                "infra_dropout", "aux_label_weight", "semantic_weight", "grad_clip", "max_steps", "stop_after_epoch", "text_max_tokens", "encoder_from", "freeze_encoder",
+                "infra_dropout", "aux_label_weight", "semantic_weight", "hazard_weight", "grad_clip", "max_steps", "stop_after_epoch", "text_max_tokens", "encoder_from", "freeze_encoder",
                 "distill_from", "ablations"});
     Stage st;
     r.get(s, "name", at + "name", st.name);
@@ -179,6 +180,8 @@ Config read_config(const std::string& path) {
     r.get(s, "aux_label_weight", at + "aux_label_weight", o.aux_label_weight);
     r.get(s, "semantic_weight", at + "semantic_weight", o.semantic_weight);
     if (!(o.semantic_weight >= 0)) r.fail(s["semantic_weight"], at + "semantic_weight", "must be >= 0");
+    r.get(s, "hazard_weight", at + "hazard_weight", o.hazard_weight);
+    if (!(o.hazard_weight >= 0)) r.fail(s["hazard_weight"], at + "hazard_weight", "must be >= 0");
     r.get(s, "grad_clip", at + "grad_clip", o.grad_clip);
     r.get(s, "max_steps", at + "max_steps", o.max_steps);
     r.get(s, "stop_after_epoch", at + "stop_after_epoch", o.stop_after_epoch);
@@ -229,7 +232,8 @@ void plot(const std::string& csv, const std::string& png, const std::string& tit
      << "plot '< grep ^step, " << csv << "' using 4:6 with lines title 'L_total', "
      << "'' using 4:7 with lines title 'L_gen', '' using 4:8 with lines title 'L_mscl', "
      << "'' using 4:11 with lines title 'L_kd', '' using 4:13 with lines title 'L_semantic', "
-     << "'< grep ^epoch, " << csv << "' using 4:14 with linespoints title 'val L_gen'\n";
+     << "'' using 4:14 with lines title 'L_hazard', "
+     << "'< grep ^epoch, " << csv << "' using 4:15 with linespoints title 'val L_gen'\n";
   gp.close();
   const std::string cmd = "gnuplot '" + script + "' 2>/dev/null";
   if (std::system(cmd.c_str()) != 0)
@@ -286,6 +290,18 @@ int main(int argc, char** argv) {
     for (const auto& s : train.samples) ++counts[std::clamp(s.scenario_label, 0, 2)];
     std::fprintf(stderr, "seal-train: %zu training samples (normal %zu, snow %zu, fog %zu; %zu dropped), %zu validation\n",
                  train.samples.size(), counts[0], counts[1], counts[2], train.decode_errors, val.samples.size());
+    bool hazard = false;
+    for (const auto& s : cfg.stages) hazard = hazard || s.options.hazard_weight > 0;
+    if (hazard) {
+      std::size_t known = 0, yes = 0;
+      for (const auto& s : train.samples) {
+        known += s.rsu_hazard >= 0;
+        yes += s.rsu_hazard == 1;
+      }
+      std::fprintf(stderr, "seal-train: hazard target: %zu of %zu training frames (%.1f %%) yield to someone only the RSU "
+                   "sees; %zu without the flag\n", yes, known, known ? 100.0 * static_cast<double>(yes) / static_cast<double>(known) : 0.0,
+                   train.samples.size() - known);
+    }
     std::map<std::string, std::string> done;
     std::string last;
     for (const auto& st : cfg.stages) {

@@ -121,6 +121,7 @@ LoadedSet load_spd(const std::vector<std::string>& roots, int view_height, int v
       t.ego_accel = s.ego_accel;
       t.ego_yaw_rate = s.ego_yaw_rate;
       t.future = to_trajectory(s);
+      t.rsu_hazard = s.future_yield_hidden < 0 ? -1 : (s.future_yield_hidden == 2 ? 1 : 0);
       if (with_semantic) {
         namespace sc = seal::scenarios;
         const std::filesystem::path root = roots[root_of[i]];

@@ -56,6 +56,10 @@ struct TrainSample {
   // covers, saturating at 2 % of the cell. Empty: no semantic map for this view.
   std::vector<float> vehicle_semantic;
   std::vector<float> infra_semantic;
+  // Target of the auxiliary hazard head (TrainOptions::hazard_weight): 1 when the expert yields
+  // within 5 s to a road user only the RSU camera sees now (SPD future_yield_hidden == 2), 0 when
+  // not, -1 unknown (left out of that loss).
+  int rsu_hazard = -1;
 };
 
 struct TrainOptions {
@@ -78,6 +82,14 @@ struct TrainOptions {
   // Florence-2's encoder does from its detection pre-training. 0 = off. Needs a trainable
   // encoder (not freeze_encoder) and semantic targets on every training sample.
   double semantic_weight = 0.0;
+  // Project addition: weight of an auxiliary binary cross-entropy in which a training-only linear
+  // head on the mean of the fusion encoder's output predicts TrainSample::rsu_hazard, so the
+  // fused tokens the decoder reads carry whether the RSU view shows a road user the ego will
+  // have to yield to (the trajectory loss alone did not teach this: models/README.md, session 7).
+  // 0 = off (the paper's objective). Samples with rsu_hazard -1 are left out; at least one
+  // training sample must have a known value. The head is not part of the model file (saved
+  // beside the epoch checkpoints for resume).
+  double hazard_weight = 0.0;
   double grad_clip = 1.0;        // max global gradient norm (<= 0: off)
   std::string out_dir;           // epoch checkpoints, final model, log CSV (created)
   bool resume = false;           // continue from the newest epoch checkpoint in out_dir
@@ -93,7 +105,8 @@ struct TrainOptions {
 
 // Mean losses over a span of steps.
 struct LossStats {
-  double total = 0.0, gen = 0.0, mscl = 0.0, mod = 0.0, scenario = 0.0, kd = 0.0, label = 0.0, semantic = 0.0;
+  double total = 0.0, gen = 0.0, mscl = 0.0, mod = 0.0, scenario = 0.0, kd = 0.0, label = 0.0, semantic = 0.0,
+         hazard = 0.0;
 };
 
 struct EpochReport {

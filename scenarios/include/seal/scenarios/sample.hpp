@@ -54,6 +54,10 @@ struct Sample {
   // Relevant agents (within kRelevantRange of the ego, vehicles, cyclists, pedestrians) seen by
   // the infrastructure camera but not by the vehicle camera (from the camera labels).
   int infra_only_agents = 0;
+  // Whom the expert yields to over the 5 s future (sidecar frame, SidecarFrame::future_yield_hidden):
+  // 0 road users the vehicle camera sees now (or nobody), 1 someone neither camera sees now,
+  // 2 someone only the RSU camera sees now; -1 when the sidecar does not store it.
+  int future_yield_hidden = -1;
   // Extras.
   std::string weather_preset;   // sidecar sequences.json; empty when absent
   std::string intention;        // "left" / "straight" / "right" when known (sidecar), else ""
