@@ -85,7 +85,8 @@ struct TrainOptions {
   // Project addition: weight of an auxiliary binary cross-entropy in which a training-only linear
   // head on the mean of the fusion encoder's output predicts TrainSample::rsu_hazard, so the
   // fused tokens the decoder reads carry whether the RSU view shows a road user the ego will
-  // have to yield to (the trajectory loss alone did not teach this: models/README.md, session 7).
+  // have to yield to (the trajectory loss alone did not teach this; session 7 found the target
+  // alone does not either: models/README.md "Session 7").
   // 0 = off (the paper's objective). Samples with rsu_hazard -1 are left out; at least one
   // training sample must have a known value. The head is not part of the model file (saved
   // beside the epoch checkpoints for resume).
