@@ -254,6 +254,23 @@ bool same_trajectory(const TrajectoryQuantisation& a, const TrajectoryQuantisati
          a.y_max == b.y_max && a.y_bins == b.y_bins && a.relative_to_cv == b.relative_to_cv;
 }
 
+// A training-only head (not part of the model file) lives beside each epoch checkpoint as
+// <checkpoint>.<name>, so that resume restores it; resuming without that file is refused.
+void save_head(torch::nn::Linear& head, const std::string& checkpoint, const std::string& name) {
+  torch::serialize::OutputArchive a;
+  head->save(a);
+  a.save_to(checkpoint + "." + name);
+}
+
+void load_head(torch::nn::Linear& head, const std::string& checkpoint, const std::string& name,
+               const torch::Device& dev) {
+  const std::string path = checkpoint + "." + name;
+  if (!fs::exists(path)) throw ConfigError("resume: " + checkpoint + " has no " + name + " head file " + path);
+  torch::serialize::InputArchive a;
+  a.load_from(path, dev);
+  head->load(a);
+}
+
 struct Accum {
   LossStats sum;
   int n = 0;
@@ -396,20 +413,8 @@ TrainReport train(const ModelConfig& config, const std::vector<TrainSample>& dat
       if (to_text(ck.config) != to_text(config))
         throw ConfigError("resume: " + path + " was trained with another model config");
       copy_module_state(*ck.net, *net, "resume " + path);
-      if (semantic) {
-        if (!fs::exists(path + ".semantic"))
-          throw ConfigError("resume: " + path + " has no semantic head file " + path + ".semantic");
-        torch::serialize::InputArchive sa;
-        sa.load_from(path + ".semantic", dev);
-        semantic_head->load(sa);
-      }
-      if (hazard) {
-        if (!fs::exists(path + ".hazard"))
-          throw ConfigError("resume: " + path + " has no hazard head file " + path + ".hazard");
-        torch::serialize::InputArchive ha;
-        ha.load_from(path + ".hazard", dev);
-        hazard_head->load(ha);
-      }
+      if (semantic) load_head(semantic_head, path, "semantic", dev);
+      if (hazard) load_head(hazard_head, path, "hazard", dev);
       torch::serialize::InputArchive oa;
       oa.load_from(path + ".optim", dev);
       optimizer.load(oa);
@@ -625,16 +630,8 @@ TrainReport train(const ModelConfig& config, const std::vector<TrainSample>& dat
     torch::serialize::OutputArchive oa;
     optimizer.save(oa);
     oa.save_to(ep + ".optim");
-    if (semantic) {
-      torch::serialize::OutputArchive sa;
-      semantic_head->save(sa);
-      sa.save_to(ep + ".semantic");
-    }
-    if (hazard) {
-      torch::serialize::OutputArchive ha;
-      hazard_head->save(ha);
-      ha.save_to(ep + ".hazard");
-    }
+    if (semantic) save_head(semantic_head, ep, "semantic");
+    if (hazard) save_head(hazard_head, ep, "hazard");
     completed = epoch;
     if (o.stop_after_epoch > 0 && epoch >= o.stop_after_epoch) stop = true;
   }
