@@ -338,8 +338,8 @@ TrainReport train(const ModelConfig& config, const std::vector<TrainSample>& dat
   if (!(o.hazard_weight >= 0)) throw ConfigError("hazard_weight must be >= 0");
   const bool hazard = o.hazard_weight > 0;
   if (hazard && std::none_of(data.begin(), data.end(), [](const TrainSample& s) { return s.rsu_hazard >= 0; }))
-    throw ConfigError("hazard_weight > 0 but no training sample has a known rsu_hazard (SPD sidecar frames without "
-                      "future_yield_hidden: data from a seal-gen older than session 5?)");
+    throw ConfigError("hazard_weight > 0 but no training sample has a known rsu_hazard (the SPD sidecar frames store no "
+                      "future_yield_hidden): regenerate the data with this seal-gen, or set hazard_weight to 0");
   check_samples(config, data, "training");
   check_samples(config, validation, "validation");
   fs::create_directories(o.out_dir);
