@@ -116,9 +116,10 @@ struct Recorded {
 };
 
 // Simulates one sequence; returns nothing when the expert collides (caller re-draws).
-std::optional<Recorded> simulate(std::uint64_t seed, int frames, double hidden_hazard_rate) {
+std::optional<Recorded> simulate(std::uint64_t seed, int frames, double hidden_hazard_rate, int hazard_twin = 0) {
   std::mt19937_64 rng(seed);
-  const WorldConfig cfg = random_world_config(rng, hidden_hazard_rate);
+  WorldConfig cfg = random_world_config(rng, hidden_hazard_rate);
+  cfg.hazard_twin = hazard_twin;
   World world(cfg, splitmix(seed ^ 0xABCDEFull));
   Recorded rec;
   const int total = kWarmupSteps + frames + kFutureSteps;
@@ -179,13 +180,46 @@ SeenAgent seen(const AgentState& a, const AgentState& ego, const WorldMap& map) 
 void run_sequence(const GenOptions& opt, int seq, const Renderer& renderer, SpdWriter* writer, SequenceResult& res,
                   const std::function<void()>& frame_done) {
   const int M = opt.frames_per_sequence;
+  auto world_seed = [&](int s, int attempt) {
+    return splitmix(opt.seed * 1000003ull + static_cast<std::uint64_t>(s) * 7919ull + attempt * 104729ull);
+  };
   std::optional<Recorded> rec;
+  // `world_seq`: the sequence whose seeds draw this one's world, description wording and image
+  // noise (itself, or for a hazard twin its original, so the two differ only by the hazard).
+  int world_seq = seq;
+  if (opt.hazard_twins) {
+    // Pairs (2j, 2j+1) draw 2j's world (first attempt where the original and, for a
+    // hidden-hazard world, its twin both run without an expert collision); 2j+1 is the twin,
+    // or when 2j has no hidden hazard a world of its own.
+    const int base = seq - seq % 2;
+    bool paired = false;
+    for (int attempt = 0;; ++attempt) {
+      auto orig = simulate(world_seed(base, attempt), M, opt.hidden_hazard_rate, 1);
+      if (orig && orig->cfg.hidden_hazard) {
+        auto twin = simulate(world_seed(base, attempt), M, opt.hidden_hazard_rate, 2);
+        if (twin) {
+          paired = true;
+          if (seq != base) rec = std::move(twin);
+          else rec = std::move(orig);
+          break;
+        }
+      } else if (orig) {
+        if (seq == base) rec = std::move(orig);
+        break;
+      }
+      if (seq == base) ++res.stats.rejected_sequences;
+    }
+    if (paired) {
+      world_seq = base;
+      if (seq != base) res.stats.hazard_twin_pairs = 1;
+    }
+  }
   for (int attempt = 0; !rec; ++attempt) {
-    rec = simulate(splitmix(opt.seed * 1000003ull + static_cast<std::uint64_t>(seq) * 7919ull + attempt * 104729ull), M, opt.hidden_hazard_rate);
+    rec = simulate(world_seed(seq, attempt), M, opt.hidden_hazard_rate);
     if (!rec) ++res.stats.rejected_sequences;
   }
   const WorldMap& map = rec->map;
-  std::mt19937_64 rng(splitmix(opt.seed ^ (static_cast<std::uint64_t>(seq) << 20)));
+  std::mt19937_64 rng(splitmix(opt.seed ^ (static_cast<std::uint64_t>(world_seq) << 20)));
   const std::string seq_id = format_sequence_id(seq);
   const std::int64_t base_us = kBaseTimestampUs + static_cast<std::int64_t>(seq) * 1000000000ll;
   const std::int64_t infra_offset_us = std::uniform_int_distribution<int>(-45000, 45000)(rng);
@@ -214,7 +248,7 @@ void run_sequence(const GenOptions& opt, int seq, const Renderer& renderer, SpdW
                                          w_rel >= 0 ? w_rel : 1.0 + w_rel);
     const AgentState& ego = vs.agents[0];
     const PinholeCamera vcam = vehicle_camera(ego.x, ego.y, ego.yaw, opt.width, opt.height);
-    const std::uint64_t fseed = splitmix(opt.seed + static_cast<std::uint64_t>(seq) * 100000ull + i);
+    const std::uint64_t fseed = splitmix(opt.seed + static_cast<std::uint64_t>(world_seq) * 100000ull + i);
     const RenderResult vr = renderer.render(map, vs, vcam, 0, opt.maps, fseed);
     const RenderResult ir = renderer.render(map, is, icam, -1, opt.maps, fseed ^ 0x5555ull);
     SpdFrame vf, inf;
@@ -376,7 +410,7 @@ void run_sequence(const GenOptions& opt, int seq, const Renderer& renderer, SpdW
     SidecarSequence s;
     s.sequence_id = seq_id;
     s.scenario_label = 0;
-    s.source_sequence = seq_id;
+    s.source_sequence = format_sequence_id(world_seq);  // a hazard twin: its original
     s.layout = layout_name(map.layout);
     s.intention = intention_name(rec->cfg.intention);
     writer->set_sequence(s);
@@ -407,6 +441,7 @@ void accumulate(GenStats& t, const GenStats& s) {
   t.yield_frames += s.yield_frames;
   t.future_yield_hidden += s.future_yield_hidden;
   t.future_yield_hidden_infra_seen += s.future_yield_hidden_infra_seen;
+  t.hazard_twin_pairs += s.hazard_twin_pairs;
 }
 
 }  // namespace
@@ -484,6 +519,9 @@ std::string format_stats(const GenStats& s) {
      << " %, go " << 100.0 * s.behaviour_go / f << " %; expert yielding now " << 100.0 * s.yield_frames / f << " %\n";
   os << "future yields to a road user the vehicle camera does not see now: " << 100.0 * s.future_yield_hidden / f
      << " % of frames; the RSU camera sees it: " << 100.0 * s.future_yield_hidden_infra_seen / f << " %\n";
+  if (s.hazard_twin_pairs > 0)
+    os << "hazard twin pairs (same world, hidden hazard inverted): " << s.hazard_twin_pairs << " ("
+       << 2 * s.hazard_twin_pairs << " of " << s.sequences << " sequences)\n";
   os << "intention: left " << 100.0 * s.intention_left / f << " %, straight " << 100.0 * s.intention_straight / f
      << " %, right " << 100.0 * s.intention_right / f << " %; layouts (sequences): 4way " << s.layout_4way << ", T "
      << s.layout_t << ", straight " << s.layout_straight << "\n";

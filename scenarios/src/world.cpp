@@ -570,11 +570,14 @@ void World::spawn_agents(std::mt19937_64& rng) {
     }
     return false;
   };
-  auto add_vehicle = [&](int path, double s, ObstacleClass cls, double vdes, double v0) -> bool {
+  // `g`: the random stream of the vehicle's size and colour (default: the world's).
+  auto add_vehicle = [&](int path, double s, ObstacleClass cls, double vdes, double v0,
+                         std::mt19937_64* g = nullptr) -> bool {
+    std::mt19937_64& r = g ? *g : rng;
     Agent a;
     a.id = next_id;
     a.cls = cls;
-    const Dims d = dims_of(cls, rng);
+    const Dims d = dims_of(cls, r);
     a.length = d.l;
     a.width = d.w;
     a.height = d.h;
@@ -590,9 +593,9 @@ void World::spawn_agents(std::mt19937_64& rng) {
     a.v_desired = vdes;
     a.v = v0;
     a.rgb = cls == ObstacleClass::kBus ? std::array<std::uint8_t, 3>{200, 120, 30}
-            : cls == ObstacleClass::kTruck ? std::array<std::uint8_t, 3>{static_cast<std::uint8_t>(uni_int(rng, 60, 220)), 90, 60}
+            : cls == ObstacleClass::kTruck ? std::array<std::uint8_t, 3>{static_cast<std::uint8_t>(uni_int(r, 60, 220)), 90, 60}
             : cls == ObstacleClass::kCyclist ? std::array<std::uint8_t, 3>{30, 60, 160}
-                                             : car_colour(rng);
+                                             : car_colour(r);
     agents_.push_back(a);
     ++next_id;
     return true;
@@ -653,8 +656,15 @@ void World::spawn_agents(std::mt19937_64& rng) {
   // crossing vehicle): the parked truck and the RSU's aim look the same either way, so only the
   // RSU image tells whether the ego will have to yield.
   bool hazard_placed = false;
-  const bool hazard_present = cfg_.hidden_hazard && chance(rng, 0.5);
+  const bool drawn_present = cfg_.hidden_hazard && chance(rng, 0.5);
+  const bool hazard_present = cfg_.hidden_hazard && (cfg_.hazard_twin == 2 ? !drawn_present : drawn_present);
   if (cfg_.hidden_hazard && !hazard_present) hazard_placed = true;  // suppresses the critical vehicle
+  // Twins (cfg_.hazard_twin 1 / 2): the hazard's draws come from a stream of their own, seeded
+  // by one draw that both members make, so that the world's stream continues identically.
+  const bool twin = cfg_.hidden_hazard && cfg_.hazard_twin != 0;
+  std::mt19937_64 twin_rng(twin ? rng() : 0u);
+  std::mt19937_64& hr = twin ? twin_rng : rng;
+  const std::size_t agents_before_hazard = agents_.size();
   if (hazard_present) {
     // The hidden hazard: a vehicle entering from arm 1 (the ego's right) on a path crossing the
     // ego's, reaching the conflict 0-1.5 s before the ego would (so it has priority and the expert
@@ -663,17 +673,18 @@ void World::spawn_agents(std::mt19937_64& rng) {
     for (const Conflict& c : ego_conf)
       if (m.paths[c.other].arm_in == 1 && !m.paths[c.other].pedestrian) cand.push_back(&c);
     if (!cand.empty()) {
-      const Conflict& c = *cand[uni_int(rng, 0, static_cast<int>(cand.size()) - 1)];
-      const double vdes = uni(rng, 8, 13);
+      const Conflict& c = *cand[uni_int(hr, 0, static_cast<int>(cand.size()) - 1)];
+      const double vdes = uni(hr, 8, 13);
       const double ego_t_conf = t_reach(c.s_self - ego.s - ego.length / 2, ego.v, ego.v_desired, 2.0);
-      const double t_arr = std::max(ego_t_conf - uni(rng, 0.0, 1.5), uni(rng, 3.2, 5.0));
-      const double r = uni(rng, 0, 1);
+      const double t_arr = std::max(ego_t_conf - uni(hr, 0.0, 1.5), uni(hr, 3.2, 5.0));
+      const double r = uni(hr, 0, 1);
       const ObstacleClass cls = r < 0.6 ? ObstacleClass::kCar : (r < 0.85 ? ObstacleClass::kVan : ObstacleClass::kTruck);
       // Its rear at s0 (the 160 m arm leaves room: vdes * t_arr stays well under it).
       const double s0 = c.s_other - 2.5 - vdes * t_arr - 2.5;
-      hazard_placed = add_vehicle(c.other, s0, cls, vdes, vdes);
+      hazard_placed = add_vehicle(c.other, s0, cls, vdes, vdes, &hr);
     }
   }
+  if (twin && agents_.size() == agents_before_hazard) ++next_id;  // both members' later ids agree
   if (!hazard_placed && !ego_conf.empty() && chance(rng, 0.55)) {
     const Conflict& c = ego_conf[uni_int(rng, 0, static_cast<int>(ego_conf.size()) - 1)];
     const double vdes = uni(rng, 7, 13);

@@ -12,6 +12,7 @@ using seal::metrics::cluster_bootstrap;
 using seal::metrics::permutation_p_greater;
 using seal::metrics::permutation_splits;
 using seal::metrics::quantile;
+using seal::metrics::roc_auc;
 
 TEST(Permutation, SplitCountsAreBinomials) {
   EXPECT_EQ(permutation_splits(3, 3), 20u);
@@ -95,6 +96,22 @@ TEST(ClusterBootstrap, RejectsBadArguments) {
   EXPECT_THROW((void)cluster_bootstrap({{1.0}}, 0, 0.95, 1), std::invalid_argument);
   EXPECT_THROW((void)cluster_bootstrap({{1.0}}, 100, 1.0, 1), std::invalid_argument);
   EXPECT_THROW((void)cluster_bootstrap({{1.0}}, 100, 0.0, 1), std::invalid_argument);
+}
+
+TEST(RocAuc, HandCountedPairs) {
+  // Positives 0.35 and 0.8 against negatives 0.1 and 0.4: 0.35 beats 0.1 only, 0.8 beats both.
+  EXPECT_DOUBLE_EQ(roc_auc({0.1, 0.4, 0.35, 0.8}, {false, false, true, true}), 3.0 / 4.0);
+  EXPECT_DOUBLE_EQ(roc_auc({0.1, 0.2, 0.8, 0.9}, {false, false, true, true}), 1.0);
+  EXPECT_DOUBLE_EQ(roc_auc({0.1, 0.2, 0.8, 0.9}, {true, true, false, false}), 0.0);
+  // Ties count one half: positive 0.5 ties both negatives (2 x 0.5), positive 0.9 beats both.
+  EXPECT_DOUBLE_EQ(roc_auc({0.5, 0.5, 0.5, 0.9}, {true, false, false, true}), 3.0 / 4.0);
+  EXPECT_DOUBLE_EQ(roc_auc({1, 1, 1}, {true, false, true}), 0.5);
+}
+
+TEST(RocAuc, RejectsMismatchedSizesAndOneClass) {
+  EXPECT_THROW((void)roc_auc({0.1, 0.2}, {true}), std::invalid_argument);
+  EXPECT_THROW((void)roc_auc({0.1, 0.2}, {true, true}), std::invalid_argument);
+  EXPECT_THROW((void)roc_auc({}, {}), std::invalid_argument);
 }
 
 }  // namespace

@@ -122,4 +122,71 @@ TEST_F(TrainCli, HazardWeightTrainsOnTheSidecarFlagAndRejectsBadValues) {
   EXPECT_NE(out.find("bad_hazard.yaml:9: field 'stages[0].hazard_weight' = '-1'"), std::string::npos) << out;
 }
 
+// seal-probe on a tiny checkpoint: a folder with hazard twins (both flag values), the probes
+// fitted and scored, and the bad inputs a user meets first.
+TEST_F(TrainCli, ProbeFitsTheHazardFlagAndRejectsFoldersWithoutIt) {
+  std::string out;
+  ASSERT_EQ(run("probe_model", config(""), out), 0) << out;
+  const auto model = dir_ / "run" / "student.pt";
+  const auto hz = dir_ / "hazards";
+  std::string cmd = bin_ + "/seal-gen --out " + hz.string() +
+                    " --sequences 40 --frames-per-sequence 2 --seed 5 --resolution 160x90 --threads 1 --no-maps"
+                    " --hidden-hazards 1 --hazard-twins > /dev/null 2>&1";
+  ASSERT_EQ(std::system(cmd.c_str()), 0) << cmd;
+  int hazard_frames = 0, frames = 0;
+  for (const auto& e : fs::directory_iterator(hz / "seal" / "frames")) {
+    const auto j = nlohmann::json::parse(std::ifstream(e.path()));
+    ++frames;
+    hazard_frames += j.at("future_yield_hidden").get<int>() == 2;
+  }
+  ASSERT_EQ(frames, 80);
+  ASSERT_GT(hazard_frames, 0);
+  auto probe = [&](const std::string& args, const std::string& name) {
+    const auto log = dir_ / (name + ".log");
+    const std::string c = bin_ + "/seal-probe --quiet --threads 1 " + args + " > " + log.string() + " 2>&1";
+    const int rc = std::system(c.c_str());
+    std::stringstream ss;
+    ss << std::ifstream(log).rdbuf();
+    out = ss.str();
+    return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
+  };
+  const auto json_path = dir_ / "probe.json";
+  ASSERT_EQ(probe("--checkpoint " + model.string() + " --train " + hz.string() + " --test " + hz.string() +
+                      " --weight-decay 0.0001 --iterations 300 --json " + json_path.string(),
+                  "probe"),
+            0)
+      << out;
+  const auto j = nlohmann::json::parse(std::ifstream(json_path));
+  EXPECT_EQ(j.at("train_frames").get<int>(), 80);
+  EXPECT_EQ(j.at("test_frames").get<int>(), 80);
+  EXPECT_NEAR(j.at("train_hazard_rate").get<double>(), hazard_frames / 80.0, 1e-6);
+  seal::model::PlannerOptions o;
+  o.model_path = model.string();
+  seal::model::Planner planner(o);
+  const int t = planner.info().tokens_per_view, d = planner.info().token_dim;
+  EXPECT_EQ(j["probes"]["pixels"]["dims"].get<int>(), 3 * t);
+  EXPECT_EQ(j["probes"]["vehicle"]["dims"].get<int>(), t * d);
+  EXPECT_EQ(j["probes"]["infra"]["dims"].get<int>(), t * d);
+  EXPECT_EQ(j["probes"]["both"]["dims"].get<int>(), 2 * t * d);
+  for (const char* f : {"pixels", "vehicle", "infra", "both"}) {
+    const double auc = j["probes"][f]["test_auc"].get<double>();
+    EXPECT_TRUE(auc >= 0 && auc <= 1) << f << " " << auc;
+  }
+  // The test frames are the training frames here (80 % of them fitted, barely regularised), so
+  // a probe that learns at all ranks them well: a broken fit or a flipped AUC lands near 0.5 or below.
+  EXPECT_GT(j["probes"]["both"]["test_auc"].get<double>(), 0.8) << out;
+  EXPECT_NE(out.find("| both |"), std::string::npos) << out;
+  // The fixture's folder has no hidden hazards: every flag is 0.
+  EXPECT_EQ(probe("--checkpoint " + model.string() + " --train " + (dir_ / "spd").string() + " --test " + hz.string(),
+                  "probe_flat"),
+            1);
+  EXPECT_NE(out.find("every training frame has hazard flag 0"), std::string::npos) << out;
+  EXPECT_EQ(probe("--checkpoint " + model.string() + " --train " + hz.string(), "probe_no_test"), 2);
+  EXPECT_NE(out.find("--test"), std::string::npos) << out;
+  EXPECT_EQ(probe("--checkpoint " + (dir_ / "missing.pt").string() + " --train " + hz.string() + " --test " + hz.string(),
+                  "probe_missing"),
+            1);
+  EXPECT_NE(out.find("missing.pt"), std::string::npos) << out;
+}
+
 }  // namespace

@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <fstream>
 #include <map>
 
@@ -138,6 +139,66 @@ TEST(Generator, HiddenHazardsAddFramesOnlyTheRsuCanDecide) {
       "%zu\n",
       rsu_braking);
   EXPECT_LT(2 * rsu_braking, hazards.future_yield_hidden_infra_seen);
+}
+
+TEST(Generator, HazardTwinsShareTheVehicleViewAndDifferInTheOutcome) {
+  const fs::path root = tmp("twins");
+  GenOptions o = small(root, 2);
+  o.sequences = 40;
+  o.frames_per_sequence = 2;
+  o.seed = 5;
+  o.maps = false;
+  o.hidden_hazard_rate = 1.0;
+  o.hazard_twins = true;
+  const GenStats st = generate_dataset(o);
+  SpdReader r(root);
+  const auto& seqs = r.sidecar_sequences();
+  std::map<std::string, std::vector<SpdFrame>> vframes, iframes;
+  for (const auto& f : r.index(Side::kVehicle)) vframes[f.sequence_id].push_back(f);
+  for (const auto& f : r.index(Side::kInfrastructure)) iframes[f.sequence_id].push_back(f);
+  auto view = [&](const std::map<std::string, std::vector<SpdFrame>>& frames, const std::string& seq) {
+    std::vector<std::vector<std::uint8_t>> images;
+    for (const auto& f : frames.at(seq))
+      images.push_back(*read_file_bytes(root / (f.side == Side::kVehicle ? "vehicle-side" : "infrastructure-side") /
+                                        f.image_path));
+    return images;
+  };
+  auto rsu_decided = [&](const std::string& seq) {
+    std::vector<bool> flags;
+    for (const auto& f : vframes.at(seq)) {
+      const auto sc = r.read_sidecar_frame(f.frame_id);
+      EXPECT_TRUE(sc) << f.frame_id;
+      flags.push_back(sc && sc->future_yield_hidden == 2);
+    }
+    return flags;
+  };
+  int pairs = 0, same_vehicle_view = 0, only_rsu_tells = 0;
+  for (const auto& [id, s] : seqs) {
+    if (s.source_sequence == id) continue;
+    ++pairs;
+    const std::string& orig = s.source_sequence;
+    ASSERT_TRUE(seqs.count(orig)) << id << " names a missing original " << orig;
+    EXPECT_EQ(seqs.at(orig).source_sequence, orig);
+    EXPECT_EQ(std::stoi(id), std::stoi(orig) + 1);
+    EXPECT_EQ(s.layout, "4way");
+    EXPECT_EQ(s.intention, seqs.at(orig).intention);
+    ASSERT_EQ(vframes[id].size(), 2u);
+    // The hazard vehicle can change other traffic (it makes cars at the junction yield), and
+    // then the vehicle view differs too; otherwise the pair's vehicle images are byte-identical.
+    if (view(vframes, id) != view(vframes, orig)) continue;
+    ++same_vehicle_view;
+    if (rsu_decided(id) == rsu_decided(orig)) continue;
+    // Same vehicle view, different outcome: the information must be in the RSU image.
+    ++only_rsu_tells;
+    EXPECT_NE(view(iframes, id), view(iframes, orig)) << id;
+  }
+  std::printf("hazard twin pairs %d of 20: same vehicle images %d, of those the RSU-decided flag "
+              "differs in %d\n", pairs, same_vehicle_view, only_rsu_tells);
+  EXPECT_EQ(pairs, st.hazard_twin_pairs);
+  EXPECT_GE(pairs, 6);  // four-way worlds only
+  EXPECT_GE(3 * same_vehicle_view, pairs);
+  EXPECT_GE(only_rsu_tells, 2);
+  fs::remove_all(root);
 }
 
 // With sequences longer than 5 s, the reader's label/pose path and the sidecar agree.

@@ -31,3 +31,9 @@ seal_set_warnings(seal-eval)
 add_executable(seal-compare seal_compare.cpp)
 target_link_libraries(seal-compare PRIVATE seal::metrics seal::scenarios nlohmann_json::nlohmann_json CLI11::CLI11)
 seal_set_warnings(seal-compare)
+
+# seal-probe: linear probes of a checkpoint's frozen encoder tokens for the RSU-only hazard flag.
+add_executable(seal-probe seal_probe.cpp)
+target_link_libraries(seal-probe PRIVATE seal_model_tools seal::model_internal seal::metrics nlohmann_json::nlohmann_json CLI11::CLI11)
+target_precompile_headers(seal-probe PRIVATE <torch/torch.h>)
+seal_set_warnings(seal-probe)

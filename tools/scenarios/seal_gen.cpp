@@ -169,6 +169,11 @@ int main(int argc, char** argv) {
                  "truck, that the expert must yield to and only the RSU camera (aimed up that arm) sees; 0 keeps "
                  "the worlds of earlier releases")
       ->check(CLI::Range(0.0, 1.0));
+  bool hazard_twins = false;
+  app.add_flag("--hazard-twins", hazard_twins,
+               "Training data: each hidden-hazard world is followed by its twin, the same world (and vehicle "
+               "view) with the hazard's presence inverted, so that only the RSU image tells the two apart; "
+               "needs --hidden-hazards > 0");
   app.add_flag("--no-maps", no_maps, "Do not write seal/depth and seal/semantic PNGs (faster)");
   app.add_flag("--stats", stats, "Print occlusion, behaviour and JPEG-size statistics after generating");
   app.add_option("--check", check_dir, "Validate an SPD folder (synthetic or real DAIR-V2X) and exit");
@@ -212,6 +217,11 @@ int main(int argc, char** argv) {
     opt.seed = seed;
     opt.maps = !no_maps;
     opt.hidden_hazard_rate = hidden_hazards;
+    if (hazard_twins && hidden_hazards <= 0) {
+      std::cerr << "seal-gen: error: --hazard-twins needs --hidden-hazards > 0 (there are no hazards to invert)\n";
+      return 2;
+    }
+    opt.hazard_twins = hazard_twins;
     if (bench) {
       opt.write = false;
       opt.frames_per_sequence = std::min(bench_frames, 20);

@@ -44,4 +44,9 @@ struct ClusterBootstrap {
 [[nodiscard]] ClusterBootstrap cluster_bootstrap(const std::vector<std::vector<double>>& clusters,
                                                  int resamples, double level, std::uint64_t seed);
 
+// ROC AUC of `scores` for binary `labels` (true = positive), by the Mann-Whitney rank sum:
+// the probability that a random positive scores above a random negative, ties counting one half.
+// Needs equal sizes and at least one positive and one negative.
+[[nodiscard]] double roc_auc(const std::vector<double>& scores, const std::vector<bool>& labels);
+
 }  // namespace seal::metrics

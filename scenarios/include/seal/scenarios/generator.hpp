@@ -25,6 +25,12 @@ struct GenOptions {
   int threads = 2;       // worker threads (sequences in parallel)
   bool write = true;     // false: render and encode only (benchmark of the pipeline without disk)
   double hidden_hazard_rate = 0.0;  // share of four-way worlds with a hidden hazard (WorldConfig)
+  // Project addition for training data: sequences come in pairs (2j, 2j+1); when 2j's world has
+  // a hidden hazard, 2j+1 is its twin with the hazard's presence inverted (WorldConfig::hazard_twin;
+  // same world, description wording and image noise, source_sequence = 2j), so the vehicle view
+  // cannot tell the two outcomes apart and only the RSU image can. Otherwise 2j+1 is a world of
+  // its own. Off: the worlds of earlier releases.
+  bool hazard_twins = false;
 };
 
 struct SizeStats {
@@ -51,6 +57,7 @@ struct GenStats {
   // vehicle camera does not see in the frame itself; of those, the ones the RSU camera sees:
   // the frames where only the infrastructure view can tell the planner the ego will slow down.
   std::size_t future_yield_hidden = 0, future_yield_hidden_infra_seen = 0;
+  int hazard_twin_pairs = 0;           // GenOptions::hazard_twins: pairs written
 };
 
 // Generates a dataset into options.out (created; must not exist or be empty when write).

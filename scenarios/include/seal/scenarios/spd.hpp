@@ -23,7 +23,8 @@
 //
 // Project sidecar (optional for the reader; a real DAIR-V2X folder has none):
 //   <root>/seal/sequences.json  {"sequences": {"<vehicle_sequence>": {"scenario_label": 0|1|2,
-//        "source_sequence": "<id it was derived from, or itself>", "weather_preset": "" | name,
+//        "source_sequence": "<id it was derived from (a weather copy's original, a hazard
+//        twin's original: seal-gen --hazard-twins), or itself>", "weather_preset": "" | name,
 //        "layout": "4way"|"tjunction"|"straight", "intention": "left"|"straight"|"right"}}}
 //   <root>/seal/frames/<vehicle_frame_id>.json   SidecarFrame: descriptions, ego speed/accel/yaw
 //        rate, history, future (10 poses, ego frame), future_obstacles (10 lists of boxes).

@@ -145,6 +145,12 @@ struct WorldConfig {
   // conflict until it needs 2.2 m/s^2 to stop, so its own deceleration does not give the hazard
   // away before then.
   bool hidden_hazard = false;
+  // Hazard twins (GenOptions::hazard_twins; only matters with hidden_hazard): 0 off; 1 the world
+  // as drawn; 2 its twin, the same world with the hidden hazard's presence inverted. In 1 and 2
+  // the hazard vehicle's draws come from a random stream of their own, so both members share
+  // every other draw: the same map, occluder, ego and background traffic (up to interactions
+  // with the hazard vehicle), i.e. the same vehicle view until the hazard shows in it.
+  int hazard_twin = 0;
 };
 
 // Draws a diverse configuration (layout, intention, densities, speeds) from rng. With
