@@ -9,6 +9,7 @@
 #include <map>
 
 #include "seal/scenarios/image_io.hpp"
+#include "seal/scenarios/source_world.hpp"
 #include "seal/scenarios/spd.hpp"
 
 namespace seal::scenarios {
@@ -179,6 +180,7 @@ TEST(Generator, HazardTwinsShareTheVehicleViewAndDifferInTheOutcome) {
     const std::string& orig = s.source_sequence;
     ASSERT_TRUE(seqs.count(orig)) << id << " names a missing original " << orig;
     EXPECT_EQ(seqs.at(orig).source_sequence, orig);
+    EXPECT_EQ(source_world(seqs, id), orig);
     EXPECT_EQ(std::stoi(id), std::stoi(orig) + 1);
     EXPECT_EQ(s.layout, "4way");
     EXPECT_EQ(s.intention, seqs.at(orig).intention);
@@ -229,4 +231,22 @@ TEST(Generator, LabelBasedFutureMatchesSidecar) {
 }
 
 }  // namespace
+TEST(SourceWorld, FollowsChainsAndStopsOnCycles) {
+  std::map<std::string, SidecarSequence> seqs;
+  auto link = [&](const std::string& id, const std::string& src) { seqs[id].source_sequence = src; };
+  link("0000", "0000");
+  link("0001", "0000");  // a hazard twin
+  link("0401", "0001");  // a weather copy of the twin
+  link("0002", "");      // no link stored
+  link("0098", "0099");  // a cycle (hand-edited file)
+  link("0099", "0098");
+  EXPECT_EQ(source_world(seqs, "0401"), "0000");
+  EXPECT_EQ(source_world(seqs, "0001"), "0000");
+  EXPECT_EQ(source_world(seqs, "0000"), "0000");
+  EXPECT_EQ(source_world(seqs, "0002"), "0002");
+  EXPECT_EQ(source_world(seqs, "7777"), "7777");  // not listed
+  const std::string c = source_world(seqs, "0098");
+  EXPECT_TRUE(c == "0098" || c == "0099") << c;
+}
+
 }  // namespace seal::scenarios

@@ -29,6 +29,7 @@
 #include <vector>
 
 #include "seal/metrics/compare.hpp"
+#include "seal/scenarios/source_world.hpp"
 #include "seal/scenarios/spd.hpp"
 
 namespace {
@@ -180,14 +181,7 @@ std::map<FrameKey, FrameInfo> frame_info(const fs::path& root, const Run& frames
   std::map<std::string, std::vector<std::string>> by_sequence;  // frame ids in time order
   for (const auto& f : reader.index(sc::Side::kVehicle))
     by_sequence[f.sequence_id].push_back(f.frame_id);
-  auto world_of = [&](std::string seq) {  // weather copy -> original; a hazard twin's copy -> twin -> original
-    for (int hops = 0; hops < 8; ++hops) {
-      const auto it = seqs.find(seq);
-      if (it == seqs.end() || it->second.source_sequence.empty() || it->second.source_sequence == seq) break;
-      seq = it->second.source_sequence;
-    }
-    return seq;
-  };
+  auto world_of = [&](const std::string& seq) { return sc::source_world(seqs, seq); };
   std::map<std::string, int> cls_cache;
   auto cls_of = [&](const std::string& frame) {
     const auto it = cls_cache.find(frame);

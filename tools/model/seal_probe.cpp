@@ -28,6 +28,7 @@
 
 #include "seal/metrics/compare.hpp"
 #include "seal/model/planner.hpp"
+#include "seal/scenarios/source_world.hpp"
 #include "seal/scenarios/spd.hpp"
 #include "spd_dataset.hpp"
 
@@ -63,20 +64,16 @@ Encoded encode(sm::Planner& planner, const std::vector<std::string>& roots, int 
   const auto& info = planner.info();
   auto set = seal::model::tools::load_spd(roots, info.view_height, info.view_width, threads,
                                           max_samples, !quiet);
-  // A sequence's world: follow source_sequence (weather copy -> original, hazard twin -> original).
-  std::map<std::string, std::string> source;
+  // A frame's world (weather copies and hazard twins follow their original): source_world.
+  std::map<std::string, std::string> world;
   for (const auto& root : roots) {
     const seal::scenarios::SpdReader reader(root);
-    for (const auto& [id, seq] : reader.sidecar_sequences())
-      if (!seq.source_sequence.empty()) source[id] = seq.source_sequence;
+    for (const auto& entry : reader.sidecar_sequences())
+      world[entry.first] = seal::scenarios::source_world(reader.sidecar_sequences(), entry.first);
   }
-  auto world_of = [&](std::string id) {
-    for (int hops = 0; hops < 8; ++hops) {
-      const auto it = source.find(id);
-      if (it == source.end() || it->second == id) break;
-      id = it->second;
-    }
-    return id;
+  auto world_of = [&](const std::string& id) {
+    const auto it = world.find(id);
+    return it == world.end() ? id : it->second;
   };
   const int rows =
       std::max(1, static_cast<int>(std::lround(std::sqrt(static_cast<double>(info.tokens_per_view) *
