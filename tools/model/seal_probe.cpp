@@ -101,7 +101,10 @@ Encoded encode(sm::Planner& planner, const std::vector<std::string>& roots, int 
   }
   if (!quiet) std::fprintf(stderr, "\n");
   if (y.empty())
-    throw std::runtime_error("no frame with a hazard flag and an infrastructure image");
+    throw std::runtime_error(
+        "no frame has both the sidecar hazard flag and an infrastructure image (generate the "
+        "folder "
+        "with this seal-gen, which writes seal/frames/*.json future_yield_hidden and both views)");
   e.vehicle = torch::stack(v);
   e.infra = torch::stack(i);
   e.pixels = torch::stack(p);
