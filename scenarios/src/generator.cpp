@@ -116,9 +116,9 @@ struct Recorded {
 };
 
 // Simulates one sequence; returns nothing when the expert collides (caller re-draws).
-std::optional<Recorded> simulate(std::uint64_t seed, int frames, double hidden_hazard_rate, int hazard_twin = 0) {
+std::optional<Recorded> simulate(std::uint64_t seed, int frames, const GenOptions& opt, int hazard_twin = 0) {
   std::mt19937_64 rng(seed);
-  WorldConfig cfg = random_world_config(rng, hidden_hazard_rate);
+  WorldConfig cfg = random_world_config(rng, opt.hidden_hazard_rate);
   cfg.hazard_twin = hazard_twin;
   World world(cfg, splitmix(seed ^ 0xABCDEFull));
   Recorded rec;
@@ -132,6 +132,22 @@ std::optional<Recorded> simulate(std::uint64_t seed, int frames, double hidden_h
   rec.map = world.map();
   rec.cfg = world.config();
   return rec;
+}
+
+// GenOptions::decisive_hazards: the ego moves identically in both twins over the recorded
+// frames (it has not reacted to the hazard yet when any frame is taken) and the first frame's
+// future at 4.5 s differs by more than kDecisiveGap.
+constexpr double kDecisiveGap = 1.0;  // [m]
+constexpr int kMaxAttempts = 2000;
+bool decisive_pair(const Recorded& a, const Recorded& b, int frames) {
+  for (int k = kWarmupSteps - 20; k < kWarmupSteps + frames; ++k) {  // incl. the 2 s history
+    const AgentState& ea = a.steps[static_cast<std::size_t>(k)].agents[0];
+    const AgentState& eb = b.steps[static_cast<std::size_t>(k)].agents[0];
+    if (std::hypot(ea.x - eb.x, ea.y - eb.y) > 1e-3 || std::abs(ea.v - eb.v) > 1e-3) return false;
+  }
+  const AgentState& ea = a.steps[static_cast<std::size_t>(kWarmupSteps + 45)].agents[0];
+  const AgentState& eb = b.steps[static_cast<std::size_t>(kWarmupSteps + 45)].agents[0];
+  return std::hypot(ea.x - eb.x, ea.y - eb.y) > kDecisiveGap;
 }
 
 bool relevant_agent(const AgentState& a, const AgentState& ego) {
@@ -190,13 +206,23 @@ void run_sequence(const GenOptions& opt, int seq, const Renderer& renderer, SpdW
   if (opt.hazard_twins) {
     // Pairs (2j, 2j+1) draw 2j's world (first attempt where the original and, for a
     // hidden-hazard world, its twin both run without an expert collision); 2j+1 is the twin,
-    // or when 2j has no hidden hazard a world of its own.
+    // or when 2j has no hidden hazard a world of its own. decisive_hazards: a hidden-hazard pair
+    // that fails decisive_pair is re-drawn among hidden-hazard worlds only.
     const int base = seq - seq % 2;
-    bool paired = false;
+    bool paired = false, need_hazard = false;
     for (int attempt = 0;; ++attempt) {
-      auto orig = simulate(world_seed(base, attempt), M, opt.hidden_hazard_rate, 1);
+      if (attempt == kMaxAttempts)
+        throw std::runtime_error("sequence " + std::to_string(base) + ": no usable world in " +
+                                 std::to_string(kMaxAttempts) + " draws");
+      auto orig = simulate(world_seed(base, attempt), M, opt, 1);
+      if (orig && need_hazard && !orig->cfg.hidden_hazard) continue;
       if (orig && orig->cfg.hidden_hazard) {
-        auto twin = simulate(world_seed(base, attempt), M, opt.hidden_hazard_rate, 2);
+        auto twin = simulate(world_seed(base, attempt), M, opt, 2);
+        if (twin && opt.decisive_hazards && !decisive_pair(*orig, *twin, M)) {
+          if (seq == base) ++res.stats.indecisive_pairs;
+          need_hazard = true;  // re-draw among hidden-hazard worlds: the share of pairs stays
+          continue;
+        }
         if (twin) {
           paired = true;
           if (seq != base) rec = std::move(twin);
@@ -215,7 +241,7 @@ void run_sequence(const GenOptions& opt, int seq, const Renderer& renderer, SpdW
     }
   }
   for (int attempt = 0; !rec; ++attempt) {
-    rec = simulate(world_seed(seq, attempt), M, opt.hidden_hazard_rate);
+    rec = simulate(world_seed(seq, attempt), M, opt);
     if (!rec) ++res.stats.rejected_sequences;
   }
   const WorldMap& map = rec->map;
@@ -442,6 +468,7 @@ void accumulate(GenStats& t, const GenStats& s) {
   t.future_yield_hidden += s.future_yield_hidden;
   t.future_yield_hidden_infra_seen += s.future_yield_hidden_infra_seen;
   t.hazard_twin_pairs += s.hazard_twin_pairs;
+  t.indecisive_pairs += s.indecisive_pairs;
 }
 
 }  // namespace
@@ -449,6 +476,8 @@ void accumulate(GenStats& t, const GenStats& s) {
 GenStats generate_dataset(const GenOptions& opt, const std::function<void(int, int)>& progress) {
   if (opt.sequences <= 0 || opt.frames_per_sequence <= 0) throw std::invalid_argument("sequences and frames must be > 0");
   if (opt.width < 64 || opt.height < 36) throw std::invalid_argument("resolution too small (min 64x36)");
+  if (opt.decisive_hazards && !opt.hazard_twins)
+    throw std::invalid_argument("decisive_hazards needs hazard_twins (it compares the two twins)");
   const auto t0 = std::chrono::steady_clock::now();
   std::unique_ptr<SpdWriter> writer;
   if (opt.write) writer = std::make_unique<SpdWriter>(opt.out, SpdWriter::Mode::kCreate);
@@ -522,6 +551,8 @@ std::string format_stats(const GenStats& s) {
   if (s.hazard_twin_pairs > 0)
     os << "hazard twin pairs (same world, hidden hazard inverted): " << s.hazard_twin_pairs << " ("
        << 2 * s.hazard_twin_pairs << " of " << s.sequences << " sequences)\n";
+  if (s.indecisive_pairs > 0)
+    os << "twin pairs re-drawn because the hazard did not decide the ego's future: " << s.indecisive_pairs << "\n";
   os << "intention: left " << 100.0 * s.intention_left / f << " %, straight " << 100.0 * s.intention_straight / f
      << " %, right " << 100.0 * s.intention_right / f << " %; layouts (sequences): 4way " << s.layout_4way << ", T "
      << s.layout_t << ", straight " << s.layout_straight << "\n";

@@ -203,6 +203,84 @@ TEST(Generator, HazardTwinsShareTheVehicleViewAndDifferInTheOutcome) {
   fs::remove_all(root);
 }
 
+// --decisive-hazards: every twin pair is one where the hazard decides the ego's future after
+// the recorded frames. The ego's state and history are equal in both twins at every frame and
+// the first frame's 4.5 s waypoint differs by more than 1 m; in most pairs the RSU images
+// differ (in data/s9-train, 640x360, 770 of 796 twin frames). (The
+// RSU-decided flag, which counts the hazard only from 12 px wide, is printed, not checked: at
+// this test's 160x90 the hazard is often narrower.)
+TEST(Generator, DecisiveHazardTwinsDifferOnlyInTheEgosFuture) {
+  const fs::path root = tmp("decisive");
+  GenOptions o = small(root, 2);
+  o.sequences = 12;
+  o.frames_per_sequence = 2;
+  o.seed = 5;
+  o.maps = false;
+  o.hidden_hazard_rate = 1.0;
+  o.hazard_twins = true;
+  o.decisive_hazards = true;
+  const GenStats st = generate_dataset(o);
+  EXPECT_GT(st.indecisive_pairs, 0);  // the default worlds hold undecisive pairs
+  SpdReader r(root);
+  const auto& seqs = r.sidecar_sequences();
+  std::map<std::string, std::vector<SpdFrame>> vframes, iframes;
+  for (const auto& f : r.index(Side::kVehicle)) vframes[f.sequence_id].push_back(f);
+  for (const auto& f : r.index(Side::kInfrastructure)) iframes[f.sequence_id].push_back(f);
+  int pairs = 0, flag_differs = 0, rsu_pairs = 0;
+  double min_gap = 1e9;
+  for (const auto& [id, s] : seqs) {
+    if (s.source_sequence == id) continue;
+    ++pairs;
+    const auto& a = vframes.at(s.source_sequence);
+    const auto& b = vframes.at(id);
+    ASSERT_EQ(a.size(), 2u);
+    ASSERT_EQ(b.size(), 2u);
+    // The hazard shows in one member's RSU image (unless it is still beyond the RSU's view).
+    const auto& ia = iframes.at(s.source_sequence);
+    const auto& ib = iframes.at(id);
+    ASSERT_EQ(ia.size(), ib.size());
+    bool rsu_differs = false;
+    for (std::size_t k = 0; k < ia.size(); ++k)
+      rsu_differs |= *read_file_bytes(root / "infrastructure-side" / ia[k].image_path) !=
+                     *read_file_bytes(root / "infrastructure-side" / ib[k].image_path);
+    rsu_pairs += rsu_differs;
+    for (std::size_t k = 0; k < a.size(); ++k) {
+      const auto fa = r.read_sidecar_frame(a[k].frame_id), fb = r.read_sidecar_frame(b[k].frame_id);
+      ASSERT_TRUE(fa && fb);
+      EXPECT_NEAR(fa->ego_speed, fb->ego_speed, 1e-6) << id << " frame " << k;
+      EXPECT_NEAR(fa->ego_accel, fb->ego_accel, 1e-6) << id << " frame " << k;
+      ASSERT_EQ(fa->history.size(), fb->history.size());
+      for (std::size_t h = 0; h < fa->history.size(); ++h) {
+        EXPECT_NEAR(fa->history[h].x, fb->history[h].x, 1e-6) << id << " frame " << k;
+        EXPECT_NEAR(fa->history[h].y, fb->history[h].y, 1e-6) << id << " frame " << k;
+      }
+      if (k == 0) {
+        ASSERT_TRUE(fa->future && fb->future);
+        const double gap = std::hypot((*fa->future)[8].x - (*fb->future)[8].x, (*fa->future)[8].y - (*fb->future)[8].y);
+        EXPECT_GT(gap, 1.0) << id;
+        min_gap = std::min(min_gap, gap);
+      }
+      flag_differs += (fa->future_yield_hidden == 2) != (fb->future_yield_hidden == 2);
+    }
+  }
+  std::printf("decisive twin pairs %d of 6 (re-drawn %d), smallest 4.5 s gap %.2f m, RSU images differ in %d "
+              "pairs, RSU-decided flag differs in %d of %d frames\n",
+              pairs, st.indecisive_pairs, min_gap, rsu_pairs, flag_differs, 2 * pairs);
+  EXPECT_EQ(pairs, st.hazard_twin_pairs);
+  EXPECT_GE(pairs, 3);  // four-way worlds only; every one has a hidden hazard at rate 1
+  EXPECT_GE(2 * rsu_pairs, pairs);
+  fs::remove_all(root);
+}
+
+TEST(Generator, DecisiveHazardsNeedTwins) {
+  const fs::path root = tmp("timing");
+  GenOptions o = small(root, 1);
+  o.hidden_hazard_rate = 1.0;
+  o.decisive_hazards = true;  // without hazard_twins
+  EXPECT_THROW((void)generate_dataset(o), std::invalid_argument);
+  fs::remove_all(root);
+}
+
 // With sequences longer than 5 s, the reader's label/pose path and the sidecar agree.
 TEST(Generator, LabelBasedFutureMatchesSidecar) {
   const fs::path root = tmp("consistency");

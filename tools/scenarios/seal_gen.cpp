@@ -174,6 +174,11 @@ int main(int argc, char** argv) {
                "Training data: each hidden-hazard world is followed by its twin, the same world (and vehicle "
                "view) with the hazard's presence inverted, so that only the RSU image tells the two apart; "
                "needs --hidden-hazards > 0");
+  bool decisive = false;
+  app.add_flag("--decisive-hazards", decisive,
+               "With --hazard-twins: keep only twin pairs in which the hazard decides the ego's future after the "
+               "recorded frames (the ego moves identically in both twins over the frames and their history, and "
+               "the first frame's 4.5 s waypoint differs by > 1 m); other pairs are re-drawn");
   app.add_flag("--no-maps", no_maps, "Do not write seal/depth and seal/semantic PNGs (faster)");
   app.add_flag("--stats", stats, "Print occlusion, behaviour and JPEG-size statistics after generating");
   app.add_option("--check", check_dir, "Validate an SPD folder (synthetic or real DAIR-V2X) and exit");
@@ -222,6 +227,11 @@ int main(int argc, char** argv) {
       return 2;
     }
     opt.hazard_twins = hazard_twins;
+    if (decisive && !hazard_twins) {
+      std::cerr << "seal-gen: error: --decisive-hazards needs --hazard-twins (it compares the two twins)\n";
+      return 2;
+    }
+    opt.decisive_hazards = decisive;
     if (bench) {
       opt.write = false;
       opt.frames_per_sequence = std::min(bench_frames, 20);

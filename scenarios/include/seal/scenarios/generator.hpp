@@ -31,6 +31,13 @@ struct GenOptions {
   // cannot tell the two outcomes apart and only the RSU image can. Otherwise 2j+1 is a world of
   // its own. Off: the worlds of earlier releases.
   bool hazard_twins = false;
+  // With hazard_twins: keep only twin pairs in which the hazard decides the ego's future after
+  // the recorded frames. The ego moves identically in both over the frames and their 2 s history
+  // (so neither its state nor its history gives the hazard away) and the first frame's 4.5 s
+  // waypoint differs by more than 1 m; other pairs are re-drawn (GenStats::indecisive_pairs).
+  // In the default worlds the hazard often passes before the ego gets there, or the ego reacts
+  // before the first frame.
+  bool decisive_hazards = false;
 };
 
 struct SizeStats {
@@ -58,6 +65,7 @@ struct GenStats {
   // the frames where only the infrastructure view can tell the planner the ego will slow down.
   std::size_t future_yield_hidden = 0, future_yield_hidden_infra_seen = 0;
   int hazard_twin_pairs = 0;           // GenOptions::hazard_twins: pairs written
+  int indecisive_pairs = 0;            // GenOptions::decisive_hazards: twin pairs re-drawn
 };
 
 // Generates a dataset into options.out (created; must not exist or be empty when write).
