@@ -31,6 +31,22 @@ std::map<std::string, std::uint64_t> checksums(const fs::path& root) {
   return out;
 }
 
+// A folder's frames of one side, per sequence id, in index order.
+std::map<std::string, std::vector<SpdFrame>> frames_by_sequence(const SpdReader& r, Side side) {
+  std::map<std::string, std::vector<SpdFrame>> out;
+  for (const auto& f : r.index(side)) out[f.sequence_id].push_back(f);
+  return out;
+}
+
+// The JPEG bytes of frames (one side of one sequence).
+std::vector<std::vector<std::uint8_t>> images_of(const fs::path& root, const std::vector<SpdFrame>& frames) {
+  std::vector<std::vector<std::uint8_t>> images;
+  for (const auto& f : frames)
+    images.push_back(*read_file_bytes(root / (f.side == Side::kVehicle ? "vehicle-side" : "infrastructure-side") /
+                                      f.image_path));
+  return images;
+}
+
 GenOptions small(const fs::path& out, int threads) {
   GenOptions o;
   o.out = out;
@@ -154,15 +170,9 @@ TEST(Generator, HazardTwinsShareTheVehicleViewAndDifferInTheOutcome) {
   const GenStats st = generate_dataset(o);
   SpdReader r(root);
   const auto& seqs = r.sidecar_sequences();
-  std::map<std::string, std::vector<SpdFrame>> vframes, iframes;
-  for (const auto& f : r.index(Side::kVehicle)) vframes[f.sequence_id].push_back(f);
-  for (const auto& f : r.index(Side::kInfrastructure)) iframes[f.sequence_id].push_back(f);
+  const auto vframes = frames_by_sequence(r, Side::kVehicle), iframes = frames_by_sequence(r, Side::kInfrastructure);
   auto view = [&](const std::map<std::string, std::vector<SpdFrame>>& frames, const std::string& seq) {
-    std::vector<std::vector<std::uint8_t>> images;
-    for (const auto& f : frames.at(seq))
-      images.push_back(*read_file_bytes(root / (f.side == Side::kVehicle ? "vehicle-side" : "infrastructure-side") /
-                                        f.image_path));
-    return images;
+    return images_of(root, frames.at(seq));
   };
   auto rsu_decided = [&](const std::string& seq) {
     std::vector<bool> flags;
@@ -184,7 +194,7 @@ TEST(Generator, HazardTwinsShareTheVehicleViewAndDifferInTheOutcome) {
     EXPECT_EQ(std::stoi(id), std::stoi(orig) + 1);
     EXPECT_EQ(s.layout, "4way");
     EXPECT_EQ(s.intention, seqs.at(orig).intention);
-    ASSERT_EQ(vframes[id].size(), 2u);
+    ASSERT_EQ(vframes.at(id).size(), 2u);
     // The hazard vehicle can change other traffic (it makes cars at the junction yield), and
     // then the vehicle view differs too; otherwise the pair's vehicle images are byte-identical.
     if (view(vframes, id) != view(vframes, orig)) continue;
@@ -223,9 +233,7 @@ TEST(Generator, DecisiveHazardTwinsDifferOnlyInTheEgosFuture) {
   EXPECT_GT(st.indecisive_pairs, 0);  // the default worlds hold undecisive pairs
   SpdReader r(root);
   const auto& seqs = r.sidecar_sequences();
-  std::map<std::string, std::vector<SpdFrame>> vframes, iframes;
-  for (const auto& f : r.index(Side::kVehicle)) vframes[f.sequence_id].push_back(f);
-  for (const auto& f : r.index(Side::kInfrastructure)) iframes[f.sequence_id].push_back(f);
+  const auto vframes = frames_by_sequence(r, Side::kVehicle), iframes = frames_by_sequence(r, Side::kInfrastructure);
   int pairs = 0, flag_differs = 0, rsu_pairs = 0;
   double min_gap = 1e9;
   for (const auto& [id, s] : seqs) {
@@ -236,14 +244,7 @@ TEST(Generator, DecisiveHazardTwinsDifferOnlyInTheEgosFuture) {
     ASSERT_EQ(a.size(), 2u);
     ASSERT_EQ(b.size(), 2u);
     // The hazard shows in one member's RSU image (unless it is still beyond the RSU's view).
-    const auto& ia = iframes.at(s.source_sequence);
-    const auto& ib = iframes.at(id);
-    ASSERT_EQ(ia.size(), ib.size());
-    bool rsu_differs = false;
-    for (std::size_t k = 0; k < ia.size(); ++k)
-      rsu_differs |= *read_file_bytes(root / "infrastructure-side" / ia[k].image_path) !=
-                     *read_file_bytes(root / "infrastructure-side" / ib[k].image_path);
-    rsu_pairs += rsu_differs;
+    rsu_pairs += images_of(root, iframes.at(s.source_sequence)) != images_of(root, iframes.at(id));
     for (std::size_t k = 0; k < a.size(); ++k) {
       const auto fa = r.read_sidecar_frame(a[k].frame_id), fb = r.read_sidecar_frame(b[k].frame_id);
       ASSERT_TRUE(fa && fb);
