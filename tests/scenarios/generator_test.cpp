@@ -59,6 +59,18 @@ GenOptions small(const fs::path& out, int threads) {
   return o;
 }
 
+// Hazard twins at 160x90: every four-way world has a hidden hazard, 2 frames per sequence.
+GenOptions twin_options(const fs::path& out, int sequences) {
+  GenOptions o = small(out, 2);
+  o.sequences = sequences;
+  o.frames_per_sequence = 2;
+  o.seed = 5;
+  o.maps = false;
+  o.hidden_hazard_rate = 1.0;
+  o.hazard_twins = true;
+  return o;
+}
+
 fs::path tmp(const std::string& n) {
   const fs::path p =
       fs::temp_directory_path() / ("seal_gen_test_" + n + "_" + std::to_string(::getpid()));
@@ -160,13 +172,7 @@ TEST(Generator, HiddenHazardsAddFramesOnlyTheRsuCanDecide) {
 
 TEST(Generator, HazardTwinsShareTheVehicleViewAndDifferInTheOutcome) {
   const fs::path root = tmp("twins");
-  GenOptions o = small(root, 2);
-  o.sequences = 40;
-  o.frames_per_sequence = 2;
-  o.seed = 5;
-  o.maps = false;
-  o.hidden_hazard_rate = 1.0;
-  o.hazard_twins = true;
+  const GenOptions o = twin_options(root, 40);
   const GenStats st = generate_dataset(o);
   SpdReader r(root);
   const auto& seqs = r.sidecar_sequences();
@@ -221,13 +227,7 @@ TEST(Generator, HazardTwinsShareTheVehicleViewAndDifferInTheOutcome) {
 // this test's 160x90 the hazard is often narrower.)
 TEST(Generator, DecisiveHazardTwinsDifferOnlyInTheEgosFuture) {
   const fs::path root = tmp("decisive");
-  GenOptions o = small(root, 2);
-  o.sequences = 12;
-  o.frames_per_sequence = 2;
-  o.seed = 5;
-  o.maps = false;
-  o.hidden_hazard_rate = 1.0;
-  o.hazard_twins = true;
+  GenOptions o = twin_options(root, 12);
   o.decisive_hazards = true;
   const GenStats st = generate_dataset(o);
   EXPECT_GT(st.indecisive_pairs, 0);  // the default worlds hold undecisive pairs
