@@ -50,7 +50,7 @@ torch::Tensor semantic_loss(const torch::Tensor& logits, const torch::Tensor& ta
 torch::Tensor masked_mean(const torch::Tensor& x, const torch::Tensor& padding);
 
 struct LossTerms {
-  torch::Tensor total, gen, mscl, mod, scenario, kd, label, semantic, hazard;  // undefined terms are off
+  torch::Tensor total, gen, mscl, mod, scenario, kd, label, semantic, hazard, hazard_cells;  // undefined terms are off
 };
 
 // Which terms are on (from the ablation switches and the training stage).

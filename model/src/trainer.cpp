@@ -65,6 +65,7 @@ struct Tensors {
   // [N,T,G] float (semantic pre-training only; train() requires a target for every view present)
   torch::Tensor vehicle_semantic, infra_semantic;
   torch::Tensor hazard, hazard_known;           // [N] float 0/1, [N] bool (TrainSample::rsu_hazard)
+  torch::Tensor hazard_cells, hazard_cells_known;  // [N,T,1] float, [N] bool (TrainSample::infra_hazard_cells)
   std::vector<std::vector<std::int64_t>> text;  // token ids per sample
   std::vector<std::vector<std::int64_t>> teacher_text;
   std::int64_t size = 0;
@@ -93,6 +94,9 @@ void check_samples(const ModelConfig& c, const std::vector<TrainSample>& data, c
     if (!s.infra_semantic.empty() && s.infra_semantic.size() != per_view)
       bad("infrastructure semantic target has " + std::to_string(s.infra_semantic.size()) + " values, expected " +
           std::to_string(per_view));
+    if (!s.infra_hazard_cells.empty() && s.infra_hazard_cells.size() != static_cast<std::size_t>(c.tokens_per_view()))
+      bad("infrastructure hazard-cell target has " + std::to_string(s.infra_hazard_cells.size()) + " values, the model has " +
+          std::to_string(c.tokens_per_view()) + " tokens per view");
     if (s.rsu_hazard < -1 || s.rsu_hazard > 1) bad("rsu_hazard " + std::to_string(s.rsu_hazard) + " not -1, 0 or 1");
     if (!std::isfinite(s.ego_speed)) bad("ego speed not finite");
     if (!std::isfinite(s.ego_accel) || !std::isfinite(s.ego_yaw_rate)) bad("ego acceleration / yaw rate not finite");
@@ -117,6 +121,9 @@ Tensors to_tensors(const ModelConfig& c, const std::vector<TrainSample>& data, c
   t.targets = torch::empty({n, kTrajectoryTokens}, torch::kLong);
   t.hazard = torch::empty({n}, torch::kFloat);
   t.hazard_known = torch::empty({n}, torch::kBool);
+  const std::int64_t cells = c.tokens_per_view();
+  t.hazard_cells = torch::zeros({n, cells, 1}, torch::kFloat);
+  t.hazard_cells_known = torch::zeros({n}, torch::kBool);
   const TrajectoryTokenizer traj(c.trajectory);
   const std::int64_t tv = c.tokens_per_view(), per_view = tv * kSemanticGroups;
   if (semantic) {
@@ -136,6 +143,11 @@ Tensors to_tensors(const ModelConfig& c, const std::vector<TrainSample>& data, c
     t.yaw_rate[i] = static_cast<float>(s.ego_yaw_rate);
     t.hazard[i] = s.rsu_hazard == 1 ? 1.0f : 0.0f;
     t.hazard_known[i] = s.rsu_hazard >= 0;
+    if (!s.infra_hazard_cells.empty() && !s.infra.empty()) {
+      std::memcpy(t.hazard_cells.data_ptr<float>() + i * cells, s.infra_hazard_cells.data(),
+                  static_cast<std::size_t>(cells) * sizeof(float));
+      t.hazard_cells_known[i] = true;
+    }
     if (semantic) {
       auto copy = [&](const std::vector<float>& v, torch::Tensor& dst) {
         if (!v.empty())
@@ -285,12 +297,13 @@ struct Accum {
     sum.label += v(t.label);
     sum.semantic += v(t.semantic);
     sum.hazard += v(t.hazard);
+    sum.hazard_cells += v(t.hazard_cells);
     ++n;
   }
   LossStats mean() const {
     LossStats m = sum;
     const double k = n > 0 ? 1.0 / n : 0.0;
-    m.total *= k; m.gen *= k; m.mscl *= k; m.mod *= k; m.scenario *= k; m.kd *= k; m.label *= k; m.semantic *= k; m.hazard *= k;
+    m.total *= k; m.gen *= k; m.mscl *= k; m.mod *= k; m.scenario *= k; m.kd *= k; m.label *= k; m.semantic *= k; m.hazard *= k; m.hazard_cells *= k;
     return m;
   }
 };
@@ -307,7 +320,7 @@ void csv_row(std::ofstream& csv, const std::string& kind, const std::string& sta
       << s.mscl << "," << s.mod << "," << s.scenario << "," << s.kd << "," << s.label << "," << s.semantic << ","
       << s.hazard << ",";
   if (val >= 0) csv << val;
-  csv << "," << sps << "," << elapsed << "\n";
+  csv << "," << sps << "," << elapsed << "," << s.hazard_cells << "\n";
   csv.flush();
 }
 
@@ -340,6 +353,18 @@ TrainReport train(const ModelConfig& config, const std::vector<TrainSample>& dat
   if (hazard && std::none_of(data.begin(), data.end(), [](const TrainSample& s) { return s.rsu_hazard >= 0; }))
     throw ConfigError("hazard_weight > 0 but no training sample has a known rsu_hazard (the SPD sidecar frames store no "
                       "future_yield_hidden): regenerate the data with this seal-gen, or set hazard_weight to 0");
+  if (!(o.hazard_cell_weight >= 0)) throw ConfigError("hazard_cell_weight must be >= 0");
+  const bool hazard_cells = o.hazard_cell_weight > 0;
+  if (hazard_cells && o.freeze_encoder)
+    throw ConfigError("hazard_cell_weight trains the image encoder; it cannot be used with freeze_encoder");
+  if (hazard_cells && !config.ablations.infrastructure)
+    throw ConfigError("hazard_cell_weight needs the infrastructure view (ablation infrastructure: false removes it)");
+  if (hazard_cells && std::none_of(data.begin(), data.end(), [](const TrainSample& s) {
+        return !s.infra_hazard_cells.empty() && !s.infra.empty();
+      }))
+    throw ConfigError("hazard_cell_weight > 0 but no training sample has an infrastructure hazard-cell target (the SPD "
+                      "sidecar frames store no future_yield_hidden_ids): regenerate the data with this seal-gen, or set "
+                      "hazard_cell_weight to 0");
   check_samples(config, data, "training");
   check_samples(config, validation, "validation");
   fs::create_directories(o.out_dir);
@@ -379,6 +404,9 @@ TrainReport train(const ModelConfig& config, const std::vector<TrainSample>& dat
   // Auxiliary hazard head (hazard_weight): training only, saved beside the epoch checkpoints.
   torch::nn::Linear hazard_head(nullptr);
   if (hazard) hazard_head = torch::nn::Linear(config.d_model, 1);
+  // Hazard-cell head (hazard_cell_weight): on every raw infrastructure token; training only.
+  torch::nn::Linear hazard_cell_head(nullptr);
+  if (hazard_cells) hazard_cell_head = torch::nn::Linear(config.encoder_dim(), 1);
 
   // Optimiser: AdamW, weight decay on matrices only.
   std::vector<torch::Tensor> decay, no_decay;
@@ -393,6 +421,10 @@ TrainReport train(const ModelConfig& config, const std::vector<TrainSample>& dat
   if (hazard) {
     hazard_head->to(dev);
     for (auto& p : hazard_head->parameters()) (p.dim() >= 2 ? decay : no_decay).push_back(p);
+  }
+  if (hazard_cells) {
+    hazard_cell_head->to(dev);
+    for (auto& p : hazard_cell_head->parameters()) (p.dim() >= 2 ? decay : no_decay).push_back(p);
   }
   net->to(dev);
   std::vector<torch::optim::OptimizerParamGroup> groups;
@@ -415,6 +447,7 @@ TrainReport train(const ModelConfig& config, const std::vector<TrainSample>& dat
       copy_module_state(*ck.net, *net, "resume " + path);
       if (semantic) load_head(semantic_head, path, "semantic", dev);
       if (hazard) load_head(hazard_head, path, "hazard", dev);
+      if (hazard_cells) load_head(hazard_cell_head, path, "hazard_cells", dev);
       torch::serialize::InputArchive oa;
       oa.load_from(path + ".optim", dev);
       optimizer.load(oa);
@@ -473,7 +506,7 @@ TrainReport train(const ModelConfig& config, const std::vector<TrainSample>& dat
   const bool append = o.resume && start_epoch > 1 && fs::exists(report.log_csv);
   std::ofstream csv(report.log_csv, append ? std::ios::app : std::ios::trunc);
   if (!csv) throw ConfigError("cannot write training log " + report.log_csv);
-  if (!append) csv << "kind,stage,epoch,step,lr,total,gen,mscl,mod,scenario,kd,label,semantic,hazard,val_gen,samples_per_s,elapsed_s\n";
+  if (!append) csv << "kind,stage,epoch,step,lr,total,gen,mscl,mod,scenario,kd,label,semantic,hazard,val_gen,samples_per_s,elapsed_s,hazard_cells\n";
   const bool tty = isatty(fileno(stderr)) != 0;
   const auto t_train = Clock::now();
   long steps_this_run = 0;
@@ -550,6 +583,14 @@ TrainReport train(const ModelConfig& config, const std::vector<TrainSample>& dat
                                          train_t.hazard_known.index_select(0, index).to(dev));
         terms.total = terms.total + o.hazard_weight * terms.hazard;
       }
+      if (hazard_cells && in.infra_tokens.defined()) {
+        // Raw infrastructure tokens (dropped or not, like the semantic head) of the samples with a
+        // target; the rest are masked out.
+        auto known = train_t.hazard_cells_known.index_select(0, index).to(dev);
+        terms.hazard_cells = nn::semantic_loss(hazard_cell_head(in.infra_tokens).to(torch::kFloat),
+                                               train_t.hazard_cells.index_select(0, index).to(dev), known);
+        terms.total = terms.total + o.hazard_cell_weight * terms.hazard_cells;
+      }
       if (amp) {
         at::autocast::set_enabled(false);
         at::autocast::clear_cache();
@@ -583,10 +624,10 @@ TrainReport train(const ModelConfig& config, const std::vector<TrainSample>& dat
         const double frac = static_cast<double>(b1) / static_cast<double>(train_t.size);
         const int bar = static_cast<int>(frac * 20);
         const auto m = epoch_acc.mean();
-        std::fprintf(stderr, "%s[%s] epoch %d/%d |%s%s| %3.0f%% loss %.3f gen %.3f mscl %.3f kd %.3f sem %.3f haz %.3f | %.0f samples/s ETA %s%s",
+        std::fprintf(stderr, "%s[%s] epoch %d/%d |%s%s| %3.0f%% loss %.3f gen %.3f mscl %.3f kd %.3f sem %.3f haz %.3f cells %.3f | %.0f samples/s ETA %s%s",
                      tty ? "\r" : "", o.stage.c_str(), epoch, o.epochs, std::string(static_cast<std::size_t>(bar), '#').c_str(),
                      std::string(static_cast<std::size_t>(20 - bar), ' ').c_str(), 100.0 * frac, m.total, m.gen,
-                     m.mscl, m.kd, m.semantic, m.hazard, sps, hms(eta).c_str(), tty ? "" : "\n");
+                     m.mscl, m.kd, m.semantic, m.hazard, m.hazard_cells, sps, hms(eta).c_str(), tty ? "" : "\n");
       }
     }
     // Validation: teacher-forced L_gen (mean per sample), infrastructure as recorded.
@@ -632,6 +673,7 @@ TrainReport train(const ModelConfig& config, const std::vector<TrainSample>& dat
     oa.save_to(ep + ".optim");
     if (semantic) save_head(semantic_head, ep, "semantic");
     if (hazard) save_head(hazard_head, ep, "hazard");
+    if (hazard_cells) save_head(hazard_cell_head, ep, "hazard_cells");
     completed = epoch;
     if (o.stop_after_epoch > 0 && epoch >= o.stop_after_epoch) stop = true;
   }

@@ -404,12 +404,16 @@ void run_sequence(const GenOptions& opt, int seq, const Renderer& renderer, SpdW
           const bool sv = vs.agents[a].active && vr.visibility[a].visible(opt.width, opt.height);
           const bool si = vs.agents[a].active && a < ir.visibility.size() && ir.visibility[a].visible(opt.width, opt.height);
           if (!sv) hidden = true;
-          if (!sv && si) hidden_infra = true;
+          if (!sv && si) {
+            hidden_infra = true;
+            sc.future_yield_hidden_ids.push_back(std::to_string(id));  // = its camera-label track_id
+          }
         }
       }
       res.stats.future_yield_hidden += hidden;
       res.stats.future_yield_hidden_infra_seen += hidden_infra;
       sc.future_yield_hidden = hidden_infra ? 2 : (hidden ? 1 : 0);
+      sc.future_yield_hidden_ids_known = true;
       switch (rec->cfg.intention) {
         case Intention::kLeft: ++res.stats.intention_left; break;
         case Intention::kStraight: ++res.stats.intention_straight; break;

@@ -520,6 +520,20 @@ std::vector<Sample> SpdReader::load_samples(LoadReport* report_out) const {
         const SpdFrame& vf = vframe(vi.frame_id);
         const Pose2 ego_now = pose_of(vf.sensor_pose_world());
         for (const auto& w : boxes_at(i, false)) s.obstacles_now.push_back(to_ego(ego_now, w.box));
+        if (side && side->future_yield_hidden_ids_known && inf) {
+          const SpdFrame& f = iframe(infra_[*inf].frame_id);
+          const double w = f.intrinsic.width, h = f.intrinsic.height;
+          if (w > 0 && h > 0) {
+            s.infra_hazard_known = true;
+            for (const auto& l : f.camera_labels) {
+              const auto& ids = side->future_yield_hidden_ids;
+              if (std::find(ids.begin(), ids.end(), l.track_id) == ids.end()) continue;
+              auto frac = [](double v, double size) { return std::clamp(v / size, 0.0, 1.0); };
+              s.infra_hazard_boxes.push_back({frac(std::min(l.xmin, l.xmax), w), frac(std::min(l.ymin, l.ymax), h),
+                                              frac(std::max(l.xmin, l.xmax), w), frac(std::max(l.ymin, l.ymax), h)});
+            }
+          }
+        }
         if (side && side->infra_only_agents >= 0) {
           s.infra_only_agents = side->infra_only_agents;
         } else if (inf) {

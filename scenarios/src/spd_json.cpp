@@ -413,6 +413,16 @@ SidecarFrame parse_sidecar_frame(const json& j, const fs::path& file) {
     if (f.future_yield_hidden < 0 || f.future_yield_hidden > 2)
       throw SpdError(file, "future_yield_hidden", "must be 0, 1 or 2, got " + std::to_string(f.future_yield_hidden));
   }
+  if (j.contains("future_yield_hidden_ids")) {
+    const json& ids = j.at("future_yield_hidden_ids");
+    if (!ids.is_array()) throw SpdError(file, "future_yield_hidden_ids", "must be an array of track id strings");
+    for (std::size_t i = 0; i < ids.size(); ++i) {
+      if (!ids[i].is_string())
+        throw SpdError(file, "future_yield_hidden_ids[" + std::to_string(i) + "]", "must be a track id string, got " + ids[i].dump());
+      f.future_yield_hidden_ids.push_back(ids[i].get<std::string>());
+    }
+    f.future_yield_hidden_ids_known = true;
+  }
   return f;
 }
 
@@ -443,6 +453,7 @@ json sidecar_frame_json(const SidecarFrame& f) {
   }
   if (f.infra_only_agents >= 0) j["infra_only_agents"] = f.infra_only_agents;
   if (f.future_yield_hidden >= 0) j["future_yield_hidden"] = f.future_yield_hidden;
+  if (f.future_yield_hidden_ids_known) j["future_yield_hidden_ids"] = f.future_yield_hidden_ids;
   return j;
 }
 

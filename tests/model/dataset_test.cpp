@@ -107,5 +107,79 @@ TEST(SemanticTargets, LoadSpdAttachesTargetsOfBothViews) {
   fs::remove_all(dir);
 }
 
+TEST(HazardCellTargets, BoxOverlapsPerCellSaturateAtTwoPercent) {
+  using Box = seal::scenarios::Sample::ImageBox;
+  // Grid 2 x 2: cells of 0.25 (image fractions). Box a fills 0.01 of cell 0 (4 % -> 1); box b
+  // straddles cells 0 and 1 with 0.0005 in each (0.2 % -> 0.1); box c lies in cell 3 with
+  // 0.0002 (0.08 % -> 0.04). Cell 2 stays 0.
+  const std::vector<Box> boxes = {{0.0, 0.0, 0.1, 0.1}, {0.45, 0.0, 0.55, 0.01}, {0.6, 0.6, 0.61, 0.62}};
+  const auto t = hazard_cell_targets(boxes, {2, 2});
+  ASSERT_EQ(t.size(), 4u);
+  EXPECT_FLOAT_EQ(t[0], 1.0f);
+  EXPECT_NEAR(t[1], 0.1f, 1e-6);
+  EXPECT_FLOAT_EQ(t[2], 0.0f);
+  EXPECT_NEAR(t[3], 0.04f, 1e-6);
+  EXPECT_EQ(hazard_cell_targets({}, {4, 7}), std::vector<float>(28, 0.0f));
+  EXPECT_THROW((void)hazard_cell_targets({{0.5, 0.5, 1.2, 0.6}}, {2, 2}), std::invalid_argument);  // outside
+  EXPECT_THROW((void)hazard_cell_targets({{0.5, 0.5, 0.4, 0.6}}, {2, 2}), std::invalid_argument);  // inverted
+  EXPECT_THROW((void)hazard_cell_targets({}, {0, 2}), std::invalid_argument);
+}
+
+// Real seal-gen frames with hidden hazards: the sidecar names the road users behind
+// future_yield_hidden == 2, they are in the RSU camera labels, and load_spd turns their boxes
+// into hazard cells; frames of class 0 / 1 name nobody and mark no cell. (Seed 13: 8 of the 24
+// frames are class 2.)
+TEST(HazardCellTargets, LoadSpdMarksTheHiddenRoadUsersInTheRsuView) {
+  const char* bin = std::getenv("SEAL_BIN_DIR");
+  ASSERT_NE(bin, nullptr);
+  const auto dir = fs::temp_directory_path() / ("seal_hazard_cells_test_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  const std::string cmd = std::string(bin) + "/seal-gen --out " + dir.string() +
+                          " --sequences 6 --frames-per-sequence 4 --seed 13 --resolution 320x180 --threads 1"
+                          " --hidden-hazards 1 > /dev/null 2>&1";
+  ASSERT_EQ(std::system(cmd.c_str()), 0) << cmd;
+  const auto cfg = preset("base");
+  const auto set = load_spd({dir.string()}, cfg.view_height, cfg.view_width, 1, 0, false, token_grid(cfg));
+  ASSERT_EQ(set.samples.size(), 24u);
+  const seal::scenarios::SpdReader reader(dir);
+  int hazard_frames = 0;
+  for (std::size_t i = 0; i < set.samples.size(); ++i) {
+    const auto& s = set.samples[i];
+    const auto& meta = set.meta[i];
+    const auto side = reader.read_sidecar_frame(meta.vehicle_frame_id);
+    ASSERT_TRUE(side.has_value());
+    ASSERT_TRUE(side->future_yield_hidden_ids_known);
+    ASSERT_TRUE(meta.infra_hazard_known);
+    ASSERT_EQ(s.infra_hazard_cells.size(), static_cast<std::size_t>(cfg.tokens_per_view()));
+    double marked = 0;
+    for (const float v : s.infra_hazard_cells) marked += v;
+    if (side->future_yield_hidden != 2) {
+      EXPECT_TRUE(side->future_yield_hidden_ids.empty()) << meta.vehicle_frame_id;
+      EXPECT_TRUE(meta.infra_hazard_boxes.empty());
+      EXPECT_EQ(marked, 0.0) << meta.vehicle_frame_id;
+      continue;
+    }
+    ++hazard_frames;
+    ASSERT_FALSE(side->future_yield_hidden_ids.empty()) << meta.vehicle_frame_id;
+    // Each named road user is in the RSU camera labels, and its box is the sample's.
+    const auto rsu = reader.read_frame(seal::scenarios::Side::kInfrastructure, meta.infra_frame_id, false);
+    std::size_t found = 0;
+    for (const auto& l : rsu.camera_labels)
+      for (const auto& id : side->future_yield_hidden_ids)
+        if (l.track_id == id) {
+          ASSERT_LT(found, meta.infra_hazard_boxes.size());
+          EXPECT_NEAR(meta.infra_hazard_boxes[found].x0, l.xmin / rsu.intrinsic.width, 1e-9);
+          EXPECT_NEAR(meta.infra_hazard_boxes[found].y1, l.ymax / rsu.intrinsic.height, 1e-9);
+          ++found;
+        }
+    EXPECT_EQ(found, side->future_yield_hidden_ids.size()) << meta.vehicle_frame_id;
+    EXPECT_EQ(found, meta.infra_hazard_boxes.size());
+    EXPECT_GT(marked, 0.0) << meta.vehicle_frame_id;
+    EXPECT_EQ(s.infra_hazard_cells, hazard_cell_targets(meta.infra_hazard_boxes, token_grid(cfg)));
+  }
+  EXPECT_GT(hazard_frames, 0);
+  fs::remove_all(dir);
+}
+
 }  // namespace
 }  // namespace seal::model::tools

@@ -263,6 +263,94 @@ TEST(Trainer, HazardHeadResumesExactlyAndChecksItsTargets) {
   EXPECT_THROW((void)train(cfg, bad, {}, o), ConfigError);
 }
 
+// Hazard-cell targets of the synthetic frames: 1 on the infrastructure tokens whose image cell
+// holds the bright bar, 0 elsewhere; every fifth frame has none (left out of the loss).
+void add_bar_hazard_cells(std::vector<TrainSample>& data, const ModelConfig& cfg) {
+  const int stride = 1 << static_cast<int>(cfg.encoder_channels.size());
+  const int rows = cfg.view_height / stride, cols = cfg.view_width / stride;
+  for (std::size_t i = 0; i < data.size(); ++i) {
+    auto& s = data[i];
+    s.infra_hazard_cells.clear();
+    if (i % 5 == 4) continue;
+    s.infra_hazard_cells.assign(static_cast<std::size_t>(rows * cols), 0.0f);
+    for (int r = 0; r < rows; ++r)
+      for (int c = 0; c < cols; ++c)
+        for (int x = c * stride; x < (c + 1) * stride; ++x)
+          if (s.infra.rgb[static_cast<std::size_t>(3 * (r * stride * s.infra.width + x))] == 250)
+            s.infra_hazard_cells[static_cast<std::size_t>(r * cols + c)] = 1.0f;
+  }
+}
+
+TEST(Trainer, HazardCellHeadLearnsWhereTheInfraBarIs) {
+  const auto cfg = preset("tiny");
+  auto data = testing::synthetic_samples(160, cfg.view_height, cfg.view_width, 6);
+  add_bar_hazard_cells(data, cfg);
+  // Cross-entropy of the best constant prediction (the share of marked cells).
+  double marked = 0, cells = 0;
+  for (const auto& s : data)
+    for (const float v : s.infra_hazard_cells) {
+      marked += v;
+      ++cells;
+    }
+  const double p = marked / cells;
+  ASSERT_GT(p, 0.05);
+  ASSERT_LT(p, 0.5);
+  const double prior = -p * std::log(p) - (1 - p) * std::log(1 - p);
+  auto o = tiny_options(temp_dir("hazard_cells"));
+  o.epochs = 10;  // 10 steps per epoch
+  o.hazard_cell_weight = 5.0;
+  const auto r = train(cfg, data, {}, o);
+  ASSERT_EQ(r.steps.size(), 100u);
+  double first = 0, last = 0;
+  for (std::size_t i = 0; i < 5; ++i) first += r.steps[i].hazard_cells / 5;
+  for (std::size_t i = 95; i < 100; ++i) last += r.steps[i].hazard_cells / 5;
+  EXPECT_GT(first, 0.4);  // about ln 2 for an untrained head
+  EXPECT_LT(last, 0.5 * prior) << "hazard-cell loss: first 5 steps " << first << ", last 5 " << last
+                               << ", constant prediction " << prior;
+  EXPECT_TRUE(fs::exists(o.out_dir + "/teacher_epoch010.pt.hazard_cells"));
+  // The head's file is needed to resume.
+  auto b = o;
+  b.out_dir = temp_dir("hazard_cells_resume");
+  b.epochs = 2;
+  b.stop_after_epoch = 1;
+  (void)train(cfg, data, {}, b);
+  fs::remove(b.out_dir + "/teacher_epoch001.pt.hazard_cells");
+  b.stop_after_epoch = 0;
+  b.resume = true;
+  EXPECT_THROW((void)train(cfg, data, {}, b), ConfigError);
+  // Off by default: no term, no file.
+  auto off = tiny_options(temp_dir("hazard_cells_off"));
+  off.epochs = 1;
+  const auto r0 = train(cfg, data, {}, off);
+  EXPECT_EQ(r0.steps.front().hazard_cells, 0.0);
+  EXPECT_FALSE(fs::exists(off.out_dir + "/teacher_epoch001.pt.hazard_cells"));
+}
+
+TEST(Trainer, HazardCellHeadRefusesWhatItCannotTrain) {
+  const auto cfg = preset("tiny");
+  auto data = testing::synthetic_samples(16, cfg.view_height, cfg.view_width, 7);
+  add_bar_hazard_cells(data, cfg);
+  auto o = tiny_options(temp_dir("hazard_cells_bad"));
+  o.epochs = 1;
+  o.hazard_cell_weight = -1.0;
+  EXPECT_THROW((void)train(cfg, data, {}, o), ConfigError);
+  o.hazard_cell_weight = 1.0;
+  auto vcfg = cfg;
+  vcfg.ablations.infrastructure = false;  // no infrastructure view to mark
+  EXPECT_THROW((void)train(vcfg, data, {}, o), ConfigError);
+  auto none = data;
+  for (auto& s : none) s.infra_hazard_cells.clear();
+  EXPECT_THROW((void)train(cfg, none, {}, o), ConfigError);
+  auto wrong = data;
+  wrong[0].infra_hazard_cells.push_back(0.0f);  // one value too many
+  try {
+    (void)train(cfg, wrong, {}, o);
+    FAIL() << "a hazard-cell target of the wrong size was accepted";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("hazard-cell target has"), std::string::npos) << e.what();
+  }
+}
+
 TEST(Trainer, SemanticPreTrainingNeedsTargetsAndATrainableEncoder) {
   const auto cfg = preset("tiny");
   auto data = testing::synthetic_samples(8, cfg.view_height, cfg.view_width, 1);

@@ -145,6 +145,9 @@ TEST(Generator, HiddenHazardsAddFramesOnlyTheRsuCanDecide) {
       if (!sc) continue;
       hidden += sc->future_yield_hidden >= 1;
       rsu += sc->future_yield_hidden == 2;
+      // The sidecar names whom (track ids) exactly on the frames of class 2.
+      EXPECT_TRUE(sc->future_yield_hidden_ids_known) << vf.frame_id;
+      EXPECT_EQ(sc->future_yield_hidden_ids.empty(), sc->future_yield_hidden != 2) << vf.frame_id;
       if (rate > 0) rsu_braking += sc->future_yield_hidden == 2 && sc->ego_accel < -0.3;
     }
     EXPECT_EQ(hidden, st.future_yield_hidden);

@@ -167,6 +167,8 @@ TEST(Spd, SidecarRoundTripAndMaps) {
     s.future_obstacles = fob;
     s.infra_only_agents = 2;
     s.future_yield_hidden = 2;
+    s.future_yield_hidden_ids = {"4", "17"};
+    s.future_yield_hidden_ids_known = true;
     w.add_sidecar_frame(s);
     DepthMap d{4, 2, {1, 2, 3, 65535, 5, 6, 7, 8}};
     SemanticMap m{4, 2, {0, 1, 2, 3, 10, 11, 15, 255}};
@@ -188,6 +190,8 @@ TEST(Spd, SidecarRoundTripAndMaps) {
   EXPECT_EQ((*s->future_obstacles)[3][0].track_id, "9");
   EXPECT_EQ(s->infra_only_agents, 2);
   EXPECT_EQ(s->future_yield_hidden, 2);
+  EXPECT_TRUE(s->future_yield_hidden_ids_known);
+  EXPECT_EQ(s->future_yield_hidden_ids, (std::vector<std::string>{"4", "17"}));
   const auto d = read_depth(root, Side::kVehicle, "000000");
   ASSERT_TRUE(d);
   EXPECT_EQ(d->cm, (std::vector<std::uint16_t>{1, 2, 3, 65535, 5, 6, 7, 8}));
@@ -222,6 +226,18 @@ TEST(Spd, SidecarRoundTripAndMaps) {
       EXPECT_EQ(e.file(), f) << e.what();
       EXPECT_EQ(e.field(), "future_yield_hidden") << e.what();
       EXPECT_NE(std::string(e.what()).find("got 7"), std::string::npos) << e.what();
+    }
+    // A track id that is not a string names the field and the entry.
+    text[digit] = '2';
+    const auto ids = text.find("\"17\"");
+    ASSERT_NE(ids, std::string::npos) << text;
+    text.replace(ids, 4, "17");
+    std::ofstream(f, std::ios::trunc) << text;
+    try {
+      (void)SpdReader(root).read_sidecar_frame("000000");
+      FAIL() << "a numeric track id accepted";
+    } catch (const SpdError& e) {
+      EXPECT_EQ(e.field(), "future_yield_hidden_ids[1]") << e.what();
     }
   }
   fs::remove_all(root);

@@ -13,6 +13,8 @@
 //       final_lr_fraction: 0.05  infra_dropout: 0.15  aux_label_weight: 0.1  grad_clip: 1.0
 //       semantic_weight: 0  (> 0: dense encoder pre-training on seal/semantic maps, trainer.hpp)
 //       hazard_weight: 0    (> 0: auxiliary "yield to someone only the RSU sees" target, trainer.hpp)
+//       hazard_cell_weight: 0 (> 0: per RSU token "that road user is here" target, trainer.hpp;
+//                           needs the sidecar's future_yield_hidden_ids)
 //       max_steps: 0
 //       text_max_tokens: 0  (> 0: overrides the preset's description length in tokens, [CLS] included)
 //       stop_after_epoch: 0 (end the stage after that epoch, keeping the schedule of `epochs`)
@@ -23,6 +25,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include <CLI/CLI.hpp>
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
@@ -151,7 +154,7 @@ Config read_config(const std::string& path) {
     if (!s.IsMap()) r.fail(s, at, "expected a map");
     check_keys(r, s, at,
                {"name", "preset", "epochs", "batch_size", "lr", "weight_decay", "warmup_fraction", "final_lr_fraction",
-                "infra_dropout", "aux_label_weight", "semantic_weight", "hazard_weight", "grad_clip", "max_steps", "stop_after_epoch", "text_max_tokens", "encoder_from", "freeze_encoder",
+                "infra_dropout", "aux_label_weight", "semantic_weight", "hazard_weight", "hazard_cell_weight", "grad_clip", "max_steps", "stop_after_epoch", "text_max_tokens", "encoder_from", "freeze_encoder",
                 "distill_from", "ablations"});
     Stage st;
     r.get(s, "name", at + "name", st.name);
@@ -182,6 +185,8 @@ Config read_config(const std::string& path) {
     if (!(o.semantic_weight >= 0)) r.fail(s["semantic_weight"], at + "semantic_weight", "must be >= 0");
     r.get(s, "hazard_weight", at + "hazard_weight", o.hazard_weight);
     if (!(o.hazard_weight >= 0)) r.fail(s["hazard_weight"], at + "hazard_weight", "must be >= 0");
+    r.get(s, "hazard_cell_weight", at + "hazard_cell_weight", o.hazard_cell_weight);
+    if (!(o.hazard_cell_weight >= 0)) r.fail(s["hazard_cell_weight"], at + "hazard_cell_weight", "must be >= 0");
     r.get(s, "grad_clip", at + "grad_clip", o.grad_clip);
     r.get(s, "max_steps", at + "max_steps", o.max_steps);
     r.get(s, "stop_after_epoch", at + "stop_after_epoch", o.stop_after_epoch);
@@ -197,6 +202,8 @@ Config read_config(const std::string& path) {
       r.fail(s["freeze_encoder"], at + "freeze_encoder", "needs encoder_from (a pre-trained encoder)");
     if (o.freeze_encoder && o.semantic_weight > 0)
       r.fail(s["semantic_weight"], at + "semantic_weight", "trains the image encoder: not with freeze_encoder");
+    if (o.freeze_encoder && o.hazard_cell_weight > 0)
+      r.fail(s["hazard_cell_weight"], at + "hazard_cell_weight", "trains the image encoder: not with freeze_encoder");
     if (const auto ab = s["ablations"]) {
       if (!ab.IsMap()) r.fail(ab, at + "ablations", "expected a map of switch: true|false");
       for (const auto& kv : ab) {
@@ -232,7 +239,7 @@ void plot(const std::string& csv, const std::string& png, const std::string& tit
      << "plot '< grep ^step, " << csv << "' using 4:6 with lines title 'L_total', "
      << "'' using 4:7 with lines title 'L_gen', '' using 4:8 with lines title 'L_mscl', "
      << "'' using 4:11 with lines title 'L_kd', '' using 4:13 with lines title 'L_semantic', "
-     << "'' using 4:14 with lines title 'L_hazard', "
+     << "'' using 4:14 with lines title 'L_hazard', '' using 4:18 with lines title 'L_hazard_cells', "
      << "'< grep ^epoch, " << csv << "' using 4:15 with linespoints title 'val L_gen'\n";
   gp.close();
   const std::string cmd = "gnuplot '" + script + "' 2>/dev/null";
@@ -276,7 +283,8 @@ int main(int argc, char** argv) {
         throw sm::ConfigError("stages '" + cfg.stages.front().name + "' and '" + s.name + "' use different view sizes");
     }
     bool semantic = false;
-    for (const auto& s : cfg.stages) semantic = semantic || s.options.semantic_weight > 0;
+    // The token grid also places the hazard-cell targets (load_spd reads both with it).
+    for (const auto& s : cfg.stages) semantic = semantic || s.options.semantic_weight > 0 || s.options.hazard_cell_weight > 0;
     seal::model::tools::SemanticGrid grid;
     if (semantic) grid = seal::model::tools::token_grid(first);
     std::fprintf(stderr, "seal-train: loading data (%dx%d per view%s)\n", first.view_width, first.view_height,
@@ -301,6 +309,18 @@ int main(int argc, char** argv) {
       std::fprintf(stderr, "seal-train: hazard target: %zu of %zu training frames (%.1f %%) yield to someone only the RSU "
                    "sees; %zu without the flag\n", yes, known, known ? 100.0 * static_cast<double>(yes) / static_cast<double>(known) : 0.0,
                    train.samples.size() - known);
+    }
+    bool cells = false;
+    for (const auto& s : cfg.stages) cells = cells || s.options.hazard_cell_weight > 0;
+    if (cells) {
+      std::size_t known = 0, marked = 0;
+      for (const auto& s : train.samples) {
+        if (s.infra_hazard_cells.empty()) continue;
+        ++known;
+        marked += std::any_of(s.infra_hazard_cells.begin(), s.infra_hazard_cells.end(), [](float v) { return v > 0; });
+      }
+      std::fprintf(stderr, "seal-train: hazard-cell target: %zu of %zu training frames with an RSU view mark where the "
+                   "hidden road user is; %zu without a target\n", marked, known, train.samples.size() - known);
     }
     std::map<std::string, std::string> done;
     std::string last;

@@ -76,6 +76,28 @@ std::vector<float> semantic_token_targets(const std::vector<std::uint8_t>& ids, 
   return out;
 }
 
+std::vector<float> hazard_cell_targets(const std::vector<seal::scenarios::Sample::ImageBox>& boxes, SemanticGrid grid) {
+  if (grid.rows < 1 || grid.cols < 1)
+    throw std::invalid_argument("hazard-cell grid " + std::to_string(grid.cols) + "x" + std::to_string(grid.rows) + " is empty");
+  for (const auto& b : boxes)
+    if (!(b.x0 >= 0 && b.y0 >= 0 && b.x1 <= 1 && b.y1 <= 1 && b.x0 <= b.x1 && b.y0 <= b.y1))
+      throw std::invalid_argument("hazard box (" + std::to_string(b.x0) + ", " + std::to_string(b.y0) + ") - (" +
+                                  std::to_string(b.x1) + ", " + std::to_string(b.y1) +
+                                  ") is not inside the image as fractions [0,1]");
+  constexpr double kSaturation = 0.02;  // as semantic_token_targets
+  std::vector<float> out(static_cast<std::size_t>(grid.rows * grid.cols), 0.0f);
+  const double cw = 1.0 / grid.cols, ch = 1.0 / grid.rows;
+  for (int r = 0; r < grid.rows; ++r)
+    for (int col = 0; col < grid.cols; ++col) {
+      const double x0 = col * cw, x1 = (col + 1) * cw, y0 = r * ch, y1 = (r + 1) * ch;
+      double area = 0.0;
+      for (const auto& b : boxes)
+        area += std::max(0.0, std::min(x1, b.x1) - std::max(x0, b.x0)) * std::max(0.0, std::min(y1, b.y1) - std::max(y0, b.y0));
+      out[static_cast<std::size_t>(r * grid.cols + col)] = static_cast<float>(std::min(1.0, area / (cw * ch) / kSaturation));
+    }
+  return out;
+}
+
 LoadedSet load_spd(const std::vector<std::string>& roots, int view_height, int view_width, int threads,
                    std::size_t max_samples, bool progress, SemanticGrid semantic) {
   std::vector<seal::scenarios::Sample> all;
@@ -122,6 +144,8 @@ LoadedSet load_spd(const std::vector<std::string>& roots, int view_height, int v
       t.ego_yaw_rate = s.ego_yaw_rate;
       t.future = to_trajectory(s);
       t.rsu_hazard = s.future_yield_hidden < 0 ? -1 : (s.future_yield_hidden == 2 ? 1 : 0);
+      if (with_semantic && s.infra_hazard_known && !t.infra.empty())
+        t.infra_hazard_cells = hazard_cell_targets(s.infra_hazard_boxes, semantic);
       if (with_semantic) {
         namespace sc = seal::scenarios;
         const std::filesystem::path root = roots[root_of[i]];

@@ -31,6 +31,13 @@ int semantic_group(std::uint8_t class_id);
 std::vector<float> semantic_token_targets(const std::vector<std::uint8_t>& ids, int width, int height,
                                           SemanticGrid grid);
 
+// Hazard-cell target of the infrastructure view (TrainSample::infra_hazard_cells) from boxes
+// given as fractions of the image (seal::scenarios::Sample::infra_hazard_boxes): the image is
+// cut into grid.rows x grid.cols equal cells, and a cell's value is min(1, the summed area of
+// the boxes' overlaps with the cell / cell area / 0.02) (overlapping boxes count twice). No
+// boxes: all 0. Throws std::invalid_argument for an empty grid or a box outside [0,1] / inverted.
+std::vector<float> hazard_cell_targets(const std::vector<seal::scenarios::Sample::ImageBox>& boxes, SemanticGrid grid);
+
 struct LoadedSet {
   std::vector<TrainSample> samples;            // images at the model input size
   std::vector<seal::scenarios::Sample> meta;   // same order: obstacles, labels, paths

@@ -60,6 +60,11 @@ struct TrainSample {
   // within 5 s to a road user only the RSU camera sees now (SPD future_yield_hidden == 2), 0 when
   // not, -1 unknown (left out of that loss).
   int rsu_hazard = -1;
+  // Target of the hazard-cell head (TrainOptions::hazard_cell_weight), one value in [0,1] per
+  // infrastructure visual token (row-major over the token grid): how much of the token's image
+  // cell the RSU camera boxes of those road users cover (the ones behind rsu_hazard == 1),
+  // saturating at 2 % of the cell; all 0 when rsu_hazard is 0. Empty: unknown (left out).
+  std::vector<float> infra_hazard_cells;
 };
 
 struct TrainOptions {
@@ -91,6 +96,14 @@ struct TrainOptions {
   // training sample must have a known value. The head is not part of the model file (saved
   // beside the epoch checkpoints for resume).
   double hazard_weight = 0.0;
+  // Project addition (session 10): weight of an object-level target for the infrastructure
+  // view. A training-only linear head on every raw infrastructure token predicts
+  // TrainSample::infra_hazard_cells (binary cross-entropy, like the semantic head), so the image
+  // encoder learns to mark where in the RSU image the road user is that the ego will have to
+  // yield to and cannot see itself (session 8's probes found the encoder's tokens do not carry
+  // it). 0 = off. Needs a trainable encoder and the infrastructure view (not the "w/o
+  // infrastructure" ablation); samples without a target are left out, at least one must have one.
+  double hazard_cell_weight = 0.0;
   double grad_clip = 1.0;        // max global gradient norm (<= 0: off)
   std::string out_dir;           // epoch checkpoints, final model, log CSV (created)
   bool resume = false;           // continue from the newest epoch checkpoint in out_dir
@@ -107,7 +120,7 @@ struct TrainOptions {
 // Mean losses over a span of steps.
 struct LossStats {
   double total = 0.0, gen = 0.0, mscl = 0.0, mod = 0.0, scenario = 0.0, kd = 0.0, label = 0.0, semantic = 0.0,
-         hazard = 0.0;
+         hazard = 0.0, hazard_cells = 0.0;
 };
 
 struct EpochReport {

@@ -58,6 +58,15 @@ struct Sample {
   // 0 road users the vehicle camera sees now (or nobody), 1 someone neither camera sees now,
   // 2 someone only the RSU camera sees now; -1 when the sidecar does not store it.
   int future_yield_hidden = -1;
+  // RSU camera boxes of the road users behind future_yield_hidden == 2 (the sidecar's
+  // future_yield_hidden_ids, looked up in the matched infrastructure frame's camera labels), as
+  // fractions of that image's width and height; empty when there are none.
+  // infra_hazard_known: the sidecar names them and the frame's intrinsic gives the image size.
+  struct ImageBox {
+    double x0 = 0, y0 = 0, x1 = 0, y1 = 0;  // [0,1], x0 <= x1, y0 <= y1
+  };
+  std::vector<ImageBox> infra_hazard_boxes;
+  bool infra_hazard_known = false;
   // Extras.
   std::string weather_preset;   // sidecar sequences.json; empty when absent
   std::string intention;        // "left" / "straight" / "right" when known (sidecar), else ""

@@ -183,6 +183,11 @@ struct SidecarFrame {
   // vehicle camera sees now (or nobody), 1 someone neither camera sees now, 2 someone only the
   // RSU camera sees now (the frames the infrastructure view can decide). -1: not stored.
   int future_yield_hidden = -1;
+  // Track ids (camera-label track_id) of the road users behind future_yield_hidden == 2: those
+  // the expert yields to that only the RSU camera sees now. Stored with future_yield_hidden
+  // (empty list when it is 0 or 1); future_yield_hidden_ids_known false when the file has no list.
+  std::vector<std::string> future_yield_hidden_ids;
+  bool future_yield_hidden_ids_known = false;
 };
 
 // Semantic class ids of seal/semantic/*.png.
