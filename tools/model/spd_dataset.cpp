@@ -144,18 +144,18 @@ LoadedSet load_spd(const std::vector<std::string>& roots, int view_height, int v
       t.ego_yaw_rate = s.ego_yaw_rate;
       t.future = to_trajectory(s);
       t.rsu_hazard = s.future_yield_hidden < 0 ? -1 : (s.future_yield_hidden == 2 ? 1 : 0);
-      if (with_semantic && s.infra_hazard_known && !t.infra.empty())
-        t.infra_hazard_cells = hazard_cell_targets(s.infra_hazard_boxes, semantic);
       if (with_semantic) {
         namespace sc = seal::scenarios;
         const std::filesystem::path root = roots[root_of[i]];
         try {
+          if (s.infra_hazard_known && !t.infra.empty())
+            t.infra_hazard_cells = hazard_cell_targets(s.infra_hazard_boxes, semantic);
           if (auto m = sc::read_semantic(root, sc::Side::kVehicle, s.vehicle_frame_id))
             t.vehicle_semantic = semantic_token_targets(m->ids, m->width, m->height, semantic);
           if (!s.infra_frame_id.empty())
             if (auto m = sc::read_semantic(root, sc::Side::kInfrastructure, s.infra_frame_id))
               t.infra_semantic = semantic_token_targets(m->ids, m->width, m->height, semantic);
-        } catch (const std::exception& e) {  // a broken map drops the frame like a broken image
+        } catch (const std::exception& e) {  // a broken map or box drops the frame like a broken image
           std::fprintf(stderr, "\nskipping %s frame %s: %s\n", root.string().c_str(), s.vehicle_frame_id.c_str(), e.what());
           continue;
         }

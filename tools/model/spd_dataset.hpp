@@ -49,7 +49,9 @@ struct LoadedSet {
 // k-th sample so that at most that many remain (deterministic). Throws SpdError (bad folder).
 // A frame whose image fails to decode is dropped and counted.
 // With a non-empty `semantic` grid, each view's seal/semantic map becomes its pre-training
-// target (semantic_token_targets); a view without a map gets none.
+// target (semantic_token_targets); a view without a map gets none. The same grid places the
+// infrastructure view's hazard-cell target (hazard_cell_targets of Sample::infra_hazard_boxes)
+// on frames whose sidecar names the class-2 road users (Sample::infra_hazard_known).
 LoadedSet load_spd(const std::vector<std::string>& roots, int view_height, int view_width, int threads,
                    std::size_t max_samples = 0, bool progress = true, SemanticGrid semantic = {});
 

@@ -27,7 +27,9 @@
 //        twin's original: seal-gen --hazard-twins), or itself>", "weather_preset": "" | name,
 //        "layout": "4way"|"tjunction"|"straight", "intention": "left"|"straight"|"right"}}}
 //   <root>/seal/frames/<vehicle_frame_id>.json   SidecarFrame: descriptions, ego speed/accel/yaw
-//        rate, history, future (10 poses, ego frame), future_obstacles (10 lists of boxes).
+//        rate, history, future (10 poses, ego frame), future_obstacles (10 lists of boxes),
+//        infra_only_agents, future_yield_hidden (0|1|2) and future_yield_hidden_ids (track
+//        ids of the road users behind class 2; the RSU camera labels' track_id).
 //        seal-gen writes one for EVERY vehicle frame, so every rendered frame yields a sample
 //        (the world is simulated 5 s beyond the last recorded frame).
 //   <root>/seal/infra_frames/<infra_frame_id>.json  {"description": "..."} (RSU descriptor text)
