@@ -119,19 +119,25 @@ TEST(Trainer, BadOptionsAndDataAreConfigErrors) {
   EXPECT_THROW((void)train(cfg, data, {}, f), ConfigError);
 }
 
-// Semantic targets for the synthetic frames: group 8 (road users) where the bright bar is.
-void add_bar_semantics(std::vector<TrainSample>& data, const ModelConfig& cfg) {
+// Which token cells (row-major over the encoder's grid) of a synthetic view hold the bright bar.
+std::vector<bool> bar_cells(const Image& im, const ModelConfig& cfg) {
   const int stride = 1 << static_cast<int>(cfg.encoder_channels.size());
   const int rows = cfg.view_height / stride, cols = cfg.view_width / stride;
+  std::vector<bool> out(static_cast<std::size_t>(rows * cols), false);
+  for (int r = 0; r < rows; ++r)
+    for (int c = 0; c < cols; ++c)
+      for (int x = c * stride; x < (c + 1) * stride; ++x)
+        if (im.rgb[static_cast<std::size_t>(3 * (r * stride * im.width + x))] == 250)
+          out[static_cast<std::size_t>(r * cols + c)] = true;
+  return out;
+}
+
+// Semantic targets for the synthetic frames: group 8 (road users) where the bright bar is.
+void add_bar_semantics(std::vector<TrainSample>& data, const ModelConfig& cfg) {
   auto targets = [&](const Image& im) {
-    std::vector<float> t(static_cast<std::size_t>(rows * cols * kSemanticGroups), 0.0f);
-    for (int r = 0; r < rows; ++r)
-      for (int c = 0; c < cols; ++c) {
-        bool bar = false;
-        for (int x = c * stride; x < (c + 1) * stride; ++x)
-          bar = bar || im.rgb[static_cast<std::size_t>(3 * (r * stride * im.width + x))] == 250;
-        t[static_cast<std::size_t>((r * cols + c) * kSemanticGroups + (bar ? 8 : 1))] = 1.0f;
-      }
+    const auto bar = bar_cells(im, cfg);
+    std::vector<float> t(bar.size() * kSemanticGroups, 0.0f);
+    for (std::size_t k = 0; k < bar.size(); ++k) t[k * kSemanticGroups + (bar[k] ? 8 : 1)] = 1.0f;
     return t;
   };
   for (auto& s : data) {
@@ -266,18 +272,11 @@ TEST(Trainer, HazardHeadResumesExactlyAndChecksItsTargets) {
 // Hazard-cell targets of the synthetic frames: 1 on the infrastructure tokens whose image cell
 // holds the bright bar, 0 elsewhere; every fifth frame has none (left out of the loss).
 void add_bar_hazard_cells(std::vector<TrainSample>& data, const ModelConfig& cfg) {
-  const int stride = 1 << static_cast<int>(cfg.encoder_channels.size());
-  const int rows = cfg.view_height / stride, cols = cfg.view_width / stride;
   for (std::size_t i = 0; i < data.size(); ++i) {
     auto& s = data[i];
     s.infra_hazard_cells.clear();
     if (i % 5 == 4) continue;
-    s.infra_hazard_cells.assign(static_cast<std::size_t>(rows * cols), 0.0f);
-    for (int r = 0; r < rows; ++r)
-      for (int c = 0; c < cols; ++c)
-        for (int x = c * stride; x < (c + 1) * stride; ++x)
-          if (s.infra.rgb[static_cast<std::size_t>(3 * (r * stride * s.infra.width + x))] == 250)
-            s.infra_hazard_cells[static_cast<std::size_t>(r * cols + c)] = 1.0f;
+    for (const bool bar : bar_cells(s.infra, cfg)) s.infra_hazard_cells.push_back(bar ? 1.0f : 0.0f);
   }
 }
 
