@@ -387,6 +387,23 @@ TrainReport train(const ModelConfig& config, const std::vector<TrainSample>& dat
                         encoder_source->config.preset + ") differs from this model's");
     copy_module_state(*encoder_source->net->image_encoder, *net->image_encoder, "encoder_from " + o.encoder_from);
   }
+  if (!o.init_from.empty()) {
+    if (!o.encoder_from.empty())
+      throw ConfigError("init_from and encoder_from are both set: init_from " + o.init_from +
+                        " already brings the image encoder");
+    auto source = load_checkpoint(o.init_from, torch::kCPU);
+    ModelConfig theirs = source.config;
+    theirs.ablations.infrastructure = config.ablations.infrastructure;
+    if (to_text(theirs) != to_text(config))
+      throw ConfigError("init_from " + o.init_from + ": its model config (preset " + source.config.preset +
+                        ") differs from this stage's (preset " + config.preset +
+                        ") in more than ablations.infrastructure");
+    if (source.tokenizer.to_text() != tokenizer.to_text())
+      throw ConfigError("init_from " + o.init_from +
+                        ": its text vocabulary differs from the one built from this stage's training data (train "
+                        "both on the same SPD folders)");
+    copy_module_state(*source.net, *net, "init_from " + o.init_from);
+  }
   std::optional<LoadedModel> teacher;
   if (!o.teacher.empty()) {
     teacher = load_checkpoint(o.teacher, dev);
@@ -407,6 +424,13 @@ TrainReport train(const ModelConfig& config, const std::vector<TrainSample>& dat
   // Hazard-cell head (hazard_cell_weight): on every raw infrastructure token; training only.
   torch::nn::Linear hazard_cell_head(nullptr);
   if (hazard_cells) hazard_cell_head = torch::nn::Linear(config.encoder_dim(), 1);
+  // A warm start brings the heads that were trained beside its checkpoint.
+  if (!o.init_from.empty()) {
+    if (semantic && fs::exists(o.init_from + ".semantic")) load_head(semantic_head, o.init_from, "semantic", torch::kCPU);
+    if (hazard && fs::exists(o.init_from + ".hazard")) load_head(hazard_head, o.init_from, "hazard", torch::kCPU);
+    if (hazard_cells && fs::exists(o.init_from + ".hazard_cells"))
+      load_head(hazard_cell_head, o.init_from, "hazard_cells", torch::kCPU);
+  }
 
   // Optimiser: AdamW, weight decay on matrices only.
   std::vector<torch::Tensor> decay, no_decay;
@@ -680,7 +704,8 @@ TrainReport train(const ModelConfig& config, const std::vector<TrainSample>& dat
   net->eval();
   std::map<std::string, std::string> meta = {{"stage", o.stage}, {"epoch", std::to_string(completed)},
                                              {"step", std::to_string(step)}, {"seed", std::to_string(o.seed)},
-                                             {"teacher", o.teacher}, {"encoder_from", o.encoder_from}};
+                                             {"teacher", o.teacher}, {"encoder_from", o.encoder_from},
+                                             {"init_from", o.init_from}};
   save_checkpoint(report.final_checkpoint, config, tokenizer, net, meta);
   report.seconds = seconds_since(t_start);
   return report;

@@ -122,6 +122,23 @@ TEST_F(TrainCli, HazardWeightTrainsOnTheSidecarFlagAndRejectsBadValues) {
   EXPECT_NE(out.find("bad_hazard.yaml:9: field 'stages[0].hazard_weight' = '-1'"), std::string::npos) << out;
 }
 
+TEST_F(TrainCli, InitFromStartsAStageFromAnEarlierOneAndRejectsItWithEncoderFrom) {
+  const std::string head = "seed: 3\nthreads: 1\nout_dir: run_init\ndata:\n  train: [spd]\nstages:\n"
+                           "  - name: vonly\n    preset: tiny\n    epochs: 1\n    batch_size: 2\n    max_steps: 2\n"
+                           "    ablations: {infrastructure: false}\n"
+                           "  - name: view\n    preset: tiny\n    epochs: 1\n    batch_size: 2\n    max_steps: 2\n";
+  std::string out;
+  ASSERT_EQ(run("init", head + "    init_from: vonly\n", out), 0) << out;
+  seal::model::PlannerOptions o;
+  o.model_path = (dir_ / "run_init" / "view.pt").string();
+  seal::model::Planner planner(o);
+  EXPECT_TRUE(planner.info().ablations.infrastructure);
+  EXPECT_EQ(run("init_both", head + "    init_from: vonly\n    encoder_from: vonly\n", out), 2) << out;
+  EXPECT_NE(out.find("init_both.yaml:18: field 'stages[1].init_from' = 'vonly'"), std::string::npos) << out;
+  EXPECT_EQ(run("init_wide", head + "    init_from: vonly\n    text_max_tokens: 24\n", out), 2) << out;
+  EXPECT_NE(out.find("differs from this stage's"), std::string::npos) << out;
+}
+
 // seal-probe on a tiny checkpoint: a folder with hazard twins (both flag values), the probes
 // fitted and scored, and the bad inputs a user meets first.
 TEST_F(TrainCli, ProbeFitsTheHazardFlagAndRejectsFoldersWithoutIt) {

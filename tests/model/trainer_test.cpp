@@ -103,6 +103,55 @@ TEST(Trainer, StudentFreezesTeacherEncoderAndDistils) {
     EXPECT_TRUE(torch::equal(b.value(), *tb.find(b.key()))) << "encoder statistics changed: " << b.key();
 }
 
+TEST(Trainer, InitFromWarmStartsAWithViewStageFromAVehicleOnlyModel) {
+  const auto cfg = preset("tiny");
+  auto vcfg = cfg;
+  vcfg.ablations.infrastructure = false;
+  const auto data = testing::synthetic_samples(48, cfg.view_height, cfg.view_width, 6);
+  auto a = tiny_options(temp_dir("init_vonly"));
+  a.epochs = 1;
+  const auto ra = train(vcfg, data, {}, a);
+  // One step at a vanishing learning rate: the with-view model keeps every weight it started from.
+  auto b = tiny_options(temp_dir("init_view"));
+  b.epochs = 1;
+  b.max_steps = 1;
+  b.lr = 1e-12;
+  b.init_from = ra.final_checkpoint;
+  const auto rb = train(cfg, data, {}, b);
+  auto ma = load_checkpoint(ra.final_checkpoint, torch::kCPU);
+  auto mb = load_checkpoint(rb.final_checkpoint, torch::kCPU);
+  EXPECT_FALSE(ma.config.ablations.infrastructure);
+  EXPECT_TRUE(mb.config.ablations.infrastructure);
+  EXPECT_EQ(mb.meta.at("init_from"), ra.final_checkpoint);
+  auto pa = ma.net->named_parameters();
+  for (const auto& p : mb.net->named_parameters())
+    EXPECT_TRUE(torch::allclose(p.value(), *pa.find(p.key()), 0.0, 1e-7)) << p.key();
+  // The same step without the warm start begins somewhere else.
+  auto c = b;
+  c.init_from.clear();
+  c.out_dir = temp_dir("init_none");
+  const auto rc = train(cfg, data, {}, c);
+  auto mc = load_checkpoint(rc.final_checkpoint, torch::kCPU);
+  int differ = 0;
+  for (const auto& p : mc.net->named_parameters()) differ += !torch::allclose(p.value(), *pa.find(p.key()), 0.0, 1e-7);
+  EXPECT_GT(differ, 10);
+  // Refused: another architecture, another vocabulary, both init_from and encoder_from, no file.
+  auto wider = cfg;
+  wider.fusion_layers = 2;
+  auto d = b;
+  d.out_dir = temp_dir("init_bad");
+  EXPECT_THROW((void)train(wider, data, {}, d), ConfigError);
+  auto words = data;
+  words[0].description += " zebra";
+  EXPECT_THROW((void)train(cfg, words, {}, d), ConfigError);
+  auto both = d;
+  both.encoder_from = ra.final_checkpoint;
+  EXPECT_THROW((void)train(cfg, data, {}, both), ConfigError);
+  auto missing = d;
+  missing.init_from = d.out_dir + "/no_such.pt";
+  EXPECT_THROW((void)train(cfg, data, {}, missing), CheckpointError);
+}
+
 TEST(Trainer, BadOptionsAndDataAreConfigErrors) {
   const auto cfg = preset("tiny");
   auto data = testing::synthetic_samples(8, cfg.view_height, cfg.view_width, 1);

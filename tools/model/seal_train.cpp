@@ -19,6 +19,8 @@
 //       text_max_tokens: 0  (> 0: overrides the preset's description length in tokens, [CLS] included)
 //       stop_after_epoch: 0 (end the stage after that epoch, keeping the schedule of `epochs`)
 //       encoder_from: ""    ("" | a stage name | a checkpoint path)
+//       init_from: ""       ("" | a stage name | a checkpoint path: warm start of the whole network;
+//                           only ablations.infrastructure may differ, trainer.hpp; not with encoder_from)
 //       freeze_encoder: false
 //       distill_from: ""    ("" | a stage name | a checkpoint path)
 //       ablations: {infrastructure: false, ...}   (names: seal::model::ablation_names())
@@ -55,7 +57,7 @@ struct Stage {
   std::string name;
   std::string preset = "base";
   sm::TrainOptions options;
-  std::string encoder_from, distill_from;
+  std::string encoder_from, distill_from, init_from;
   int text_max_tokens = 0;  // 0: the preset's
   std::map<std::string, bool> ablations;
 };
@@ -154,7 +156,7 @@ Config read_config(const std::string& path) {
     if (!s.IsMap()) r.fail(s, at, "expected a map");
     check_keys(r, s, at,
                {"name", "preset", "epochs", "batch_size", "lr", "weight_decay", "warmup_fraction", "final_lr_fraction",
-                "infra_dropout", "aux_label_weight", "semantic_weight", "hazard_weight", "hazard_cell_weight", "grad_clip", "max_steps", "stop_after_epoch", "text_max_tokens", "encoder_from", "freeze_encoder",
+                "infra_dropout", "aux_label_weight", "semantic_weight", "hazard_weight", "hazard_cell_weight", "grad_clip", "max_steps", "stop_after_epoch", "text_max_tokens", "encoder_from", "init_from", "freeze_encoder",
                 "distill_from", "ablations"});
     Stage st;
     r.get(s, "name", at + "name", st.name);
@@ -198,6 +200,9 @@ Config read_config(const std::string& path) {
     r.get(s, "encoder_from", at + "encoder_from", st.encoder_from);
     r.get(s, "freeze_encoder", at + "freeze_encoder", o.freeze_encoder);
     r.get(s, "distill_from", at + "distill_from", st.distill_from);
+    r.get(s, "init_from", at + "init_from", st.init_from);
+    if (!st.init_from.empty() && !st.encoder_from.empty())
+      r.fail(s["init_from"], at + "init_from", "not with encoder_from (init_from already brings the image encoder)");
     if (o.freeze_encoder && st.encoder_from.empty())
       r.fail(s["freeze_encoder"], at + "freeze_encoder", "needs encoder_from (a pre-trained encoder)");
     if (o.freeze_encoder && o.semantic_weight > 0)
@@ -337,6 +342,7 @@ int main(int argc, char** argv) {
       o.progress = !quiet;
       o.encoder_from = resolve(st.encoder_from, done);
       o.teacher = resolve(st.distill_from, done);
+      o.init_from = resolve(st.init_from, done);
       const std::string final_ckpt = cfg.out_dir + "/" + st.name + ".pt";
       const auto ts = std::chrono::steady_clock::now();
       std::fprintf(stderr, "seal-train: stage '%s' (preset %s, %d epochs)\n", st.name.c_str(), st.preset.c_str(), o.epochs);
