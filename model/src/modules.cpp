@@ -296,6 +296,15 @@ SealNetImpl::SealNetImpl(const ModelConfig& c, std::int64_t tv) : config(c), tex
   decoder_norm = register_module("decoder_norm", torch::nn::LayerNorm(torch::nn::LayerNormOptions({d})));
   head = register_module("head", torch::nn::Linear(d, traj_vocab));
   visual_head = register_module("visual_head", mlp(d, d, c.projection_dim));
+  if (c.hazard_token) {
+    hazard_cells = register_module("hazard_cells", torch::nn::Linear(c.encoder_dim(), 1));
+    hazard_embed = register_module("hazard_embed", torch::nn::Linear(c.tokens_per_view(), d));
+    // Zero map -> token layer: a new hazard token starts as a constant, so a warm-started network
+    // (TrainOptions::init_from) begins with its previous behaviour plus one neutral token.
+    torch::NoGradGuard ng;
+    hazard_embed->weight.zero_();
+    hazard_embed->bias.zero_();
+  }
 }
 
 torch::Tensor SealNetImpl::encode_view(const torch::Tensor& images) { return image_encoder(images); }
@@ -339,6 +348,16 @@ NetEncoded SealNetImpl::encode(const NetInputs& in) {
   }
   std::vector<torch::Tensor> parts{e.visual + type_embedding[0]};
   std::vector<torch::Tensor> pads{torch::zeros({b, e.visual.size(1)}, vt.options().dtype(torch::kBool))};
+  if (config.hazard_token) {
+    // Hazard map of the raw infrastructure tokens; 0 where the view is missing (dropped or absent).
+    torch::Tensor map = torch::zeros({b, tv}, vt.options());
+    if (in.infra_tokens.defined()) {
+      e.hazard_cell_logits = hazard_cells(in.infra_tokens).squeeze(2);
+      map = torch::sigmoid(e.hazard_cell_logits) * in.infra_present.view({b, 1}).to(map.scalar_type());
+    }
+    parts.push_back(hazard_embed(map).unsqueeze(1) + type_embedding[0]);
+    pads.push_back(torch::zeros({b, 1}, vt.options().dtype(torch::kBool)));
+  }
   if (config.ablations.description) {
     TORCH_CHECK(in.text_ids.defined() && in.text_ids.dim() == 2 && in.text_ids.size(0) == b,
                 "SealNet: expected text ids [", b, ",M]");

@@ -180,6 +180,7 @@ struct NetEncoded {
   torch::Tensor text_padding;    // [B,M]
   torch::Tensor scenario_logits; // [B,C] a (undefined without GMSAA)
   torch::Tensor used_labels;     // [B]
+  torch::Tensor hazard_cell_logits;  // [B,Ti] (config.hazard_token; undefined without infrastructure tokens)
 };
 
 class SealNetImpl : public torch::nn::Module {
@@ -215,6 +216,8 @@ class SealNetImpl : public torch::nn::Module {
   torch::nn::LayerNorm decoder_norm{nullptr};
   torch::nn::Linear head{nullptr};
   torch::nn::Sequential visual_head{nullptr}, text_head{nullptr};
+  // config.hazard_token: per-cell hazard logit of the raw infrastructure tokens, and the map -> token layer.
+  torch::nn::Linear hazard_cells{nullptr}, hazard_embed{nullptr};
 
  private:
   torch::Tensor embed_decoder_inputs(const torch::Tensor& tokens, std::int64_t first_position);

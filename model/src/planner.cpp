@@ -68,6 +68,7 @@ class Planner::Impl {
       info.tokens_per_view = c.tokens_per_view();
       info.token_dim = c.encoder_dim();
       info.text_max_tokens = c.text_max_tokens;
+      info.hazard_token = c.hazard_token;
       info.ablations = c.ablations;
       for (const auto& p : model->net->parameters()) info.parameters += p.numel();
       traj.emplace(c.trajectory);

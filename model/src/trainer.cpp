@@ -240,11 +240,14 @@ int newest_epoch(const std::string& dir, const std::string& stage) {
   return best;
 }
 
-void copy_module_state(torch::nn::Module& from, torch::nn::Module& to, const std::string& what) {
+// `new_prefix`: parameters of `to` whose name starts with it and that `from` lacks keep their values.
+void copy_module_state(torch::nn::Module& from, torch::nn::Module& to, const std::string& what,
+                       const std::string& new_prefix = "") {
   torch::NoGradGuard ng;
   auto src_p = from.named_parameters();
   for (auto& p : to.named_parameters()) {
     auto* s = src_p.find(p.key());
+    if (!s && !new_prefix.empty() && p.key().rfind(new_prefix, 0) == 0) continue;
     if (!s || s->sizes() != p.value().sizes()) throw ConfigError(what + ": parameter '" + p.key() + "' does not match");
     p.value().copy_(*s);
   }
@@ -394,15 +397,17 @@ TrainReport train(const ModelConfig& config, const std::vector<TrainSample>& dat
     auto source = load_checkpoint(o.init_from, torch::kCPU);
     ModelConfig theirs = source.config;
     theirs.ablations.infrastructure = config.ablations.infrastructure;
+    const bool new_token = config.hazard_token && !source.config.hazard_token;
+    theirs.hazard_token = config.hazard_token;
     if (to_text(theirs) != to_text(config))
       throw ConfigError("init_from " + o.init_from + ": its model config (preset " + source.config.preset +
                         ") differs from this stage's (preset " + config.preset +
-                        ") in more than ablations.infrastructure");
+                        ") in more than ablations.infrastructure and hazard_token");
     if (source.tokenizer.to_text() != tokenizer.to_text())
       throw ConfigError("init_from " + o.init_from +
                         ": its text vocabulary differs from the one built from this stage's training data (train "
                         "both on the same SPD folders)");
-    copy_module_state(*source.net, *net, "init_from " + o.init_from);
+    copy_module_state(*source.net, *net, "init_from " + o.init_from, new_token ? "hazard_" : "");
   }
   std::optional<LoadedModel> teacher;
   if (!o.teacher.empty()) {
@@ -423,12 +428,13 @@ TrainReport train(const ModelConfig& config, const std::vector<TrainSample>& dat
   if (hazard) hazard_head = torch::nn::Linear(config.d_model, 1);
   // Hazard-cell head (hazard_cell_weight): on every raw infrastructure token; training only.
   torch::nn::Linear hazard_cell_head(nullptr);
-  if (hazard_cells) hazard_cell_head = torch::nn::Linear(config.encoder_dim(), 1);
+  // With config.hazard_token the head is the model's own (net->hazard_cells), saved in the model file.
+  if (hazard_cells && !config.hazard_token) hazard_cell_head = torch::nn::Linear(config.encoder_dim(), 1);
   // A warm start brings the heads that were trained beside its checkpoint.
   if (!o.init_from.empty()) {
     if (semantic && fs::exists(o.init_from + ".semantic")) load_head(semantic_head, o.init_from, "semantic", torch::kCPU);
     if (hazard && fs::exists(o.init_from + ".hazard")) load_head(hazard_head, o.init_from, "hazard", torch::kCPU);
-    if (hazard_cells && fs::exists(o.init_from + ".hazard_cells"))
+    if (hazard_cells && !config.hazard_token && fs::exists(o.init_from + ".hazard_cells"))
       load_head(hazard_cell_head, o.init_from, "hazard_cells", torch::kCPU);
   }
 
@@ -446,7 +452,7 @@ TrainReport train(const ModelConfig& config, const std::vector<TrainSample>& dat
     hazard_head->to(dev);
     for (auto& p : hazard_head->parameters()) (p.dim() >= 2 ? decay : no_decay).push_back(p);
   }
-  if (hazard_cells) {
+  if (hazard_cells && !config.hazard_token) {
     hazard_cell_head->to(dev);
     for (auto& p : hazard_cell_head->parameters()) (p.dim() >= 2 ? decay : no_decay).push_back(p);
   }
@@ -471,7 +477,7 @@ TrainReport train(const ModelConfig& config, const std::vector<TrainSample>& dat
       copy_module_state(*ck.net, *net, "resume " + path);
       if (semantic) load_head(semantic_head, path, "semantic", dev);
       if (hazard) load_head(hazard_head, path, "hazard", dev);
-      if (hazard_cells) load_head(hazard_cell_head, path, "hazard_cells", dev);
+      if (hazard_cells && !config.hazard_token) load_head(hazard_cell_head, path, "hazard_cells", dev);
       torch::serialize::InputArchive oa;
       oa.load_from(path + ".optim", dev);
       optimizer.load(oa);
@@ -611,7 +617,8 @@ TrainReport train(const ModelConfig& config, const std::vector<TrainSample>& dat
         // Raw infrastructure tokens (dropped or not, like the semantic head) of the samples with a
         // target; the rest are masked out.
         auto known = train_t.hazard_cells_known.index_select(0, index).to(dev);
-        terms.hazard_cells = nn::semantic_loss(hazard_cell_head(in.infra_tokens).to(torch::kFloat),
+        auto cell_logits = config.hazard_token ? enc.hazard_cell_logits.unsqueeze(2) : hazard_cell_head(in.infra_tokens);
+        terms.hazard_cells = nn::semantic_loss(cell_logits.to(torch::kFloat),
                                                train_t.hazard_cells.index_select(0, index).to(dev), known);
         terms.total = terms.total + o.hazard_cell_weight * terms.hazard_cells;
       }
@@ -697,7 +704,7 @@ TrainReport train(const ModelConfig& config, const std::vector<TrainSample>& dat
     oa.save_to(ep + ".optim");
     if (semantic) save_head(semantic_head, ep, "semantic");
     if (hazard) save_head(hazard_head, ep, "hazard");
-    if (hazard_cells) save_head(hazard_cell_head, ep, "hazard_cells");
+    if (hazard_cells && !config.hazard_token) save_head(hazard_cell_head, ep, "hazard_cells");
     completed = epoch;
     if (o.stop_after_epoch > 0 && epoch >= o.stop_after_epoch) stop = true;
   }

@@ -57,6 +57,22 @@ TEST(Config, TextRoundTripKeepsEveryField) {
   auto old = to_text(preset("base"));
   old.erase(old.find("ego_motion=1\n"), 13);
   EXPECT_FALSE(model_config_from_text(old).ego_motion);
+  // hazard_token round-trips, is off in every preset, loads as off from an older config, and
+  // needs the infrastructure view.
+  for (const auto& name : preset_names()) EXPECT_FALSE(preset(name).hazard_token) << name;
+  auto h = preset("tiny");
+  h.hazard_token = true;
+  EXPECT_TRUE(model_config_from_text(to_text(h)).hazard_token);
+  auto older = to_text(h);
+  older.erase(older.find("hazard_token=1\n"), 15);
+  EXPECT_FALSE(model_config_from_text(older).hazard_token);
+  h.ablations.infrastructure = false;
+  try {
+    h.validate();
+    FAIL() << "hazard_token without the infrastructure view was accepted";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("hazard_token"), std::string::npos) << e.what();
+  }
 }
 
 TEST(Config, AblationSwitchesByName) {

@@ -137,6 +137,16 @@ TEST_F(TrainCli, InitFromStartsAStageFromAnEarlierOneAndRejectsItWithEncoderFrom
   EXPECT_NE(out.find("init_both.yaml:18: field 'stages[1].init_from' = 'vonly'"), std::string::npos) << out;
   EXPECT_EQ(run("init_wide", head + "    init_from: vonly\n    text_max_tokens: 24\n", out), 2) << out;
   EXPECT_NE(out.find("differs from this stage's"), std::string::npos) << out;
+  // hazard_token reaches the model; it is refused on a vehicle-only stage.
+  ASSERT_EQ(run("init_token", head + "    init_from: vonly\n    hazard_token: true\n", out), 0) << out;
+  seal::model::Planner token_planner(o);
+  EXPECT_TRUE(token_planner.info().hazard_token);
+  EXPECT_FALSE(planner.info().hazard_token);
+  const std::string vonly_token = "seed: 3\nthreads: 1\nout_dir: run_token\ndata:\n  train: [spd]\nstages:\n"
+                                  "  - name: vonly\n    preset: tiny\n    hazard_token: true\n"
+                                  "    ablations: {infrastructure: false}\n";
+  EXPECT_EQ(run("token_vonly", vonly_token, out), 2) << out;
+  EXPECT_NE(out.find("token_vonly.yaml:9: field 'stages[0].hazard_token' = 'true'"), std::string::npos) << out;
 }
 
 // seal-probe on a tiny checkpoint: a folder with hazard twins (both flag values), the probes

@@ -150,6 +150,19 @@ TEST(Trainer, InitFromWarmStartsAWithViewStageFromAVehicleOnlyModel) {
   auto missing = d;
   missing.init_from = d.out_dir + "/no_such.pt";
   EXPECT_THROW((void)train(cfg, data, {}, missing), CheckpointError);
+  // A model without the hazard token may start one: the shared weights come over, the token's
+  // map -> token layer starts at zero.
+  auto tcfg = cfg;
+  tcfg.hazard_token = true;
+  auto t = b;
+  t.out_dir = temp_dir("init_token");
+  const auto rt = train(tcfg, data, {}, t);
+  auto mt = load_checkpoint(rt.final_checkpoint, torch::kCPU);
+  for (const auto& p : mt.net->named_parameters()) {
+    if (p.key().rfind("hazard_", 0) == 0) continue;
+    EXPECT_TRUE(torch::allclose(p.value(), *pa.find(p.key()), 0.0, 1e-7)) << p.key();
+  }
+  EXPECT_LT(mt.net->hazard_embed->weight.abs().max().item<double>(), 1e-9);
 }
 
 TEST(Trainer, BadOptionsAndDataAreConfigErrors) {
@@ -372,6 +385,87 @@ TEST(Trainer, HazardCellHeadLearnsWhereTheInfraBarIs) {
   const auto r0 = train(cfg, data, {}, off);
   EXPECT_EQ(r0.steps.front().hazard_cells, 0.0);
   EXPECT_FALSE(fs::exists(off.out_dir + "/teacher_epoch001.pt.hazard_cells"));
+}
+
+// With config.hazard_token the cell head is the model's own: it is trained by the same target,
+// saved in the model file (no head file beside the checkpoints), and its map reaches the fused
+// tokens only where the infrastructure view is present.
+TEST(Trainer, HazardTokenTrainsTheModelsOwnCellHead) {
+  auto cfg = preset("tiny");
+  cfg.hazard_token = true;
+  auto data = testing::synthetic_samples(160, cfg.view_height, cfg.view_width, 6);
+  add_bar_hazard_cells(data, cfg);
+  double marked = 0, cells = 0;
+  for (const auto& s : data)
+    for (const float v : s.infra_hazard_cells) {
+      marked += v;
+      ++cells;
+    }
+  const double p = marked / cells;
+  const double prior = -p * std::log(p) - (1 - p) * std::log(1 - p);
+  auto o = tiny_options(temp_dir("hazard_token"));
+  o.epochs = 10;  // 10 steps per epoch
+  o.hazard_cell_weight = 5.0;
+  const auto r = train(cfg, data, {}, o);
+  ASSERT_EQ(r.steps.size(), 100u);
+  double last = 0;
+  for (std::size_t i = 95; i < 100; ++i) last += r.steps[i].hazard_cells / 5;
+  EXPECT_LT(last, 0.5 * prior) << "hazard-cell loss, last 5 steps " << last << ", constant prediction " << prior;
+  EXPECT_FALSE(fs::exists(o.out_dir + "/teacher_epoch010.pt.hazard_cells"));
+  auto m = load_checkpoint(r.final_checkpoint, torch::kCPU);
+  ASSERT_TRUE(m.config.hazard_token);
+  ASSERT_FALSE(m.net->hazard_cells.is_empty());
+  // The saved head marks the bar cells of frames it has not seen.
+  const auto fresh = testing::synthetic_samples(16, cfg.view_height, cfg.view_width, 77);
+  double on_bar = 0, off_bar = 0;
+  int n_on = 0, n_off = 0;
+  torch::NoGradGuard ng;
+  for (const auto& s : fresh) {
+    auto img = torch::from_blob(const_cast<std::uint8_t*>(s.infra.rgb.data()), {1, s.infra.height, s.infra.width, 3},
+                                torch::kByte);
+    auto logits = m.net->hazard_cells(m.net->encode_view(nn::images_to_float(img))).view({-1});
+    const auto bar = bar_cells(s.infra, cfg);
+    for (std::size_t c = 0; c < bar.size(); ++c) {
+      const double v = logits[static_cast<std::int64_t>(c)].item<double>();
+      (bar[c] ? on_bar : off_bar) += v;
+      (bar[c] ? n_on : n_off) += 1;
+    }
+  }
+  ASSERT_GT(n_on, 0);
+  EXPECT_GT(on_bar / n_on, off_bar / n_off + 1.0) << "mean logit on the bar " << on_bar / n_on << ", elsewhere "
+                                                  << off_bar / n_off;
+  // The token: one more fused position; it sees the infrastructure view only where present.
+  const auto& s = fresh[0];
+  auto to_tensor = [](const Image& im) {
+    return nn::images_to_float(
+        torch::from_blob(const_cast<std::uint8_t*>(im.rgb.data()), {1, im.height, im.width, 3}, torch::kByte).clone());
+  };
+  nn::NetInputs in;
+  in.vehicle_tokens = m.net->encode_view(to_tensor(s.vehicle));
+  in.infra_tokens = m.net->encode_view(to_tensor(s.infra));
+  in.infra_present = torch::ones({1}, torch::kBool);
+  in.text_ids = torch::zeros({1, 1}, torch::kLong);
+  in.text_padding = torch::zeros({1, 1}, torch::kBool);
+  in.labels = torch::zeros({1}, torch::kLong);
+  in.ego_speed = torch::full({1}, 5.0);
+  const auto with = m.net->encode(in);
+  EXPECT_EQ(with.memory.size(1), 2 * cfg.tokens_per_view() + 1 + 1 + 1);  // views, hazard token, text, ego
+  ASSERT_TRUE(with.hazard_cell_logits.defined());
+  EXPECT_TRUE(torch::allclose(with.hazard_cell_logits, m.net->hazard_cells(in.infra_tokens).squeeze(2)));
+  // Training moved the map -> token layer off its zero start, and the map reaches the fused tokens
+  // through it: shifting the cell head's bias (used nowhere else) changes them, unless the view
+  // is missing.
+  EXPECT_GT(m.net->hazard_embed->weight.abs().max().item<double>(), 1e-4);
+  auto shifted = [&](const nn::NetInputs& x) {
+    m.net->hazard_cells->bias.add_(4.0);
+    auto memory = m.net->encode(x).memory;
+    m.net->hazard_cells->bias.sub_(4.0);
+    return memory;
+  };
+  EXPECT_FALSE(torch::allclose(shifted(in), with.memory, 1e-4, 1e-5));
+  in.infra_present = torch::zeros({1}, torch::kBool);
+  const auto absent = m.net->encode(in).memory;
+  EXPECT_TRUE(torch::allclose(shifted(in), absent));
 }
 
 TEST(Trainer, HazardCellHeadRefusesWhatItCannotTrain) {

@@ -130,6 +130,7 @@ int main(int argc, char** argv) {
       out["model"] = {{"checkpoint", checkpoint}, {"preset", info.preset}, {"device", info.device},
                       {"label_source", label_source}, {"infra", infra}, {"parameters", info.parameters},
                       {"plan_failures", failures}, {"text_max_tokens", info.text_max_tokens},
+                      {"hazard_token", info.hazard_token},
                       {"descriptions_cut", cut},
                       {"predicted_label_accuracy", evaluated ? static_cast<double>(label_correct) / evaluated : 0.0}};
       auto m = model_summary.to_json();

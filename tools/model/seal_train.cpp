@@ -17,6 +17,7 @@
 //                           needs the sidecar's future_yield_hidden_ids)
 //       max_steps: 0
 //       text_max_tokens: 0  (> 0: overrides the preset's description length in tokens, [CLS] included)
+//       hazard_token: false (true: the RSU hazard map as a fusion token, part of the model; config.hpp)
 //       stop_after_epoch: 0 (end the stage after that epoch, keeping the schedule of `epochs`)
 //       encoder_from: ""    ("" | a stage name | a checkpoint path)
 //       init_from: ""       ("" | a stage name | a checkpoint path: warm start of the whole network;
@@ -59,6 +60,7 @@ struct Stage {
   sm::TrainOptions options;
   std::string encoder_from, distill_from, init_from;
   int text_max_tokens = 0;  // 0: the preset's
+  bool hazard_token = false;
   std::map<std::string, bool> ablations;
 };
 
@@ -156,7 +158,7 @@ Config read_config(const std::string& path) {
     if (!s.IsMap()) r.fail(s, at, "expected a map");
     check_keys(r, s, at,
                {"name", "preset", "epochs", "batch_size", "lr", "weight_decay", "warmup_fraction", "final_lr_fraction",
-                "infra_dropout", "aux_label_weight", "semantic_weight", "hazard_weight", "hazard_cell_weight", "grad_clip", "max_steps", "stop_after_epoch", "text_max_tokens", "encoder_from", "init_from", "freeze_encoder",
+                "infra_dropout", "aux_label_weight", "semantic_weight", "hazard_weight", "hazard_cell_weight", "grad_clip", "max_steps", "stop_after_epoch", "text_max_tokens", "hazard_token", "encoder_from", "init_from", "freeze_encoder",
                 "distill_from", "ablations"});
     Stage st;
     r.get(s, "name", at + "name", st.name);
@@ -197,6 +199,7 @@ Config read_config(const std::string& path) {
     r.get(s, "text_max_tokens", at + "text_max_tokens", st.text_max_tokens);
     if (st.text_max_tokens != 0 && (st.text_max_tokens < 2 || st.text_max_tokens > 1024))
       r.fail(s["text_max_tokens"], at + "text_max_tokens", "must be 0 (the preset's) or in [2, 1024]");
+    r.get(s, "hazard_token", at + "hazard_token", st.hazard_token);
     r.get(s, "encoder_from", at + "encoder_from", st.encoder_from);
     r.get(s, "freeze_encoder", at + "freeze_encoder", o.freeze_encoder);
     r.get(s, "distill_from", at + "distill_from", st.distill_from);
@@ -223,6 +226,8 @@ Config read_config(const std::string& path) {
         }
       }
     }
+    if (st.hazard_token && st.ablations.count("infrastructure") && !st.ablations.at("infrastructure"))
+      r.fail(s["hazard_token"], at + "hazard_token", "needs the infrastructure view (ablations.infrastructure is false)");
     c.stages.push_back(st);
   }
   return c;
@@ -333,6 +338,7 @@ int main(int argc, char** argv) {
       auto mc = sm::preset(st.preset);
       for (const auto& [name, value] : st.ablations) sm::set_ablation(mc.ablations, name, value);
       if (st.text_max_tokens > 0) mc.text_max_tokens = st.text_max_tokens;
+      mc.hazard_token = st.hazard_token;
       auto o = st.options;
       o.seed = cfg.seed;
       o.threads = cfg.threads;

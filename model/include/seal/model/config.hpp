@@ -104,6 +104,13 @@ struct ModelConfig {
   // acceleration and yaw rate (true; the vehicle's own CAN-bus state, "the ego state may be part
   // of the prompt" in SEAL-METHOD). Checkpoints written before this field load as false.
   bool ego_motion = true;
+  // Project addition (session 11): the infrastructure view's hazard map as one more fusion token.
+  // A linear head on every raw infrastructure token gives one logit per image cell ("the road
+  // user the ego will have to yield to and cannot see is here"; trained by the hazard-cell target,
+  // TrainOptions::hazard_cell_weight); the sigmoid of those logits (0 where the view is missing)
+  // goes through a linear layer into one token the fusion encoder and the decoder see. Needs the
+  // infrastructure view. Checkpoints written before this field load as false.
+  bool hazard_token = false;
   TrajectoryQuantisation trajectory;
   Ablations ablations;
 

@@ -123,6 +123,7 @@ struct PlannerInfo {
   int tokens_per_view = 0;  // 0 for TorchScript
   int token_dim = 0;        // 0 for TorchScript
   int text_max_tokens = 0;  // description length in tokens, [CLS] included (0 for TorchScript)
+  bool hazard_token = false;  // ModelConfig::hazard_token (false for TorchScript)
   Ablations ablations;
 };
 
