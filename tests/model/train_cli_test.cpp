@@ -6,11 +6,14 @@
 
 #include <unistd.h>
 
+#include <algorithm>
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
@@ -86,6 +89,30 @@ TEST_F(TrainCli, TextMaxTokensReachesTheTrainedModel) {
   EXPECT_EQ(short_eval["model"]["text_max_tokens"], 24);
   EXPECT_EQ(short_eval["model"]["descriptions_cut"], short_eval["overall"]["frames"]);
   EXPECT_EQ(short_eval["overall"]["frames"], 4);
+  // The per-frame CSV beside the JSON: the signed 4.5 s waypoint error (dx, dy) is the vector
+  // whose length is l2_at at 4.5 s.
+  {
+    std::ifstream csv(dir_ / "frames.csv");
+    std::string header, line;
+    std::getline(csv, header);
+    std::vector<std::string> names;
+    for (std::stringstream hs(header); std::getline(hs, line, ',');) names.push_back(line);
+    const auto col = [&](const std::string& n) {
+      return static_cast<std::size_t>(std::find(names.begin(), names.end(), n) - names.begin());
+    };
+    ASSERT_LT(col("model_dx_4.5"), names.size()) << header;
+    ASSERT_LT(col("model_dy_4.5"), names.size()) << header;
+    int rows = 0;
+    while (std::getline(csv, line)) {
+      std::vector<std::string> f;
+      for (std::stringstream ls(line); std::getline(ls, header, ',');) f.push_back(header);
+      ASSERT_EQ(f.size(), names.size()) << line;
+      const double dx = std::stod(f[col("model_dx_4.5")]), dy = std::stod(f[col("model_dy_4.5")]);
+      EXPECT_NEAR(std::hypot(dx, dy), std::stod(f[col("model_l2_at_4.5")]), 1e-4) << line;
+      ++rows;
+    }
+    EXPECT_EQ(rows, 4);
+  }
 
   ASSERT_EQ(run("whole_text", config("    text_max_tokens: 160\n"), out), 0) << out;
   const auto whole_eval = eval(o.model_path, "eval_whole");

@@ -121,7 +121,8 @@ int main(int argc, char** argv) {
     mt::Summary model_summary, cv_summary;
     std::ostringstream csv;
     csv << "sequence,frame,weather,infra_used,used_label,predicted_label,model_l2_avg_4.5,cv_l2_avg_4.5,model_l2_at_2.5,"
-           "model_l2_at_3.5,model_l2_at_4.5,model_col_any_4.5,cv_col_any_4.5,excluded_from_collision,inference_ms\n";
+           "model_l2_at_3.5,model_l2_at_4.5,model_col_any_4.5,cv_col_any_4.5,excluded_from_collision,inference_ms,"
+           "model_dx_4.5,model_dy_4.5\n";
     std::size_t failures = 0, label_correct = 0, evaluated = 0, cut = 0;
     auto finish = [&]() {
       nlohmann::json out;
@@ -170,6 +171,10 @@ int main(int argc, char** argv) {
       in.ego_accel = s.ego_accel;
       in.ego_yaw_rate = s.ego_yaw_rate;
       const auto r = planner.plan(in);
+      // Signed error of the 4.5 s waypoint in the ego frame (CSV): dx > 0 plans further ahead than
+      // the expert drove (brakes less), dy > 0 further left.
+      constexpr std::size_t k45 = 8;
+      static_assert(k45 < sm::kNumWaypoints, "4.5 s waypoint");
       const auto truth = poses(s.future);
       const auto weather = static_cast<mt::Weather>(std::clamp(s.scenario_label, 0, 2));
       mt::PlanRecord cv_rec;
@@ -198,7 +203,8 @@ int main(int argc, char** argv) {
           << r.plan->infra_used << "," << r.plan->used_label << "," << r.plan->predicted_label << ","
           << rec.metrics.l2_avg[2] << "," << cv_rec.metrics.l2_avg[2] << "," << rec.metrics.l2_at[0] << ","
           << rec.metrics.l2_at[1] << "," << rec.metrics.l2_at[2] << "," << rec.metrics.col_any[2] << ","
-          << cv_rec.metrics.col_any[2] << "," << rec.metrics.excluded_from_collision << "," << lat.inference_ms << "\n";
+          << cv_rec.metrics.col_any[2] << "," << rec.metrics.excluded_from_collision << "," << lat.inference_ms << ","
+          << r.plan->waypoints[k45].x - s.future[k45].x << "," << r.plan->waypoints[k45].y - s.future[k45].y << "\n";
       if (!quiet && (i + 1) % 200 == 0) std::fprintf(stderr, "\rplanned %zu/%zu", i + 1, set.samples.size());
     }
     if (!quiet) std::fprintf(stderr, "\n");
