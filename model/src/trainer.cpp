@@ -427,14 +427,16 @@ TrainReport train(const ModelConfig& config, const std::vector<TrainSample>& dat
   torch::nn::Linear hazard_head(nullptr);
   if (hazard) hazard_head = torch::nn::Linear(config.d_model, 1);
   // Hazard-cell head (hazard_cell_weight): on every raw infrastructure token; training only.
+  // A separate, training-only head unless config.hazard_token makes it the model's own
+  // (net->hazard_cells, saved in the model file).
+  const bool separate_cell_head = hazard_cells && !config.hazard_token;
   torch::nn::Linear hazard_cell_head(nullptr);
-  // With config.hazard_token the head is the model's own (net->hazard_cells), saved in the model file.
-  if (hazard_cells && !config.hazard_token) hazard_cell_head = torch::nn::Linear(config.encoder_dim(), 1);
+  if (separate_cell_head) hazard_cell_head = torch::nn::Linear(config.encoder_dim(), 1);
   // A warm start brings the heads that were trained beside its checkpoint.
   if (!o.init_from.empty()) {
     if (semantic && fs::exists(o.init_from + ".semantic")) load_head(semantic_head, o.init_from, "semantic", torch::kCPU);
     if (hazard && fs::exists(o.init_from + ".hazard")) load_head(hazard_head, o.init_from, "hazard", torch::kCPU);
-    if (hazard_cells && !config.hazard_token && fs::exists(o.init_from + ".hazard_cells"))
+    if (separate_cell_head && fs::exists(o.init_from + ".hazard_cells"))
       load_head(hazard_cell_head, o.init_from, "hazard_cells", torch::kCPU);
   }
 
@@ -452,7 +454,7 @@ TrainReport train(const ModelConfig& config, const std::vector<TrainSample>& dat
     hazard_head->to(dev);
     for (auto& p : hazard_head->parameters()) (p.dim() >= 2 ? decay : no_decay).push_back(p);
   }
-  if (hazard_cells && !config.hazard_token) {
+  if (separate_cell_head) {
     hazard_cell_head->to(dev);
     for (auto& p : hazard_cell_head->parameters()) (p.dim() >= 2 ? decay : no_decay).push_back(p);
   }
@@ -477,7 +479,7 @@ TrainReport train(const ModelConfig& config, const std::vector<TrainSample>& dat
       copy_module_state(*ck.net, *net, "resume " + path);
       if (semantic) load_head(semantic_head, path, "semantic", dev);
       if (hazard) load_head(hazard_head, path, "hazard", dev);
-      if (hazard_cells && !config.hazard_token) load_head(hazard_cell_head, path, "hazard_cells", dev);
+      if (separate_cell_head) load_head(hazard_cell_head, path, "hazard_cells", dev);
       torch::serialize::InputArchive oa;
       oa.load_from(path + ".optim", dev);
       optimizer.load(oa);
@@ -704,7 +706,7 @@ TrainReport train(const ModelConfig& config, const std::vector<TrainSample>& dat
     oa.save_to(ep + ".optim");
     if (semantic) save_head(semantic_head, ep, "semantic");
     if (hazard) save_head(hazard_head, ep, "hazard");
-    if (hazard_cells && !config.hazard_token) save_head(hazard_cell_head, ep, "hazard_cells");
+    if (separate_cell_head) save_head(hazard_cell_head, ep, "hazard_cells");
     completed = epoch;
     if (o.stop_after_epoch > 0 && epoch >= o.stop_after_epoch) stop = true;
   }

@@ -342,11 +342,8 @@ void add_bar_hazard_cells(std::vector<TrainSample>& data, const ModelConfig& cfg
   }
 }
 
-TEST(Trainer, HazardCellHeadLearnsWhereTheInfraBarIs) {
-  const auto cfg = preset("tiny");
-  auto data = testing::synthetic_samples(160, cfg.view_height, cfg.view_width, 6);
-  add_bar_hazard_cells(data, cfg);
-  // Cross-entropy of the best constant prediction (the share of marked cells).
+// Cross-entropy of the best constant prediction of those targets (the share of marked cells).
+double constant_cell_entropy(const std::vector<TrainSample>& data) {
   double marked = 0, cells = 0;
   for (const auto& s : data)
     for (const float v : s.infra_hazard_cells) {
@@ -354,9 +351,16 @@ TEST(Trainer, HazardCellHeadLearnsWhereTheInfraBarIs) {
       ++cells;
     }
   const double p = marked / cells;
-  ASSERT_GT(p, 0.05);
-  ASSERT_LT(p, 0.5);
-  const double prior = -p * std::log(p) - (1 - p) * std::log(1 - p);
+  EXPECT_GT(p, 0.05);
+  EXPECT_LT(p, 0.5);
+  return -p * std::log(p) - (1 - p) * std::log(1 - p);
+}
+
+TEST(Trainer, HazardCellHeadLearnsWhereTheInfraBarIs) {
+  const auto cfg = preset("tiny");
+  auto data = testing::synthetic_samples(160, cfg.view_height, cfg.view_width, 6);
+  add_bar_hazard_cells(data, cfg);
+  const double prior = constant_cell_entropy(data);
   auto o = tiny_options(temp_dir("hazard_cells"));
   o.epochs = 10;  // 10 steps per epoch
   o.hazard_cell_weight = 5.0;
@@ -395,14 +399,7 @@ TEST(Trainer, HazardTokenTrainsTheModelsOwnCellHead) {
   cfg.hazard_token = true;
   auto data = testing::synthetic_samples(160, cfg.view_height, cfg.view_width, 6);
   add_bar_hazard_cells(data, cfg);
-  double marked = 0, cells = 0;
-  for (const auto& s : data)
-    for (const float v : s.infra_hazard_cells) {
-      marked += v;
-      ++cells;
-    }
-  const double p = marked / cells;
-  const double prior = -p * std::log(p) - (1 - p) * std::log(1 - p);
+  const double prior = constant_cell_entropy(data);
   auto o = tiny_options(temp_dir("hazard_token"));
   o.epochs = 10;  // 10 steps per epoch
   o.hazard_cell_weight = 5.0;

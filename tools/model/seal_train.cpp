@@ -21,7 +21,8 @@
 //       stop_after_epoch: 0 (end the stage after that epoch, keeping the schedule of `epochs`)
 //       encoder_from: ""    ("" | a stage name | a checkpoint path)
 //       init_from: ""       ("" | a stage name | a checkpoint path: warm start of the whole network;
-//                           only ablations.infrastructure may differ, trainer.hpp; not with encoder_from)
+//                           only ablations.infrastructure and hazard_token may differ, trainer.hpp;
+//                           not with encoder_from)
 //       freeze_encoder: false
 //       distill_from: ""    ("" | a stage name | a checkpoint path)
 //       ablations: {infrastructure: false, ...}   (names: seal::model::ablation_names())

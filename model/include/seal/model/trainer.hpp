@@ -110,9 +110,11 @@ struct TrainOptions {
   std::string encoder_from;      // checkpoint whose image encoder initialises this model
   // Warm start (session 11): checkpoint whose whole network initialises this model. Its config
   // must equal this one's except ablations.infrastructure (the parameters are the same with and
-  // without the view), and its text vocabulary the one built from this training data, so a
-  // vehicle-only model can start a with-view stage. The training-only heads this stage uses come
-  // along where the checkpoint has them beside it (epoch checkpoints do). Not with encoder_from.
+  // without the view) and hazard_token (a model without the token may start one; the token's
+  // layers keep their initialisation), and its text vocabulary the one built from this training
+  // data, so a vehicle-only model can start a with-view stage. The training-only heads this stage
+  // uses come along where the checkpoint has them beside it (epoch checkpoints do). Not with
+  // encoder_from.
   std::string init_from;
   bool freeze_encoder = false;   // freeze the encoder and cache its tokens
   std::string teacher;           // teacher checkpoint for L_kd ("" = no distillation)
