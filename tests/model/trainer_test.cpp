@@ -356,15 +356,31 @@ double constant_cell_entropy(const std::vector<TrainSample>& data) {
   return -p * std::log(p) - (1 - p) * std::log(1 - p);
 }
 
+// The hazard-cell recipe both cell tests train: 160 synthetic frames with bar targets, 100 steps.
+struct BarCellRun {
+  TrainOptions options;
+  TrainReport report;
+  double prior = 0;  // constant_cell_entropy of the targets
+};
+BarCellRun train_bar_cells(const ModelConfig& cfg, std::vector<TrainSample>& data, const std::string& dir) {
+  data = testing::synthetic_samples(160, cfg.view_height, cfg.view_width, 6);
+  add_bar_hazard_cells(data, cfg);
+  BarCellRun run;
+  run.prior = constant_cell_entropy(data);
+  run.options = tiny_options(temp_dir(dir));
+  run.options.epochs = 10;  // 10 steps per epoch
+  run.options.hazard_cell_weight = 5.0;
+  run.report = train(cfg, data, {}, run.options);
+  return run;
+}
+
 TEST(Trainer, HazardCellHeadLearnsWhereTheInfraBarIs) {
   const auto cfg = preset("tiny");
-  auto data = testing::synthetic_samples(160, cfg.view_height, cfg.view_width, 6);
-  add_bar_hazard_cells(data, cfg);
-  const double prior = constant_cell_entropy(data);
-  auto o = tiny_options(temp_dir("hazard_cells"));
-  o.epochs = 10;  // 10 steps per epoch
-  o.hazard_cell_weight = 5.0;
-  const auto r = train(cfg, data, {}, o);
+  std::vector<TrainSample> data;
+  const auto run = train_bar_cells(cfg, data, "hazard_cells");
+  const auto& r = run.report;
+  const auto& o = run.options;
+  const double prior = run.prior;
   ASSERT_EQ(r.steps.size(), 100u);
   double first = 0, last = 0;
   for (std::size_t i = 0; i < 5; ++i) first += r.steps[i].hazard_cells / 5;
@@ -397,13 +413,11 @@ TEST(Trainer, HazardCellHeadLearnsWhereTheInfraBarIs) {
 TEST(Trainer, HazardTokenTrainsTheModelsOwnCellHead) {
   auto cfg = preset("tiny");
   cfg.hazard_token = true;
-  auto data = testing::synthetic_samples(160, cfg.view_height, cfg.view_width, 6);
-  add_bar_hazard_cells(data, cfg);
-  const double prior = constant_cell_entropy(data);
-  auto o = tiny_options(temp_dir("hazard_token"));
-  o.epochs = 10;  // 10 steps per epoch
-  o.hazard_cell_weight = 5.0;
-  const auto r = train(cfg, data, {}, o);
+  std::vector<TrainSample> data;
+  const auto run = train_bar_cells(cfg, data, "hazard_token");
+  const auto& r = run.report;
+  const auto& o = run.options;
+  const double prior = run.prior;
   ASSERT_EQ(r.steps.size(), 100u);
   double last = 0;
   for (std::size_t i = 95; i < 100; ++i) last += r.steps[i].hazard_cells / 5;
@@ -414,13 +428,15 @@ TEST(Trainer, HazardTokenTrainsTheModelsOwnCellHead) {
   ASSERT_FALSE(m.net->hazard_cells.is_empty());
   // The saved head marks the bar cells of frames it has not seen.
   const auto fresh = testing::synthetic_samples(16, cfg.view_height, cfg.view_width, 77);
+  auto to_tensor = [](const Image& im) {
+    return nn::images_to_float(
+        torch::from_blob(const_cast<std::uint8_t*>(im.rgb.data()), {1, im.height, im.width, 3}, torch::kByte).clone());
+  };
   double on_bar = 0, off_bar = 0;
   int n_on = 0, n_off = 0;
   torch::NoGradGuard ng;
   for (const auto& s : fresh) {
-    auto img = torch::from_blob(const_cast<std::uint8_t*>(s.infra.rgb.data()), {1, s.infra.height, s.infra.width, 3},
-                                torch::kByte);
-    auto logits = m.net->hazard_cells(m.net->encode_view(nn::images_to_float(img))).view({-1});
+    auto logits = m.net->hazard_cells(m.net->encode_view(to_tensor(s.infra))).view({-1});
     const auto bar = bar_cells(s.infra, cfg);
     for (std::size_t c = 0; c < bar.size(); ++c) {
       const double v = logits[static_cast<std::int64_t>(c)].item<double>();
@@ -433,10 +449,6 @@ TEST(Trainer, HazardTokenTrainsTheModelsOwnCellHead) {
                                                   << off_bar / n_off;
   // The token: one more fused position; it sees the infrastructure view only where present.
   const auto& s = fresh[0];
-  auto to_tensor = [](const Image& im) {
-    return nn::images_to_float(
-        torch::from_blob(const_cast<std::uint8_t*>(im.rgb.data()), {1, im.height, im.width, 3}, torch::kByte).clone());
-  };
   nn::NetInputs in;
   in.vehicle_tokens = m.net->encode_view(to_tensor(s.vehicle));
   in.infra_tokens = m.net->encode_view(to_tensor(s.infra));
