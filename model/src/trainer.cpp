@@ -317,13 +317,75 @@ LossStats to_stats(const nn::LossTerms& t) {
   return a.mean();
 }
 
+// Rank-based ROC AUC (ties count one half); 0.5 when one of the classes is empty.
+double roc_auc(const std::vector<std::pair<double, bool>>& scored) {
+  std::vector<std::pair<double, bool>> v = scored;
+  std::sort(v.begin(), v.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+  double pos = 0, rank_sum = 0;
+  for (std::size_t i = 0; i < v.size();) {
+    std::size_t j = i;
+    while (j < v.size() && v[j].first == v[i].first) ++j;
+    const double mid_rank = 0.5 * static_cast<double>(i + 1 + j);  // mean of ranks i+1 .. j
+    for (std::size_t k = i; k < j; ++k)
+      if (v[k].second) {
+        pos += 1;
+        rank_sum += mid_rank;
+      }
+    i = j;
+  }
+  const double neg = static_cast<double>(v.size()) - pos;
+  if (pos == 0 || neg == 0) return 0.5;
+  return (rank_sum - pos * (pos + 1) / 2) / (pos * neg);
+}
+
+struct CellScore {
+  double bce = -1.0, constant = -1.0, auc = -1.0;
+};
+
+// The hazard-cell head on the validation frames that have a target (see EpochReport).
+CellScore validate_cells(nn::SealNet& net, torch::nn::Linear& separate_head, const Tensors& v,
+                         const torch::Tensor& infra_cache, const torch::Device& dev) {
+  CellScore out;
+  std::vector<std::int64_t> rows;
+  for (std::int64_t i = 0; i < v.size; ++i)
+    if (v.hazard_cells_known[i].item<bool>()) rows.push_back(i);
+  if (rows.empty()) return out;
+  torch::NoGradGuard ng;
+  std::vector<torch::Tensor> parts;
+  for (std::size_t b0 = 0; b0 < rows.size(); b0 += 64) {
+    std::vector<std::int64_t> idx(rows.begin() + static_cast<std::ptrdiff_t>(b0),
+                                  rows.begin() + static_cast<std::ptrdiff_t>(std::min(rows.size(), b0 + 64)));
+    auto index = torch::tensor(idx, torch::kLong);
+    auto tokens = infra_cache.defined()
+                      ? infra_cache.index_select(0, index).to(dev)
+                      : net->encode_view(nn::images_to_float(v.infra_images.index_select(0, index).to(dev)));
+    auto logits = separate_head.is_empty() ? net->hazard_cells(tokens) : separate_head(tokens);
+    parts.push_back(logits.to(torch::kFloat).to(torch::kCPU));
+  }
+  auto logits = torch::cat(parts, 0);                                                 // [N,T,1]
+  auto targets = v.hazard_cells.index_select(0, torch::tensor(rows, torch::kLong));  // [N,T,1]
+  out.bce = torch::binary_cross_entropy_with_logits(logits, targets).item<double>();
+  auto p = targets.mean(0, true).clamp(1e-6, 1 - 1e-6).expand_as(targets);
+  out.constant = torch::binary_cross_entropy(p, targets).item<double>();
+  auto score = std::get<0>(logits.view({logits.size(0), -1}).max(1));
+  auto marked = std::get<0>(targets.view({targets.size(0), -1}).max(1)) > 0;
+  std::vector<std::pair<double, bool>> scored;
+  for (std::int64_t i = 0; i < score.size(0); ++i) scored.emplace_back(score[i].item<double>(), marked[i].item<bool>());
+  out.auc = roc_auc(scored);
+  return out;
+}
+
 void csv_row(std::ofstream& csv, const std::string& kind, const std::string& stage, int epoch, long step,
-             double lr, const LossStats& s, double val, double sps, double elapsed) {
+             double lr, const LossStats& s, double val, double sps, double elapsed, const CellScore& cells = {}) {
   csv << kind << "," << stage << "," << epoch << "," << step << "," << lr << "," << s.total << "," << s.gen << ","
       << s.mscl << "," << s.mod << "," << s.scenario << "," << s.kd << "," << s.label << "," << s.semantic << ","
       << s.hazard << ",";
   if (val >= 0) csv << val;
-  csv << "," << sps << "," << elapsed << "," << s.hazard_cells << "\n";
+  csv << "," << sps << "," << elapsed << "," << s.hazard_cells << ",";
+  if (cells.bce >= 0) csv << cells.bce;
+  csv << ",";
+  if (cells.auc >= 0) csv << cells.auc;
+  csv << "\n";
   csv.flush();
 }
 
@@ -368,6 +430,16 @@ TrainReport train(const ModelConfig& config, const std::vector<TrainSample>& dat
     throw ConfigError("hazard_cell_weight > 0 but no training sample has an infrastructure hazard-cell target (the SPD "
                       "sidecar frames store no future_yield_hidden_ids): regenerate the data with this seal-gen, or set "
                       "hazard_cell_weight to 0");
+  if (o.encoder_only) {
+    if (o.freeze_encoder) throw ConfigError("encoder_only trains the image encoder; it cannot be used with freeze_encoder");
+    if (!o.teacher.empty())
+      throw ConfigError("encoder_only runs no decoder to distil into; it cannot be used with a teacher (distill_from)");
+    if (hazard)
+      throw ConfigError("encoder_only does not run the fusion encoder that the hazard_weight head reads; set "
+                        "hazard_weight to 0");
+    if (!semantic && !hazard_cells)
+      throw ConfigError("encoder_only needs semantic_weight or hazard_cell_weight > 0 (the encoder's only targets)");
+  }
   check_samples(config, data, "training");
   check_samples(config, validation, "validation");
   fs::create_directories(o.out_dir);
@@ -442,7 +514,14 @@ TrainReport train(const ModelConfig& config, const std::vector<TrainSample>& dat
 
   // Optimiser: AdamW, weight decay on matrices only.
   std::vector<torch::Tensor> decay, no_decay;
-  for (auto& p : net->parameters()) {
+  // encoder_only: the image encoder and the model's own cell head; nothing else is run.
+  std::vector<torch::Tensor> trained = net->parameters();
+  if (o.encoder_only) {
+    trained = net->image_encoder->parameters();
+    if (config.hazard_token)
+      for (auto& p : net->hazard_cells->parameters()) trained.push_back(p);
+  }
+  for (auto& p : trained) {
     if (!p.requires_grad()) continue;
     (p.dim() >= 2 ? decay : no_decay).push_back(p);
   }
@@ -538,7 +617,7 @@ TrainReport train(const ModelConfig& config, const std::vector<TrainSample>& dat
   const bool append = o.resume && start_epoch > 1 && fs::exists(report.log_csv);
   std::ofstream csv(report.log_csv, append ? std::ios::app : std::ios::trunc);
   if (!csv) throw ConfigError("cannot write training log " + report.log_csv);
-  if (!append) csv << "kind,stage,epoch,step,lr,total,gen,mscl,mod,scenario,kd,label,semantic,hazard,val_gen,samples_per_s,elapsed_s,hazard_cells\n";
+  if (!append) csv << "kind,stage,epoch,step,lr,total,gen,mscl,mod,scenario,kd,label,semantic,hazard,val_gen,samples_per_s,elapsed_s,hazard_cells,val_hazard_cells,val_hazard_auc\n";
   const bool tty = isatty(fileno(stderr)) != 0;
   const auto t_train = Clock::now();
   long steps_this_run = 0;
@@ -584,16 +663,21 @@ TrainReport train(const ModelConfig& config, const std::vector<TrainSample>& dat
         at::autocast::set_enabled(true);
       }
       auto in = make_inputs(net, train_t, veh_cache, inf_cache, idx, present, false, dev);
-      auto enc = net->encode(in);
-      auto logits = net->decode_teacher_forced(enc, targets);
-      const auto omega = nn::scenario_weights(labels, config.ablations.scenario_weighting);
-      torch::Tensor v, h;
-      if (sw.mscl) {
-        v = net->visual_embedding(enc).to(torch::kFloat);
-        if (sw.text_image) h = net->text_embedding(enc).to(torch::kFloat);
+      nn::NetEncoded enc;
+      nn::LossTerms terms;
+      if (o.encoder_only) {
+        terms.total = torch::zeros({}, torch::TensorOptions().dtype(torch::kFloat).device(dev));
+      } else {
+        enc = net->encode(in);
+        auto logits = net->decode_teacher_forced(enc, targets);
+        const auto omega = nn::scenario_weights(labels, config.ablations.scenario_weighting);
+        torch::Tensor v, h;
+        if (sw.mscl) {
+          v = net->visual_embedding(enc).to(torch::kFloat);
+          if (sw.text_image) h = net->text_embedding(enc).to(torch::kFloat);
+        }
+        terms = nn::total_loss(sw, logits, targets, omega, v, h, labels, teacher_logits, enc.scenario_logits);
       }
-      auto terms = nn::total_loss(sw, logits, targets, omega, v, h, labels, teacher_logits,
-                                  enc.scenario_logits);
       if (semantic) {
         // Both views' raw encoder tokens (the infrastructure view where it exists, dropped or not).
         // Every vehicle view has a target, every recorded infrastructure view too (checked above).
@@ -619,7 +703,9 @@ TrainReport train(const ModelConfig& config, const std::vector<TrainSample>& dat
         // Raw infrastructure tokens (dropped or not, like the semantic head) of the samples with a
         // target; the rest are masked out.
         auto known = train_t.hazard_cells_known.index_select(0, index).to(dev);
-        auto cell_logits = config.hazard_token ? enc.hazard_cell_logits.unsqueeze(2) : hazard_cell_head(in.infra_tokens);
+        auto cell_logits = !config.hazard_token ? hazard_cell_head(in.infra_tokens)
+                           : o.encoder_only     ? net->hazard_cells(in.infra_tokens)
+                                                : enc.hazard_cell_logits.unsqueeze(2);
         terms.hazard_cells = nn::semantic_loss(cell_logits.to(torch::kFloat),
                                                train_t.hazard_cells.index_select(0, index).to(dev), known);
         terms.total = terms.total + o.hazard_cell_weight * terms.hazard_cells;
@@ -665,7 +751,12 @@ TrainReport train(const ModelConfig& config, const std::vector<TrainSample>& dat
     }
     // Validation: teacher-forced L_gen (mean per sample), infrastructure as recorded.
     double val_gen = -1.0;
-    if (val_t.size > 0) {
+    CellScore val_cells;
+    if (val_t.size > 0 && config.ablations.infrastructure && (separate_cell_head || config.hazard_token)) {
+      net->eval();
+      val_cells = validate_cells(net, hazard_cell_head, val_t, val_inf_cache, dev);
+    }
+    if (val_t.size > 0 && !o.encoder_only) {
       torch::NoGradGuard ng;
       net->eval();
       double sum = 0.0;
@@ -687,15 +778,26 @@ TrainReport train(const ModelConfig& config, const std::vector<TrainSample>& dat
     er.epoch = epoch;
     er.train = epoch_acc.mean();
     er.val_gen = val_gen;
+    er.val_hazard_cells = val_cells.bce;
+    er.val_hazard_cells_constant = val_cells.constant;
+    er.val_hazard_auc = val_cells.auc;
     er.seconds = seconds_since(t_epoch);
     er.samples_per_s = static_cast<double>(samples) / std::max(1e-9, er.seconds);
     report.epochs.push_back(er);
     csv_row(csv, "epoch", o.stage, epoch, step, lr_at(std::max<long>(0, step - 1)), er.train, val_gen, er.samples_per_s,
-            seconds_since(t_train));
-    if (o.progress)
-      std::fprintf(stderr, "%s[%s] epoch %d done: loss %.4f gen %.4f%s%s in %s\n", tty ? "\n" : "", o.stage.c_str(),
+            seconds_since(t_train), val_cells);
+    if (o.progress) {
+      std::string cells_text;
+      if (val_cells.bce >= 0) {
+        char buf[160];
+        std::snprintf(buf, sizeof buf, " val cells %.4f (constant %.4f, frame AUC %.3f)", val_cells.bce,
+                      val_cells.constant, val_cells.auc);
+        cells_text = buf;
+      }
+      std::fprintf(stderr, "%s[%s] epoch %d done: loss %.4f gen %.4f%s%s%s in %s\n", tty ? "\n" : "", o.stage.c_str(),
                    epoch, er.train.total, er.train.gen, val_gen >= 0 ? " val_gen " : "",
-                   val_gen >= 0 ? std::to_string(val_gen).c_str() : "", hms(er.seconds).c_str());
+                   val_gen >= 0 ? std::to_string(val_gen).c_str() : "", cells_text.c_str(), hms(er.seconds).c_str());
+    }
     const std::map<std::string, std::string> meta = {{"stage", o.stage}, {"epoch", std::to_string(epoch)},
                                                      {"step", std::to_string(step)}, {"seed", std::to_string(o.seed)}};
     net->eval();

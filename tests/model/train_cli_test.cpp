@@ -176,6 +176,41 @@ TEST_F(TrainCli, InitFromStartsAStageFromAnEarlierOneAndRejectsItWithEncoderFrom
   EXPECT_NE(out.find("token_vonly.yaml:9: field 'stages[0].hazard_token' = 'true'"), std::string::npos) << out;
 }
 
+// encoder_only (session 12): a stage that trains only the image encoder and the hazard-cell head
+// from an earlier stage, scored on the validation folder in the CSV; the combinations it cannot
+// train are refused with file, line, field and value.
+TEST_F(TrainCli, EncoderOnlyStageScoresTheCellHeadOnValidationAndRejectsWhatItCannotTrain) {
+  const std::string head = "seed: 3\nthreads: 1\nout_dir: run_enc\ndata:\n  train: [spd]\n  val: [spd]\nstages:\n"
+                           "  - name: vonly\n    preset: tiny\n    epochs: 1\n    batch_size: 2\n    max_steps: 2\n"
+                           "    ablations: {infrastructure: false}\n"
+                           "  - name: cells\n    preset: tiny\n    epochs: 1\n    batch_size: 2\n    max_steps: 2\n"
+                           "    hazard_token: true\n    init_from: vonly\n    encoder_only: true\n";
+  std::string out;
+  ASSERT_EQ(run("enc_only", head + "    hazard_cell_weight: 1\n", out), 0) << out;
+  seal::model::PlannerOptions o;
+  o.model_path = (dir_ / "run_enc" / "cells.pt").string();
+  seal::model::Planner planner(o);
+  EXPECT_TRUE(planner.info().hazard_token);
+  // One world without hidden hazards: every validation frame has a target, none is marked, so the
+  // frame AUC is 0.5 and the cross-entropy is that of the model's head.
+  std::ifstream log(dir_ / "run_enc" / "cells_log.csv");
+  std::string line, epoch_row;
+  while (std::getline(log, line))
+    if (line.rfind("epoch,", 0) == 0) epoch_row = line;
+  ASSERT_FALSE(epoch_row.empty());
+  EXPECT_EQ(epoch_row.substr(epoch_row.size() - 4), ",0.5") << epoch_row;
+  const auto cells_val = epoch_row.substr(0, epoch_row.size() - 4);
+  EXPECT_GT(std::stod(cells_val.substr(cells_val.rfind(',') + 1)), 0.0) << epoch_row;
+  EXPECT_EQ(run("enc_only_none", head, out), 2) << out;
+  EXPECT_NE(out.find("enc_only_none.yaml:21: field 'stages[1].encoder_only' = 'true': needs semantic_weight or "
+                     "hazard_cell_weight > 0"),
+            std::string::npos)
+      << out;
+  EXPECT_EQ(run("enc_only_kd", head + "    hazard_cell_weight: 1\n    distill_from: vonly\n", out), 2) << out;
+  EXPECT_NE(out.find("enc_only_kd.yaml:21: field 'stages[1].encoder_only' = 'true': runs no decoder"), std::string::npos)
+      << out;
+}
+
 // seal-probe on a tiny checkpoint: a folder with hazard twins (both flag values), the probes
 // fitted and scored, and the bad inputs a user meets first.
 TEST_F(TrainCli, ProbeFitsTheHazardFlagAndRejectsFoldersWithoutIt) {

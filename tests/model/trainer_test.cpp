@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <fstream>
 #include <numeric>
 
 #include "checkpoint.hpp"
@@ -475,6 +476,116 @@ TEST(Trainer, HazardTokenTrainsTheModelsOwnCellHead) {
   in.infra_present = torch::zeros({1}, torch::kBool);
   const auto absent = m.net->encode(in).memory;
   EXPECT_TRUE(torch::allclose(shifted(in), absent));
+}
+
+// Frame-level ROC AUC by counting pairs (a marked frame scored above an unmarked one counts 1,
+// a tie 1/2): the trainer's rank-sum formula checked against its definition.
+double pair_count_auc(const std::vector<double>& score, const std::vector<bool>& marked) {
+  double wins = 0, pairs = 0;
+  for (std::size_t i = 0; i < score.size(); ++i)
+    for (std::size_t j = 0; j < score.size(); ++j)
+      if (marked[i] && !marked[j]) {
+        pairs += 1;
+        wins += score[i] > score[j] ? 1.0 : score[i] == score[j] ? 0.5 : 0.0;
+      }
+  return wins / pairs;
+}
+
+// encoder_only (session 12): the image encoder and the model's own cell head learn the bar cells
+// while every other weight stays bit-identical to the start checkpoint, and the validation score
+// of the cell head (BCE, constant, frame AUC) is what the saved model gives on those frames.
+TEST(Trainer, EncoderOnlyTrainsTheEncoderAndCellHeadAndNothingElse) {
+  auto cfg = preset("tiny");
+  cfg.hazard_token = true;
+  auto data = testing::synthetic_samples(160, cfg.view_height, cfg.view_width, 6);
+  add_bar_hazard_cells(data, cfg);
+  const double prior = constant_cell_entropy(data);
+  auto val = testing::synthetic_samples(40, cfg.view_height, cfg.view_width, 78);
+  for (std::size_t i = 0; i < val.size(); i += 3)  // frames whose infrastructure view shows no bar
+    val[i].infra = testing::bar_image(cfg.view_height, cfg.view_width, -100, val[i].infra.rgb[0], val[i].infra.rgb[0]);
+  add_bar_hazard_cells(val, cfg);
+  // Start: a planner trained a few steps (so that its weights are not the seed's initialisation).
+  auto start = tiny_options(temp_dir("enc_only_start"));
+  start.epochs = 1;
+  start.max_steps = 3;
+  const auto r0 = train(cfg, data, {}, start);
+  auto o = tiny_options(temp_dir("enc_only"));
+  o.epochs = 10;  // 10 steps per epoch
+  o.encoder_only = true;
+  o.hazard_cell_weight = 5.0;
+  o.init_from = r0.final_checkpoint;
+  const auto r = train(cfg, data, val, o);
+  ASSERT_EQ(r.steps.size(), 100u);
+  double last = 0;
+  for (std::size_t i = 95; i < 100; ++i) last += r.steps[i].hazard_cells / 5;
+  EXPECT_LT(last, 0.5 * prior) << "hazard-cell loss, last 5 steps " << last << ", constant prediction " << prior;
+  for (const auto& st : r.steps) EXPECT_EQ(st.gen, 0.0);  // no planning loss was computed
+  auto a = load_checkpoint(r0.final_checkpoint, torch::kCPU);
+  auto b = load_checkpoint(r.final_checkpoint, torch::kCPU);
+  auto pa = a.net->named_parameters();
+  int moved = 0;
+  for (const auto& p : b.net->named_parameters()) {
+    const bool trained = p.key().rfind("image_encoder.", 0) == 0 || p.key().rfind("hazard_cells.", 0) == 0;
+    const bool same = torch::equal(p.value(), *pa.find(p.key()));
+    if (trained) moved += !same;
+    else EXPECT_TRUE(same) << p.key() << " changed in an encoder_only stage";
+  }
+  EXPECT_GT(moved, 4);
+  auto ba = a.net->named_buffers();
+  for (const auto& x : b.net->named_buffers())
+    if (x.key().rfind("image_encoder.", 0) != 0) EXPECT_TRUE(torch::equal(x.value(), *ba.find(x.key()))) << x.key();
+  // Validation score, recomputed from the saved model.
+  const auto& ep = r.epochs.back();
+  EXPECT_EQ(ep.val_gen, -1.0);
+  std::vector<double> score;
+  std::vector<bool> marked;
+  double bce = 0, n = 0;
+  {
+    torch::NoGradGuard ng;
+    for (const auto& s : val) {
+      if (s.infra_hazard_cells.empty()) continue;
+      auto x = nn::images_to_float(
+          torch::from_blob(const_cast<std::uint8_t*>(s.infra.rgb.data()), {1, s.infra.height, s.infra.width, 3},
+                           torch::kByte).clone());
+      auto logits = b.net->hazard_cells(b.net->encode_view(x)).view({-1});
+      auto t = torch::tensor(s.infra_hazard_cells);
+      bce += torch::binary_cross_entropy_with_logits(logits, t, {}, {}, at::Reduction::Sum).item<double>();
+      n += static_cast<double>(t.numel());
+      score.push_back(logits.max().item<double>());
+      marked.push_back(t.max().item<double>() > 0);
+    }
+  }
+  ASSERT_EQ(score.size(), 32u);  // every fifth frame has no target
+  EXPECT_NEAR(ep.val_hazard_cells, bce / n, 1e-4);
+  EXPECT_LT(ep.val_hazard_cells, ep.val_hazard_cells_constant);
+  EXPECT_NEAR(ep.val_hazard_auc, pair_count_auc(score, marked), 1e-9);
+  EXPECT_GT(ep.val_hazard_auc, 0.9);
+  // ... and in the CSV's epoch rows.
+  std::ifstream csv(r.log_csv);
+  std::string header, line, last_epoch;
+  std::getline(csv, header);
+  EXPECT_EQ(header.substr(header.size() - 32), ",val_hazard_cells,val_hazard_auc");
+  while (std::getline(csv, line))
+    if (line.rfind("epoch,", 0) == 0) last_epoch = line;
+  EXPECT_NEAR(std::stod(last_epoch.substr(last_epoch.rfind(',') + 1)), ep.val_hazard_auc, 1e-5) << last_epoch;
+
+  // Refused: nothing for the encoder to learn, a frozen encoder, a teacher, the fused-token head.
+  auto bad = tiny_options(temp_dir("enc_only_bad"));
+  bad.epochs = 1;
+  bad.encoder_only = true;
+  EXPECT_THROW((void)train(cfg, data, {}, bad), ConfigError);
+  bad.hazard_cell_weight = 1.0;
+  auto frozen = bad;
+  frozen.freeze_encoder = true;
+  frozen.encoder_from = r0.final_checkpoint;
+  EXPECT_THROW((void)train(cfg, data, {}, frozen), ConfigError);
+  auto taught = bad;
+  taught.teacher = r0.final_checkpoint;
+  EXPECT_THROW((void)train(cfg, data, {}, taught), ConfigError);
+  auto fused = bad;
+  fused.hazard_weight = 1.0;
+  add_turn_hazard(data);
+  EXPECT_THROW((void)train(cfg, data, {}, fused), ConfigError);
 }
 
 TEST(Trainer, HazardCellHeadRefusesWhatItCannotTrain) {

@@ -24,6 +24,8 @@
 //                           only ablations.infrastructure and hazard_token may differ, trainer.hpp;
 //                           not with encoder_from)
 //       freeze_encoder: false
+//       encoder_only: false (true: train only the image encoder and its dense heads: semantic_weight,
+//                           hazard_cell_weight; text, fusion and decoder keep their weights; trainer.hpp)
 //       distill_from: ""    ("" | a stage name | a checkpoint path)
 //       ablations: {infrastructure: false, ...}   (names: seal::model::ablation_names())
 #include <yaml-cpp/yaml.h>
@@ -159,7 +161,7 @@ Config read_config(const std::string& path) {
     if (!s.IsMap()) r.fail(s, at, "expected a map");
     check_keys(r, s, at,
                {"name", "preset", "epochs", "batch_size", "lr", "weight_decay", "warmup_fraction", "final_lr_fraction",
-                "infra_dropout", "aux_label_weight", "semantic_weight", "hazard_weight", "hazard_cell_weight", "grad_clip", "max_steps", "stop_after_epoch", "text_max_tokens", "hazard_token", "encoder_from", "init_from", "freeze_encoder",
+                "infra_dropout", "aux_label_weight", "semantic_weight", "hazard_weight", "hazard_cell_weight", "grad_clip", "max_steps", "stop_after_epoch", "text_max_tokens", "hazard_token", "encoder_from", "init_from", "freeze_encoder", "encoder_only",
                 "distill_from", "ablations"});
     Stage st;
     r.get(s, "name", at + "name", st.name);
@@ -203,6 +205,7 @@ Config read_config(const std::string& path) {
     r.get(s, "hazard_token", at + "hazard_token", st.hazard_token);
     r.get(s, "encoder_from", at + "encoder_from", st.encoder_from);
     r.get(s, "freeze_encoder", at + "freeze_encoder", o.freeze_encoder);
+    r.get(s, "encoder_only", at + "encoder_only", o.encoder_only);
     r.get(s, "distill_from", at + "distill_from", st.distill_from);
     r.get(s, "init_from", at + "init_from", st.init_from);
     if (!st.init_from.empty() && !st.encoder_from.empty())
@@ -213,6 +216,15 @@ Config read_config(const std::string& path) {
       r.fail(s["semantic_weight"], at + "semantic_weight", "trains the image encoder: not with freeze_encoder");
     if (o.freeze_encoder && o.hazard_cell_weight > 0)
       r.fail(s["hazard_cell_weight"], at + "hazard_cell_weight", "trains the image encoder: not with freeze_encoder");
+    if (o.encoder_only) {
+      if (o.freeze_encoder) r.fail(s["encoder_only"], at + "encoder_only", "trains the image encoder: not with freeze_encoder");
+      if (!st.distill_from.empty())
+        r.fail(s["encoder_only"], at + "encoder_only", "runs no decoder to distil into: not with distill_from");
+      if (o.hazard_weight > 0)
+        r.fail(s["encoder_only"], at + "encoder_only", "does not run the fusion encoder the hazard_weight head reads");
+      if (!(o.semantic_weight > 0) && !(o.hazard_cell_weight > 0))
+        r.fail(s["encoder_only"], at + "encoder_only", "needs semantic_weight or hazard_cell_weight > 0");
+    }
     if (const auto ab = s["ablations"]) {
       if (!ab.IsMap()) r.fail(ab, at + "ablations", "expected a map of switch: true|false");
       for (const auto& kv : ab) {
@@ -304,7 +316,8 @@ int main(int argc, char** argv) {
                                               !quiet, grid);
     seal::model::tools::LoadedSet val;
     if (!cfg.val.empty())
-      val = seal::model::tools::load_spd(cfg.val, first.view_height, first.view_width, cfg.threads, cfg.max_val, !quiet);
+      val = seal::model::tools::load_spd(cfg.val, first.view_height, first.view_width, cfg.threads, cfg.max_val, !quiet,
+                                         grid);  // hazard-cell targets for the validation score (trainer.hpp)
     std::size_t counts[3] = {0, 0, 0};
     for (const auto& s : train.samples) ++counts[std::clamp(s.scenario_label, 0, 2)];
     std::fprintf(stderr, "seal-train: %zu training samples (normal %zu, snow %zu, fog %zu; %zu dropped), %zu validation\n",

@@ -117,6 +117,13 @@ struct TrainOptions {
   // encoder_from.
   std::string init_from;
   bool freeze_encoder = false;   // freeze the encoder and cache its tokens
+  // Image-encoder pre-training alone (session 12): only the image encoder and its dense heads
+  // learn (semantic_weight, hazard_cell_weight; with config.hazard_token the model's own cell
+  // head). The text encoder, GMSAA, fusion encoder and decoder are not run and keep the weights
+  // they start with (init_from / encoder_from), so a later stage can train the planner on an
+  // encoder that already marks the RSU hazard. Needs semantic_weight or hazard_cell_weight > 0;
+  // not with freeze_encoder, a teacher, or hazard_weight (its head reads the fused tokens).
+  bool encoder_only = false;
   std::string teacher;           // teacher checkpoint for L_kd ("" = no distillation)
   int max_steps = 0;             // stop after this many optimiser steps (0 = all epochs)
   int stop_after_epoch = 0;      // end this run after that epoch, as if interrupted (0 = off);
@@ -134,7 +141,14 @@ struct LossStats {
 struct EpochReport {
   int epoch = 0;               // 1-based
   LossStats train;
-  double val_gen = -1.0;       // teacher-forced L_gen on the validation set (-1: none)
+  double val_gen = -1.0;       // teacher-forced L_gen on the validation set (-1: none; encoder_only)
+  // Hazard-cell head on the validation frames that have a target (-1: no such frame or no cell
+  // head in this stage): its binary cross-entropy, that of the best constant per cell position
+  // (fitted on those validation targets), and the ROC AUC of the frame score max_cell
+  // sigmoid(logit) for "a cell is marked" (0.5 when all frames are of one kind).
+  double val_hazard_cells = -1.0;
+  double val_hazard_cells_constant = -1.0;
+  double val_hazard_auc = -1.0;
   double seconds = 0.0;
   double samples_per_s = 0.0;
 };
