@@ -139,6 +139,65 @@ TEST_F(CompareCli, HandComputedMeansPermutationAndWorldGrouping) {
   EXPECT_NE(out.find("beyond the seed spread (p <= 0.05): no"), std::string::npos) << out;
 }
 
+// Session 12: the frames of hazard-twin worlds (two drawn sequences of one world) are compared
+// apart from the others. Twin-ness is read here from seal/sequences.json directly.
+TEST_F(CompareCli, HazardTwinWorldsAreComparedApart) {
+  const fs::path spd = dir_ / "twins";
+  const std::string gen = bin_ + "/seal-gen --out " + spd.string() +
+                          " --sequences 8 --frames-per-sequence 2 --seed 5 --resolution 160x90 --threads 1 --no-maps"
+                          " --hidden-hazards 0.5 --hazard-twins > /dev/null 2>&1";
+  ASSERT_EQ(std::system(gen.c_str()), 0) << gen;
+  const auto seqs = nlohmann::json::parse(std::ifstream(spd / "seal" / "sequences.json"))["sequences"];
+  std::set<std::string> twin;  // both members of every pair whose second member names the first
+  for (const auto& [id, v] : seqs.items())
+    if (v["source_sequence"] != id) {
+      twin.insert(id);
+      twin.insert(v["source_sequence"].get<std::string>());
+    }
+  seal::scenarios::SpdReader reader(spd);
+  std::vector<Frame> frames;
+  for (const auto& f : reader.index(seal::scenarios::Side::kVehicle)) frames.emplace_back(f.sequence_id, f.frame_id);
+  std::size_t n_twin = 0;
+  for (const auto& f : frames) n_twin += twin.count(f.first);
+  ASSERT_GT(n_twin, 0u);
+  ASSERT_LT(n_twin, frames.size());
+  // A = 1 everywhere; B = 3 on twin frames and 1.5 on the others.
+  auto write = [&](const std::string& name, bool b) {
+    const fs::path p = dir_ / (name + ".csv");
+    std::ofstream o(p);
+    o << "sequence,frame,weather,infra_used,used_label,predicted_label,model_l2_avg_4.5,cv_l2_avg_4.5,"
+         "model_l2_at_2.5,model_l2_at_3.5,model_l2_at_4.5,model_col_any_4.5,cv_col_any_4.5,excluded_from_collision,"
+         "inference_ms\n";
+    for (const auto& f : frames) {
+      const double v = !b ? 1.0 : twin.count(f.first) ? 3.0 : 1.5;
+      o << f.first << "," << f.second << ",normal,1,0,0," << v << ",9," << v << "," << v << "," << v << ",0,0,0,10\n";
+    }
+    return p.string();
+  };
+  const auto a = write("twin_a", false), b = write("twin_b", true);
+  const auto json = dir_ / "twins.json";
+  const std::string cmd = bin_ + "/seal-compare --data " + spd.string() + " --a " + a + " --b " + b + " --json " +
+                          json.string() + " > " + (dir_ / "twins.log").string() + " 2>&1";
+  ASSERT_EQ(std::system(cmd.c_str()), 0) << cmd;
+  const auto j = nlohmann::json::parse(std::ifstream(json));
+  const auto& by = j["metrics"]["l2_avg_4.5"]["by_hazard_twin"];
+  EXPECT_EQ(by["twin"]["frames"].get<std::size_t>(), n_twin);
+  EXPECT_EQ(by["single"]["frames"].get<std::size_t>(), frames.size() - n_twin);
+  EXPECT_DOUBLE_EQ(by["twin"]["b_minus_a"].get<double>(), 2.0);
+  EXPECT_DOUBLE_EQ(by["single"]["b_minus_a"].get<double>(), 0.5);
+  std::ifstream log(dir_ / "twins.log");
+  std::stringstream ss;
+  ss << log.rdbuf();
+  EXPECT_NE(ss.str().find("twin   worlds:"), std::string::npos) << ss.str();
+  // Without twins (the suite's folder) there is no such breakdown.
+  std::string out;
+  const auto plain = write_csv(
+      "plain", [](std::size_t) { return 1.0; }, [](std::size_t) { return 0; });
+  const auto plain_json = dir_ / "plain.json";
+  ASSERT_EQ(run("--a " + plain + " --b " + plain + " --json " + plain_json.string(), out), 0) << out;
+  EXPECT_FALSE(nlohmann::json::parse(std::ifstream(plain_json))["metrics"]["l2_avg_4.5"].contains("by_hazard_twin"));
+}
+
 TEST_F(CompareCli, BadInputNamesFileLineFieldAndValue) {
   const auto ok = write_csv(
       "ok", [](std::size_t) { return 1.0; }, [](std::size_t) { return 0; });

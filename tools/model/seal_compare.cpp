@@ -7,7 +7,10 @@
 //   - an exact one-sided permutation test across the seeds (seal::metrics::permutation_p_greater);
 //   - a bootstrap over worlds of the seed-averaged per-frame differences (cluster_bootstrap);
 //   - the same per future_yield_hidden class (0: whom the ego yields to is in its own camera or
-//     nobody, 1: in neither camera, 2: only in the RSU camera) when the sidecars store it.
+//     nobody, 1: in neither camera, 2: only in the RSU camera) when the sidecars store it;
+//   - the same for the frames of hazard-twin worlds (seal-gen --hazard-twins: two sequences of
+//     one world, the hidden hazard present in one and absent in the other, so only the RSU image
+//     tells them apart) and for the other frames (session 12).
 // Collision means are over the frames seal-eval did not exclude (ground truth colliding).
 // Bad input (missing column, non-number, frames that differ between the CSVs, a sequence the
 // dataset does not have) exits 2 naming file, line, field and value.
@@ -172,7 +175,8 @@ void check_same_frames(const Arm& a, const Arm& b) {
 // World and future_yield_hidden class of every frame, from the dataset the CSVs were scored on.
 struct FrameInfo {
   std::string world;
-  int cls = -1;  // -1: not stored
+  int cls = -1;        // -1: not stored
+  bool twin = false;   // its world has two sequences that are not weather copies (a hazard twin pair)
 };
 
 std::map<FrameKey, FrameInfo> frame_info(const fs::path& root, const Run& frames) {
@@ -182,6 +186,9 @@ std::map<FrameKey, FrameInfo> frame_info(const fs::path& root, const Run& frames
   for (const auto& f : reader.index(sc::Side::kVehicle))
     by_sequence[f.sequence_id].push_back(f.frame_id);
   auto world_of = [&](const std::string& seq) { return sc::source_world(seqs, seq); };
+  std::map<std::string, int> drawn_per_world;  // sequences that are not weather copies
+  for (const auto& [id, sq] : seqs)
+    if (sq.weather_preset.empty()) ++drawn_per_world[world_of(id)];
   std::map<std::string, int> cls_cache;
   auto cls_of = [&](const std::string& frame) {
     const auto it = cls_cache.find(frame);
@@ -204,6 +211,7 @@ std::map<FrameKey, FrameInfo> frame_info(const fs::path& root, const Run& frames
                        " of " + root.string() + " (is --data the folder seal-eval scored?)");
     FrameInfo fi;
     fi.world = world_of(k.first);
+    fi.twin = drawn_per_world[fi.world] >= 2;
     fi.cls = cls_of(k.second);
     if (fi.cls < 0 && fi.world != k.first) {
       // A weather copy written before seal-weather kept the flag: the frame at the same
@@ -360,9 +368,11 @@ int main(int argc, char** argv) {
     const auto info = frame_info(data, a.runs.front());
     std::vector<FrameKey> keys;
     std::map<int, std::vector<FrameKey>> by_class;
+    std::map<std::string, std::vector<FrameKey>> by_twin;
     for (const auto& [k, v] : a.runs.front()) {
       keys.push_back(k);
       by_class[info.at(k).cls].push_back(k);
+      by_twin[info.at(k).twin ? "twin" : "single"].push_back(k);
     }
     nlohmann::json out;
     out["data"] = data;
@@ -386,6 +396,16 @@ int main(int argc, char** argv) {
               jc["bootstrap"]["hi"].get<double>() * m.scale);
         j["by_future_yield_hidden"][std::to_string(cls)] = std::move(jc);
       }
+      if (by_twin.count("twin"))
+        for (const auto& [kind, ks] : by_twin) {
+          auto jt = compare(m, a, b, ks, info, opt);
+          if (jt.contains("a"))
+            std::printf("    %-6s worlds:     %5zu frames  A %.4f  B %.4f  B - A %+.4f  interval [%+.4f, %+.4f]\n",
+                        kind.c_str(), jt["frames"].get<std::size_t>(), jt["a"]["mean"].get<double>() * m.scale,
+                        jt["b"]["mean"].get<double>() * m.scale, jt["b_minus_a"].get<double>() * m.scale,
+                        jt["bootstrap"]["lo"].get<double>() * m.scale, jt["bootstrap"]["hi"].get<double>() * m.scale);
+          j["by_hazard_twin"][kind] = std::move(jt);
+        }
       out["metrics"][m.key] = std::move(j);
     }
     if (by_class.count(-1))
