@@ -353,7 +353,12 @@ NetEncoded SealNetImpl::encode(const NetInputs& in) {
     torch::Tensor map = torch::zeros({b, tv}, vt.options());
     if (in.infra_tokens.defined()) {
       e.hazard_cell_logits = hazard_cells(in.infra_tokens).squeeze(2);
-      map = torch::sigmoid(e.hazard_cell_logits) * in.infra_present.view({b, 1}).to(map.scalar_type());
+      TORCH_CHECK(!in.hazard_map.defined() || (in.hazard_map.dim() == 2 && in.hazard_map.size(0) == b &&
+                                               in.hazard_map.size(1) == tv),
+                  "SealNet::encode: expected a hazard map [", b, ",", tv, "], got ", in.hazard_map.sizes());
+      const auto cells =
+          in.hazard_map.defined() ? in.hazard_map.to(map.scalar_type()) : torch::sigmoid(e.hazard_cell_logits);
+      map = cells * in.infra_present.view({b, 1}).to(map.scalar_type());
     }
     parts.push_back(hazard_embed(map).unsqueeze(1) + type_embedding[0]);
     pads.push_back(torch::zeros({b, 1}, vt.options().dtype(torch::kBool)));

@@ -170,6 +170,10 @@ struct NetInputs {
   torch::Tensor ego_speed;       // [B] float [m/s]
   torch::Tensor ego_accel;       // [B] float [m/s^2]; undefined = 0 (used when config.ego_motion)
   torch::Tensor ego_yaw_rate;    // [B] float [rad/s]; undefined = 0 (used when config.ego_motion)
+  // [B,Ti] in [0,1] or undefined: replaces the hazard-cell head's map in the hazard token
+  // (config.hazard_token), still 0 where the view is missing. A training-time oracle
+  // (TrainOptions::oracle_hazard_map), never set by the Planner.
+  torch::Tensor hazard_map;
 };
 
 struct NetEncoded {

@@ -440,6 +440,14 @@ TrainReport train(const ModelConfig& config, const std::vector<TrainSample>& dat
     if (!semantic && !hazard_cells)
       throw ConfigError("encoder_only needs semantic_weight or hazard_cell_weight > 0 (the encoder's only targets)");
   }
+  if (o.oracle_hazard_map) {
+    if (!config.hazard_token) throw ConfigError("oracle_hazard_map feeds the hazard token; the model needs hazard_token");
+    if (!(o.oracle_hazard_scale > 0)) throw ConfigError("oracle_hazard_scale must be > 0");
+    if (o.encoder_only) throw ConfigError("oracle_hazard_map feeds the planner, which an encoder_only stage does not run");
+    if (std::none_of(data.begin(), data.end(), [](const TrainSample& s) { return !s.infra_hazard_cells.empty(); }))
+      throw ConfigError("oracle_hazard_map but no training sample has a hazard-cell target (the SPD sidecar frames store "
+                        "no future_yield_hidden_ids)");
+  }
   check_samples(config, data, "training");
   check_samples(config, validation, "validation");
   fs::create_directories(o.out_dir);
@@ -663,6 +671,8 @@ TrainReport train(const ModelConfig& config, const std::vector<TrainSample>& dat
         at::autocast::set_enabled(true);
       }
       auto in = make_inputs(net, train_t, veh_cache, inf_cache, idx, present, false, dev);
+      if (o.oracle_hazard_map)
+        in.hazard_map = train_t.hazard_cells.index_select(0, index).squeeze(2).to(dev) * o.oracle_hazard_scale;
       nn::NetEncoded enc;
       nn::LossTerms terms;
       if (o.encoder_only) {
@@ -767,6 +777,8 @@ TrainReport train(const ModelConfig& config, const std::vector<TrainSample>& dat
         auto index = torch::tensor(idx, torch::kLong);
         auto in = make_inputs(net, val_t, val_veh_cache, val_inf_cache, idx, val_t.has_infra.index_select(0, index),
                               false, dev);
+        if (o.oracle_hazard_map)
+          in.hazard_map = val_t.hazard_cells.index_select(0, index).squeeze(2).to(dev) * o.oracle_hazard_scale;
         auto targets = val_t.targets.index_select(0, index).to(dev);
         auto logits = net->decode_teacher_forced(net->encode(in), targets);
         const auto w = torch::ones({b1 - b0}, logits.options().dtype(torch::kFloat));

@@ -209,6 +209,15 @@ TEST_F(TrainCli, EncoderOnlyStageScoresTheCellHeadOnValidationAndRejectsWhatItCa
   EXPECT_EQ(run("enc_only_kd", head + "    hazard_cell_weight: 1\n    distill_from: vonly\n", out), 2) << out;
   EXPECT_NE(out.find("enc_only_kd.yaml:21: field 'stages[1].encoder_only' = 'true': runs no decoder"), std::string::npos)
       << out;
+  // The oracle hazard map (a diagnostic) needs the token it feeds.
+  const std::string oracle = "seed: 3\nthreads: 1\nout_dir: run_oracle\ndata:\n  train: [spd]\nstages:\n"
+                             "  - name: view\n    preset: tiny\n    oracle_hazard_map: true\n";
+  EXPECT_EQ(run("oracle_no_token", oracle, out), 2) << out;
+  EXPECT_NE(out.find("oracle_no_token.yaml:9: field 'stages[0].oracle_hazard_map' = 'true': feeds the hazard token"),
+            std::string::npos)
+      << out;
+  ASSERT_EQ(run("oracle", oracle + "    hazard_token: true\n    epochs: 1\n    batch_size: 2\n    max_steps: 2\n", out), 0)
+      << out;
 }
 
 // seal-probe on a tiny checkpoint: a folder with hazard twins (both flag values), the probes

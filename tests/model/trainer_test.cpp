@@ -527,13 +527,19 @@ TEST(Trainer, EncoderOnlyTrainsTheEncoderAndCellHeadAndNothingElse) {
   for (const auto& p : b.net->named_parameters()) {
     const bool trained = p.key().rfind("image_encoder.", 0) == 0 || p.key().rfind("hazard_cells.", 0) == 0;
     const bool same = torch::equal(p.value(), *pa.find(p.key()));
-    if (trained) moved += !same;
-    else EXPECT_TRUE(same) << p.key() << " changed in an encoder_only stage";
+    if (trained) {
+      moved += !same;
+    } else {
+      EXPECT_TRUE(same) << p.key() << " changed in an encoder_only stage";
+    }
   }
   EXPECT_GT(moved, 4);
   auto ba = a.net->named_buffers();
-  for (const auto& x : b.net->named_buffers())
-    if (x.key().rfind("image_encoder.", 0) != 0) EXPECT_TRUE(torch::equal(x.value(), *ba.find(x.key()))) << x.key();
+  for (const auto& x : b.net->named_buffers()) {
+    if (x.key().rfind("image_encoder.", 0) != 0) {
+      EXPECT_TRUE(torch::equal(x.value(), *ba.find(x.key()))) << x.key();
+    }
+  }
   // Validation score, recomputed from the saved model.
   const auto& ep = r.epochs.back();
   EXPECT_EQ(ep.val_gen, -1.0);
@@ -586,6 +592,64 @@ TEST(Trainer, EncoderOnlyTrainsTheEncoderAndCellHeadAndNothingElse) {
   fused.hazard_weight = 1.0;
   add_turn_hazard(data);
   EXPECT_THROW((void)train(cfg, data, {}, fused), ConfigError);
+}
+
+// oracle_hazard_map (session 12): the hazard token reads the given map, not the cell head's, so
+// the fused tokens follow the map and ignore the head; training with it reads the targets.
+TEST(Trainer, OracleHazardMapFeedsTheTargetsToTheToken) {
+  auto cfg = preset("tiny");
+  cfg.hazard_token = true;
+  auto data = testing::synthetic_samples(64, cfg.view_height, cfg.view_width, 6);
+  add_bar_hazard_cells(data, cfg);
+  auto o = tiny_options(temp_dir("oracle_map"));
+  o.epochs = 2;
+  o.oracle_hazard_map = true;
+  const auto r = train(cfg, data, data, o);
+  EXPECT_GE(r.epochs.back().val_gen, 0.0);
+  auto m = load_checkpoint(r.final_checkpoint, torch::kCPU);
+  ASSERT_GT(m.net->hazard_embed->weight.abs().max().item<double>(), 1e-4);  // the token learned from the map
+  torch::NoGradGuard ng;
+  const auto& s = data[0];
+  auto to_tensor = [](const Image& im) {
+    return nn::images_to_float(
+        torch::from_blob(const_cast<std::uint8_t*>(im.rgb.data()), {1, im.height, im.width, 3}, torch::kByte).clone());
+  };
+  nn::NetInputs in;
+  in.vehicle_tokens = m.net->encode_view(to_tensor(s.vehicle));
+  in.infra_tokens = m.net->encode_view(to_tensor(s.infra));
+  in.infra_present = torch::ones({1}, torch::kBool);
+  in.text_ids = torch::zeros({1, 1}, torch::kLong);
+  in.text_padding = torch::zeros({1, 1}, torch::kBool);
+  in.labels = torch::zeros({1}, torch::kLong);
+  in.ego_speed = torch::full({1}, 5.0);
+  in.hazard_map = torch::zeros({1, cfg.tokens_per_view()});
+  const auto zero_map = m.net->encode(in).memory;
+  m.net->hazard_cells->bias.add_(4.0);  // the head is not read while a map is given
+  EXPECT_TRUE(torch::equal(m.net->encode(in).memory, zero_map));
+  m.net->hazard_cells->bias.sub_(4.0);
+  in.hazard_map = torch::ones({1, cfg.tokens_per_view()});
+  EXPECT_FALSE(torch::allclose(m.net->encode(in).memory, zero_map, 1e-4, 1e-5));
+  in.infra_present = torch::zeros({1}, torch::kBool);  // a missing view zeroes the map
+  const auto missing = m.net->encode(in).memory;
+  in.hazard_map = torch::zeros({1, cfg.tokens_per_view()});
+  EXPECT_TRUE(torch::allclose(m.net->encode(in).memory, missing));
+  in.hazard_map = torch::zeros({1, cfg.tokens_per_view() + 1});
+  EXPECT_THROW((void)m.net->encode(in), c10::Error);
+  // Refused: no token to feed, no planner run, no targets.
+  auto bad = tiny_options(temp_dir("oracle_bad"));
+  bad.epochs = 1;
+  bad.oracle_hazard_map = true;
+  EXPECT_THROW((void)train(preset("tiny"), data, {}, bad), ConfigError);
+  auto enc = bad;
+  enc.encoder_only = true;
+  enc.hazard_cell_weight = 1.0;
+  EXPECT_THROW((void)train(cfg, data, {}, enc), ConfigError);
+  auto none = data;
+  for (auto& x : none) x.infra_hazard_cells.clear();
+  EXPECT_THROW((void)train(cfg, none, {}, bad), ConfigError);
+  auto scale = bad;
+  scale.oracle_hazard_scale = 0.0;
+  EXPECT_THROW((void)train(cfg, data, {}, scale), ConfigError);
 }
 
 TEST(Trainer, HazardCellHeadRefusesWhatItCannotTrain) {

@@ -24,6 +24,8 @@
 //                           only ablations.infrastructure and hazard_token may differ, trainer.hpp;
 //                           not with encoder_from)
 //       freeze_encoder: false
+//       oracle_hazard_map: false (diagnostic: the hazard token reads the hazard-cell targets; trainer.hpp)
+//       oracle_hazard_scale: 1   (> 0: the oracle map times this)
 //       encoder_only: false (true: train only the image encoder and its dense heads: semantic_weight,
 //                           hazard_cell_weight; text, fusion and decoder keep their weights; trainer.hpp)
 //       distill_from: ""    ("" | a stage name | a checkpoint path)
@@ -161,7 +163,7 @@ Config read_config(const std::string& path) {
     if (!s.IsMap()) r.fail(s, at, "expected a map");
     check_keys(r, s, at,
                {"name", "preset", "epochs", "batch_size", "lr", "weight_decay", "warmup_fraction", "final_lr_fraction",
-                "infra_dropout", "aux_label_weight", "semantic_weight", "hazard_weight", "hazard_cell_weight", "grad_clip", "max_steps", "stop_after_epoch", "text_max_tokens", "hazard_token", "encoder_from", "init_from", "freeze_encoder", "encoder_only",
+                "infra_dropout", "aux_label_weight", "semantic_weight", "hazard_weight", "hazard_cell_weight", "grad_clip", "max_steps", "stop_after_epoch", "text_max_tokens", "hazard_token", "encoder_from", "init_from", "freeze_encoder", "encoder_only", "oracle_hazard_map", "oracle_hazard_scale",
                 "distill_from", "ablations"});
     Stage st;
     r.get(s, "name", at + "name", st.name);
@@ -206,6 +208,13 @@ Config read_config(const std::string& path) {
     r.get(s, "encoder_from", at + "encoder_from", st.encoder_from);
     r.get(s, "freeze_encoder", at + "freeze_encoder", o.freeze_encoder);
     r.get(s, "encoder_only", at + "encoder_only", o.encoder_only);
+    r.get(s, "oracle_hazard_map", at + "oracle_hazard_map", o.oracle_hazard_map);
+    r.get(s, "oracle_hazard_scale", at + "oracle_hazard_scale", o.oracle_hazard_scale);
+    if (!(o.oracle_hazard_scale > 0)) r.fail(s["oracle_hazard_scale"], at + "oracle_hazard_scale", "must be > 0");
+    if (o.oracle_hazard_map && !st.hazard_token)
+      r.fail(s["oracle_hazard_map"], at + "oracle_hazard_map", "feeds the hazard token: needs hazard_token: true");
+    if (o.oracle_hazard_map && o.encoder_only)
+      r.fail(s["oracle_hazard_map"], at + "oracle_hazard_map", "feeds the planner: not with encoder_only");
     r.get(s, "distill_from", at + "distill_from", st.distill_from);
     r.get(s, "init_from", at + "init_from", st.init_from);
     if (!st.init_from.empty() && !st.encoder_from.empty())
@@ -307,7 +316,8 @@ int main(int argc, char** argv) {
     }
     bool semantic = false;
     // The token grid also places the hazard-cell targets (load_spd reads both with it).
-    for (const auto& s : cfg.stages) semantic = semantic || s.options.semantic_weight > 0 || s.options.hazard_cell_weight > 0;
+    for (const auto& s : cfg.stages)
+      semantic = semantic || s.options.semantic_weight > 0 || s.options.hazard_cell_weight > 0 || s.options.oracle_hazard_map;
     seal::model::tools::SemanticGrid grid;
     if (semantic) grid = seal::model::tools::token_grid(first);
     std::fprintf(stderr, "seal-train: loading data (%dx%d per view%s)\n", first.view_width, first.view_height,

@@ -124,6 +124,16 @@ struct TrainOptions {
   // encoder that already marks the RSU hazard. Needs semantic_weight or hazard_cell_weight > 0;
   // not with freeze_encoder, a teacher, or hazard_weight (its head reads the fused tokens).
   bool encoder_only = false;
+  // Diagnostic (session 12): the hazard token (config.hazard_token) reads the hazard-cell targets
+  // (TrainSample::infra_hazard_cells; 0 on frames without one) instead of the cell head's map, in
+  // training and in the validation L_gen: an upper bound of what a correct RSU hazard map is
+  // worth to the planner. The model file it writes plans with its own (untrained unless
+  // hazard_cell_weight > 0) head, so evaluate it by its val_gen, not with seal-eval.
+  // Needs hazard_token and at least one target; not with encoder_only.
+  bool oracle_hazard_map = false;
+  // The oracle map times this (> 0): under AdamW the zero-initialised map -> token layer grows by
+  // about lr per step whatever the gradient's size, so a larger input makes the token matter sooner.
+  double oracle_hazard_scale = 1.0;
   std::string teacher;           // teacher checkpoint for L_kd ("" = no distillation)
   int max_steps = 0;             // stop after this many optimiser steps (0 = all epochs)
   int stop_after_epoch = 0;      // end this run after that epoch, as if interrupted (0 = off);
