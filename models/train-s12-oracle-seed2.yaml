@@ -4,7 +4,7 @@
 # (2 epochs from the vehicle-only stage 1, no auxiliary targets). Compare its val_gen on
 # data/s12-val with train-s12-token-seed2.yaml and train-s12-vonly-seed2.yaml, its training L_gen with the
 # vehicle-only and plain-view arms of session 11 (train-s11-warm-{vonly,view}-plain-seed2.yaml); its model
-# file plans with an untrained cell head, so seal-eval says nothing about it.
+# file has an untrained cell head: evaluate it with seal-eval --oracle-hazard-map (the same targets).
 seed: 2
 threads: 1
 device: auto

@@ -154,7 +154,12 @@ class Planner::Impl {
       return fail("ego acceleration " + std::to_string(in.ego_accel) + " m/s^2 is not finite or outside [-30, 30]");
     if (!std::isfinite(in.ego_yaw_rate) || std::abs(in.ego_yaw_rate) > 5.0)
       return fail("ego yaw rate " + std::to_string(in.ego_yaw_rate) + " rad/s is not finite or outside [-5, 5]");
+    if (in.hazard_map && script) return fail("a hazard map needs a checkpoint with hazard_token, not a TorchScript module");
     if (script) return plan_script(in, t0);
+    if (in.hazard_map && !model->config.hazard_token) return fail("a hazard map was given but the model has no hazard token");
+    if (in.hazard_map && in.hazard_map->size() != static_cast<std::size_t>(model->config.tokens_per_view()))
+      return fail("hazard map has " + std::to_string(in.hazard_map->size()) + " values, the model has " +
+                  std::to_string(model->config.tokens_per_view()) + " infrastructure tokens");
 
     c10::InferenceMode guard;
     Plan plan;
@@ -189,6 +194,7 @@ class Planner::Impl {
       plan.infra_used = infra_tokens.defined();
       net_in.infra_tokens = infra_tokens;
       net_in.infra_present = torch::full({1}, plan.infra_used, torch::kBool).to(device);
+      if (in.hazard_map) net_in.hazard_map = torch::tensor(*in.hazard_map, torch::kFloat).view({1, -1}).to(device);
       auto enc = net->encode(net_in);
       tokens = net->generate(enc).to(torch::kCPU);
       used = enc.used_labels.to(torch::kCPU);

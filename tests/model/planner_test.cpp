@@ -142,6 +142,56 @@ TEST_F(PlannerTest, EgoMotionReachesTheNetwork) {
   EXPECT_THROW((void)net->encode(in), c10::Error);
 }
 
+// PlanInput::hazard_map (session 12 diagnostic, seal-eval --oracle-hazard-map) replaces the
+// model's own map in its hazard token, counts only with the infrastructure view, and is refused
+// by a model without the token or at the wrong size.
+TEST_F(PlannerTest, HazardMapReachesTheTokenAndIsRefusedWithoutOne) {
+  torch::manual_seed(8);
+  auto cfg = preset("tiny");
+  cfg.hazard_token = true;
+  const auto tok = TextTokenizer::build({"clear road", "snowy junction"});
+  nn::SealNet net(cfg, static_cast<std::int64_t>(tok.vocab_size()));
+  {
+    torch::NoGradGuard ng;
+    net->hazard_embed->weight.normal_(0.0, 20.0);  // a map -> token layer that matters (it starts at zero)
+    // ... and larger cross-attention weights, so that the moved memory moves the decoded tokens.
+    for (auto& p : net->named_parameters())
+      if (p.key().find("cross") != std::string::npos && p.value().dim() == 2) p.value().mul_(8.0);
+  }
+  const auto path = temp_path("tiny_token.pt");
+  save_checkpoint(path, cfg, tok, net, {});
+  Planner p({.model_path = path, .device = Device::kCpu});
+  const auto cells = static_cast<std::size_t>(cfg.tokens_per_view());
+  const std::vector<float> none(cells, 0.0f), all(cells, 1.0f);
+  auto plan_x = [&](PlanInput in) {
+    const auto r = p.plan(in);
+    EXPECT_TRUE(r.ok()) << r.error;
+    std::vector<double> x;
+    for (const auto& w : r.plan->waypoints) x.push_back(w.x + 1000.0 * w.y);
+    return x;
+  };
+  auto in = input();
+  in.hazard_map = &none;
+  const auto with_none = plan_x(in);
+  in.hazard_map = &all;
+  EXPECT_NE(plan_x(in), with_none);
+  in.infra_image.reset();  // no view: the map does not count
+  const auto missing_all = plan_x(in);
+  in.hazard_map = &none;
+  EXPECT_EQ(plan_x(in), missing_all);
+  const std::vector<float> short_map(cells - 1, 0.0f);
+  in.hazard_map = &short_map;
+  const auto bad = p.plan(in);
+  EXPECT_FALSE(bad.ok());
+  EXPECT_NE(bad.error.find("hazard map has"), std::string::npos) << bad.error;
+  Planner plain({.model_path = path_, .device = Device::kCpu});
+  auto in2 = input();
+  in2.hazard_map = &none;
+  const auto r = plain.plan(in2);
+  EXPECT_FALSE(r.ok());
+  EXPECT_NE(r.error.find("has no hazard token"), std::string::npos) << r.error;
+}
+
 TEST_F(PlannerTest, BadInputGivesErrorsNotCrashes) {
   Planner p({.model_path = path_, .device = Device::kCpu});
   auto expect_error = [&](PlanInput in, const std::string& fragment) {

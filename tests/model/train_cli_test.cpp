@@ -201,6 +201,15 @@ TEST_F(TrainCli, EncoderOnlyStageScoresTheCellHeadOnValidationAndRejectsWhatItCa
   EXPECT_EQ(epoch_row.substr(epoch_row.size() - 4), ",0.5") << epoch_row;
   const auto cells_val = epoch_row.substr(0, epoch_row.size() - 4);
   EXPECT_GT(std::stod(cells_val.substr(cells_val.rfind(',') + 1)), 0.0) << epoch_row;
+  // seal-eval feeds the dataset's hazard-cell targets to the token on request, and refuses it for
+  // a model without one.
+  const auto oracle_eval = dir_ / "oracle_eval.json";
+  const std::string eval_cmd = bin_ + "/seal-eval --quiet --threads 1 --oracle-hazard-map --data " +
+                               (dir_ / "spd").string() + " --json " + oracle_eval.string() + " --checkpoint ";
+  ASSERT_EQ(std::system((eval_cmd + (dir_ / "run_enc" / "cells.pt").string() + " > /dev/null 2>&1").c_str()), 0);
+  EXPECT_TRUE(nlohmann::json::parse(std::ifstream(oracle_eval))["model"]["oracle_hazard_map"].get<bool>());
+  const int rc = std::system((eval_cmd + (dir_ / "run_enc" / "vonly.pt").string() + " > /dev/null 2>&1").c_str());
+  EXPECT_EQ(WIFEXITED(rc) ? WEXITSTATUS(rc) : -1, 2);
   EXPECT_EQ(run("enc_only_none", head, out), 2) << out;
   EXPECT_NE(out.find("enc_only_none.yaml:21: field 'stages[1].encoder_only' = 'true': needs semantic_weight or "
                      "hazard_cell_weight > 0"),

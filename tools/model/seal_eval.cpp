@@ -95,6 +95,11 @@ int main(int argc, char** argv) {
                  "How the infrastructure view reaches the planner: image, tokens-fp16, tokens-int8 (the RSU's "
                  "VisualTokens), or none (every frame planned as if the infrastructure frame were lost)")
       ->check(CLI::IsMember({"image", "tokens-fp16", "tokens-int8", "none"}));
+  bool oracle_map = false;
+  app.add_flag("--oracle-hazard-map", oracle_map,
+               "Diagnostic: the model's hazard token reads the dataset's hazard-cell targets (where the RSU camera "
+               "shows whom the expert yields to that only the RSU sees) instead of its own cell head; needs a model "
+               "with hazard_token and --infra image");
   app.add_option("--max-samples", max_samples, "Evaluate at most this many samples (evenly spaced; 0 = all)");
   app.add_flag("--quiet", quiet, "No progress output");
   try {
@@ -112,7 +117,20 @@ int main(int argc, char** argv) {
     sm::Planner planner({.model_path = checkpoint, .device = sm::parse_device(device), .threads = threads});
     planner.warm_up();
     const auto& info = planner.info();
-    auto set = seal::model::tools::load_spd(data, info.view_height, info.view_width, threads, max_samples, !quiet);
+    seal::model::tools::SemanticGrid grid;
+    if (oracle_map) {
+      if (!info.hazard_token) {
+        std::cerr << "seal-eval: --oracle-hazard-map: " << checkpoint << " has no hazard token (hazard_token)\n";
+        return 2;
+      }
+      if (infra != "image") {
+        std::cerr << "seal-eval: --oracle-hazard-map needs --infra image (the map counts where the view is present)\n";
+        return 2;
+      }
+      grid = seal::model::tools::token_grid(sm::preset(info.preset));
+    }
+    auto set = seal::model::tools::load_spd(data, info.view_height, info.view_width, threads, max_samples, !quiet, grid);
+    const std::vector<float> no_hazard(static_cast<std::size_t>(info.tokens_per_view), 0.0f);
     if (set.samples.empty()) {
       std::cerr << "seal-eval: no samples in the given folders\n";
       return 1;
@@ -129,7 +147,7 @@ int main(int argc, char** argv) {
       out["scenario"] = "seal-eval";
       out["versions"] = {{"seal", "0.1.0"}, {"libtorch", sm::libtorch_version()}};
       out["model"] = {{"checkpoint", checkpoint}, {"preset", info.preset}, {"device", info.device},
-                      {"label_source", label_source}, {"infra", infra}, {"parameters", info.parameters},
+                      {"label_source", label_source}, {"infra", infra}, {"oracle_hazard_map", oracle_map}, {"parameters", info.parameters},
                       {"plan_failures", failures}, {"text_max_tokens", info.text_max_tokens},
                       {"hazard_token", info.hazard_token},
                       {"descriptions_cut", cut},
@@ -161,6 +179,7 @@ int main(int argc, char** argv) {
                                      infra == "tokens-int8" ? sm::TokenDType::kInt8 : sm::TokenDType::kFloat16);
         in.infra_tokens = &tokens;
       }
+      if (oracle_map) in.hazard_map = s.infra_hazard_cells.empty() ? &no_hazard : &s.infra_hazard_cells;
       in.description = s.description;
       if (info.text_max_tokens > 0 &&
           sm::TextTokenizer::split(s.description).size() + 1 > static_cast<std::size_t>(info.text_max_tokens))

@@ -127,8 +127,9 @@ struct TrainOptions {
   // Diagnostic (session 12): the hazard token (config.hazard_token) reads the hazard-cell targets
   // (TrainSample::infra_hazard_cells; 0 on frames without one) instead of the cell head's map, in
   // training and in the validation L_gen: an upper bound of what a correct RSU hazard map is
-  // worth to the planner. The model file it writes plans with its own (untrained unless
-  // hazard_cell_weight > 0) head, so evaluate it by its val_gen, not with seal-eval.
+  // worth to the planner. The model file it writes has its own (untrained unless
+  // hazard_cell_weight > 0) head, so evaluate it with the same targets (seal-eval
+  // --oracle-hazard-map, PlanInput::hazard_map).
   // Needs hazard_token and at least one target; not with encoder_only.
   bool oracle_hazard_map = false;
   // The oracle map times this (> 0): under AdamW the zero-initialised map -> token layer grows by
