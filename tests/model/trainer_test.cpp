@@ -408,6 +408,25 @@ TEST(Trainer, HazardCellHeadLearnsWhereTheInfraBarIs) {
   EXPECT_FALSE(fs::exists(off.out_dir + "/teacher_epoch001.pt.hazard_cells"));
 }
 
+// One image as the network's float input [1,3,H,W].
+torch::Tensor image_tensor(const Image& im) {
+  return nn::images_to_float(
+      torch::from_blob(const_cast<std::uint8_t*>(im.rgb.data()), {1, im.height, im.width, 3}, torch::kByte).clone());
+}
+
+// The network inputs of one frame with both views present (text and label fixed).
+nn::NetInputs one_frame_inputs(nn::SealNet& net, const TrainSample& s) {
+  nn::NetInputs in;
+  in.vehicle_tokens = net->encode_view(image_tensor(s.vehicle));
+  in.infra_tokens = net->encode_view(image_tensor(s.infra));
+  in.infra_present = torch::ones({1}, torch::kBool);
+  in.text_ids = torch::zeros({1, 1}, torch::kLong);
+  in.text_padding = torch::zeros({1, 1}, torch::kBool);
+  in.labels = torch::zeros({1}, torch::kLong);
+  in.ego_speed = torch::full({1}, 5.0);
+  return in;
+}
+
 // With config.hazard_token the cell head is the model's own: it is trained by the same target,
 // saved in the model file (no head file beside the checkpoints), and its map reaches the fused
 // tokens only where the infrastructure view is present.
@@ -429,15 +448,11 @@ TEST(Trainer, HazardTokenTrainsTheModelsOwnCellHead) {
   ASSERT_FALSE(m.net->hazard_cells.is_empty());
   // The saved head marks the bar cells of frames it has not seen.
   const auto fresh = testing::synthetic_samples(16, cfg.view_height, cfg.view_width, 77);
-  auto to_tensor = [](const Image& im) {
-    return nn::images_to_float(
-        torch::from_blob(const_cast<std::uint8_t*>(im.rgb.data()), {1, im.height, im.width, 3}, torch::kByte).clone());
-  };
   double on_bar = 0, off_bar = 0;
   int n_on = 0, n_off = 0;
   torch::NoGradGuard ng;
   for (const auto& s : fresh) {
-    auto logits = m.net->hazard_cells(m.net->encode_view(to_tensor(s.infra))).view({-1});
+    auto logits = m.net->hazard_cells(m.net->encode_view(image_tensor(s.infra))).view({-1});
     const auto bar = bar_cells(s.infra, cfg);
     for (std::size_t c = 0; c < bar.size(); ++c) {
       const double v = logits[static_cast<std::int64_t>(c)].item<double>();
@@ -449,15 +464,7 @@ TEST(Trainer, HazardTokenTrainsTheModelsOwnCellHead) {
   EXPECT_GT(on_bar / n_on, off_bar / n_off + 1.0) << "mean logit on the bar " << on_bar / n_on << ", elsewhere "
                                                   << off_bar / n_off;
   // The token: one more fused position; it sees the infrastructure view only where present.
-  const auto& s = fresh[0];
-  nn::NetInputs in;
-  in.vehicle_tokens = m.net->encode_view(to_tensor(s.vehicle));
-  in.infra_tokens = m.net->encode_view(to_tensor(s.infra));
-  in.infra_present = torch::ones({1}, torch::kBool);
-  in.text_ids = torch::zeros({1, 1}, torch::kLong);
-  in.text_padding = torch::zeros({1, 1}, torch::kBool);
-  in.labels = torch::zeros({1}, torch::kLong);
-  in.ego_speed = torch::full({1}, 5.0);
+  auto in = one_frame_inputs(m.net, fresh[0]);
   const auto with = m.net->encode(in);
   EXPECT_EQ(with.memory.size(1), 2 * cfg.tokens_per_view() + 1 + 1 + 1);  // views, hazard token, text, ego
   ASSERT_TRUE(with.hazard_cell_logits.defined());
@@ -550,10 +557,7 @@ TEST(Trainer, EncoderOnlyTrainsTheEncoderAndCellHeadAndNothingElse) {
     torch::NoGradGuard ng;
     for (const auto& s : val) {
       if (s.infra_hazard_cells.empty()) continue;
-      auto x = nn::images_to_float(
-          torch::from_blob(const_cast<std::uint8_t*>(s.infra.rgb.data()), {1, s.infra.height, s.infra.width, 3},
-                           torch::kByte).clone());
-      auto logits = b.net->hazard_cells(b.net->encode_view(x)).view({-1});
+      auto logits = b.net->hazard_cells(b.net->encode_view(image_tensor(s.infra))).view({-1});
       auto t = torch::tensor(s.infra_hazard_cells);
       bce += torch::binary_cross_entropy_with_logits(logits, t, {}, {}, at::Reduction::Sum).item<double>();
       n += static_cast<double>(t.numel());
@@ -609,19 +613,7 @@ TEST(Trainer, OracleHazardMapFeedsTheTargetsToTheToken) {
   auto m = load_checkpoint(r.final_checkpoint, torch::kCPU);
   ASSERT_GT(m.net->hazard_embed->weight.abs().max().item<double>(), 1e-4);  // the token learned from the map
   torch::NoGradGuard ng;
-  const auto& s = data[0];
-  auto to_tensor = [](const Image& im) {
-    return nn::images_to_float(
-        torch::from_blob(const_cast<std::uint8_t*>(im.rgb.data()), {1, im.height, im.width, 3}, torch::kByte).clone());
-  };
-  nn::NetInputs in;
-  in.vehicle_tokens = m.net->encode_view(to_tensor(s.vehicle));
-  in.infra_tokens = m.net->encode_view(to_tensor(s.infra));
-  in.infra_present = torch::ones({1}, torch::kBool);
-  in.text_ids = torch::zeros({1, 1}, torch::kLong);
-  in.text_padding = torch::zeros({1, 1}, torch::kBool);
-  in.labels = torch::zeros({1}, torch::kLong);
-  in.ego_speed = torch::full({1}, 5.0);
+  auto in = one_frame_inputs(m.net, data[0]);
   in.hazard_map = torch::zeros({1, cfg.tokens_per_view()});
   const auto zero_map = m.net->encode(in).memory;
   m.net->hazard_cells->bias.add_(4.0);  // the head is not read while a map is given
