@@ -397,13 +397,20 @@ torch::Tensor SealNetImpl::embed_decoder_inputs(const torch::Tensor& tokens, std
   return traj_embed(tokens) + traj_position.slice(0, first, first + tokens.size(1)).unsqueeze(0);
 }
 
-torch::Tensor SealNetImpl::decode_teacher_forced(const NetEncoded& e, const torch::Tensor& targets) {
+torch::Tensor SealNetImpl::decode_teacher_forced(const NetEncoded& e, const torch::Tensor& targets,
+                                                 const torch::Tensor& blank) {
   const auto b = e.memory.size(0);
   TORCH_CHECK(targets.dim() == 2 && targets.size(0) == b && targets.size(1) == kTrajectoryTokens &&
                   targets.scalar_type() == torch::kLong,
               "SealNet: expected int64 targets [", b, ",", kTrajectoryTokens, "], got ", targets.sizes());
   auto bos = torch::full({b, 1}, TrajectoryTokenizer::kBos, targets.options());
   auto inputs = torch::cat({bos, targets.slice(1, 0, kTrajectoryTokens - 1)}, 1);
+  if (blank.defined()) {
+    TORCH_CHECK(blank.sizes() == inputs.sizes() && blank.scalar_type() == torch::kBool,
+                "SealNet: expected a bool blank mask [", b, ",", kTrajectoryTokens, "], got ", blank.sizes(), " ",
+                blank.scalar_type());
+    inputs = torch::where(blank.to(inputs.device()), bos.expand_as(inputs), inputs);
+  }
   auto x = embed_decoder_inputs(inputs, 0);
   for (auto& l : decoder) x = l(x, e.memory, e.memory_padding);
   return head(decoder_norm(x));

@@ -194,8 +194,11 @@ class SealNetImpl : public torch::nn::Module {
   // Encoder tokens of one view: images [B,3,H,W] float in [0,1].
   torch::Tensor encode_view(const torch::Tensor& images);
   NetEncoded encode(const NetInputs& in);
-  // Teacher forcing: targets [B,K] -> logits [B,K,V].
-  torch::Tensor decode_teacher_forced(const NetEncoded& e, const torch::Tensor& targets);
+  // Teacher forcing: targets [B,K] -> logits [B,K,V]. `blank` (optional, bool [B,K]): decoder
+  // inputs at those positions are the BOS token instead of the previous target token (input
+  // position 0 is BOS anyway), TrainOptions::decoder_input_dropout.
+  torch::Tensor decode_teacher_forced(const NetEncoded& e, const torch::Tensor& targets,
+                                      const torch::Tensor& blank = {});
   // Greedy constrained decoding with a key/value cache -> tokens [B,K] int64.
   torch::Tensor generate(const NetEncoded& e);
   // L2-normalised MSCL embeddings (v from pooled z~, h from pooled text) [B,p].

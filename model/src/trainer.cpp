@@ -440,6 +440,10 @@ TrainReport train(const ModelConfig& config, const std::vector<TrainSample>& dat
     if (!semantic && !hazard_cells)
       throw ConfigError("encoder_only needs semantic_weight or hazard_cell_weight > 0 (the encoder's only targets)");
   }
+  if (!(o.decoder_input_dropout >= 0 && o.decoder_input_dropout < 1))
+    throw ConfigError("decoder_input_dropout must be in [0, 1), got " + std::to_string(o.decoder_input_dropout));
+  if (o.decoder_input_dropout > 0 && o.encoder_only)
+    throw ConfigError("decoder_input_dropout acts on the decoder, which an encoder_only stage does not run");
   if (o.oracle_hazard_map) {
     if (!config.hazard_token) throw ConfigError("oracle_hazard_map feeds the hazard token; the model needs hazard_token");
     if (!(o.oracle_hazard_scale > 0)) throw ConfigError("oracle_hazard_scale must be > 0");
@@ -679,7 +683,12 @@ TrainReport train(const ModelConfig& config, const std::vector<TrainSample>& dat
         terms.total = torch::zeros({}, torch::TensorOptions().dtype(torch::kFloat).device(dev));
       } else {
         enc = net->encode(in);
-        auto logits = net->decode_teacher_forced(enc, targets);
+        torch::Tensor blank;
+        if (o.decoder_input_dropout > 0) {
+          blank = torch::rand({targets.size(0), targets.size(1)}) < o.decoder_input_dropout;
+          blank.select(1, 0).fill_(false);  // input 0 is BOS already
+        }
+        auto logits = net->decode_teacher_forced(enc, targets, blank);
         const auto omega = nn::scenario_weights(labels, config.ablations.scenario_weighting);
         torch::Tensor v, h;
         if (sw.mscl) {

@@ -56,6 +56,39 @@ TEST(Checkpoint, SaveLoadGivesBitIdenticalOutputs) {
   EXPECT_TRUE(torch::equal(loaded.net->generate(enc2), tokens));
 }
 
+// decode_teacher_forced's blank mask (TrainOptions::decoder_input_dropout): a blanked input is
+// the BOS token, exactly as if the previous target had been BOS; outputs before it are
+// unchanged (causal decoder); with every input blanked the targets no longer matter.
+TEST(Checkpoint, BlankedDecoderInputsAreBos) {
+  torch::manual_seed(12);
+  const auto cfg = preset("tiny");
+  const auto tok = TextTokenizer::build({"snowy road ahead"});
+  nn::SealNet net(cfg, static_cast<std::int64_t>(tok.vocab_size()));
+  net->eval();
+  const auto in = inputs(cfg, 2, static_cast<std::int64_t>(tok.vocab_size()));
+  torch::NoGradGuard ng;
+  const auto enc = net->encode(in);
+  const auto targets = torch::randint(1, 81, {2, kTrajectoryTokens}, torch::kLong);
+  const auto clean = net->decode_teacher_forced(enc, targets);
+  auto none = torch::zeros({2, kTrajectoryTokens}, torch::kBool);
+  EXPECT_TRUE(torch::equal(net->decode_teacher_forced(enc, targets, none), clean));
+  const std::int64_t k = 7;
+  auto one = none.clone();
+  one[1][k] = true;  // sample 1, input position k (= target k-1)
+  auto as_bos = targets.clone();
+  as_bos[1][k - 1] = TrajectoryTokenizer::kBos;
+  const auto blanked = net->decode_teacher_forced(enc, targets, one);
+  EXPECT_TRUE(torch::equal(blanked, net->decode_teacher_forced(enc, as_bos)));
+  EXPECT_TRUE(torch::equal(blanked[0], clean[0]));                                  // other sample untouched
+  EXPECT_TRUE(torch::equal(blanked[1].slice(0, 0, k), clean[1].slice(0, 0, k)));    // before k untouched
+  EXPECT_FALSE(torch::allclose(blanked[1].slice(0, k), clean[1].slice(0, k)));      // from k on it differs
+  const auto all = torch::ones({2, kTrajectoryTokens}, torch::kBool);
+  const auto other = torch::randint(1, 81, {2, kTrajectoryTokens}, torch::kLong);
+  EXPECT_TRUE(torch::equal(net->decode_teacher_forced(enc, targets, all), net->decode_teacher_forced(enc, other, all)));
+  EXPECT_THROW((void)net->decode_teacher_forced(enc, targets, none.slice(1, 1)), c10::Error);    // wrong shape
+  EXPECT_THROW((void)net->decode_teacher_forced(enc, targets, none.to(torch::kLong)), c10::Error);  // not bool
+}
+
 TEST(Checkpoint, CorruptTruncatedAndMissingFilesAreClearErrors) {
   EXPECT_THROW((void)load_checkpoint(temp_path("does_not_exist.pt"), torch::kCPU), CheckpointError);
   const auto junk = temp_path("junk.pt");

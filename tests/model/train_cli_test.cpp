@@ -227,6 +227,20 @@ TEST_F(TrainCli, EncoderOnlyStageScoresTheCellHeadOnValidationAndRejectsWhatItCa
       << out;
   ASSERT_EQ(run("oracle", oracle + "    hazard_token: true\n    epochs: 1\n    batch_size: 2\n    max_steps: 2\n", out), 0)
       << out;
+  // Decoder input dropout: a probability below 1, and only where a decoder is trained.
+  const std::string dd = "seed: 3\nthreads: 1\nout_dir: run_dd\ndata:\n  train: [spd]\nstages:\n"
+                         "  - name: view\n    preset: tiny\n";
+  EXPECT_EQ(run("dd_one", dd + "    decoder_input_dropout: 1\n", out), 2) << out;
+  EXPECT_NE(out.find("dd_one.yaml:9: field 'stages[0].decoder_input_dropout' = '1': must be in [0, 1)"),
+            std::string::npos)
+      << out;
+  EXPECT_EQ(run("dd_enc", dd + "    encoder_only: true\n    semantic_weight: 1\n    decoder_input_dropout: 0.2\n", out), 2)
+      << out;
+  EXPECT_NE(out.find("dd_enc.yaml:11: field 'stages[0].decoder_input_dropout' = '0.2': acts on the decoder"),
+            std::string::npos)
+      << out;
+  ASSERT_EQ(run("dd", dd + "    decoder_input_dropout: 0.3\n    epochs: 1\n    batch_size: 2\n    max_steps: 2\n", out), 0)
+      << out;
 }
 
 // seal-probe on a tiny checkpoint: a folder with hazard twins (both flag values), the probes

@@ -79,6 +79,53 @@ TEST(Trainer, SeedDeterministicAndResumeEqualsUninterrupted) {
     EXPECT_TRUE(torch::equal(p.value(), *pa.find(p.key()))) << p.key();
 }
 
+// decoder_input_dropout (session 13): training with it is seed-deterministic and resumes exactly
+// (the mask comes from the per-epoch seeded generator), it changes what is learned, the
+// blanked inputs make teacher forcing harder (higher training L_gen than without), and values
+// outside [0, 1) or a stage without a decoder are refused.
+TEST(Trainer, DecoderInputDropoutIsDeterministicResumesAndIsChecked) {
+  const auto cfg = preset("tiny");
+  const auto data = testing::synthetic_samples(64, cfg.view_height, cfg.view_width, 9);
+  auto plain = tiny_options(temp_dir("did_plain"));
+  plain.epochs = 2;
+  const auto r0 = train(cfg, data, {}, plain);
+  auto a = tiny_options(temp_dir("did_a"));
+  a.epochs = 2;
+  a.decoder_input_dropout = 0.5;
+  const auto ra = train(cfg, data, {}, a);
+  auto b = a;
+  b.out_dir = temp_dir("did_b");
+  b.stop_after_epoch = 1;
+  (void)train(cfg, data, {}, b);
+  b.stop_after_epoch = 0;
+  b.resume = true;
+  const auto rb = train(cfg, data, {}, b);
+  ASSERT_EQ(rb.epochs.size(), 1u);
+  EXPECT_DOUBLE_EQ(ra.epochs[1].train.total, rb.epochs[0].train.total);
+  auto ma = load_checkpoint(ra.final_checkpoint, torch::kCPU);
+  auto mb = load_checkpoint(rb.final_checkpoint, torch::kCPU);
+  auto m0 = load_checkpoint(r0.final_checkpoint, torch::kCPU);
+  auto pa = ma.net->named_parameters();
+  auto p0 = m0.net->named_parameters();
+  bool differs = false;
+  for (const auto& p : mb.net->named_parameters()) {
+    EXPECT_TRUE(torch::equal(p.value(), *pa.find(p.key()))) << p.key();
+    differs = differs || !torch::equal(p.value(), *p0.find(p.key()));
+  }
+  EXPECT_TRUE(differs) << "decoder_input_dropout 0.5 trained the same weights as 0";
+  EXPECT_GT(ra.epochs[1].train.gen, r0.epochs[1].train.gen);
+  auto bad = tiny_options(temp_dir("did_bad"));
+  bad.epochs = 1;
+  for (double p : {-0.1, 1.0, 1.5}) {
+    bad.decoder_input_dropout = p;
+    EXPECT_THROW((void)train(cfg, data, {}, bad), ConfigError) << p;
+  }
+  bad.decoder_input_dropout = 0.3;
+  bad.encoder_only = true;
+  bad.semantic_weight = 1.0;
+  EXPECT_THROW((void)train(cfg, data, {}, bad), ConfigError);
+}
+
 TEST(Trainer, StudentFreezesTeacherEncoderAndDistils) {
   const auto cfg = preset("tiny");
   const auto data = testing::synthetic_samples(48, cfg.view_height, cfg.view_width, 4);

@@ -26,6 +26,8 @@
 //       freeze_encoder: false
 //       oracle_hazard_map: false (diagnostic: the hazard token reads the hazard-cell targets; trainer.hpp)
 //       oracle_hazard_scale: 1   (> 0: the oracle map times this)
+//       decoder_input_dropout: 0 (in [0, 1): teacher-forced decoder inputs replaced by BOS with this
+//                           probability, so the decoder reads the fused tokens; trainer.hpp)
 //       encoder_only: false (true: train only the image encoder and its dense heads: semantic_weight,
 //                           hazard_cell_weight; text, fusion and decoder keep their weights; trainer.hpp)
 //       distill_from: ""    ("" | a stage name | a checkpoint path)
@@ -163,7 +165,7 @@ Config read_config(const std::string& path) {
     if (!s.IsMap()) r.fail(s, at, "expected a map");
     check_keys(r, s, at,
                {"name", "preset", "epochs", "batch_size", "lr", "weight_decay", "warmup_fraction", "final_lr_fraction",
-                "infra_dropout", "aux_label_weight", "semantic_weight", "hazard_weight", "hazard_cell_weight", "grad_clip", "max_steps", "stop_after_epoch", "text_max_tokens", "hazard_token", "encoder_from", "init_from", "freeze_encoder", "encoder_only", "oracle_hazard_map", "oracle_hazard_scale",
+                "infra_dropout", "aux_label_weight", "semantic_weight", "hazard_weight", "hazard_cell_weight", "grad_clip", "max_steps", "stop_after_epoch", "text_max_tokens", "hazard_token", "encoder_from", "init_from", "freeze_encoder", "encoder_only", "oracle_hazard_map", "oracle_hazard_scale", "decoder_input_dropout",
                 "distill_from", "ablations"});
     Stage st;
     r.get(s, "name", at + "name", st.name);
@@ -215,6 +217,11 @@ Config read_config(const std::string& path) {
       r.fail(s["oracle_hazard_map"], at + "oracle_hazard_map", "feeds the hazard token: needs hazard_token: true");
     if (o.oracle_hazard_map && o.encoder_only)
       r.fail(s["oracle_hazard_map"], at + "oracle_hazard_map", "feeds the planner: not with encoder_only");
+    r.get(s, "decoder_input_dropout", at + "decoder_input_dropout", o.decoder_input_dropout);
+    if (!(o.decoder_input_dropout >= 0 && o.decoder_input_dropout < 1))
+      r.fail(s["decoder_input_dropout"], at + "decoder_input_dropout", "must be in [0, 1)");
+    if (o.decoder_input_dropout > 0 && o.encoder_only)
+      r.fail(s["decoder_input_dropout"], at + "decoder_input_dropout", "acts on the decoder: not with encoder_only");
     r.get(s, "distill_from", at + "distill_from", st.distill_from);
     r.get(s, "init_from", at + "init_from", st.init_from);
     if (!st.init_from.empty() && !st.encoder_from.empty())

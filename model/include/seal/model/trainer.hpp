@@ -135,6 +135,12 @@ struct TrainOptions {
   // The oracle map times this (> 0): under AdamW the zero-initialised map -> token layer grows by
   // about lr per step whatever the gradient's size, so a larger input makes the token matter sooner.
   double oracle_hazard_scale = 1.0;
+  // Decoder input dropout (session 13): in training, each teacher-forced decoder input after BOS
+  // is replaced by BOS with this probability, so the decoder cannot read "the expert brakes" off
+  // the expert's previous waypoints and has to take it from the fused tokens (the RSU view among
+  // them), as it must when it decodes its own tokens. Validation L_gen and the teacher's logits
+  // use the clean inputs. In [0, 1); 0 = off. Not with encoder_only (no decoder runs).
+  double decoder_input_dropout = 0.0;
   std::string teacher;           // teacher checkpoint for L_kd ("" = no distillation)
   int max_steps = 0;             // stop after this many optimiser steps (0 = all epochs)
   int stop_after_epoch = 0;      // end this run after that epoch, as if interrupted (0 = off);

@@ -1,0 +1,19 @@
+# Session 13 (seed 1): the vehicle-only control of train-s13-oracle-dd.yaml: session 11's
+# vehicle-only arm (train-s11-warm-vonly-plain.yaml, 2 epochs from the same stage 1) with
+# decoder_input_dropout 0.5 (trainer.hpp).
+seed: 1
+threads: 1
+device: auto
+out_dir: runs/s13-vonly-dd
+data:
+  train: [data/s10-train]
+  val: [data/s12-val]
+stages:
+  - name: teacher_noinfra
+    preset: teacher
+    epochs: 2
+    batch_size: 32
+    lr: 3.0e-4
+    decoder_input_dropout: 0.5
+    init_from: runs/s11-warm-stage1/teacher_noinfra_epoch004.pt
+    ablations: {infrastructure: false}
