@@ -1,7 +1,8 @@
 #!/usr/bin/env python3
 """What could a detector that reads only the RSU camera's labels of one frame (where a road user
 is in the image, which way it faces, its type; not its speed) tell about the hidden hazard? The
-last rows add the speed (from the sidecar's recorded future), which one image does not show.
+speed rows add the road user's speed (from the sidecar's recorded future), which one image does
+not show; the route rows add what the vehicle knows about itself (route, distance to the stop line).
 For scale against seal-train's validation AUC of the hazard-cell head (session 13,
 models/README.md).
 
@@ -18,13 +19,16 @@ import bisect
 import json
 import math
 import os
+import re
 import sys
 
 ROAD_USERS = ("Car", "Van", "Truck", "Bus", "Cyclist", "Pedestrian")
 
 
 def load(root):
-    """Frames as (class, [(u, v, rotation, type, marked, speed)]) with u, v the box centre in pixels."""
+    """Frames as (class, [(u, v, rotation, type, marked, speed, route, stop_line)]) with u, v the box
+    centre in pixels and the ego's route and distance to the stop line from its description (-1 m
+    when it names none)."""
     frames = []
     for name in sorted(os.listdir(f"{root}/seal/frames")):
         with open(f"{root}/seal/frames/{name}") as f:
@@ -41,13 +45,15 @@ def load(root):
         second = {o["track_id"]: o for o in steps[1]} if len(steps) > 1 else {}
         speed = {t: math.hypot(second[t]["x"] - o["x"], second[t]["y"] - o["y"]) / 0.5
                  for t, o in first.items() if t in second}
+        stop = re.search(r"([0-9.]+) m before the stop line", frame["description"])
+        ego = (frame["intention"], float(stop.group(1)) if stop else -1.0)
         users = []
         for l in labels:
             if l["type"] not in ROAD_USERS:
                 continue
             b = l["2d_box"]
             users.append(((b["xmin"] + b["xmax"]) / 2, (b["ymin"] + b["ymax"]) / 2, l["rotation"], l["type"],
-                          l["track_id"] in marked, speed.get(l["track_id"], 0.0)))
+                          l["track_id"] in marked, speed.get(l["track_id"], 0.0)) + ego)
         frames.append((frame.get("future_yield_hidden"), users))
     return frames
 
@@ -78,6 +84,10 @@ KEYS = [
                                                min(int(u[5] // 2), 8))),
     ("40 px cell + heading + type + speed", lambda u: (int(u[0] // 40), int(u[1] // 40), heading_bin(u[2], 16), u[3],
                                                        min(int(u[5] // 2), 8))),
+    # With what the vehicle knows about itself: its route, and its distance to the stop line (5 m bins).
+    ("cell + heading (16) + route", lambda u: (int(u[0] // (640 / 7)), int(u[1] // 90), heading_bin(u[2], 16), u[6])),
+    ("cell + heading (8) + route + stop line", lambda u: (int(u[0] // (640 / 7)), int(u[1] // 90), heading_bin(u[2], 8),
+                                                          u[6], int(u[7] // 5))),
 ]
 
 
@@ -100,7 +110,7 @@ def main(train_root, test_root):
             return (p + 5 * prior) / (k + 5)
 
         frame_scores = [max((score(u) for u in us), default=0.0) for _, us in test]
-        print(f"{name:34s} object AUC {auc([score(u) for u in objects], [u[4] for u in objects]):.3f}   "
+        print(f"{name:38s} object AUC {auc([score(u) for u in objects], [u[4] for u in objects]):.3f}   "
               f"frame AUC (some road user marked) {auc(frame_scores, [any(u[4] for u in us) for _, us in test]):.3f}   "
               f"class 2 {auc(frame_scores, [c == 2 for c, _ in test]):.3f}")
 
