@@ -36,6 +36,25 @@ TrainOptions tiny_options(const std::string& dir) {
   return o;
 }
 
+// Trains `b` as if interrupted after epoch 1 (stop_after_epoch), then resumes it in the same
+// out_dir (b is left with resume on); returns the resumed run's report (epoch 2 only).
+TrainReport interrupted_then_resumed(const ModelConfig& cfg, const std::vector<TrainSample>& data, TrainOptions& b) {
+  b.stop_after_epoch = 1;
+  (void)train(cfg, data, {}, b);
+  b.stop_after_epoch = 0;
+  b.resume = true;
+  return train(cfg, data, {}, b);
+}
+
+// Every parameter of the two model files is bit-identical.
+void expect_same_parameters(const std::string& a, const std::string& b) {
+  auto ma = load_checkpoint(a, torch::kCPU);
+  auto mb = load_checkpoint(b, torch::kCPU);
+  auto pa = ma.net->named_parameters();
+  for (const auto& p : mb.net->named_parameters())
+    EXPECT_TRUE(torch::equal(p.value(), *pa.find(p.key()))) << p.key();
+}
+
 double mean(const std::vector<LossStats>& s, std::size_t from, std::size_t to) {
   double sum = 0;
   for (std::size_t i = from; i < to; ++i) sum += s[i].total;
@@ -64,19 +83,11 @@ TEST(Trainer, SeedDeterministicAndResumeEqualsUninterrupted) {
   const auto ra = train(cfg, data, {}, a);
   auto b = tiny_options(temp_dir("det_b"));
   b.epochs = 2;
-  b.stop_after_epoch = 1;  // "interrupted" after epoch 1
-  (void)train(cfg, data, {}, b);
-  b.stop_after_epoch = 0;
-  b.resume = true;
-  const auto rb = train(cfg, data, {}, b);
+  const auto rb = interrupted_then_resumed(cfg, data, b);
   ASSERT_EQ(rb.epochs.size(), 1u);  // only epoch 2 ran
   EXPECT_EQ(rb.epochs[0].epoch, 2);
   EXPECT_DOUBLE_EQ(ra.epochs[1].train.total, rb.epochs[0].train.total);
-  auto ma = load_checkpoint(ra.final_checkpoint, torch::kCPU);
-  auto mb = load_checkpoint(rb.final_checkpoint, torch::kCPU);
-  auto pa = ma.net->named_parameters();
-  for (const auto& p : mb.net->named_parameters())
-    EXPECT_TRUE(torch::equal(p.value(), *pa.find(p.key()))) << p.key();
+  expect_same_parameters(ra.final_checkpoint, rb.final_checkpoint);
 }
 
 // decoder_input_dropout (session 13): training with it is seed-deterministic and resumes exactly
@@ -95,23 +106,15 @@ TEST(Trainer, DecoderInputDropoutIsDeterministicResumesAndIsChecked) {
   const auto ra = train(cfg, data, {}, a);
   auto b = a;
   b.out_dir = temp_dir("did_b");
-  b.stop_after_epoch = 1;
-  (void)train(cfg, data, {}, b);
-  b.stop_after_epoch = 0;
-  b.resume = true;
-  const auto rb = train(cfg, data, {}, b);
+  const auto rb = interrupted_then_resumed(cfg, data, b);
   ASSERT_EQ(rb.epochs.size(), 1u);
   EXPECT_DOUBLE_EQ(ra.epochs[1].train.total, rb.epochs[0].train.total);
+  expect_same_parameters(ra.final_checkpoint, rb.final_checkpoint);
   auto ma = load_checkpoint(ra.final_checkpoint, torch::kCPU);
-  auto mb = load_checkpoint(rb.final_checkpoint, torch::kCPU);
   auto m0 = load_checkpoint(r0.final_checkpoint, torch::kCPU);
-  auto pa = ma.net->named_parameters();
   auto p0 = m0.net->named_parameters();
   bool differs = false;
-  for (const auto& p : mb.net->named_parameters()) {
-    EXPECT_TRUE(torch::equal(p.value(), *pa.find(p.key()))) << p.key();
-    differs = differs || !torch::equal(p.value(), *p0.find(p.key()));
-  }
+  for (const auto& p : ma.net->named_parameters()) differs = differs || !torch::equal(p.value(), *p0.find(p.key()));
   EXPECT_TRUE(differs) << "decoder_input_dropout 0.5 trained the same weights as 0";
   EXPECT_GT(ra.epochs[1].train.gen, r0.epochs[1].train.gen);
   auto bad = tiny_options(temp_dir("did_bad"));
@@ -285,11 +288,7 @@ TEST(Trainer, SemanticPreTrainingResumesExactly) {
   auto b = tiny_options(temp_dir("sem_b"));
   b.epochs = 2;
   b.semantic_weight = 1.0;
-  b.stop_after_epoch = 1;
-  (void)train(cfg, data, {}, b);
-  b.stop_after_epoch = 0;
-  b.resume = true;
-  const auto rb = train(cfg, data, {}, b);
+  const auto rb = interrupted_then_resumed(cfg, data, b);
   ASSERT_EQ(rb.epochs.size(), 1u);
   EXPECT_DOUBLE_EQ(ra.epochs[1].train.semantic, rb.epochs[0].train.semantic);  // the head was restored
   EXPECT_DOUBLE_EQ(ra.epochs[1].train.total, rb.epochs[0].train.total);
@@ -355,11 +354,7 @@ TEST(Trainer, HazardHeadResumesExactlyAndChecksItsTargets) {
   const auto ra = train(cfg, data, {}, a);
   auto b = a;
   b.out_dir = temp_dir("haz_b");
-  b.stop_after_epoch = 1;
-  (void)train(cfg, data, {}, b);
-  b.stop_after_epoch = 0;
-  b.resume = true;
-  const auto rb = train(cfg, data, {}, b);
+  const auto rb = interrupted_then_resumed(cfg, data, b);
   ASSERT_EQ(rb.epochs.size(), 1u);
   EXPECT_DOUBLE_EQ(ra.epochs[1].train.hazard, rb.epochs[0].train.hazard);  // the head was restored
   EXPECT_DOUBLE_EQ(ra.epochs[1].train.total, rb.epochs[0].train.total);
