@@ -136,6 +136,7 @@ void ModelConfig::validate() const {
   if (ffn_mult < 1) fail("ffn_mult", std::to_string(ffn_mult), "< 1");
   if (hazard_token && !ablations.infrastructure)
     fail("hazard_token", "1", "needs the infrastructure view (ablation infrastructure is off)");
+  if (hazard_context && !hazard_token) fail("hazard_context", "1", "needs hazard_token (it shapes the hazard token's head)");
   if (text_max_tokens < 2) fail("text_max_tokens", std::to_string(text_max_tokens), "< 2");
   if (projection_dim < 1) fail("projection_dim", std::to_string(projection_dim), "< 1");
   if (!(dropout >= 0.0 && dropout < 1.0)) fail("dropout", std::to_string(dropout), "not in [0,1)");
@@ -217,6 +218,7 @@ std::string to_text(const ModelConfig& c) {
     << "dropout=" << c.dropout << "\n"
     << "ego_motion=" << (c.ego_motion ? 1 : 0) << "\n"
     << "hazard_token=" << (c.hazard_token ? 1 : 0) << "\n"
+    << "hazard_context=" << (c.hazard_context ? 1 : 0) << "\n"
     << "trajectory.x_min=" << c.trajectory.x_min << "\n"
     << "trajectory.x_max=" << c.trajectory.x_max << "\n"
     << "trajectory.x_bins=" << c.trajectory.x_bins << "\n"
@@ -266,6 +268,7 @@ ModelConfig model_config_from_text(const std::string& text) {
   c.dropout = parse_double("dropout", get("dropout"));
   c.ego_motion = kv.count("ego_motion") != 0 && parse_bool("ego_motion", get("ego_motion"));  // absent: older checkpoint
   c.hazard_token = kv.count("hazard_token") != 0 && parse_bool("hazard_token", get("hazard_token"));  // absent: older
+  c.hazard_context = kv.count("hazard_context") != 0 && parse_bool("hazard_context", get("hazard_context"));  // absent: older
   c.trajectory.x_min = parse_double("trajectory.x_min", get("trajectory.x_min"));
   c.trajectory.x_max = parse_double("trajectory.x_max", get("trajectory.x_max"));
   c.trajectory.x_bins = parse_int("trajectory.x_bins", get("trajectory.x_bins"));

@@ -1,6 +1,8 @@
 // SEAL's LibTorch modules: GMSAA, attention blocks, image / text encoders, the planner network.
 #include "modules.hpp"
 
+#include "losses.hpp"
+
 #include <cmath>
 #include <string>
 
@@ -297,7 +299,10 @@ SealNetImpl::SealNetImpl(const ModelConfig& c, std::int64_t tv) : config(c), tex
   head = register_module("head", torch::nn::Linear(d, traj_vocab));
   visual_head = register_module("visual_head", mlp(d, d, c.projection_dim));
   if (c.hazard_token) {
-    hazard_cells = register_module("hazard_cells", torch::nn::Linear(c.encoder_dim(), 1));
+    if (c.hazard_context)
+      hazard_cell_mlp = register_module("hazard_cell_mlp", HazardCellMlp(c.encoder_dim(), c.tokens_per_view(), 2 * d, d));
+    else
+      hazard_cells = register_module("hazard_cells", torch::nn::Linear(c.encoder_dim(), 1));
     hazard_embed = register_module("hazard_embed", torch::nn::Linear(c.tokens_per_view(), d));
     // Zero map -> token layer: a new hazard token starts as a constant, so a warm-started network
     // (TrainOptions::init_from) begins with its previous behaviour plus one neutral token.
@@ -308,6 +313,72 @@ SealNetImpl::SealNetImpl(const ModelConfig& c, std::int64_t tv) : config(c), tex
 }
 
 torch::Tensor SealNetImpl::encode_view(const torch::Tensor& images) { return image_encoder(images); }
+
+HazardCellMlpImpl::HazardCellMlpImpl(std::int64_t token_dim, std::int64_t cells_, std::int64_t context_dim_,
+                                     std::int64_t hidden)
+    : cells(cells_), context_dim(context_dim_) {
+  token = register_module("token", torch::nn::Linear(token_dim, hidden));
+  context = register_module("context", torch::nn::Linear(context_dim, hidden));
+  out = register_module("out", torch::nn::Linear(hidden, 1));
+  position = register_parameter("position", torch::randn({cells, hidden}) * 0.02);
+}
+
+torch::Tensor HazardCellMlpImpl::forward(const torch::Tensor& tokens, const torch::Tensor& ctx) {
+  TORCH_CHECK(tokens.dim() == 3 && tokens.size(1) == cells && tokens.size(2) == token->options.in_features(),
+              "HazardCellMlp: expected tokens [B,", cells, ",", token->options.in_features(), "], got ", tokens.sizes());
+  TORCH_CHECK(ctx.dim() == 2 && ctx.size(0) == tokens.size(0) && ctx.size(1) == context_dim,
+              "HazardCellMlp: expected a context [", tokens.size(0), ",", context_dim, "], got ", ctx.sizes());
+  auto h = token(tokens) + position.unsqueeze(0) + context(ctx).unsqueeze(1);
+  return out(torch::gelu(h));
+}
+
+torch::Tensor SealNetImpl::ego_embedding(const NetInputs& in, torch::ScalarType dtype) {
+  const auto b = in.ego_speed.size(0);
+  const auto v = in.ego_speed.to(dtype) / 10.0;
+  std::vector<torch::Tensor> ego_features{v, v * v};
+  if (config.ego_motion) {
+    // Scaled to O(1): accelerations of a few m/s^2, yaw rates up to ~0.5 rad/s in turns.
+    auto feature = [&](const torch::Tensor& t, double scale, const char* what) {
+      if (!t.defined()) return torch::zeros_like(v);
+      TORCH_CHECK(t.sizes() == torch::IntArrayRef({b}), "SealNet: expected ", what, " [", b, "]");
+      return t.to(dtype) * scale;
+    };
+    ego_features.push_back(feature(in.ego_accel, 1.0 / 3.0, "ego accel"));
+    ego_features.push_back(feature(in.ego_yaw_rate, 2.0, "ego yaw rate"));
+  }
+  return ego_mlp->forward(torch::stack(ego_features, 1));
+}
+
+torch::Tensor SealNetImpl::hazard_context(const torch::Tensor& text, const torch::Tensor& text_padding,
+                                          const torch::Tensor& ego) {
+  auto t = text.defined() ? masked_mean(text, text_padding) : torch::zeros_like(ego);
+  return torch::cat({t, ego}, 1);
+}
+
+torch::Tensor SealNetImpl::hazard_logits(const torch::Tensor& infra_tokens, const torch::Tensor& text,
+                                         const torch::Tensor& text_padding, const torch::Tensor& ego) {
+  if (config.hazard_context) return hazard_cell_mlp(infra_tokens, hazard_context(text, text_padding, ego));
+  return hazard_cells(infra_tokens);
+}
+
+torch::Tensor SealNetImpl::hazard_cells_of(const NetInputs& in) {
+  TORCH_CHECK(config.hazard_token, "SealNet::hazard_cells_of: the model has no hazard-cell head (hazard_token)");
+  const std::int64_t tv = config.tokens_per_view(), de = config.encoder_dim();
+  TORCH_CHECK(in.infra_tokens.defined() && in.infra_tokens.dim() == 3 && in.infra_tokens.size(1) == tv &&
+                  in.infra_tokens.size(2) == de,
+              "SealNet::hazard_cells_of: expected infrastructure tokens [B,", tv, ",", de, "]");
+  if (!config.hazard_context) return hazard_cells(in.infra_tokens);
+  const auto b = in.infra_tokens.size(0);
+  TORCH_CHECK(in.ego_speed.defined() && in.ego_speed.sizes() == torch::IntArrayRef({b}),
+              "SealNet::hazard_cells_of: expected ego speed [", b, "]");
+  torch::Tensor text;
+  if (config.ablations.description) {
+    TORCH_CHECK(in.text_ids.defined() && in.text_ids.dim() == 2 && in.text_ids.size(0) == b,
+                "SealNet::hazard_cells_of: expected text ids [", b, ",M]");
+    text = text_encoder(in.text_ids, in.text_padding);
+  }
+  return hazard_logits(in.infra_tokens, text, in.text_padding, ego_embedding(in, in.infra_tokens.scalar_type()));
+}
 
 NetEncoded SealNetImpl::encode(const NetInputs& in) {
   const std::int64_t tv = config.tokens_per_view(), de = config.encoder_dim(), d = config.d_model;
@@ -346,13 +417,22 @@ NetEncoded SealNetImpl::encode(const NetInputs& in) {
     e.visual = z;
     e.used_labels = in.labels.clamp_min(0);
   }
+  // Text and ego state first: the ego-conditioned hazard head reads them (no random draws
+  // between here and the fusion encoder, so the order does not change training).
+  if (config.ablations.description) {
+    TORCH_CHECK(in.text_ids.defined() && in.text_ids.dim() == 2 && in.text_ids.size(0) == b,
+                "SealNet: expected text ids [", b, ",M]");
+    e.text = text_encoder(in.text_ids, in.text_padding);
+    e.text_padding = in.text_padding;
+  }
+  e.ego = ego_embedding(in, vt.scalar_type());
   std::vector<torch::Tensor> parts{e.visual + type_embedding[0]};
   std::vector<torch::Tensor> pads{torch::zeros({b, e.visual.size(1)}, vt.options().dtype(torch::kBool))};
   if (config.hazard_token) {
     // Hazard map of the raw infrastructure tokens; 0 where the view is missing (dropped or absent).
     torch::Tensor map = torch::zeros({b, tv}, vt.options());
     if (in.infra_tokens.defined()) {
-      e.hazard_cell_logits = hazard_cells(in.infra_tokens).squeeze(2);
+      e.hazard_cell_logits = hazard_logits(in.infra_tokens, e.text, e.text_padding, e.ego).squeeze(2);
       TORCH_CHECK(!in.hazard_map.defined() || (in.hazard_map.dim() == 2 && in.hazard_map.size(0) == b &&
                                                in.hazard_map.size(1) == tv),
                   "SealNet::encode: expected a hazard map [", b, ",", tv, "], got ", in.hazard_map.sizes());
@@ -363,28 +443,11 @@ NetEncoded SealNetImpl::encode(const NetInputs& in) {
     parts.push_back(hazard_embed(map).unsqueeze(1) + type_embedding[0]);
     pads.push_back(torch::zeros({b, 1}, vt.options().dtype(torch::kBool)));
   }
-  if (config.ablations.description) {
-    TORCH_CHECK(in.text_ids.defined() && in.text_ids.dim() == 2 && in.text_ids.size(0) == b,
-                "SealNet: expected text ids [", b, ",M]");
-    e.text = text_encoder(in.text_ids, in.text_padding);
-    e.text_padding = in.text_padding;
+  if (e.text.defined()) {
     parts.push_back(e.text + type_embedding[1]);
     pads.push_back(in.text_padding);
   }
-  const auto v = in.ego_speed.to(vt.scalar_type()) / 10.0;
-  std::vector<torch::Tensor> ego_features{v, v * v};
-  if (config.ego_motion) {
-    // Scaled to O(1): accelerations of a few m/s^2, yaw rates up to ~0.5 rad/s in turns.
-    auto feature = [&](const torch::Tensor& t, double scale, const char* what) {
-      if (!t.defined()) return torch::zeros_like(v);
-      TORCH_CHECK(t.sizes() == torch::IntArrayRef({b}), "SealNet: expected ", what, " [", b, "]");
-      return t.to(vt.scalar_type()) * scale;
-    };
-    ego_features.push_back(feature(in.ego_accel, 1.0 / 3.0, "ego accel"));
-    ego_features.push_back(feature(in.ego_yaw_rate, 2.0, "ego yaw rate"));
-  }
-  auto ego = ego_mlp->forward(torch::stack(ego_features, 1)).unsqueeze(1) + type_embedding[2];
-  parts.push_back(ego);
+  parts.push_back(e.ego.unsqueeze(1) + type_embedding[2]);
   pads.push_back(torch::zeros({b, 1}, vt.options().dtype(torch::kBool)));
   auto x = torch::cat(parts, 1);
   e.memory_padding = torch::cat(pads, 1);

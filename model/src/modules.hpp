@@ -159,6 +159,23 @@ class TextEncoderImpl : public torch::nn::Module {
 };
 TORCH_MODULE(TextEncoder);
 
+// ---------------------------------------------------------------- ego-conditioned hazard-cell head
+// ModelConfig::hazard_context: logit_t = w . GELU(A x_t + p_t + C c) + b for every raw
+// infrastructure token x_t [de], its cell's learned position p_t [hidden] and the ego context
+// c [context_dim] (SealNetImpl::hazard_context). The same form as a linear head on x_t when
+// p and C are zero, but what a token means can now depend on where it is and on the ego.
+class HazardCellMlpImpl : public torch::nn::Module {
+ public:
+  HazardCellMlpImpl(std::int64_t token_dim, std::int64_t cells, std::int64_t context_dim, std::int64_t hidden);
+  // tokens [B,T,de], context [B,dc] -> logits [B,T,1]
+  torch::Tensor forward(const torch::Tensor& tokens, const torch::Tensor& context);
+
+  std::int64_t cells, context_dim;
+  torch::nn::Linear token{nullptr}, context{nullptr}, out{nullptr};
+  torch::Tensor position;  // [T,hidden]
+};
+TORCH_MODULE(HazardCellMlp);
+
 // ---------------------------------------------------------------- the full planner network
 struct NetInputs {
   torch::Tensor vehicle_tokens;  // [B,Tv,de] frozen-encoder tokens of the vehicle view
@@ -185,6 +202,7 @@ struct NetEncoded {
   torch::Tensor scenario_logits; // [B,C] a (undefined without GMSAA)
   torch::Tensor used_labels;     // [B]
   torch::Tensor hazard_cell_logits;  // [B,Ti] (config.hazard_token; undefined without infrastructure tokens)
+  torch::Tensor ego;                 // [B,d] ego-state embedding (ego_mlp output, before its type embedding)
 };
 
 class SealNetImpl : public torch::nn::Module {
@@ -194,6 +212,10 @@ class SealNetImpl : public torch::nn::Module {
   // Encoder tokens of one view: images [B,3,H,W] float in [0,1].
   torch::Tensor encode_view(const torch::Tensor& images);
   NetEncoded encode(const NetInputs& in);
+  // Hazard-cell logits [B,Ti,1] of in.infra_tokens (config.hazard_token; required), as encode()
+  // computes them, without running GMSAA, fusion or the decoder (an encoder_only stage, the
+  // trainer's validation). With config.hazard_context it runs the text encoder and ego_mlp.
+  torch::Tensor hazard_cells_of(const NetInputs& in);
   // Teacher forcing: targets [B,K] -> logits [B,K,V]. `blank` (optional, bool [B,K]): decoder
   // inputs at those positions are the BOS token instead of the previous target token (input
   // position 0 is BOS anyway), TrainOptions::decoder_input_dropout.
@@ -223,10 +245,18 @@ class SealNetImpl : public torch::nn::Module {
   torch::nn::LayerNorm decoder_norm{nullptr};
   torch::nn::Linear head{nullptr};
   torch::nn::Sequential visual_head{nullptr}, text_head{nullptr};
-  // config.hazard_token: per-cell hazard logit of the raw infrastructure tokens, and the map -> token layer.
+  // config.hazard_token: per-cell hazard logit of the raw infrastructure tokens (a linear head,
+  // or with config.hazard_context the ego-conditioned hazard_cell_mlp), and the map -> token layer.
   torch::nn::Linear hazard_cells{nullptr}, hazard_embed{nullptr};
+  HazardCellMlp hazard_cell_mlp{nullptr};
 
  private:
+  // ego_mlp of the ego-state features (speed; with config.ego_motion acceleration, yaw rate) -> [B,d].
+  torch::Tensor ego_embedding(const NetInputs& in, torch::ScalarType dtype);
+  // [B,2d]: masked mean of `text` over its non-padding tokens (zeros when undefined) and `ego`.
+  torch::Tensor hazard_context(const torch::Tensor& text, const torch::Tensor& text_padding, const torch::Tensor& ego);
+  torch::Tensor hazard_logits(const torch::Tensor& infra_tokens, const torch::Tensor& text,
+                              const torch::Tensor& text_padding, const torch::Tensor& ego);
   torch::Tensor embed_decoder_inputs(const torch::Tensor& tokens, std::int64_t first_position);
 };
 TORCH_MODULE(SealNet);

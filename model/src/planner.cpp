@@ -69,6 +69,7 @@ class Planner::Impl {
       info.token_dim = c.encoder_dim();
       info.text_max_tokens = c.text_max_tokens;
       info.hazard_token = c.hazard_token;
+      info.hazard_context = c.hazard_context;
       info.ablations = c.ablations;
       for (const auto& p : model->net->parameters()) info.parameters += p.numel();
       traj.emplace(c.trajectory);
@@ -196,6 +197,17 @@ class Planner::Impl {
       net_in.infra_present = torch::full({1}, plan.infra_used, torch::kBool).to(device);
       if (in.hazard_map) net_in.hazard_map = torch::tensor(*in.hazard_map, torch::kFloat).view({1, -1}).to(device);
       auto enc = net->encode(net_in);
+      if (c.hazard_token) {
+        plan.hazard_map.assign(static_cast<std::size_t>(c.tokens_per_view()), 0.0f);
+        if (plan.infra_used) {
+          if (in.hazard_map) {
+            plan.hazard_map = *in.hazard_map;
+          } else {
+            auto p = torch::sigmoid(enc.hazard_cell_logits.to(torch::kFloat)).to(torch::kCPU).contiguous();
+            std::memcpy(plan.hazard_map.data(), p.data_ptr<float>(), plan.hazard_map.size() * sizeof(float));
+          }
+        }
+      }
       tokens = net->generate(enc).to(torch::kCPU);
       used = enc.used_labels.to(torch::kCPU);
       if (enc.scenario_logits.defined()) logits = enc.scenario_logits.to(torch::kCPU);

@@ -344,7 +344,7 @@ struct CellScore {
 
 // The hazard-cell head on the validation frames that have a target (see EpochReport).
 CellScore validate_cells(nn::SealNet& net, torch::nn::Linear& separate_head, const Tensors& v,
-                         const torch::Tensor& infra_cache, const torch::Device& dev) {
+                         const torch::Tensor& vehicle_cache, const torch::Tensor& infra_cache, const torch::Device& dev) {
   CellScore out;
   std::vector<std::int64_t> rows;
   for (std::int64_t i = 0; i < v.size; ++i)
@@ -356,10 +356,17 @@ CellScore validate_cells(nn::SealNet& net, torch::nn::Linear& separate_head, con
     std::vector<std::int64_t> idx(rows.begin() + static_cast<std::ptrdiff_t>(b0),
                                   rows.begin() + static_cast<std::ptrdiff_t>(std::min(rows.size(), b0 + 64)));
     auto index = torch::tensor(idx, torch::kLong);
-    auto tokens = infra_cache.defined()
-                      ? infra_cache.index_select(0, index).to(dev)
-                      : net->encode_view(nn::images_to_float(v.infra_images.index_select(0, index).to(dev)));
-    auto logits = separate_head.is_empty() ? net->hazard_cells(tokens) : separate_head(tokens);
+    torch::Tensor logits;
+    if (separate_head.is_empty()) {
+      // The model's own head, with the inputs it reads in encode() (the ego context too).
+      logits = net->hazard_cells_of(
+          make_inputs(net, v, vehicle_cache, infra_cache, idx, v.has_infra.index_select(0, index), false, dev));
+    } else {
+      auto tokens = infra_cache.defined()
+                        ? infra_cache.index_select(0, index).to(dev)
+                        : net->encode_view(nn::images_to_float(v.infra_images.index_select(0, index).to(dev)));
+      logits = separate_head(tokens);
+    }
     parts.push_back(logits.to(torch::kFloat).to(torch::kCPU));
   }
   auto logits = torch::cat(parts, 0);                                                 // [N,T,1]
@@ -482,16 +489,20 @@ TrainReport train(const ModelConfig& config, const std::vector<TrainSample>& dat
     ModelConfig theirs = source.config;
     theirs.ablations.infrastructure = config.ablations.infrastructure;
     const bool new_token = config.hazard_token && !source.config.hazard_token;
+    const bool new_context = config.hazard_context && !source.config.hazard_context;
     theirs.hazard_token = config.hazard_token;
+    theirs.hazard_context = config.hazard_context;
     if (to_text(theirs) != to_text(config))
       throw ConfigError("init_from " + o.init_from + ": its model config (preset " + source.config.preset +
                         ") differs from this stage's (preset " + config.preset +
-                        ") in more than ablations.infrastructure and hazard_token");
+                        ") in more than ablations.infrastructure, hazard_token and hazard_context");
     if (source.tokenizer.to_text() != tokenizer.to_text())
       throw ConfigError("init_from " + o.init_from +
                         ": its text vocabulary differs from the one built from this stage's training data (train "
                         "both on the same SPD folders)");
-    copy_module_state(*source.net, *net, "init_from " + o.init_from, new_token ? "hazard_" : "");
+    // A new token or a new ego-conditioned head starts from its initialisation.
+    copy_module_state(*source.net, *net, "init_from " + o.init_from,
+                      new_token ? "hazard_" : new_context ? "hazard_cell_mlp." : "");
   }
   std::optional<LoadedModel> teacher;
   if (!o.teacher.empty()) {
@@ -526,12 +537,21 @@ TrainReport train(const ModelConfig& config, const std::vector<TrainSample>& dat
 
   // Optimiser: AdamW, weight decay on matrices only.
   std::vector<torch::Tensor> decay, no_decay;
-  // encoder_only: the image encoder and the model's own cell head; nothing else is run.
+  // encoder_only: the image encoder and the model's own cell head (with hazard_context also the
+  // text encoder and ego_mlp that give the head its context); nothing else is run.
   std::vector<torch::Tensor> trained = net->parameters();
   if (o.encoder_only) {
     trained = net->image_encoder->parameters();
-    if (config.hazard_token)
-      for (auto& p : net->hazard_cells->parameters()) trained.push_back(p);
+    std::vector<torch::Tensor> head;
+    if (config.hazard_context) {
+      head = net->hazard_cell_mlp->parameters();
+      for (auto& p : net->ego_mlp->parameters()) head.push_back(p);
+      if (config.ablations.description)
+        for (auto& p : net->text_encoder->parameters()) head.push_back(p);
+    } else if (config.hazard_token) {
+      head = net->hazard_cells->parameters();
+    }
+    trained.insert(trained.end(), head.begin(), head.end());
   }
   for (auto& p : trained) {
     if (!p.requires_grad()) continue;
@@ -723,7 +743,7 @@ TrainReport train(const ModelConfig& config, const std::vector<TrainSample>& dat
         // target; the rest are masked out.
         auto known = train_t.hazard_cells_known.index_select(0, index).to(dev);
         auto cell_logits = !config.hazard_token ? hazard_cell_head(in.infra_tokens)
-                           : o.encoder_only     ? net->hazard_cells(in.infra_tokens)
+                           : o.encoder_only     ? net->hazard_cells_of(in)
                                                 : enc.hazard_cell_logits.unsqueeze(2);
         terms.hazard_cells = nn::semantic_loss(cell_logits.to(torch::kFloat),
                                                train_t.hazard_cells.index_select(0, index).to(dev), known);
@@ -773,7 +793,7 @@ TrainReport train(const ModelConfig& config, const std::vector<TrainSample>& dat
     CellScore val_cells;
     if (val_t.size > 0 && config.ablations.infrastructure && (separate_cell_head || config.hazard_token)) {
       net->eval();
-      val_cells = validate_cells(net, hazard_cell_head, val_t, val_inf_cache, dev);
+      val_cells = validate_cells(net, hazard_cell_head, val_t, val_veh_cache, val_inf_cache, dev);
     }
     if (val_t.size > 0 && !o.encoder_only) {
       torch::NoGradGuard ng;

@@ -66,6 +66,23 @@ TEST(Config, TextRoundTripKeepsEveryField) {
   auto older = to_text(h);
   older.erase(older.find("hazard_token=1\n"), 15);
   EXPECT_FALSE(model_config_from_text(older).hazard_token);
+  // hazard_context (session 14) likewise: off in every preset, round-trips, absent -> off, needs
+  // hazard_token.
+  for (const auto& name : preset_names()) EXPECT_FALSE(preset(name).hazard_context) << name;
+  auto hc = h;
+  hc.hazard_context = true;
+  EXPECT_NO_THROW(hc.validate());
+  EXPECT_TRUE(model_config_from_text(to_text(hc)).hazard_context);
+  auto older_ctx = to_text(hc);
+  older_ctx.erase(older_ctx.find("hazard_context=1\n"), 17);
+  EXPECT_FALSE(model_config_from_text(older_ctx).hazard_context);
+  hc.hazard_token = false;
+  try {
+    hc.validate();
+    FAIL() << "hazard_context without hazard_token was accepted";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("hazard_context"), std::string::npos) << e.what();
+  }
   h.ablations.infrastructure = false;
   try {
     h.validate();

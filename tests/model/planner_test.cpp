@@ -171,11 +171,27 @@ TEST_F(PlannerTest, HazardMapReachesTheTokenAndIsRefusedWithoutOne) {
     return x;
   };
   auto in = input();
+  // Plan::hazard_map (session 14) reports the map the token read: the model's own head ...
+  {
+    const auto own = p.plan(in);
+    ASSERT_TRUE(own.ok()) << own.error;
+    ASSERT_EQ(own.plan->hazard_map.size(), cells);
+    torch::NoGradGuard ng;
+    net->eval();
+    auto infra = torch::from_blob(const_cast<std::uint8_t*>(in.infra_image->data), {1, in.infra_image->height,
+                                                                                    in.infra_image->width, 3},
+                                  torch::kUInt8);
+    auto expected = torch::sigmoid(net->hazard_cells(net->encode_view(nn::images_to_float(infra)))).view({-1});
+    for (std::size_t c = 0; c < cells; ++c)
+      EXPECT_NEAR(own.plan->hazard_map[c], expected[static_cast<std::int64_t>(c)].item<float>(), 1e-5) << c;
+  }
   in.hazard_map = &none;
   const auto with_none = plan_x(in);
   in.hazard_map = &all;
   EXPECT_NE(plan_x(in), with_none);
+  EXPECT_EQ(p.plan(in).plan->hazard_map, all);  // ... or the given one
   in.infra_image.reset();  // no view: the map does not count
+  EXPECT_EQ(p.plan(in).plan->hazard_map, none);
   const auto missing_all = plan_x(in);
   in.hazard_map = &none;
   EXPECT_EQ(plan_x(in), missing_all);
@@ -190,6 +206,8 @@ TEST_F(PlannerTest, HazardMapReachesTheTokenAndIsRefusedWithoutOne) {
   const auto r = plain.plan(in2);
   EXPECT_FALSE(r.ok());
   EXPECT_NE(r.error.find("has no hazard token"), std::string::npos) << r.error;
+  in2.hazard_map = nullptr;
+  EXPECT_TRUE(plain.plan(in2).plan->hazard_map.empty());  // no token, no map
 }
 
 TEST_F(PlannerTest, BadInputGivesErrorsNotCrashes) {

@@ -174,6 +174,12 @@ TEST_F(TrainCli, InitFromStartsAStageFromAnEarlierOneAndRejectsItWithEncoderFrom
                                   "    ablations: {infrastructure: false}\n";
   EXPECT_EQ(run("token_vonly", vonly_token, out), 2) << out;
   EXPECT_NE(out.find("token_vonly.yaml:9: field 'stages[0].hazard_token' = 'true'"), std::string::npos) << out;
+  // hazard_context (session 14) shapes the token's head: refused without hazard_token.
+  const std::string no_token = "seed: 3\nthreads: 1\nout_dir: run_ctx\ndata:\n  train: [spd]\nstages:\n"
+                               "  - name: view\n    preset: tiny\n    hazard_context: true\n";
+  EXPECT_EQ(run("ctx_no_token", no_token, out), 2) << out;
+  EXPECT_NE(out.find("ctx_no_token.yaml:9: field 'stages[0].hazard_context' = 'true'"), std::string::npos) << out;
+  EXPECT_NE(out.find("needs hazard_token: true"), std::string::npos) << out;
 }
 
 // encoder_only (session 12): a stage that trains only the image encoder and the hazard-cell head
@@ -191,6 +197,7 @@ TEST_F(TrainCli, EncoderOnlyStageScoresTheCellHeadOnValidationAndRejectsWhatItCa
   o.model_path = (dir_ / "run_enc" / "cells.pt").string();
   seal::model::Planner planner(o);
   EXPECT_TRUE(planner.info().hazard_token);
+  EXPECT_FALSE(planner.info().hazard_context);
   // One world without hidden hazards: every validation frame has a target, none is marked, so the
   // frame AUC is 0.5 and the cross-entropy is that of the model's head.
   std::ifstream log(dir_ / "run_enc" / "cells_log.csv");
@@ -210,6 +217,71 @@ TEST_F(TrainCli, EncoderOnlyStageScoresTheCellHeadOnValidationAndRejectsWhatItCa
   EXPECT_TRUE(nlohmann::json::parse(std::ifstream(oracle_eval))["model"]["oracle_hazard_map"].get<bool>());
   const int rc = std::system((eval_cmd + (dir_ / "run_enc" / "vonly.pt").string() + " > /dev/null 2>&1").c_str());
   EXPECT_EQ(WIFEXITED(rc) ? WEXITSTATUS(rc) : -1, 2);
+  // --hazard-maps-out writes the map each frame's token read; --hazard-maps feeds such a file back
+  // (session 14): the model's own maps give the same plans, a bad or incomplete file is refused
+  // with file, line and field.
+  const std::string plain_eval = bin_ + "/seal-eval --quiet --threads 1 --data " + (dir_ / "spd").string() +
+                                 " --checkpoint " + (dir_ / "run_enc" / "cells.pt").string();
+  const auto maps = dir_ / "maps.csv";
+  ASSERT_EQ(std::system((plain_eval + " --csv " + (dir_ / "own.csv").string() + " --hazard-maps-out " + maps.string() +
+                         " > /dev/null 2>&1").c_str()),
+            0);
+  auto read_lines = [](const fs::path& p) {
+    std::ifstream f(p);
+    std::vector<std::string> lines;
+    for (std::string l; std::getline(f, l);) lines.push_back(l);
+    return lines;
+  };
+  const auto map_lines = read_lines(maps);
+  const int cells = planner.info().tokens_per_view;
+  ASSERT_GT(map_lines.size(), 2u);
+  EXPECT_EQ(map_lines[0].rfind("sequence,frame,m0,m1,", 0), 0u) << map_lines[0];
+  EXPECT_EQ(std::count(map_lines[1].begin(), map_lines[1].end(), ','), cells + 1) << map_lines[1];
+  ASSERT_EQ(std::system((plain_eval + " --csv " + (dir_ / "fed.csv").string() + " --hazard-maps " + maps.string() +
+                         " > /dev/null 2>&1").c_str()),
+            0);
+  auto without_timing = [&](const fs::path& p) {  // drop the inference_ms column (15th)
+    auto lines = read_lines(p);
+    for (auto& l : lines) {
+      std::size_t at = 0;
+      for (int k = 0; k < 14; ++k) at = l.find(',', at) + 1;
+      l.erase(at, l.find(',', at) - at);
+    }
+    return lines;
+  };
+  const auto own_rows = without_timing(dir_ / "own.csv");
+  EXPECT_EQ(own_rows.size(), map_lines.size());
+  EXPECT_EQ(without_timing(dir_ / "fed.csv"), own_rows);
+  auto fed_fails = [&](const std::string& name, const std::vector<std::string>& lines, const std::string& expected) {
+    {
+      std::ofstream f(dir_ / name);
+      for (const auto& l : lines) f << l << "\n";
+    }
+    const auto log = dir_ / (name + ".log");
+    const int code = std::system((plain_eval + " --hazard-maps " + (dir_ / name).string() + " > " + log.string() +
+                                  " 2>&1").c_str());
+    EXPECT_EQ(WIFEXITED(code) ? WEXITSTATUS(code) : -1, 2) << name;
+    std::stringstream ss;
+    ss << std::ifstream(log).rdbuf();
+    EXPECT_NE(ss.str().find(expected), std::string::npos) << ss.str();
+  };
+  auto bad_value = map_lines;
+  {
+    auto& l = bad_value[2];
+    std::size_t at = 0;
+    for (int k = 0; k < 6; ++k) at = l.find(',', at) + 1;  // the 7th field is m4
+    l.replace(at, l.find(',', at) - at, "1.5");
+  }
+  fed_fails("maps_bad.csv", bad_value, "maps_bad.csv:3: field 'm4' = '1.5': expected a number in [0, 1]");
+  auto short_file = map_lines;
+  short_file.pop_back();
+  fed_fails("maps_short.csv", short_file, "has no row for sequence");
+  fed_fails("maps_header.csv", {"sequence,frame,m0"}, "maps_header.csv:1: expected the header sequence,frame,m0..m");
+  const int no_token = std::system((bin_ + "/seal-eval --quiet --threads 1 --data " + (dir_ / "spd").string() +
+                                    " --checkpoint " + (dir_ / "run_enc" / "vonly.pt").string() + " --hazard-maps-out " +
+                                    (dir_ / "none.csv").string() + " > /dev/null 2>&1")
+                                       .c_str());
+  EXPECT_EQ(WIFEXITED(no_token) ? WEXITSTATUS(no_token) : -1, 2);
   EXPECT_EQ(run("enc_only_none", head, out), 2) << out;
   EXPECT_NE(out.find("enc_only_none.yaml:21: field 'stages[1].encoder_only' = 'true': needs semantic_weight or "
                      "hazard_cell_weight > 0"),

@@ -5,6 +5,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <numeric>
 
 #include "checkpoint.hpp"
@@ -638,6 +639,115 @@ TEST(Trainer, EncoderOnlyTrainsTheEncoderAndCellHeadAndNothingElse) {
   fused.hazard_weight = 1.0;
   add_turn_hazard(data);
   EXPECT_THROW((void)train(cfg, data, {}, fused), ConfigError);
+}
+
+// Frames whose description starts with "yield" mark the infrastructure bar's cells, frames that
+// start with "go" mark none: the same image, two targets, so only a head that reads the
+// description can fit them (ModelConfig::hazard_context).
+void add_described_bar_cells(std::vector<TrainSample>& data, const ModelConfig& cfg) {
+  add_bar_hazard_cells(data, cfg);
+  for (std::size_t i = 0; i < data.size(); ++i) {
+    auto& s = data[i];
+    const bool yield = (i / 2) % 2 == 0;
+    s.description = std::string(yield ? "yield " : "go ") + s.description;
+    if (!yield)
+      for (auto& v : s.infra_hazard_cells) v = 0.0f;
+  }
+}
+
+// hazard_context (session 14): an encoder_only stage warm-started from a hazard-token model
+// without it gives the new ego-conditioned head its initialisation and copies the rest; the
+// image encoder, the head, the text encoder and ego_mlp learn (nothing else moves); the head
+// marks the bar of one and the same image after "yield" and not after "go", which a head on the
+// image tokens alone cannot do; and the trainer's validation AUC reads the description too.
+TEST(Trainer, EgoConditionedCellHeadReadsTheDescription) {
+  auto plain = preset("tiny");
+  plain.hazard_token = true;
+  auto cfg = plain;
+  cfg.hazard_context = true;
+  auto data = testing::synthetic_samples(160, cfg.view_height, cfg.view_width, 6);
+  add_described_bar_cells(data, cfg);
+  const double prior = constant_cell_entropy(data);
+  auto val = testing::synthetic_samples(40, cfg.view_height, cfg.view_width, 78);
+  add_described_bar_cells(val, cfg);
+  auto start = tiny_options(temp_dir("ctx_start"));
+  start.epochs = 1;
+  start.max_steps = 3;
+  const auto r0 = train(plain, data, {}, start);
+  auto o = tiny_options(temp_dir("ctx_cells"));
+  o.epochs = 12;  // 10 steps per epoch
+  o.encoder_only = true;
+  o.hazard_cell_weight = 5.0;
+  o.init_from = r0.final_checkpoint;
+  const auto r = train(cfg, data, val, o);
+  ASSERT_EQ(r.steps.size(), 120u);
+  double last = 0;
+  for (std::size_t i = 115; i < 120; ++i) last += r.steps[i].hazard_cells / 5;
+  EXPECT_LT(last, 0.5 * prior) << "hazard-cell loss, last 5 steps " << last << ", constant prediction " << prior;
+  auto a = load_checkpoint(r0.final_checkpoint, torch::kCPU);
+  auto b = load_checkpoint(r.final_checkpoint, torch::kCPU);
+  ASSERT_TRUE(b.config.hazard_context);
+  ASSERT_TRUE(b.net->hazard_cells.is_empty());
+  ASSERT_FALSE(b.net->hazard_cell_mlp.is_empty());
+  auto pa = a.net->named_parameters();
+  std::map<std::string, int> moved;
+  for (const auto& p : b.net->named_parameters()) {
+    const auto* before = pa.find(p.key());
+    if (p.key().rfind("hazard_cell_mlp.", 0) == 0) {
+      EXPECT_EQ(before, nullptr) << p.key();
+      continue;
+    }
+    ASSERT_NE(before, nullptr) << p.key();
+    const std::string group = p.key().substr(0, p.key().find('.'));
+    const bool trained = group == "image_encoder" || group == "text_encoder" || group == "ego_mlp";
+    const bool same = torch::equal(p.value(), *before);
+    if (trained) {
+      moved[group] += !same;
+    } else {
+      EXPECT_TRUE(same) << p.key() << " changed in an encoder_only stage";
+    }
+  }
+  EXPECT_GT(moved["image_encoder"], 0);
+  EXPECT_GT(moved["text_encoder"], 0);
+  EXPECT_GT(moved["ego_mlp"], 0);
+  // One image, two descriptions.
+  auto tokenized = [&](const std::string& text) {
+    const auto ids = b.tokenizer.encode(text, static_cast<std::size_t>(cfg.text_max_tokens));
+    return torch::tensor(ids, torch::kLong).view({1, -1});
+  };
+  torch::NoGradGuard ng;
+  double yield_on = 0, go_on = 0;
+  int n_on = 0;
+  const auto fresh = testing::synthetic_samples(12, cfg.view_height, cfg.view_width, 79);
+  for (const auto& s : fresh) {
+    auto in = one_frame_inputs(b.net, s);
+    in.ego_speed = torch::full({1}, s.ego_speed);
+    in.text_ids = tokenized("yield " + s.description);
+    in.text_padding = torch::zeros_like(in.text_ids, torch::kBool);
+    const auto y = b.net->hazard_cells_of(in).view({-1});
+    const auto enc = b.net->encode(in);  // encode() computes the same logits
+    EXPECT_TRUE(torch::allclose(enc.hazard_cell_logits.view({-1}), y, 1e-5, 1e-6));
+    in.text_ids = tokenized("go " + s.description);
+    in.text_padding = torch::zeros_like(in.text_ids, torch::kBool);
+    const auto g = b.net->hazard_cells_of(in).view({-1});
+    const auto bar = bar_cells(s.infra, cfg);
+    for (std::size_t c = 0; c < bar.size(); ++c)
+      if (bar[c]) {
+        yield_on += y[static_cast<std::int64_t>(c)].item<double>();
+        go_on += g[static_cast<std::int64_t>(c)].item<double>();
+        ++n_on;
+      }
+  }
+  ASSERT_GT(n_on, 0);
+  EXPECT_GT(yield_on / n_on, go_on / n_on + 1.0) << "mean bar logit after 'yield' " << yield_on / n_on
+                                                 << ", after 'go' " << go_on / n_on;
+  // The validation AUC frame ranks "yield" above "go" on the same kind of images.
+  EXPECT_GT(r.epochs.back().val_hazard_auc, 0.9);
+  EXPECT_LT(r.epochs.back().val_hazard_cells, r.epochs.back().val_hazard_cells_constant);
+  // Needs the token.
+  auto no_token = preset("tiny");
+  no_token.hazard_context = true;
+  EXPECT_THROW(no_token.validate(), ConfigError);
 }
 
 // oracle_hazard_map (session 12): the hazard token reads the given map, not the cell head's, so

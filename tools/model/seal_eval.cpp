@@ -13,6 +13,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
@@ -52,6 +53,54 @@ std::vector<mt::Pose2> poses(const sm::Trajectory& t) {
 
 double get(const nlohmann::json& j, const char* a, const char* h) {
   return j.contains(a) && j[a].contains(h) ? j[a][h].get<double>() : std::nan("");
+}
+
+std::string map_key(const std::string& sequence, const std::string& frame) { return sequence + "/" + frame; }
+
+// --hazard-maps: rows "sequence,frame,m0,...,m{cells-1}" (the --hazard-maps-out format), each
+// value in [0,1], keyed by sequence/frame. Throws ConfigError naming file, line and field.
+std::map<std::string, std::vector<float>> read_hazard_maps(const std::string& path, std::size_t cells) {
+  std::ifstream f(path);
+  if (!f) throw sm::ConfigError("--hazard-maps " + path + ": cannot be read");
+  auto split = [](const std::string& line) {
+    std::vector<std::string> out;
+    std::stringstream ss(line);
+    std::string field;
+    while (std::getline(ss, field, ',')) out.push_back(field);
+    if (!line.empty() && line.back() == ',') out.emplace_back();
+    return out;
+  };
+  std::string line;
+  std::getline(f, line);
+  const auto header = split(line);
+  if (header.size() != cells + 2 || header[0] != "sequence" || header[1] != "frame")
+    throw sm::ConfigError(path + ":1: expected the header sequence,frame,m0..m" + std::to_string(cells - 1) +
+                          " (" + std::to_string(cells) + " cells, the model's token grid), got '" + line + "'");
+  std::map<std::string, std::vector<float>> maps;
+  for (int n = 2; std::getline(f, line); ++n) {
+    if (line.empty()) continue;
+    const auto fields = split(line);
+    const auto at = path + ":" + std::to_string(n) + ": ";
+    if (fields.size() != cells + 2)
+      throw sm::ConfigError(at + "expected " + std::to_string(cells + 2) + " fields, got " + std::to_string(fields.size()));
+    std::vector<float> m(cells);
+    for (std::size_t c = 0; c < cells; ++c) {
+      const auto& v = fields[c + 2];
+      std::size_t used = 0;
+      double x = std::nan("");
+      try {
+        x = std::stod(v, &used);
+      } catch (const std::exception&) {
+        used = 0;
+      }
+      if (used != v.size() || !(x >= 0.0 && x <= 1.0))
+        throw sm::ConfigError(at + "field 'm" + std::to_string(c) + "' = '" + v + "': expected a number in [0, 1]");
+      m[c] = static_cast<float>(x);
+    }
+    if (!maps.emplace(map_key(fields[0], fields[1]), std::move(m)).second)
+      throw sm::ConfigError(at + "a second row for sequence " + fields[0] + ", frame " + fields[1]);
+  }
+  return maps;
 }
 
 void print_tables(const std::string& name, const nlohmann::json& overall, const nlohmann::json& by_weather) {
@@ -100,6 +149,15 @@ int main(int argc, char** argv) {
                "Diagnostic: the model's hazard token reads the dataset's hazard-cell targets (where the RSU camera "
                "shows whom the expert yields to that only the RSU sees) instead of its own cell head; needs a model "
                "with hazard_token and --infra image");
+  std::string maps_in, maps_out;
+  app.add_option("--hazard-maps", maps_in,
+                 "Diagnostic: the model's hazard token reads these maps (CSV as written by --hazard-maps-out, "
+                 "e.g. another model's RSU hazard head) instead of its own cell head; every frame must be in it; "
+                 "needs a model with hazard_token and --infra image; not with --oracle-hazard-map")
+      ->check(CLI::ExistingFile);
+  app.add_option("--hazard-maps-out", maps_out,
+                 "Write the hazard-cell map each frame's hazard token read (sequence,frame,m0..m{T-1}; zeros where "
+                 "the RSU view is missing); needs a model with hazard_token");
   app.add_option("--max-samples", max_samples, "Evaluate at most this many samples (evenly spaced; 0 = all)");
   app.add_flag("--quiet", quiet, "No progress output");
   try {
@@ -118,6 +176,24 @@ int main(int argc, char** argv) {
     planner.warm_up();
     const auto& info = planner.info();
     seal::model::tools::SemanticGrid grid;
+    if ((!maps_in.empty() || !maps_out.empty()) && !info.hazard_token) {
+      std::cerr << "seal-eval: --hazard-maps / --hazard-maps-out: " << checkpoint
+                << " has no hazard token (hazard_token)\n";
+      return 2;
+    }
+    if (!maps_in.empty() && (oracle_map || infra != "image")) {
+      std::cerr << "seal-eval: --hazard-maps needs --infra image and cannot be combined with --oracle-hazard-map\n";
+      return 2;
+    }
+    std::map<std::string, std::vector<float>> given_maps;
+    if (!maps_in.empty()) given_maps = read_hazard_maps(maps_in, static_cast<std::size_t>(info.tokens_per_view));
+    std::ostringstream maps_csv;
+    maps_csv.precision(9);  // float round trip: --hazard-maps of this file gives the same plans
+    if (!maps_out.empty()) {
+      maps_csv << "sequence,frame";
+      for (int c = 0; c < info.tokens_per_view; ++c) maps_csv << ",m" << c;
+      maps_csv << "\n";
+    }
     if (oracle_map) {
       if (!info.hazard_token) {
         std::cerr << "seal-eval: --oracle-hazard-map: " << checkpoint << " has no hazard token (hazard_token)\n";
@@ -149,7 +225,7 @@ int main(int argc, char** argv) {
       out["model"] = {{"checkpoint", checkpoint}, {"preset", info.preset}, {"device", info.device},
                       {"label_source", label_source}, {"infra", infra}, {"oracle_hazard_map", oracle_map}, {"parameters", info.parameters},
                       {"plan_failures", failures}, {"text_max_tokens", info.text_max_tokens},
-                      {"hazard_token", info.hazard_token},
+                      {"hazard_token", info.hazard_token}, {"hazard_context", info.hazard_context},
                       {"descriptions_cut", cut},
                       {"predicted_label_accuracy", evaluated ? static_cast<double>(label_correct) / evaluated : 0.0}};
       auto m = model_summary.to_json();
@@ -158,6 +234,7 @@ int main(int argc, char** argv) {
       out["baselines"]["constant_velocity"] = cv_summary.to_json();
       if (!json_path.empty()) write_atomic(json_path, out.dump(2) + "\n");
       if (!csv_path.empty()) write_atomic(csv_path, csv.str());
+      if (!maps_out.empty()) write_atomic(maps_out, maps_csv.str());
       print_tables("SEAL (" + info.preset + ", label source " + label_source + ", infra " + infra + ")", out["overall"],
                    out.value("by_weather", nlohmann::json::object()));
       const auto cvj = out["baselines"]["constant_velocity"];
@@ -180,6 +257,13 @@ int main(int argc, char** argv) {
         in.infra_tokens = &tokens;
       }
       if (oracle_map) in.hazard_map = s.infra_hazard_cells.empty() ? &no_hazard : &s.infra_hazard_cells;
+      if (!given_maps.empty()) {
+        const auto it = given_maps.find(map_key(s.sequence_id, meta.vehicle_frame_id));
+        if (it == given_maps.end())
+          throw sm::ConfigError("--hazard-maps " + maps_in + " has no row for sequence " + s.sequence_id + ", frame " +
+                                meta.vehicle_frame_id);
+        in.hazard_map = &it->second;
+      }
       in.description = s.description;
       if (info.text_max_tokens > 0 &&
           sm::TextTokenizer::split(s.description).size() + 1 > static_cast<std::size_t>(info.text_max_tokens))
@@ -218,6 +302,11 @@ int main(int argc, char** argv) {
       lat.total_ms = lat.preprocess_ms + lat.inference_ms + lat.postprocess_ms;
       rec.latency = lat;
       model_summary.add(rec);
+      if (!maps_out.empty()) {
+        maps_csv << s.sequence_id << "," << meta.vehicle_frame_id;
+        for (const float v : r.plan->hazard_map) maps_csv << "," << v;
+        maps_csv << "\n";
+      }
       csv << s.sequence_id << "," << meta.vehicle_frame_id << "," << mt::weather_name(weather) << ","
           << r.plan->infra_used << "," << r.plan->used_label << "," << r.plan->predicted_label << ","
           << rec.metrics.l2_avg[2] << "," << cv_rec.metrics.l2_avg[2] << "," << rec.metrics.l2_at[0] << ","

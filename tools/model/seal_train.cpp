@@ -18,10 +18,12 @@
 //       max_steps: 0
 //       text_max_tokens: 0  (> 0: overrides the preset's description length in tokens, [CLS] included)
 //       hazard_token: false (true: the RSU hazard map as a fusion token, part of the model; config.hpp)
+//       hazard_context: false (true: that map's head also reads the ego context; needs hazard_token)
 //       stop_after_epoch: 0 (end the stage after that epoch, keeping the schedule of `epochs`)
 //       encoder_from: ""    ("" | a stage name | a checkpoint path)
 //       init_from: ""       ("" | a stage name | a checkpoint path: warm start of the whole network;
-//                           only ablations.infrastructure and hazard_token may differ, trainer.hpp;
+//                           only ablations.infrastructure, hazard_token and hazard_context may
+//                           differ, trainer.hpp;
 //                           not with encoder_from)
 //       freeze_encoder: false
 //       oracle_hazard_map: false (diagnostic: the hazard token reads the hazard-cell targets; trainer.hpp)
@@ -68,6 +70,7 @@ struct Stage {
   std::string encoder_from, distill_from, init_from;
   int text_max_tokens = 0;  // 0: the preset's
   bool hazard_token = false;
+  bool hazard_context = false;
   std::map<std::string, bool> ablations;
 };
 
@@ -165,7 +168,7 @@ Config read_config(const std::string& path) {
     if (!s.IsMap()) r.fail(s, at, "expected a map");
     check_keys(r, s, at,
                {"name", "preset", "epochs", "batch_size", "lr", "weight_decay", "warmup_fraction", "final_lr_fraction",
-                "infra_dropout", "aux_label_weight", "semantic_weight", "hazard_weight", "hazard_cell_weight", "grad_clip", "max_steps", "stop_after_epoch", "text_max_tokens", "hazard_token", "encoder_from", "init_from", "freeze_encoder", "encoder_only", "oracle_hazard_map", "oracle_hazard_scale", "decoder_input_dropout",
+                "infra_dropout", "aux_label_weight", "semantic_weight", "hazard_weight", "hazard_cell_weight", "grad_clip", "max_steps", "stop_after_epoch", "text_max_tokens", "hazard_token", "hazard_context", "encoder_from", "init_from", "freeze_encoder", "encoder_only", "oracle_hazard_map", "oracle_hazard_scale", "decoder_input_dropout",
                 "distill_from", "ablations"});
     Stage st;
     r.get(s, "name", at + "name", st.name);
@@ -207,6 +210,9 @@ Config read_config(const std::string& path) {
     if (st.text_max_tokens != 0 && (st.text_max_tokens < 2 || st.text_max_tokens > 1024))
       r.fail(s["text_max_tokens"], at + "text_max_tokens", "must be 0 (the preset's) or in [2, 1024]");
     r.get(s, "hazard_token", at + "hazard_token", st.hazard_token);
+    r.get(s, "hazard_context", at + "hazard_context", st.hazard_context);
+    if (st.hazard_context && !st.hazard_token)
+      r.fail(s["hazard_context"], at + "hazard_context", "shapes the hazard token's head: needs hazard_token: true");
     r.get(s, "encoder_from", at + "encoder_from", st.encoder_from);
     r.get(s, "freeze_encoder", at + "freeze_encoder", o.freeze_encoder);
     r.get(s, "encoder_only", at + "encoder_only", o.encoder_only);
@@ -370,6 +376,7 @@ int main(int argc, char** argv) {
       for (const auto& [name, value] : st.ablations) sm::set_ablation(mc.ablations, name, value);
       if (st.text_max_tokens > 0) mc.text_max_tokens = st.text_max_tokens;
       mc.hazard_token = st.hazard_token;
+      mc.hazard_context = st.hazard_context;
       auto o = st.options;
       o.seed = cfg.seed;
       o.threads = cfg.threads;

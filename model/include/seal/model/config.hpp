@@ -111,6 +111,14 @@ struct ModelConfig {
   // goes through a linear layer into one token the fusion encoder and the decoder see. Needs the
   // infrastructure view. Checkpoints written before this field load as false.
   bool hazard_token = false;
+  // Project addition (session 14): the hazard-cell head conditioned on the ego. Whom the ego
+  // yields to depends on where the ego is and goes (route, distance to the stop line), which a
+  // linear layer on one RSU token cannot know. With this switch the head is a small MLP over
+  // each raw infrastructure token, its cell's learned position and the ego context (the masked
+  // mean of the text encoder's output over the description, and the ego-state embedding; zeros
+  // for the text half without the description branch). Needs hazard_token. Checkpoints written
+  // before this field load as false.
+  bool hazard_context = false;
   TrajectoryQuantisation trajectory;
   Ablations ablations;
 

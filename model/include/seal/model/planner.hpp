@@ -107,6 +107,10 @@ struct Plan {
   int used_label = 0;                 // the d GMSAA was conditioned on
   LabelSource used_label_source = LabelSource::kOracle;  // kPredicted when the label was unknown
   bool infra_used = false;            // false: planned with the learned "missing" embedding
+  // The hazard-cell map the hazard token read (ModelConfig::hazard_token; empty otherwise): the
+  // sigmoid of the model's own cell head, or PlanInput::hazard_map when given; zeros where the
+  // infrastructure view is missing. Row-major over the token grid.
+  std::vector<float> hazard_map;
   PlanTiming timing;
 };
 
@@ -129,6 +133,7 @@ struct PlannerInfo {
   int token_dim = 0;        // 0 for TorchScript
   int text_max_tokens = 0;  // description length in tokens, [CLS] included (0 for TorchScript)
   bool hazard_token = false;  // ModelConfig::hazard_token (false for TorchScript)
+  bool hazard_context = false;  // ModelConfig::hazard_context (false for TorchScript)
   Ablations ablations;
 };
 

@@ -110,8 +110,9 @@ struct TrainOptions {
   std::string encoder_from;      // checkpoint whose image encoder initialises this model
   // Warm start (session 11): checkpoint whose whole network initialises this model. Its config
   // must equal this one's except ablations.infrastructure (the parameters are the same with and
-  // without the view) and hazard_token (a model without the token may start one; the token's
-  // layers keep their initialisation), and its text vocabulary the one built from this training
+  // without the view), hazard_token (a model without the token may start one; the token's
+  // layers keep their initialisation) and hazard_context (likewise for the ego-conditioned
+  // head, config.hpp), and its text vocabulary the one built from this training
   // data, so a vehicle-only model can start a with-view stage. The training-only heads this stage
   // uses come along where the checkpoint has them beside it (epoch checkpoints do). Not with
   // encoder_from.
@@ -119,8 +120,9 @@ struct TrainOptions {
   bool freeze_encoder = false;   // freeze the encoder and cache its tokens
   // Image-encoder pre-training alone (session 12): only the image encoder and its dense heads
   // learn (semantic_weight, hazard_cell_weight; with config.hazard_token the model's own cell
-  // head). The text encoder, GMSAA, fusion encoder and decoder are not run and keep the weights
-  // they start with (init_from / encoder_from), so a later stage can train the planner on an
+  // head; with config.hazard_context also the text encoder and ego_mlp, which give that head the
+  // ego context). GMSAA, the fusion encoder and the decoder (and otherwise the text encoder)
+  // are not run and keep the weights they start with (init_from / encoder_from), so a later stage can train the planner on an
   // encoder that already marks the RSU hazard. Needs semantic_weight or hazard_cell_weight > 0;
   // not with freeze_encoder, a teacher, or hazard_weight (its head reads the fused tokens).
   bool encoder_only = false;
