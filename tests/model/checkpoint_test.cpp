@@ -89,6 +89,33 @@ TEST(Checkpoint, BlankedDecoderInputsAreBos) {
   EXPECT_THROW((void)net->decode_teacher_forced(enc, targets, none.to(torch::kLong)), c10::Error);  // not bool
 }
 
+// ModelConfig::hazard_context's head, logit_t = w . GELU(A x_t + p_t + C c) + b (exact erf GELU),
+// against values computed by hand: x_0 = (1, 2), x_1 = (-1, 0.5), c = (0.5, 1), A = I,
+// p = ((0.5, -0.5), (0, 1)), C = ((1, 1), (0, -1)), w = (2, -1), b = 0.1:
+// h_0 = (3, 0.5) -> 2 * 2.9959503 - 0.3457312 + 0.1 = 5.7461694; h_1 = (0.5, 0.5) -> 0.4457312;
+// with c = 0, h_0 = (1.5, 1.5) -> 1.3997892 + 0.1 = 1.4997892.
+TEST(Checkpoint, HazardCellMlpMatchesHandComputedLogits) {
+  nn::HazardCellMlp head(2, 2, 2, 2);
+  {
+    torch::NoGradGuard ng;
+    head->token->weight.copy_(torch::eye(2));
+    head->token->bias.zero_();
+    head->position.copy_(torch::tensor({0.5f, -0.5f, 0.0f, 1.0f}).view({2, 2}));
+    head->context->weight.copy_(torch::tensor({1.0f, 1.0f, 0.0f, -1.0f}).view({2, 2}));
+    head->context->bias.zero_();
+    head->out->weight.copy_(torch::tensor({2.0f, -1.0f}).view({1, 2}));
+    head->out->bias.fill_(0.1);
+  }
+  const auto x = torch::tensor({1.0f, 2.0f, -1.0f, 0.5f}).view({1, 2, 2});
+  const auto logits = head(x, torch::tensor({0.5f, 1.0f}).view({1, 2}));
+  ASSERT_EQ(logits.sizes(), torch::IntArrayRef({1, 2, 1}));
+  EXPECT_NEAR(logits[0][0][0].item<double>(), 5.7461694, 1e-5);
+  EXPECT_NEAR(logits[0][1][0].item<double>(), 0.4457312, 1e-5);
+  EXPECT_NEAR(head(x, torch::zeros({1, 2}))[0][0][0].item<double>(), 1.4997892, 1e-5);
+  EXPECT_THROW((void)head(x, torch::zeros({1, 3})), c10::Error);           // wrong context width
+  EXPECT_THROW((void)head(x.view({1, 4, 1}), torch::zeros({1, 2})), c10::Error);  // wrong token grid
+}
+
 TEST(Checkpoint, CorruptTruncatedAndMissingFilesAreClearErrors) {
   EXPECT_THROW((void)load_checkpoint(temp_path("does_not_exist.pt"), torch::kCPU), CheckpointError);
   const auto junk = temp_path("junk.pt");
