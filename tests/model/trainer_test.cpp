@@ -541,6 +541,36 @@ double pair_count_auc(const std::vector<double>& score, const std::vector<bool>&
   return wins / pairs;
 }
 
+// The encoder_only recipe of the cell-head tests: `start_cfg` trained 3 steps (so that its weights
+// are not the seed's initialisation), then an encoder_only stage of `cfg` warm-started from it
+// (10 steps per epoch, hazard_cell_weight 5), whose cell loss must end below half the constant
+// prediction's.
+struct EncoderOnlyRun {
+  TrainReport start, stage;
+};
+EncoderOnlyRun encoder_only_from_a_start(const ModelConfig& start_cfg, const ModelConfig& cfg,
+                                         const std::vector<TrainSample>& data, const std::vector<TrainSample>& val,
+                                         int epochs, const std::string& dir) {
+  const double prior = constant_cell_entropy(data);
+  auto start = tiny_options(temp_dir(dir + "_start"));
+  start.epochs = 1;
+  start.max_steps = 3;
+  EncoderOnlyRun run;
+  run.start = train(start_cfg, data, {}, start);
+  auto o = tiny_options(temp_dir(dir));
+  o.epochs = epochs;
+  o.encoder_only = true;
+  o.hazard_cell_weight = 5.0;
+  o.init_from = run.start.final_checkpoint;
+  run.stage = train(cfg, data, val, o);
+  const auto steps = static_cast<std::size_t>(10 * epochs);
+  EXPECT_EQ(run.stage.steps.size(), steps);
+  double last = 0;
+  for (std::size_t i = steps - 5; i < steps && i < run.stage.steps.size(); ++i) last += run.stage.steps[i].hazard_cells / 5;
+  EXPECT_LT(last, 0.5 * prior) << "hazard-cell loss, last 5 steps " << last << ", constant prediction " << prior;
+  return run;
+}
+
 // encoder_only (session 12): the image encoder and the model's own cell head learn the bar cells
 // while every other weight stays bit-identical to the start checkpoint, and the validation score
 // of the cell head (BCE, constant, frame AUC) is what the saved model gives on those frames.
@@ -549,26 +579,14 @@ TEST(Trainer, EncoderOnlyTrainsTheEncoderAndCellHeadAndNothingElse) {
   cfg.hazard_token = true;
   auto data = testing::synthetic_samples(160, cfg.view_height, cfg.view_width, 6);
   add_bar_hazard_cells(data, cfg);
-  const double prior = constant_cell_entropy(data);
   auto val = testing::synthetic_samples(40, cfg.view_height, cfg.view_width, 78);
   for (std::size_t i = 0; i < val.size(); i += 3)  // frames whose infrastructure view shows no bar
     val[i].infra = testing::bar_image(cfg.view_height, cfg.view_width, -100, val[i].infra.rgb[0], val[i].infra.rgb[0]);
   add_bar_hazard_cells(val, cfg);
-  // Start: a planner trained a few steps (so that its weights are not the seed's initialisation).
-  auto start = tiny_options(temp_dir("enc_only_start"));
-  start.epochs = 1;
-  start.max_steps = 3;
-  const auto r0 = train(cfg, data, {}, start);
-  auto o = tiny_options(temp_dir("enc_only"));
-  o.epochs = 10;  // 10 steps per epoch
-  o.encoder_only = true;
-  o.hazard_cell_weight = 5.0;
-  o.init_from = r0.final_checkpoint;
-  const auto r = train(cfg, data, val, o);
+  const auto run = encoder_only_from_a_start(cfg, cfg, data, val, 10, "enc_only");
+  const auto& r0 = run.start;
+  const auto& r = run.stage;
   ASSERT_EQ(r.steps.size(), 100u);
-  double last = 0;
-  for (std::size_t i = 95; i < 100; ++i) last += r.steps[i].hazard_cells / 5;
-  EXPECT_LT(last, 0.5 * prior) << "hazard-cell loss, last 5 steps " << last << ", constant prediction " << prior;
   for (const auto& st : r.steps) EXPECT_EQ(st.gen, 0.0);  // no planning loss was computed
   auto a = load_checkpoint(r0.final_checkpoint, torch::kCPU);
   auto b = load_checkpoint(r.final_checkpoint, torch::kCPU);
@@ -667,23 +685,12 @@ TEST(Trainer, EgoConditionedCellHeadReadsTheDescription) {
   cfg.hazard_context = true;
   auto data = testing::synthetic_samples(160, cfg.view_height, cfg.view_width, 6);
   add_described_bar_cells(data, cfg);
-  const double prior = constant_cell_entropy(data);
   auto val = testing::synthetic_samples(40, cfg.view_height, cfg.view_width, 78);
   add_described_bar_cells(val, cfg);
-  auto start = tiny_options(temp_dir("ctx_start"));
-  start.epochs = 1;
-  start.max_steps = 3;
-  const auto r0 = train(plain, data, {}, start);
-  auto o = tiny_options(temp_dir("ctx_cells"));
-  o.epochs = 12;  // 10 steps per epoch
-  o.encoder_only = true;
-  o.hazard_cell_weight = 5.0;
-  o.init_from = r0.final_checkpoint;
-  const auto r = train(cfg, data, val, o);
+  const auto run = encoder_only_from_a_start(plain, cfg, data, val, 12, "ctx_cells");
+  const auto& r0 = run.start;
+  const auto& r = run.stage;
   ASSERT_EQ(r.steps.size(), 120u);
-  double last = 0;
-  for (std::size_t i = 115; i < 120; ++i) last += r.steps[i].hazard_cells / 5;
-  EXPECT_LT(last, 0.5 * prior) << "hazard-cell loss, last 5 steps " << last << ", constant prediction " << prior;
   auto a = load_checkpoint(r0.final_checkpoint, torch::kCPU);
   auto b = load_checkpoint(r.final_checkpoint, torch::kCPU);
   ASSERT_TRUE(b.config.hazard_context);
