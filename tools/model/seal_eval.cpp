@@ -211,6 +211,23 @@ int main(int argc, char** argv) {
       std::cerr << "seal-eval: no samples in the given folders\n";
       return 1;
     }
+    // Every frame's map, looked up once before planning (a missing row is refused up front).
+    std::vector<const std::vector<float>*> frame_maps;
+    if (!given_maps.empty()) {
+      std::size_t missing = 0;
+      std::string first;
+      for (std::size_t i = 0; i < set.samples.size(); ++i) {
+        const auto it = given_maps.find(map_key(set.samples[i].sequence_id, set.meta[i].vehicle_frame_id));
+        frame_maps.push_back(it == given_maps.end() ? nullptr : &it->second);
+        if (it == given_maps.end() && missing++ == 0)
+          first = "sequence " + set.samples[i].sequence_id + ", frame " + set.meta[i].vehicle_frame_id;
+      }
+      if (missing) {
+        std::cerr << "seal-eval: --hazard-maps " << maps_in << " has no row for " << first << " (" << missing << " of "
+                  << set.samples.size() << " frames missing)\n";
+        return 2;
+      }
+    }
     const auto source = sm::parse_label_source(label_source);
     mt::Summary model_summary, cv_summary;
     std::ostringstream csv;
@@ -257,13 +274,7 @@ int main(int argc, char** argv) {
         in.infra_tokens = &tokens;
       }
       if (oracle_map) in.hazard_map = s.infra_hazard_cells.empty() ? &no_hazard : &s.infra_hazard_cells;
-      if (!given_maps.empty()) {
-        const auto it = given_maps.find(map_key(s.sequence_id, meta.vehicle_frame_id));
-        if (it == given_maps.end())
-          throw sm::ConfigError("--hazard-maps " + maps_in + " has no row for sequence " + s.sequence_id + ", frame " +
-                                meta.vehicle_frame_id);
-        in.hazard_map = &it->second;
-      }
+      if (!frame_maps.empty()) in.hazard_map = frame_maps[i];
       in.description = s.description;
       if (info.text_max_tokens > 0 &&
           sm::TextTokenizer::split(s.description).size() + 1 > static_cast<std::size_t>(info.text_max_tokens))
