@@ -34,6 +34,7 @@
 #include "seal/metrics/compare.hpp"
 #include "seal/scenarios/source_world.hpp"
 #include "seal/scenarios/spd.hpp"
+#include "csv_fields.hpp"
 
 namespace {
 
@@ -66,21 +67,12 @@ constexpr Metric kMetrics[] = {
     {"col_any_4.5", "%", 100.0, &FrameValues::col_any, true},
 };
 
-std::vector<std::string> split(const std::string& s, char sep) {
-  std::vector<std::string> out;
-  std::string cur;
-  std::istringstream in(s);
-  while (std::getline(in, cur, sep)) out.push_back(cur);
-  if (!s.empty() && s.back() == sep) out.emplace_back();
-  return out;
-}
+using seal::model::tools::split_fields;
 
 double parse_number(const std::string& text, const std::string& where, const std::string& field) {
-  double v = 0.0;
-  const auto [ptr, ec] = std::from_chars(text.data(), text.data() + text.size(), v);
-  if (ec != std::errc() || ptr != text.data() + text.size() || !std::isfinite(v))
-    throw InputError(where + ": field '" + field + "' = '" + text + "': not a finite number");
-  return v;
+  const auto v = seal::model::tools::parse_finite(text);
+  if (!v) throw InputError(where + ": field '" + field + "' = '" + text + "': not a finite number");
+  return *v;
 }
 
 Run read_csv(const std::string& path) {
@@ -89,7 +81,7 @@ Run read_csv(const std::string& path) {
   std::string line;
   if (!std::getline(in, line))
     throw InputError(path + ":1: empty file (expected seal-eval's per-frame CSV header)");
-  const auto header = split(line, ',');
+  const auto header = split_fields(line, ',');
   auto column = [&](const std::string& name) {
     const auto it = std::find(header.begin(), header.end(), name);
     if (it == header.end())
@@ -103,7 +95,7 @@ Run read_csv(const std::string& path) {
   for (int n = 2; std::getline(in, line); ++n) {
     if (line.empty()) continue;
     const std::string where = path + ":" + std::to_string(n);
-    const auto f = split(line, ',');
+    const auto f = split_fields(line, ',');
     if (f.size() != header.size())
       throw InputError(where + ": " + std::to_string(f.size()) + " fields, the header has " +
                        std::to_string(header.size()));
@@ -138,7 +130,7 @@ Arm parse_arm(const std::string& spec, const std::string& default_name) {
     list = spec.substr(eq + 1);
   }
   if (arm.name.empty()) arm.name = default_name;
-  for (const auto& f : split(list, ','))
+  for (const auto& f : split_fields(list, ','))
     if (!f.empty()) arm.files.push_back(f);
   if (arm.files.empty()) throw InputError("arm '" + arm.name + "': no CSV files in '" + spec + "'");
   for (const auto& f : arm.files) arm.runs.push_back(read_csv(f));

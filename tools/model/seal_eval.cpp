@@ -23,6 +23,7 @@
 #include "seal/metrics/summary.hpp"
 #include "seal/model/planner.hpp"
 #include "seal/model/text_tokenizer.hpp"
+#include "csv_fields.hpp"
 #include "spd_dataset.hpp"
 
 namespace {
@@ -62,40 +63,27 @@ std::string map_key(const std::string& sequence, const std::string& frame) { ret
 std::map<std::string, std::vector<float>> read_hazard_maps(const std::string& path, std::size_t cells) {
   std::ifstream f(path);
   if (!f) throw sm::ConfigError("--hazard-maps " + path + ": cannot be read");
-  auto split = [](const std::string& line) {
-    std::vector<std::string> out;
-    std::stringstream ss(line);
-    std::string field;
-    while (std::getline(ss, field, ',')) out.push_back(field);
-    if (!line.empty() && line.back() == ',') out.emplace_back();
-    return out;
-  };
+  using seal::model::tools::split_fields;
   std::string line;
   std::getline(f, line);
-  const auto header = split(line);
+  const auto header = split_fields(line);
   if (header.size() != cells + 2 || header[0] != "sequence" || header[1] != "frame")
     throw sm::ConfigError(path + ":1: expected the header sequence,frame,m0..m" + std::to_string(cells - 1) +
                           " (" + std::to_string(cells) + " cells, the model's token grid), got '" + line + "'");
   std::map<std::string, std::vector<float>> maps;
   for (int n = 2; std::getline(f, line); ++n) {
     if (line.empty()) continue;
-    const auto fields = split(line);
+    const auto fields = split_fields(line);
     const auto at = path + ":" + std::to_string(n) + ": ";
     if (fields.size() != cells + 2)
       throw sm::ConfigError(at + "expected " + std::to_string(cells + 2) + " fields, got " + std::to_string(fields.size()));
     std::vector<float> m(cells);
     for (std::size_t c = 0; c < cells; ++c) {
       const auto& v = fields[c + 2];
-      std::size_t used = 0;
-      double x = std::nan("");
-      try {
-        x = std::stod(v, &used);
-      } catch (const std::exception&) {
-        used = 0;
-      }
-      if (used != v.size() || !(x >= 0.0 && x <= 1.0))
+      const auto x = seal::model::tools::parse_finite(v);
+      if (!x || *x < 0.0 || *x > 1.0)
         throw sm::ConfigError(at + "field 'm" + std::to_string(c) + "' = '" + v + "': expected a number in [0, 1]");
-      m[c] = static_cast<float>(x);
+      m[c] = static_cast<float>(*x);
     }
     if (!maps.emplace(map_key(fields[0], fields[1]), std::move(m)).second)
       throw sm::ConfigError(at + "a second row for sequence " + fields[0] + ", frame " + fields[1]);
