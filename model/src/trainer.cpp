@@ -66,6 +66,7 @@ struct Tensors {
   torch::Tensor vehicle_semantic, infra_semantic;
   torch::Tensor hazard, hazard_known;           // [N] float 0/1, [N] bool (TrainSample::rsu_hazard)
   torch::Tensor hazard_cells, hazard_cells_known;  // [N,T,1] float, [N] bool (TrainSample::infra_hazard_cells)
+  torch::Tensor given_maps;                     // [N,T] float (TrainSample::given_hazard_map; 0 where none)
   std::vector<std::vector<std::int64_t>> text;  // token ids per sample
   std::vector<std::vector<std::int64_t>> teacher_text;
   std::int64_t size = 0;
@@ -97,6 +98,13 @@ void check_samples(const ModelConfig& c, const std::vector<TrainSample>& data, c
     if (!s.infra_hazard_cells.empty() && s.infra_hazard_cells.size() != static_cast<std::size_t>(c.tokens_per_view()))
       bad("infrastructure hazard-cell target has " + std::to_string(s.infra_hazard_cells.size()) + " values, the model has " +
           std::to_string(c.tokens_per_view()) + " tokens per view");
+    if (!s.given_hazard_map.empty()) {
+      if (s.given_hazard_map.size() != static_cast<std::size_t>(c.tokens_per_view()))
+        bad("given hazard map has " + std::to_string(s.given_hazard_map.size()) + " values, the model has " +
+            std::to_string(c.tokens_per_view()) + " tokens per view");
+      for (const float v : s.given_hazard_map)
+        if (!(v >= 0.0f && v <= 1.0f)) bad("given hazard map value " + std::to_string(v) + " not in [0, 1]");
+    }
     if (s.rsu_hazard < -1 || s.rsu_hazard > 1) bad("rsu_hazard " + std::to_string(s.rsu_hazard) + " not -1, 0 or 1");
     if (!std::isfinite(s.ego_speed)) bad("ego speed not finite");
     if (!std::isfinite(s.ego_accel) || !std::isfinite(s.ego_yaw_rate)) bad("ego acceleration / yaw rate not finite");
@@ -124,6 +132,7 @@ Tensors to_tensors(const ModelConfig& c, const std::vector<TrainSample>& data, c
   const std::int64_t cells = c.tokens_per_view();
   t.hazard_cells = torch::zeros({n, cells, 1}, torch::kFloat);
   t.hazard_cells_known = torch::zeros({n}, torch::kBool);
+  t.given_maps = torch::zeros({n, cells}, torch::kFloat);
   const TrajectoryTokenizer traj(c.trajectory);
   const std::int64_t tv = c.tokens_per_view(), per_view = tv * kSemanticGroups;
   if (semantic) {
@@ -148,6 +157,9 @@ Tensors to_tensors(const ModelConfig& c, const std::vector<TrainSample>& data, c
                   static_cast<std::size_t>(cells) * sizeof(float));
       t.hazard_cells_known[i] = true;
     }
+    if (!s.given_hazard_map.empty())
+      std::memcpy(t.given_maps.data_ptr<float>() + i * cells, s.given_hazard_map.data(),
+                  static_cast<std::size_t>(cells) * sizeof(float));
     if (semantic) {
       auto copy = [&](const std::vector<float>& v, torch::Tensor& dst) {
         if (!v.empty())
@@ -459,6 +471,27 @@ TrainReport train(const ModelConfig& config, const std::vector<TrainSample>& dat
       throw ConfigError("oracle_hazard_map but no training sample has a hazard-cell target (the SPD sidecar frames store "
                         "no future_yield_hidden_ids)");
   }
+  if (o.given_hazard_map) {
+    if (!config.hazard_token) throw ConfigError("given_hazard_map feeds the hazard token; the model needs hazard_token");
+    if (o.oracle_hazard_map) throw ConfigError("given_hazard_map and oracle_hazard_map both choose the token's map; set one");
+    if (o.encoder_only) throw ConfigError("given_hazard_map feeds the planner, which an encoder_only stage does not run");
+    const auto missing = std::count_if(data.begin(), data.end(), [](const TrainSample& s) {
+      return !s.infra.empty() && s.given_hazard_map.empty();
+    });
+    if (missing > 0) {
+      const auto first = std::find_if(data.begin(), data.end(), [](const TrainSample& s) {
+        return !s.infra.empty() && s.given_hazard_map.empty();
+      });
+      throw ConfigError("given_hazard_map: " + std::to_string(missing) + " training samples with an infrastructure view "
+                        "have no given map (first: sequence " + first->sequence_id + ", sample " +
+                        std::to_string(first->frame_index) + ")");
+    }
+  }
+  if (!(o.hazard_map_dropout >= 0 && o.hazard_map_dropout < 1))
+    throw ConfigError("hazard_map_dropout must be in [0, 1), got " + std::to_string(o.hazard_map_dropout));
+  if (o.hazard_map_dropout > 0 && !o.oracle_hazard_map && !o.given_hazard_map)
+    throw ConfigError("hazard_map_dropout drops the map given to the hazard token: needs oracle_hazard_map or "
+                      "given_hazard_map");
   check_samples(config, data, "training");
   check_samples(config, validation, "validation");
   fs::create_directories(o.out_dir);
@@ -467,8 +500,9 @@ TrainReport train(const ModelConfig& config, const std::vector<TrainSample>& dat
   const bool amp = o.amp && dev.is_cuda();
 
   // Vocabulary from the training descriptions (deterministic).
-  std::vector<std::string> corpus;
-  for (const auto& s : data) corpus.push_back(s.description);
+  std::vector<std::string> corpus = o.vocabulary_corpus;
+  if (corpus.empty())
+    for (const auto& s : data) corpus.push_back(s.description);
   const TextTokenizer tokenizer = TextTokenizer::build(corpus);
 
   torch::manual_seed(o.seed);
@@ -697,6 +731,12 @@ TrainReport train(const ModelConfig& config, const std::vector<TrainSample>& dat
       auto in = make_inputs(net, train_t, veh_cache, inf_cache, idx, present, false, dev);
       if (o.oracle_hazard_map)
         in.hazard_map = train_t.hazard_cells.index_select(0, index).squeeze(2).to(dev) * o.oracle_hazard_scale;
+      else if (o.given_hazard_map)
+        in.hazard_map = train_t.given_maps.index_select(0, index).to(dev);
+      if (o.hazard_map_dropout > 0) {
+        const auto keep = (torch::rand({index.size(0)}) >= o.hazard_map_dropout).to(torch::kFloat).to(dev);
+        in.hazard_map = in.hazard_map * keep.unsqueeze(1);
+      }
       nn::NetEncoded enc;
       nn::LossTerms terms;
       if (o.encoder_only) {

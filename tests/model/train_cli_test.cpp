@@ -11,6 +11,8 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <map>
+#include <set>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -257,12 +259,12 @@ TEST_F(TrainCli, EncoderOnlyStageScoresTheCellHeadOnValidationAndRejectsWhatItCa
       std::ofstream f(dir_ / name);
       for (const auto& l : lines) f << l << "\n";
     }
-    const auto log = dir_ / (name + ".log");
-    const int code = std::system((plain_eval + " --hazard-maps " + (dir_ / name).string() + " > " + log.string() +
+    const auto fed_log = dir_ / (name + ".log");
+    const int code = std::system((plain_eval + " --hazard-maps " + (dir_ / name).string() + " > " + fed_log.string() +
                                   " 2>&1").c_str());
     EXPECT_EQ(WIFEXITED(code) ? WEXITSTATUS(code) : -1, 2) << name;
     std::stringstream ss;
-    ss << std::ifstream(log).rdbuf();
+    ss << std::ifstream(fed_log).rdbuf();
     EXPECT_NE(ss.str().find(expected), std::string::npos) << ss.str();
   };
   auto bad_value = map_lines;
@@ -313,6 +315,139 @@ TEST_F(TrainCli, EncoderOnlyStageScoresTheCellHeadOnValidationAndRejectsWhatItCa
       << out;
   ASSERT_EQ(run("dd", dd + "    decoder_input_dropout: 0.3\n    epochs: 1\n    batch_size: 2\n    max_steps: 2\n", out), 0)
       << out;
+}
+
+// Cross-fitting (session 15): seal-eval --world-folds / --fold splits a folder by world (weather
+// copies and hazard twins stay with their original), seal-train's data.world_folds /
+// leave_out_fold drops one fold's worlds, and a stage's hazard_maps feeds such maps to the token
+// in training; the bad inputs are refused with file, line, field and value.
+TEST_F(TrainCli, CrossFittingSplitsByWorldAndTrainsOnGivenMaps) {
+  const auto xf = dir_ / "xfit";
+  std::string cmd = bin_ + "/seal-gen --out " + xf.string() +
+                    " --sequences 6 --frames-per-sequence 2 --seed 5 --resolution 160x90 --threads 1 --no-maps"
+                    " --hidden-hazards 1 --hazard-twins > /dev/null 2>&1";
+  ASSERT_EQ(std::system(cmd.c_str()), 0) << cmd;
+  cmd = bin_ + "/seal-weather --in " + xf.string() + " --out " + xf.string() +
+        " --weather snow --sequences 0000 --jobs 1 --score-width 64 --contact-rows 0 --no-progress > /dev/null 2>&1";
+  ASSERT_EQ(std::system(cmd.c_str()), 0) << cmd;
+  // Each sequence's world, from the sidecar's source_sequence links.
+  const auto seqs = nlohmann::json::parse(std::ifstream(xf / "seal" / "sequences.json")).at("sequences");
+  std::map<std::string, std::string> world;
+  for (const auto& [id, e] : seqs.items()) {
+    std::string w = id;
+    for (int hops = 0; hops < 8 && seqs.contains(w) && seqs[w].value("source_sequence", w) != w; ++hops)
+      w = seqs[w]["source_sequence"].get<std::string>();
+    world[id] = w;
+  }
+  std::set<std::string> worlds;
+  for (const auto& [id, w] : world) worlds.insert(w);
+  ASSERT_GE(worlds.size(), 3u);
+  ASSERT_LT(worlds.size(), world.size());  // twins and the weather copy share a world
+  int frames = 0;
+  for ([[maybe_unused]] const auto& e : fs::directory_iterator(xf / "seal" / "frames")) ++frames;
+
+  std::string out;
+  const std::string model_cfg = "seed: 3\nthreads: 1\nout_dir: run_xf\ndata:\n  train: [xfit]\nstages:\n"
+                                "  - name: view\n    preset: tiny\n    hazard_token: true\n"
+                                "    epochs: 1\n    batch_size: 2\n    max_steps: 2\n";
+  ASSERT_EQ(run("xf_model", model_cfg, out), 0) << out;
+  const auto model = dir_ / "run_xf" / "view.pt";
+  auto eval_rc = [&](const std::string& args, const std::string& name) {
+    const auto log = dir_ / (name + ".log");
+    const int rc = std::system((bin_ + "/seal-eval --quiet --threads 1 --checkpoint " + model.string() + " --data " +
+                                xf.string() + " " + args + " > " + log.string() + " 2>&1")
+                                   .c_str());
+    std::stringstream ss;
+    ss << std::ifstream(log).rdbuf();
+    out = ss.str();
+    return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
+  };
+  // The two folds' maps: every frame in exactly one, every world in exactly one fold.
+  std::map<std::string, int> fold_of_world;
+  std::size_t rows[2] = {0, 0};
+  for (int f = 0; f < 2; ++f) {
+    const auto maps = dir_ / ("xf_maps" + std::to_string(f) + ".csv");
+    const auto json_path = dir_ / ("xf_eval" + std::to_string(f) + ".json");
+    ASSERT_EQ(eval_rc("--world-folds 2 --fold " + std::to_string(f) + " --hazard-maps-out " + maps.string() +
+                          " --json " + json_path.string(),
+                      "xf_eval" + std::to_string(f)),
+              0)
+        << out;
+    const auto j = nlohmann::json::parse(std::ifstream(json_path));
+    EXPECT_EQ(j["data"]["world_folds"], 2);
+    EXPECT_EQ(j["data"]["fold"], f);
+    std::ifstream in(maps);
+    std::string line;
+    std::getline(in, line);
+    while (std::getline(in, line)) {
+      const auto seq = line.substr(0, line.find(','));
+      ASSERT_TRUE(world.count(seq)) << line;
+      const auto [it, fresh] = fold_of_world.emplace(world[seq], f);
+      EXPECT_EQ(it->second, f) << "world " << world[seq] << " in both folds";
+      ++rows[f];
+    }
+    EXPECT_EQ(j["overall"]["frames"].get<std::size_t>(), rows[f]);
+  }
+  EXPECT_GT(rows[0], 0u);
+  EXPECT_GT(rows[1], 0u);
+  EXPECT_EQ(rows[0] + rows[1], static_cast<std::size_t>(frames));
+  EXPECT_EQ(fold_of_world.size(), worlds.size());
+  EXPECT_EQ(eval_rc("--world-folds 2 --fold 2", "xf_fold2"), 2);
+  EXPECT_NE(out.find("--fold 2 must be below --world-folds 2"), std::string::npos) << out;
+  EXPECT_NE(eval_rc("--fold 1", "xf_fold_only"), 0);
+  EXPECT_NE(out.find("--world-folds"), std::string::npos) << out;
+
+  // seal-train keeps the other fold's frames: as many as seal-eval found in fold 0. The text
+  // vocabulary stays the whole folder's, so a stage can start from a model trained on all of it.
+  const std::string data_head = "seed: 3\nthreads: 1\nout_dir: run_xf2\ndata:\n  train: [xfit]\n";
+  const std::string stage = "stages:\n  - name: view\n    preset: tiny\n    hazard_token: true\n"
+                            "    epochs: 1\n    batch_size: 2\n    max_steps: 2\n";
+  ASSERT_EQ(run("xf_leave_out",
+                data_head + "  world_folds: 2\n  leave_out_fold: 1\n" + stage + "    init_from: " + model.string() + "\n",
+                out),
+            0)
+      << out;
+  EXPECT_NE(out.find("world fold 1 of 2 left out: " + std::to_string(rows[0]) + " of " + std::to_string(frames) +
+                     " training samples kept"),
+            std::string::npos)
+      << out;
+  EXPECT_EQ(run("xf_fold_range", data_head + "  world_folds: 2\n  leave_out_fold: 2\n" + stage, out), 2) << out;
+  EXPECT_NE(out.find("xf_fold_range.yaml:7: field 'data.leave_out_fold' = '2': must be in [0, world_folds)"),
+            std::string::npos)
+      << out;
+  EXPECT_EQ(run("xf_fold_alone", data_head + "  leave_out_fold: 0\n" + stage, out), 2) << out;
+  EXPECT_NE(out.find("field 'data.leave_out_fold' = '0': needs data.world_folds"), std::string::npos) << out;
+
+  // A stage's hazard_maps: both folds' files cover every frame; one alone, or one twice, is refused.
+  const std::string maps0 = (dir_ / "xf_maps0.csv").string(), maps1 = (dir_ / "xf_maps1.csv").string();
+  ASSERT_EQ(run("xf_given", data_head + stage + "    hazard_maps: [" + maps0 + ", " + maps1 + "]\n" +
+                                "    hazard_map_dropout: 0.3\n",
+                out),
+            0)
+      << out;
+  EXPECT_NE(out.find("the hazard token reads the given maps of " + std::to_string(frames) + " training frames"),
+            std::string::npos)
+      << out;
+  EXPECT_EQ(run("xf_given_half", data_head + stage + "    hazard_maps: [" + maps0 + "]\n", out), 2) << out;
+  EXPECT_NE(out.find("hazard_maps: no row for sequence"), std::string::npos) << out;
+  EXPECT_NE(out.find("(" + std::to_string(rows[1]) + " of " + std::to_string(frames) +
+                     " training frames with an infrastructure view missing)"),
+            std::string::npos)
+      << out;
+  EXPECT_EQ(run("xf_given_twice", data_head + stage + "    hazard_maps: [" + maps0 + ", " + maps0 + "]\n", out), 2)
+      << out;
+  EXPECT_NE(out.find("is in two files"), std::string::npos) << out;
+  const std::string no_token = "stages:\n  - name: view\n    preset: tiny\n    hazard_maps: [" + maps0 + "]\n";
+  EXPECT_EQ(run("xf_given_no_token", data_head + no_token, out), 2) << out;
+  EXPECT_NE(out.find("xf_given_no_token.yaml:9: field 'stages[0].hazard_maps' = '<list>': feed the hazard token"),
+            std::string::npos)
+      << out;
+  EXPECT_EQ(run("xf_drop_alone", data_head + stage + "    hazard_map_dropout: 0.3\n", out), 2) << out;
+  EXPECT_NE(out.find("field 'stages[0].hazard_map_dropout' = '0.3': drops the token's given map"), std::string::npos)
+      << out;
+  EXPECT_EQ(run("xf_drop_one", data_head + stage + "    oracle_hazard_map: true\n    hazard_map_dropout: 1\n", out), 2)
+      << out;
+  EXPECT_NE(out.find("field 'stages[0].hazard_map_dropout' = '1': must be in [0, 1)"), std::string::npos) << out;
 }
 
 // seal-probe on a tiny checkpoint: a folder with hazard twins (both flag values), the probes

@@ -803,6 +803,76 @@ TEST(Trainer, OracleHazardMapFeedsTheTargetsToTheToken) {
   EXPECT_THROW((void)train(cfg, data, {}, scale), ConfigError);
 }
 
+// given_hazard_map (session 15): the token reads TrainSample::given_hazard_map in training. Given
+// the targets themselves, training is bit-identical to oracle_hazard_map (so the map reaches the
+// token, row for row); other maps give another model. hazard_map_dropout zeroes the map per
+// sample with seeded draws: the same with either source, and not a no-op.
+TEST(Trainer, GivenHazardMapIsWhatTheTokenReadsAndDropoutZeroesIt) {
+  auto cfg = preset("tiny");
+  cfg.hazard_token = true;
+  auto data = testing::synthetic_samples(64, cfg.view_height, cfg.view_width, 6);
+  add_bar_hazard_cells(data, cfg);
+  auto given = data;
+  auto inverted = data;
+  for (std::size_t i = 0; i < data.size(); ++i) {
+    if (data[i].infra.empty()) continue;
+    given[i].given_hazard_map = data[i].infra_hazard_cells;
+    if (given[i].given_hazard_map.empty())  // frames without a target: the oracle reads 0 there
+      given[i].given_hazard_map.assign(static_cast<std::size_t>(cfg.tokens_per_view()), 0.0f);
+    inverted[i].given_hazard_map = given[i].given_hazard_map;
+    for (auto& v : inverted[i].given_hazard_map) v = 1.0f - v;
+  }
+  auto run = [&](const std::string& name, const std::vector<TrainSample>& d, bool oracle, double dropout) {
+    auto o = tiny_options(temp_dir(name));
+    o.epochs = 1;
+    o.oracle_hazard_map = oracle;
+    o.given_hazard_map = !oracle;
+    o.hazard_map_dropout = dropout;
+    return train(cfg, d, {}, o).final_checkpoint;
+  };
+  const auto oracle = run("given_oracle", data, true, 0.0);
+  expect_same_parameters(oracle, run("given_targets", given, false, 0.0));
+  auto differs = [](const std::string& a, const std::string& b) {
+    auto ma = load_checkpoint(a, torch::kCPU);
+    auto mb = load_checkpoint(b, torch::kCPU);
+    auto pa = ma.net->named_parameters();
+    for (const auto& p : mb.net->named_parameters())
+      if (!torch::equal(p.value(), *pa.find(p.key()))) return true;
+    return false;
+  };
+  EXPECT_TRUE(differs(oracle, run("given_inverted", inverted, false, 0.0)));
+  const auto dropped = run("given_dropout", given, false, 0.5);
+  expect_same_parameters(dropped, run("oracle_dropout", data, true, 0.5));
+  EXPECT_TRUE(differs(dropped, oracle));
+  // Refused: no token, both sources, no planner run, a missing / wrong-sized / out-of-range map,
+  // dropout outside [0, 1) or without a map to drop.
+  auto o = tiny_options(temp_dir("given_bad"));
+  o.epochs = 1;
+  o.given_hazard_map = true;
+  EXPECT_THROW((void)train(preset("tiny"), given, {}, o), ConfigError);
+  auto both = o;
+  both.oracle_hazard_map = true;
+  EXPECT_THROW((void)train(cfg, given, {}, both), ConfigError);
+  auto enc = o;
+  enc.encoder_only = true;
+  enc.hazard_cell_weight = 1.0;
+  EXPECT_THROW((void)train(cfg, given, {}, enc), ConfigError);
+  EXPECT_THROW((void)train(cfg, data, {}, o), ConfigError);  // no sample has a map
+  auto short_map = given;
+  short_map[1].given_hazard_map.pop_back();
+  EXPECT_THROW((void)train(cfg, short_map, {}, o), ConfigError);
+  auto out_of_range = given;
+  out_of_range[2].given_hazard_map[0] = 1.5f;
+  EXPECT_THROW((void)train(cfg, out_of_range, {}, o), ConfigError);
+  auto one = o;
+  one.hazard_map_dropout = 1.0;
+  EXPECT_THROW((void)train(cfg, given, {}, one), ConfigError);
+  auto alone = tiny_options(temp_dir("given_bad"));
+  alone.epochs = 1;
+  alone.hazard_map_dropout = 0.3;
+  EXPECT_THROW((void)train(cfg, data, {}, alone), ConfigError);
+}
+
 TEST(Trainer, HazardCellHeadRefusesWhatItCannotTrain) {
   const auto cfg = preset("tiny");
   auto data = testing::synthetic_samples(16, cfg.view_height, cfg.view_width, 7);

@@ -23,7 +23,7 @@
 #include "seal/metrics/summary.hpp"
 #include "seal/model/planner.hpp"
 #include "seal/model/text_tokenizer.hpp"
-#include "csv_fields.hpp"
+#include "hazard_maps.hpp"
 #include "spd_dataset.hpp"
 
 namespace {
@@ -56,40 +56,8 @@ double get(const nlohmann::json& j, const char* a, const char* h) {
   return j.contains(a) && j[a].contains(h) ? j[a][h].get<double>() : std::nan("");
 }
 
-std::string map_key(const std::string& sequence, const std::string& frame) { return sequence + "/" + frame; }
-
-// --hazard-maps: rows "sequence,frame,m0,...,m{cells-1}" (the --hazard-maps-out format), each
-// value in [0,1], keyed by sequence/frame. Throws ConfigError naming file, line and field.
-std::map<std::string, std::vector<float>> read_hazard_maps(const std::string& path, std::size_t cells) {
-  std::ifstream f(path);
-  if (!f) throw sm::ConfigError("--hazard-maps " + path + ": cannot be read");
-  using seal::model::tools::split_fields;
-  std::string line;
-  std::getline(f, line);
-  const auto header = split_fields(line);
-  if (header.size() != cells + 2 || header[0] != "sequence" || header[1] != "frame")
-    throw sm::ConfigError(path + ":1: expected the header sequence,frame,m0..m" + std::to_string(cells - 1) +
-                          " (" + std::to_string(cells) + " cells, the model's token grid), got '" + line + "'");
-  std::map<std::string, std::vector<float>> maps;
-  for (int n = 2; std::getline(f, line); ++n) {
-    if (line.empty()) continue;
-    const auto fields = split_fields(line);
-    const auto at = path + ":" + std::to_string(n) + ": ";
-    if (fields.size() != cells + 2)
-      throw sm::ConfigError(at + "expected " + std::to_string(cells + 2) + " fields, got " + std::to_string(fields.size()));
-    std::vector<float> m(cells);
-    for (std::size_t c = 0; c < cells; ++c) {
-      const auto& v = fields[c + 2];
-      const auto x = seal::model::tools::parse_finite(v);
-      if (!x || *x < 0.0 || *x > 1.0)
-        throw sm::ConfigError(at + "field 'm" + std::to_string(c) + "' = '" + v + "': expected a number in [0, 1]");
-      m[c] = static_cast<float>(*x);
-    }
-    if (!maps.emplace(map_key(fields[0], fields[1]), std::move(m)).second)
-      throw sm::ConfigError(at + "a second row for sequence " + fields[0] + ", frame " + fields[1]);
-  }
-  return maps;
-}
+using seal::model::tools::map_key;
+using seal::model::tools::read_hazard_maps;
 
 void print_tables(const std::string& name, const nlohmann::json& overall, const nlohmann::json& by_weather) {
   auto row = [](const std::string& label, const nlohmann::json& b) {
@@ -147,6 +115,16 @@ int main(int argc, char** argv) {
                  "Write the hazard-cell map each frame's hazard token read (sequence,frame,m0..m{T-1}; zeros where "
                  "the RSU view is missing); needs a model with hazard_token");
   app.add_option("--max-samples", max_samples, "Evaluate at most this many samples (evenly spaced; 0 = all)");
+  int world_folds = 0, fold = -1;
+  auto* folds_opt = app.add_option("--world-folds", world_folds,
+                                   "Cross-fitting: deal the folders' worlds into this many folds (as seal-train's "
+                                   "data.world_folds) and evaluate only the frames of --fold")
+                        ->check(CLI::Range(2, 1000));
+  auto* fold_opt = app.add_option("--fold", fold, "With --world-folds: the fold to evaluate (0-based; the worlds a "
+                                                  "seal-train run with data.leave_out_fold = this never saw)")
+                       ->check(CLI::NonNegativeNumber);
+  folds_opt->needs(fold_opt);
+  fold_opt->needs(folds_opt);
   app.add_flag("--quiet", quiet, "No progress output");
   try {
     app.parse(argc, argv);
@@ -193,7 +171,16 @@ int main(int argc, char** argv) {
       }
       grid = seal::model::tools::token_grid(sm::preset(info.preset));
     }
+    if (world_folds > 0 && fold >= world_folds) {
+      std::cerr << "seal-eval: --fold " << fold << " must be below --world-folds " << world_folds << "\n";
+      return 2;
+    }
     auto set = seal::model::tools::load_spd(data, info.view_height, info.view_width, threads, max_samples, !quiet, grid);
+    if (world_folds > 0) {
+      const auto folds_of = seal::model::tools::world_folds(data, set, world_folds);
+      seal::model::tools::select_fold(set, folds_of, fold, true);
+      if (!quiet) std::fprintf(stderr, "world fold %d of %d: %zu frames\n", fold, world_folds, set.samples.size());
+    }
     const std::vector<float> no_hazard(static_cast<std::size_t>(info.tokens_per_view), 0.0f);
     if (set.samples.empty()) {
       std::cerr << "seal-eval: no samples in the given folders\n";
@@ -234,6 +221,7 @@ int main(int argc, char** argv) {
                       {"descriptions_cut", cut},
                       {"predicted_label_accuracy", evaluated ? static_cast<double>(label_correct) / evaluated : 0.0}};
       auto m = model_summary.to_json();
+      if (world_folds > 0) out["data"] = {{"folders", data}, {"world_folds", world_folds}, {"fold", fold}};
       out["overall"] = m["overall"];
       if (m.contains("by_weather")) out["by_weather"] = m["by_weather"];
       out["baselines"]["constant_velocity"] = cv_summary.to_json();

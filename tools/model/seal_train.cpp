@@ -5,7 +5,11 @@
 // Config (every key optional unless marked):
 //   seed: 1                 threads: 2            device: auto|cpu|cuda
 //   out_dir: runs/train     (required)            final: models/seal-base.pt (copy of the last stage)
-//   data: {train: [SPD dirs] (required), val: [SPD dirs], max_train: 0, max_val: 0}
+//   data: {train: [SPD dirs] (required), val: [SPD dirs], max_train: 0, max_val: 0,
+//          world_folds: 0, leave_out_fold: 0}  (cross-fitting: the training worlds are dealt
+//          into world_folds folds, spd_dataset.hpp world_folds; those of leave_out_fold are dropped;
+//          seal-eval --world-folds / --fold evaluates exactly them; the text vocabulary is
+//          still built from all of data.train, so init_from a model trained on it works)
 //   stages:                 (required; run in order)
 //     - name: teacher
 //       preset: teacher     (tiny | base | teacher | florence-base)
@@ -30,6 +34,12 @@
 //       oracle_hazard_scale: 1   (> 0: the oracle map times this)
 //       decoder_input_dropout: 0 (in [0, 1): teacher-forced decoder inputs replaced by BOS with this
 //                           probability, so the decoder reads the fused tokens; trainer.hpp)
+//       hazard_maps: []     (CSVs as written by seal-eval --hazard-maps-out: in training the hazard
+//                           token reads these maps, e.g. cross-fitted, instead of the head's;
+//                           given_hazard_map in trainer.hpp; every training frame with an RSU view
+//                           needs a row)
+//       hazard_map_dropout: 0 (in [0, 1): the token's oracle / given map set to 0 per training sample
+//                           with this probability)
 //       encoder_only: false (true: train only the image encoder and its dense heads: semantic_weight,
 //                           hazard_cell_weight; text, fusion and decoder keep their weights; trainer.hpp)
 //       distill_from: ""    ("" | a stage name | a checkpoint path)
@@ -50,6 +60,7 @@
 
 #include "seal/model/config.hpp"
 #include "seal/model/trainer.hpp"
+#include "hazard_maps.hpp"
 #include "spd_dataset.hpp"
 
 namespace {
@@ -72,6 +83,7 @@ struct Stage {
   bool hazard_token = false;
   bool hazard_context = false;
   std::map<std::string, bool> ablations;
+  std::vector<std::string> hazard_maps;  // CSVs the hazard token reads in training (given_hazard_map)
 };
 
 struct Config {
@@ -81,6 +93,7 @@ struct Config {
   std::string out_dir, final_path;
   std::vector<std::string> train, val;
   std::size_t max_train = 0, max_val = 0;
+  int world_folds = 0, leave_out_fold = -1;  // cross-fitting: drop the training worlds of that fold
   std::vector<Stage> stages;
 };
 
@@ -113,7 +126,7 @@ class Reader {
     const auto n = parent[key];
     if (!n) return v;
     if (n.IsScalar()) return {n.Scalar()};
-    if (!n.IsSequence()) fail(n, field, "expected a list of folders");
+    if (!n.IsSequence()) fail(n, field, "expected a list of paths");
     for (const auto& e : n) v.push_back(e.as<std::string>());
     return v;
   }
@@ -154,12 +167,21 @@ Config read_config(const std::string& path) {
   r.get(root, "final", "final", c.final_path);
   const auto data = root["data"];
   if (!data || !data.IsMap()) r.fail(root, "data", "required map with 'train'");
-  check_keys(r, data, "data.", {"train", "val", "max_train", "max_val"});
+  check_keys(r, data, "data.", {"train", "val", "max_train", "max_val", "world_folds", "leave_out_fold"});
   c.train = r.list(data, "train", "data.train");
   if (c.train.empty()) r.fail(data, "data.train", "at least one SPD folder");
   c.val = r.list(data, "val", "data.val");
   r.get(data, "max_train", "data.max_train", c.max_train);
   r.get(data, "max_val", "data.max_val", c.max_val);
+  r.get(data, "world_folds", "data.world_folds", c.world_folds);
+  r.get(data, "leave_out_fold", "data.leave_out_fold", c.leave_out_fold);
+  if (data["world_folds"] && c.world_folds < 2) r.fail(data["world_folds"], "data.world_folds", "must be >= 2");
+  if (data["world_folds"] && !data["leave_out_fold"])
+    r.fail(data["world_folds"], "data.world_folds", "needs data.leave_out_fold (the fold whose worlds are left out)");
+  if (data["leave_out_fold"] && !data["world_folds"])
+    r.fail(data["leave_out_fold"], "data.leave_out_fold", "needs data.world_folds");
+  if (data["leave_out_fold"] && (c.leave_out_fold < 0 || c.leave_out_fold >= c.world_folds))
+    r.fail(data["leave_out_fold"], "data.leave_out_fold", "must be in [0, world_folds)");
   const auto stages = root["stages"];
   if (!stages || !stages.IsSequence() || stages.size() == 0) r.fail(root, "stages", "required non-empty list");
   for (std::size_t i = 0; i < stages.size(); ++i) {
@@ -168,7 +190,7 @@ Config read_config(const std::string& path) {
     if (!s.IsMap()) r.fail(s, at, "expected a map");
     check_keys(r, s, at,
                {"name", "preset", "epochs", "batch_size", "lr", "weight_decay", "warmup_fraction", "final_lr_fraction",
-                "infra_dropout", "aux_label_weight", "semantic_weight", "hazard_weight", "hazard_cell_weight", "grad_clip", "max_steps", "stop_after_epoch", "text_max_tokens", "hazard_token", "hazard_context", "encoder_from", "init_from", "freeze_encoder", "encoder_only", "oracle_hazard_map", "oracle_hazard_scale", "decoder_input_dropout",
+                "infra_dropout", "aux_label_weight", "semantic_weight", "hazard_weight", "hazard_cell_weight", "grad_clip", "max_steps", "stop_after_epoch", "text_max_tokens", "hazard_token", "hazard_context", "encoder_from", "init_from", "freeze_encoder", "encoder_only", "oracle_hazard_map", "oracle_hazard_scale", "decoder_input_dropout", "hazard_maps", "hazard_map_dropout",
                 "distill_from", "ablations"});
     Stage st;
     r.get(s, "name", at + "name", st.name);
@@ -223,6 +245,19 @@ Config read_config(const std::string& path) {
       r.fail(s["oracle_hazard_map"], at + "oracle_hazard_map", "feeds the hazard token: needs hazard_token: true");
     if (o.oracle_hazard_map && o.encoder_only)
       r.fail(s["oracle_hazard_map"], at + "oracle_hazard_map", "feeds the planner: not with encoder_only");
+    st.hazard_maps = r.list(s, "hazard_maps", at + "hazard_maps");
+    o.given_hazard_map = !st.hazard_maps.empty();
+    if (o.given_hazard_map && !st.hazard_token)
+      r.fail(s["hazard_maps"], at + "hazard_maps", "feed the hazard token: needs hazard_token: true");
+    if (o.given_hazard_map && o.oracle_hazard_map)
+      r.fail(s["hazard_maps"], at + "hazard_maps", "not with oracle_hazard_map (both choose the token's map)");
+    if (o.given_hazard_map && o.encoder_only)
+      r.fail(s["hazard_maps"], at + "hazard_maps", "feed the planner: not with encoder_only");
+    r.get(s, "hazard_map_dropout", at + "hazard_map_dropout", o.hazard_map_dropout);
+    if (!(o.hazard_map_dropout >= 0 && o.hazard_map_dropout < 1))
+      r.fail(s["hazard_map_dropout"], at + "hazard_map_dropout", "must be in [0, 1)");
+    if (o.hazard_map_dropout > 0 && !o.oracle_hazard_map && !o.given_hazard_map)
+      r.fail(s["hazard_map_dropout"], at + "hazard_map_dropout", "drops the token's given map: needs oracle_hazard_map or hazard_maps");
     r.get(s, "decoder_input_dropout", at + "decoder_input_dropout", o.decoder_input_dropout);
     if (!(o.decoder_input_dropout >= 0 && o.decoder_input_dropout < 1))
       r.fail(s["decoder_input_dropout"], at + "decoder_input_dropout", "must be in [0, 1)");
@@ -341,6 +376,16 @@ int main(int argc, char** argv) {
     if (!cfg.val.empty())
       val = seal::model::tools::load_spd(cfg.val, first.view_height, first.view_width, cfg.threads, cfg.max_val, !quiet,
                                          grid);  // hazard-cell targets for the validation score (trainer.hpp)
+    std::vector<std::string> vocabulary;  // all of data.train's descriptions when a fold is left out
+    if (cfg.world_folds > 0) {
+      for (const auto& s : train.samples) vocabulary.push_back(s.description);
+      const auto before = train.samples.size();
+      const auto folds = seal::model::tools::world_folds(cfg.train, train, cfg.world_folds);
+      seal::model::tools::select_fold(train, folds, cfg.leave_out_fold, false);
+      std::fprintf(stderr, "seal-train: world fold %d of %d left out: %zu of %zu training samples kept\n",
+                   cfg.leave_out_fold, cfg.world_folds, train.samples.size(), before);
+      if (train.samples.empty()) throw sm::ConfigError("data.leave_out_fold left no training samples");
+    }
     std::size_t counts[3] = {0, 0, 0};
     for (const auto& s : train.samples) ++counts[std::clamp(s.scenario_label, 0, 2)];
     std::fprintf(stderr, "seal-train: %zu training samples (normal %zu, snow %zu, fog %zu; %zu dropped), %zu validation\n",
@@ -387,6 +432,36 @@ int main(int argc, char** argv) {
       o.encoder_from = resolve(st.encoder_from, done);
       o.teacher = resolve(st.distill_from, done);
       o.init_from = resolve(st.init_from, done);
+      o.vocabulary_corpus = vocabulary;
+      // The maps this stage's hazard token reads in training (hazard_maps), by sequence and frame.
+      for (auto& s : train.samples) s.given_hazard_map.clear();
+      if (!st.hazard_maps.empty()) {
+        std::map<std::string, std::vector<float>> maps;
+        for (const auto& file : st.hazard_maps)
+          for (auto& [key, m] : seal::model::tools::read_hazard_maps(file, static_cast<std::size_t>(mc.tokens_per_view())))
+            if (!maps.emplace(key, std::move(m)).second)
+              throw sm::ConfigError("stage '" + st.name + "' hazard_maps: frame " + key + " is in two files (second: " +
+                                    file + ")");
+        std::size_t missing = 0, given = 0;
+        std::string first_missing;
+        for (std::size_t i = 0; i < train.samples.size(); ++i) {
+          auto& s = train.samples[i];
+          if (s.infra.empty()) continue;
+          const auto it = maps.find(seal::model::tools::map_key(s.sequence_id, train.meta[i].vehicle_frame_id));
+          if (it == maps.end()) {
+            if (missing++ == 0) first_missing = s.sequence_id + ", frame " + train.meta[i].vehicle_frame_id;
+            continue;
+          }
+          s.given_hazard_map = it->second;
+          ++given;
+        }
+        if (missing)
+          throw sm::ConfigError("stage '" + st.name + "' hazard_maps: no row for sequence " + first_missing + " (" +
+                                std::to_string(missing) + " of " + std::to_string(missing + given) +
+                                " training frames with an infrastructure view missing)");
+        std::fprintf(stderr, "seal-train: stage '%s': the hazard token reads the given maps of %zu training frames\n",
+                     st.name.c_str(), given);
+      }
       const std::string final_ckpt = cfg.out_dir + "/" + st.name + ".pt";
       const auto ts = std::chrono::steady_clock::now();
       std::fprintf(stderr, "seal-train: stage '%s' (preset %s, %d epochs)\n", st.name.c_str(), st.preset.c_str(), o.epochs);

@@ -6,10 +6,13 @@
 #include <atomic>
 #include <cstdio>
 #include <filesystem>
+#include <map>
+#include <set>
 #include <stdexcept>
 #include <thread>
 
 #include "seal/scenarios/image_io.hpp"
+#include "seal/scenarios/source_world.hpp"
 #include "seal/scenarios/spd.hpp"
 
 namespace seal::model::tools {
@@ -180,6 +183,43 @@ LoadedSet load_spd(const std::vector<std::string>& roots, int view_height, int v
     r.meta.push_back(std::move(all[i]));
   }
   return r;
+}
+
+std::vector<int> world_folds(const std::vector<std::string>& roots, const LoadedSet& set, int folds) {
+  if (folds < 2) throw ConfigError("world folds must be >= 2, got " + std::to_string(folds));
+  std::map<std::string, std::string> world;  // sequence -> source world
+  for (const auto& root : roots) {
+    const seal::scenarios::SpdReader reader(root);
+    for (const auto& entry : reader.sidecar_sequences()) {
+      const auto w = seal::scenarios::source_world(reader.sidecar_sequences(), entry.first);
+      world.emplace(entry.first, w);  // the first root that lists a sequence names its world
+    }
+  }
+  auto world_of = [&](const std::string& id) {
+    const auto it = world.find(id);
+    return it == world.end() ? id : it->second;
+  };
+  std::set<std::string> worlds;
+  for (const auto& s : set.samples) worlds.insert(world_of(s.sequence_id));
+  std::map<std::string, int> fold_of;
+  int k = 0;
+  for (const auto& w : worlds) fold_of[w] = k++ % folds;
+  std::vector<int> out;
+  out.reserve(set.samples.size());
+  for (const auto& s : set.samples) out.push_back(fold_of.at(world_of(s.sequence_id)));
+  return out;
+}
+
+void select_fold(LoadedSet& set, const std::vector<int>& folds_of, int fold, bool keep) {
+  if (folds_of.size() != set.samples.size()) throw std::invalid_argument("select_fold: one fold per sample expected");
+  LoadedSet kept;
+  kept.decode_errors = set.decode_errors;
+  for (std::size_t i = 0; i < set.samples.size(); ++i) {
+    if ((folds_of[i] == fold) != keep) continue;
+    kept.samples.push_back(std::move(set.samples[i]));
+    kept.meta.push_back(std::move(set.meta[i]));
+  }
+  set = std::move(kept);
 }
 
 }  // namespace seal::model::tools

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <cstdint>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -54,6 +55,16 @@ struct LoadedSet {
 // on frames whose sidecar names the class-2 road users (Sample::infra_hazard_known).
 LoadedSet load_spd(const std::vector<std::string>& roots, int view_height, int view_width, int threads,
                    std::size_t max_samples = 0, bool progress = true, SemanticGrid semantic = {});
+
+// Cross-fitting (session 15): the fold (0..folds-1) of each sample's world. A sample's world is
+// seal::scenarios::source_world of its sequence over the roots' seal/sequences.json (weather
+// copies and hazard twins go with their original; a sequence id listed in two roots is one
+// world; a sequence no sidecar lists is its own world); the worlds of `set`, in sorted order, are
+// dealt round-robin into the folds. Throws ConfigError for folds < 2 and SpdError (bad folder).
+std::vector<int> world_folds(const std::vector<std::string>& roots, const LoadedSet& set, int folds);
+
+// Keeps the samples (and their meta) whose fold is `fold` (`keep` true) or is not (`keep` false).
+void select_fold(LoadedSet& set, const std::vector<int>& folds_of, int fold, bool keep);
 
 // Waypoints of a scenarios sample in the model's type.
 Trajectory to_trajectory(const seal::scenarios::Sample& s);

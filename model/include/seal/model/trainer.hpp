@@ -65,6 +65,11 @@ struct TrainSample {
   // cell the RSU camera boxes of those road users cover (the ones behind rsu_hazard == 1),
   // saturating at 2 % of the cell; all 0 when rsu_hazard is 0. Empty: unknown (left out).
   std::vector<float> infra_hazard_cells;
+  // The map the hazard token reads in training in place of the cell head's own
+  // (TrainOptions::given_hazard_map), one value in [0,1] per infrastructure visual token, e.g. a
+  // cross-fitted head's map from `seal-eval --hazard-maps-out` (seal-train stage key
+  // hazard_maps). Empty: none (read as all 0; every sample with an infrastructure view needs one).
+  std::vector<float> given_hazard_map;
 };
 
 struct TrainOptions {
@@ -137,6 +142,21 @@ struct TrainOptions {
   // The oracle map times this (> 0): under AdamW the zero-initialised map -> token layer grows by
   // about lr per step whatever the gradient's size, so a larger input makes the token matter sooner.
   double oracle_hazard_scale = 1.0;
+  // Session 15: the hazard token reads TrainSample::given_hazard_map in training (the cell head,
+  // if it trains, still learns its targets), so the planner meets maps of the quality it gets at
+  // inference: a head's misses and false alarms, not the exact targets. Validation L_gen and the
+  // saved model use the model's own head. Needs hazard_token; not with oracle_hazard_map or
+  // encoder_only; every training sample with an infrastructure view needs a map.
+  bool given_hazard_map = false;
+  // Session 15: in training, the map the hazard token reads (oracle_hazard_map or
+  // given_hazard_map) is set to all 0 for each sample with this probability, so the planner also
+  // learns the vehicle-side cues for the hazards a map misses. In [0, 1); 0 = off.
+  double hazard_map_dropout = 0.0;
+  // The descriptions the text vocabulary is built from (TextTokenizer::build); empty = those of
+  // the training samples. seal-train passes all of data.train's when data.leave_out_fold drops
+  // some worlds, so that the vocabulary is the one an init_from checkpoint trained on the whole
+  // folder has.
+  std::vector<std::string> vocabulary_corpus;
   // Decoder input dropout (session 13): in training, each teacher-forced decoder input after BOS
   // is replaced by BOS with this probability, so the decoder cannot read "the expert brakes" off
   // the expert's previous waypoints and has to take it from the fused tokens (the RSU view among
