@@ -459,6 +459,9 @@ TrainReport train(const ModelConfig& config, const std::vector<TrainSample>& dat
     if (!semantic && !hazard_cells)
       throw ConfigError("encoder_only needs semantic_weight or hazard_cell_weight > 0 (the encoder's only targets)");
   }
+  if (o.freeze_hazard_context && (!o.encoder_only || !config.hazard_context))
+    throw ConfigError("freeze_hazard_context keeps the hazard head's context encoders in an encoder_only stage: needs "
+                      "encoder_only and hazard_context");
   if (!(o.decoder_input_dropout >= 0 && o.decoder_input_dropout < 1))
     throw ConfigError("decoder_input_dropout must be in [0, 1), got " + std::to_string(o.decoder_input_dropout));
   if (o.decoder_input_dropout > 0 && o.encoder_only)
@@ -579,9 +582,11 @@ TrainReport train(const ModelConfig& config, const std::vector<TrainSample>& dat
     std::vector<torch::Tensor> head;
     if (config.hazard_context) {
       head = net->hazard_cell_mlp->parameters();
-      for (auto& p : net->ego_mlp->parameters()) head.push_back(p);
-      if (config.ablations.description)
-        for (auto& p : net->text_encoder->parameters()) head.push_back(p);
+      if (!o.freeze_hazard_context) {
+        for (auto& p : net->ego_mlp->parameters()) head.push_back(p);
+        if (config.ablations.description)
+          for (auto& p : net->text_encoder->parameters()) head.push_back(p);
+      }
     } else if (config.hazard_token) {
       head = net->hazard_cells->parameters();
     }

@@ -550,7 +550,7 @@ struct EncoderOnlyRun {
 };
 EncoderOnlyRun encoder_only_from_a_start(const ModelConfig& start_cfg, const ModelConfig& cfg,
                                          const std::vector<TrainSample>& data, const std::vector<TrainSample>& val,
-                                         int epochs, const std::string& dir) {
+                                         int epochs, const std::string& dir, bool freeze_context = false) {
   const double prior = constant_cell_entropy(data);
   auto start = tiny_options(temp_dir(dir + "_start"));
   start.epochs = 1;
@@ -562,6 +562,7 @@ EncoderOnlyRun encoder_only_from_a_start(const ModelConfig& start_cfg, const Mod
   o.encoder_only = true;
   o.hazard_cell_weight = 5.0;
   o.init_from = run.start.final_checkpoint;
+  o.freeze_hazard_context = freeze_context;
   run.stage = train(cfg, data, val, o);
   const auto steps = static_cast<std::size_t>(10 * epochs);
   EXPECT_EQ(run.stage.steps.size(), steps);
@@ -755,6 +756,42 @@ TEST(Trainer, EgoConditionedCellHeadReadsTheDescription) {
   auto no_token = preset("tiny");
   no_token.hazard_context = true;
   EXPECT_THROW(no_token.validate(), ConfigError);
+}
+
+// freeze_hazard_context (session 15): the ego-conditioned head learns on the start's text and ego
+// features; only the image encoder and the head move, the text encoder and ego_mlp stay
+// bit-identical (so the planner that reads them later is unchanged by the cell stage).
+TEST(Trainer, FrozenHazardContextTrainsOnlyTheImageEncoderAndTheHead) {
+  auto plain = preset("tiny");
+  plain.hazard_token = true;
+  auto cfg = plain;
+  cfg.hazard_context = true;
+  auto data = testing::synthetic_samples(160, cfg.view_height, cfg.view_width, 6);
+  add_described_bar_cells(data, cfg);
+  const auto run = encoder_only_from_a_start(plain, cfg, data, {}, 12, "ctx_frozen", true);
+  auto a = load_checkpoint(run.start.final_checkpoint, torch::kCPU);
+  auto b = load_checkpoint(run.stage.final_checkpoint, torch::kCPU);
+  auto pa = a.net->named_parameters();
+  int encoder_moved = 0;
+  for (const auto& p : b.net->named_parameters()) {
+    if (p.key().rfind("hazard_cell_mlp.", 0) == 0) continue;
+    const auto* before = pa.find(p.key());
+    ASSERT_NE(before, nullptr) << p.key();
+    const bool same = torch::equal(p.value(), *before);
+    if (p.key().rfind("image_encoder.", 0) == 0)
+      encoder_moved += !same;
+    else
+      EXPECT_TRUE(same) << p.key() << " changed with freeze_hazard_context";
+  }
+  EXPECT_GT(encoder_moved, 0);
+  // Only for the context of an encoder_only stage's ego-conditioned head.
+  auto o = tiny_options(temp_dir("ctx_frozen_bad"));
+  o.epochs = 1;
+  o.freeze_hazard_context = true;
+  EXPECT_THROW((void)train(cfg, data, {}, o), ConfigError);  // not encoder_only
+  o.encoder_only = true;
+  o.hazard_cell_weight = 5.0;
+  EXPECT_THROW((void)train(plain, data, {}, o), ConfigError);  // no hazard_context
 }
 
 // oracle_hazard_map (session 12): the hazard token reads the given map, not the cell head's, so

@@ -42,6 +42,8 @@
 //                           with this probability)
 //       encoder_only: false (true: train only the image encoder and its dense heads: semantic_weight,
 //                           hazard_cell_weight; text, fusion and decoder keep their weights; trainer.hpp)
+//       freeze_hazard_context: false (with encoder_only and hazard_context: the text encoder and
+//                           ego_mlp the head reads keep their weights too; trainer.hpp)
 //       distill_from: ""    ("" | a stage name | a checkpoint path)
 //       ablations: {infrastructure: false, ...}   (names: seal::model::ablation_names())
 #include <yaml-cpp/yaml.h>
@@ -190,7 +192,7 @@ Config read_config(const std::string& path) {
     if (!s.IsMap()) r.fail(s, at, "expected a map");
     check_keys(r, s, at,
                {"name", "preset", "epochs", "batch_size", "lr", "weight_decay", "warmup_fraction", "final_lr_fraction",
-                "infra_dropout", "aux_label_weight", "semantic_weight", "hazard_weight", "hazard_cell_weight", "grad_clip", "max_steps", "stop_after_epoch", "text_max_tokens", "hazard_token", "hazard_context", "encoder_from", "init_from", "freeze_encoder", "encoder_only", "oracle_hazard_map", "oracle_hazard_scale", "decoder_input_dropout", "hazard_maps", "hazard_map_dropout",
+                "infra_dropout", "aux_label_weight", "semantic_weight", "hazard_weight", "hazard_cell_weight", "grad_clip", "max_steps", "stop_after_epoch", "text_max_tokens", "hazard_token", "hazard_context", "encoder_from", "init_from", "freeze_encoder", "encoder_only", "oracle_hazard_map", "oracle_hazard_scale", "decoder_input_dropout", "hazard_maps", "hazard_map_dropout", "freeze_hazard_context",
                 "distill_from", "ablations"});
     Stage st;
     r.get(s, "name", at + "name", st.name);
@@ -239,6 +241,9 @@ Config read_config(const std::string& path) {
     r.get(s, "freeze_encoder", at + "freeze_encoder", o.freeze_encoder);
     r.get(s, "encoder_only", at + "encoder_only", o.encoder_only);
     r.get(s, "oracle_hazard_map", at + "oracle_hazard_map", o.oracle_hazard_map);
+    r.get(s, "freeze_hazard_context", at + "freeze_hazard_context", o.freeze_hazard_context);
+    if (o.freeze_hazard_context && (!o.encoder_only || !st.hazard_context))
+      r.fail(s["freeze_hazard_context"], at + "freeze_hazard_context", "needs encoder_only: true and hazard_context: true");
     r.get(s, "oracle_hazard_scale", at + "oracle_hazard_scale", o.oracle_hazard_scale);
     if (!(o.oracle_hazard_scale > 0)) r.fail(s["oracle_hazard_scale"], at + "oracle_hazard_scale", "must be > 0");
     if (o.oracle_hazard_map && !st.hazard_token)

@@ -131,6 +131,11 @@ struct TrainOptions {
   // encoder that already marks the RSU hazard. Needs semantic_weight or hazard_cell_weight > 0;
   // not with freeze_encoder, a teacher, or hazard_weight (its head reads the fused tokens).
   bool encoder_only = false;
+  // Session 15: in an encoder_only stage of a hazard_context model, the text encoder and ego_mlp
+  // keep the weights the stage starts from (the head reads the start's context features), so the
+  // planner that later reads them is not changed for the head; only the image encoder and the
+  // cell head learn. Needs encoder_only and config.hazard_context.
+  bool freeze_hazard_context = false;
   // Diagnostic (session 12): the hazard token (config.hazard_token) reads the hazard-cell targets
   // (TrainSample::infra_hazard_cells; 0 on frames without one) instead of the cell head's map, in
   // training and in the validation L_gen: an upper bound of what a correct RSU hazard map is
