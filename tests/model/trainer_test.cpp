@@ -7,6 +7,7 @@
 #include <fstream>
 #include <map>
 #include <numeric>
+#include <utility>
 
 #include "checkpoint.hpp"
 #include "seal/model/trainer.hpp"
@@ -674,18 +675,31 @@ void add_described_bar_cells(std::vector<TrainSample>& data, const ModelConfig& 
   }
 }
 
+// The ego-conditioned cell-head tests' models: tiny with the hazard token, and the same with
+// hazard_context; and their 160 training frames (bar cells marked after "yield" only).
+std::pair<ModelConfig, ModelConfig> tiny_token_and_context() {
+  auto plain = preset("tiny");
+  plain.hazard_token = true;
+  auto cfg = plain;
+  cfg.hazard_context = true;
+  return {plain, cfg};
+}
+std::vector<TrainSample> described_bar_data(const ModelConfig& cfg) {
+  auto data = testing::synthetic_samples(160, cfg.view_height, cfg.view_width, 6);
+  add_described_bar_cells(data, cfg);
+  return data;
+}
+
 // hazard_context (session 14): an encoder_only stage warm-started from a hazard-token model
 // without it gives the new ego-conditioned head its initialisation and copies the rest; the
 // image encoder, the head, the text encoder and ego_mlp learn (nothing else moves); the head
 // marks the bar of one and the same image after "yield" and not after "go", which a head on the
 // image tokens alone cannot do; and the trainer's validation AUC reads the description too.
 TEST(Trainer, EgoConditionedCellHeadReadsTheDescription) {
-  auto plain = preset("tiny");
-  plain.hazard_token = true;
-  auto cfg = plain;
-  cfg.hazard_context = true;
-  auto data = testing::synthetic_samples(160, cfg.view_height, cfg.view_width, 6);
-  add_described_bar_cells(data, cfg);
+  const auto configs = tiny_token_and_context();
+  const auto& plain = configs.first;
+  const auto& cfg = configs.second;
+  const auto data = described_bar_data(cfg);
   auto val = testing::synthetic_samples(40, cfg.view_height, cfg.view_width, 78);
   add_described_bar_cells(val, cfg);
   const auto run = encoder_only_from_a_start(plain, cfg, data, val, 12, "ctx_cells");
@@ -762,12 +776,10 @@ TEST(Trainer, EgoConditionedCellHeadReadsTheDescription) {
 // features; only the image encoder and the head move, the text encoder and ego_mlp stay
 // bit-identical (so the planner that reads them later is unchanged by the cell stage).
 TEST(Trainer, FrozenHazardContextTrainsOnlyTheImageEncoderAndTheHead) {
-  auto plain = preset("tiny");
-  plain.hazard_token = true;
-  auto cfg = plain;
-  cfg.hazard_context = true;
-  auto data = testing::synthetic_samples(160, cfg.view_height, cfg.view_width, 6);
-  add_described_bar_cells(data, cfg);
+  const auto configs = tiny_token_and_context();
+  const auto& plain = configs.first;
+  const auto& cfg = configs.second;
+  const auto data = described_bar_data(cfg);
   const auto run = encoder_only_from_a_start(plain, cfg, data, {}, 12, "ctx_frozen", true);
   auto a = load_checkpoint(run.start.final_checkpoint, torch::kCPU);
   auto b = load_checkpoint(run.stage.final_checkpoint, torch::kCPU);
