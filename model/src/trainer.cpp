@@ -478,13 +478,10 @@ TrainReport train(const ModelConfig& config, const std::vector<TrainSample>& dat
     if (!config.hazard_token) throw ConfigError("given_hazard_map feeds the hazard token; the model needs hazard_token");
     if (o.oracle_hazard_map) throw ConfigError("given_hazard_map and oracle_hazard_map both choose the token's map; set one");
     if (o.encoder_only) throw ConfigError("given_hazard_map feeds the planner, which an encoder_only stage does not run");
-    const auto missing = std::count_if(data.begin(), data.end(), [](const TrainSample& s) {
-      return !s.infra.empty() && s.given_hazard_map.empty();
-    });
+    auto lacks_map = [](const TrainSample& s) { return !s.infra.empty() && s.given_hazard_map.empty(); };
+    const auto missing = std::count_if(data.begin(), data.end(), lacks_map);
     if (missing > 0) {
-      const auto first = std::find_if(data.begin(), data.end(), [](const TrainSample& s) {
-        return !s.infra.empty() && s.given_hazard_map.empty();
-      });
+      const auto first = std::find_if(data.begin(), data.end(), lacks_map);
       throw ConfigError("given_hazard_map: " + std::to_string(missing) + " training samples with an infrastructure view "
                         "have no given map (first: sequence " + first->sequence_id + ", sample " +
                         std::to_string(first->frame_index) + ")");

@@ -28,8 +28,6 @@
 
 #include "seal/metrics/compare.hpp"
 #include "seal/model/planner.hpp"
-#include "seal/scenarios/source_world.hpp"
-#include "seal/scenarios/spd.hpp"
 #include "spd_dataset.hpp"
 
 namespace {
@@ -64,17 +62,8 @@ Encoded encode(sm::Planner& planner, const std::vector<std::string>& roots, int 
   const auto& info = planner.info();
   auto set = seal::model::tools::load_spd(roots, info.view_height, info.view_width, threads,
                                           max_samples, !quiet);
-  // A frame's world (weather copies and hazard twins follow their original): source_world.
-  std::map<std::string, std::string> world;
-  for (const auto& root : roots) {
-    const seal::scenarios::SpdReader reader(root);
-    for (const auto& entry : reader.sidecar_sequences())
-      world[entry.first] = seal::scenarios::source_world(reader.sidecar_sequences(), entry.first);
-  }
-  auto world_of = [&](const std::string& id) {
-    const auto it = world.find(id);
-    return it == world.end() ? id : it->second;
-  };
+  // A frame's world (weather copies and hazard twins follow their original).
+  const auto worlds = seal::model::tools::sample_worlds(roots, set);
   const int rows =
       std::max(1, static_cast<int>(std::lround(std::sqrt(static_cast<double>(info.tokens_per_view) *
                                                          info.view_height / info.view_width))));
@@ -83,7 +72,8 @@ Encoded encode(sm::Planner& planner, const std::vector<std::string>& roots, int 
   std::vector<float> y;
   Encoded e;
   std::size_t done = 0;
-  for (const auto& s : set.samples) {
+  for (std::size_t k = 0; k < set.samples.size(); ++k) {
+    const auto& s = set.samples[k];
     ++done;
     if (s.rsu_hazard < 0 || s.infra.empty()) {
       ++e.skipped;
@@ -95,7 +85,7 @@ Encoded encode(sm::Planner& planner, const std::vector<std::string>& roots, int 
         tokens_to_tensor(planner.encode_view({s.infra.rgb.data(), s.infra.height, s.infra.width})));
     p.push_back(cell_means(s.infra, rows, cols));
     y.push_back(static_cast<float>(s.rsu_hazard));
-    e.world.push_back(world_of(s.sequence_id));
+    e.world.push_back(worlds[k]);
     if (!quiet && (done % 500 == 0 || done == set.samples.size()))
       std::fprintf(stderr, "\rencoding %zu / %zu", done, set.samples.size());
   }

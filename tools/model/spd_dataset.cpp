@@ -7,7 +7,6 @@
 #include <cstdio>
 #include <filesystem>
 #include <map>
-#include <set>
 #include <stdexcept>
 #include <thread>
 
@@ -185,28 +184,32 @@ LoadedSet load_spd(const std::vector<std::string>& roots, int view_height, int v
   return r;
 }
 
-std::vector<int> world_folds(const std::vector<std::string>& roots, const LoadedSet& set, int folds) {
-  if (folds < 2) throw ConfigError("world folds must be >= 2, got " + std::to_string(folds));
+std::vector<std::string> sample_worlds(const std::vector<std::string>& roots, const LoadedSet& set) {
   std::map<std::string, std::string> world;  // sequence -> source world
   for (const auto& root : roots) {
     const seal::scenarios::SpdReader reader(root);
-    for (const auto& entry : reader.sidecar_sequences()) {
-      const auto w = seal::scenarios::source_world(reader.sidecar_sequences(), entry.first);
-      world.emplace(entry.first, w);  // the first root that lists a sequence names its world
-    }
+    for (const auto& entry : reader.sidecar_sequences())
+      world.emplace(entry.first, seal::scenarios::source_world(reader.sidecar_sequences(), entry.first));
   }
-  auto world_of = [&](const std::string& id) {
-    const auto it = world.find(id);
-    return it == world.end() ? id : it->second;
-  };
-  std::set<std::string> worlds;
-  for (const auto& s : set.samples) worlds.insert(world_of(s.sequence_id));
-  std::map<std::string, int> fold_of;
-  int k = 0;
-  for (const auto& w : worlds) fold_of[w] = k++ % folds;
-  std::vector<int> out;
+  std::vector<std::string> out;
   out.reserve(set.samples.size());
-  for (const auto& s : set.samples) out.push_back(fold_of.at(world_of(s.sequence_id)));
+  for (const auto& s : set.samples) {
+    const auto it = world.find(s.sequence_id);
+    out.push_back(it == world.end() ? s.sequence_id : it->second);
+  }
+  return out;
+}
+
+std::vector<int> world_folds(const std::vector<std::string>& roots, const LoadedSet& set, int folds) {
+  if (folds < 2) throw ConfigError("world folds must be >= 2, got " + std::to_string(folds));
+  const auto worlds_of = sample_worlds(roots, set);
+  std::map<std::string, int> fold_of;
+  for (const auto& w : worlds_of) fold_of.emplace(w, 0);
+  int k = 0;
+  for (auto& [w, f] : fold_of) f = k++ % folds;  // sorted order, dealt round-robin
+  std::vector<int> out;
+  out.reserve(worlds_of.size());
+  for (const auto& w : worlds_of) out.push_back(fold_of.at(w));
   return out;
 }
 

@@ -56,11 +56,15 @@ struct LoadedSet {
 LoadedSet load_spd(const std::vector<std::string>& roots, int view_height, int view_width, int threads,
                    std::size_t max_samples = 0, bool progress = true, SemanticGrid semantic = {});
 
-// Cross-fitting (session 15): the fold (0..folds-1) of each sample's world. A sample's world is
-// seal::scenarios::source_world of its sequence over the roots' seal/sequences.json (weather
-// copies and hazard twins go with their original; a sequence id listed in two roots is one
-// world; a sequence no sidecar lists is its own world); the worlds of `set`, in sorted order, are
-// dealt round-robin into the folds. Throws ConfigError for folds < 2 and SpdError (bad folder).
+// Each sample's world: seal::scenarios::source_world of its sequence over the roots'
+// seal/sequences.json (weather copies and hazard twins go with their original; a sequence id
+// listed in two roots takes the first root's entry; a sequence no sidecar lists is its own
+// world). Frames of one world are correlated, so held-out splits group by it. Throws SpdError.
+std::vector<std::string> sample_worlds(const std::vector<std::string>& roots, const LoadedSet& set);
+
+// Cross-fitting (session 15): the fold (0..folds-1) of each sample's world (sample_worlds); the
+// worlds of `set`, in sorted order, are dealt round-robin into the folds. Throws ConfigError for
+// folds < 2 and SpdError (bad folder).
 std::vector<int> world_folds(const std::vector<std::string>& roots, const LoadedSet& set, int folds);
 
 // Keeps the samples (and their meta) whose fold is `fold` (`keep` true) or is not (`keep` false).
