@@ -1,4 +1,4 @@
-// Permutation test and cluster bootstrap (see compare.hpp).
+// Permutation and sign-flip tests and the cluster bootstrap (see compare.hpp).
 #include "seal/metrics/compare.hpp"
 
 #include <algorithm>
@@ -67,6 +67,25 @@ double permutation_p_greater(const std::vector<double>& a, const std::vector<dou
     for (std::size_t j = pos; j < k; ++j) idx[j] = idx[j - 1] + 1;
   }
   return static_cast<double>(at_least) / static_cast<double>(splits);
+}
+
+double sign_flip_p_greater(const std::vector<double>& d) {
+  if (d.empty() || d.size() > 20)
+    throw std::invalid_argument("sign-flip test: needs 1 to 20 paired differences (got " +
+                                std::to_string(d.size()) + ")");
+  const double observed = std::accumulate(d.begin(), d.end(), 0.0);
+  double scale = 0.0;
+  for (const double x : d) scale += std::abs(x);
+  // Tolerance for sums accumulated in a different order than the observed one.
+  const double eps = 1e-12 * std::max(1.0, scale);
+  const std::uint64_t patterns = std::uint64_t{1} << d.size();
+  std::uint64_t at_least = 0;
+  for (std::uint64_t mask = 0; mask < patterns; ++mask) {
+    double sum = 0.0;
+    for (std::size_t i = 0; i < d.size(); ++i) sum += (mask >> i & 1U) ? -d[i] : d[i];
+    at_least += sum >= observed - eps;
+  }
+  return static_cast<double>(at_least) / static_cast<double>(patterns);
 }
 
 double quantile(std::vector<double> values, double q) {

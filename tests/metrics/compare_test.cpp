@@ -1,4 +1,5 @@
-// Permutation test, quantile and cluster bootstrap of seal-compare against hand-computed values.
+// Permutation and sign-flip tests, quantile and cluster bootstrap of seal-compare against
+// hand-computed values.
 #include "seal/metrics/compare.hpp"
 
 #include <gtest/gtest.h>
@@ -13,6 +14,7 @@ using seal::metrics::permutation_p_greater;
 using seal::metrics::permutation_splits;
 using seal::metrics::quantile;
 using seal::metrics::roc_auc;
+using seal::metrics::sign_flip_p_greater;
 
 TEST(Permutation, SplitCountsAreBinomials) {
   EXPECT_EQ(permutation_splits(3, 3), 20u);
@@ -44,6 +46,29 @@ TEST(Permutation, RejectsEmptyArmsAndTooManySplits) {
   EXPECT_THROW(
       (void)permutation_p_greater(std::vector<double>(15, 1.0), std::vector<double>(15, 2.0)),
       std::invalid_argument);
+}
+
+TEST(SignFlip, HandEnumeratedPatterns) {
+  // All three pairs positive: of the 8 sign patterns only the observed one reaches the sum 6.
+  EXPECT_DOUBLE_EQ(sign_flip_p_greater({1, 2, 3}), 1.0 / 8.0);
+  // d = {1, -2, 3}, observed sum 2: the patterns' sums are +-1 +-2 +-3; those >= 2 are
+  // 1+2+3 = 6, -1+2+3 = 4, 1-2+3 = 2 (the observed): 3 of 8.
+  EXPECT_DOUBLE_EQ(sign_flip_p_greater({1, -2, 3}), 3.0 / 8.0);
+  // All negative: every pattern is at least the observed -6.
+  EXPECT_DOUBLE_EQ(sign_flip_p_greater({-1, -2, -3}), 1.0);
+  // Zeros flip to themselves: d = {0, 1}, sums 1, 1, -1, -1 against the observed 1: 2 of 4.
+  EXPECT_DOUBLE_EQ(sign_flip_p_greater({0, 1}), 0.5);
+  // One large pair against six small ones of the other sign: d = {5, -1 x 6}, observed sum -1;
+  // the patterns with +5 have sums 5 - 6 + 2k >= -1 for every k (64 of them), those with -5
+  // have -5 + (2k - 6) >= -1 only for k = 5, 6 flipped small ones (6 + 1 = 7): 71 of 128.
+  EXPECT_DOUBLE_EQ(sign_flip_p_greater({5, -1, -1, -1, -1, -1, -1}), 71.0 / 128.0);
+  // Seven positive pairs: 1/128, the smallest p seven pairs can give.
+  EXPECT_DOUBLE_EQ(sign_flip_p_greater({0.01, 0.02, 0.03, 0.04, 0.05, 0.06, 0.07}), 1.0 / 128.0);
+}
+
+TEST(SignFlip, RejectsNoPairsAndTooMany) {
+  EXPECT_THROW((void)sign_flip_p_greater({}), std::invalid_argument);
+  EXPECT_THROW((void)sign_flip_p_greater(std::vector<double>(21, 1.0)), std::invalid_argument);
 }
 
 TEST(Quantile, Type7Interpolation) {

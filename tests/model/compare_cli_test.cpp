@@ -139,6 +139,55 @@ TEST_F(CompareCli, HandComputedMeansPermutationAndWorldGrouping) {
   EXPECT_NE(out.find("beyond the seed spread (p <= 0.05): no"), std::string::npos) << out;
 }
 
+// Session 16: --paired, for arms whose i-th seeds share their training start. A = 1, 2, 3 on every
+// frame; B = 1.5, 2.25, 2.75: paired differences 0.5, 0.25, -0.25 (sum 0.5). Of the 8 sign
+// patterns, +0.5 +0.25 +0.25 = 1, +0.5 +0.25 -0.25 (observed) and +0.5 -0.25 +0.25 reach 0.5:
+// p = 3/8. Unpaired, the seed means 2 and 2.1667 are far from apart.
+TEST_F(CompareCli, PairedSeedsUseTheSignFlipTest) {
+  auto constant = [](const std::string& name, double v) {
+    return write_csv(
+        name, [v](std::size_t) { return v; }, [](std::size_t) { return 0; });
+  };
+  const std::string a = constant("pa1", 1.0) + "," + constant("pa2", 2.0) + "," + constant("pa3", 3.0);
+  const std::string b = constant("pb1", 1.5) + "," + constant("pb2", 2.25) + "," + constant("pb3", 2.75);
+  const auto json = dir_ / "paired.json";
+  std::string out;
+  ASSERT_EQ(run("--paired --a " + a + " --b " + b + " --json " + json.string(), out), 0) << out;
+  const auto j = nlohmann::json::parse(std::ifstream(json));
+  EXPECT_TRUE(j["paired"].get<bool>());
+  const auto& pd = j["metrics"]["l2_avg_4.5"]["paired"];
+  ASSERT_EQ(pd["b_minus_a"].size(), 3u);
+  EXPECT_DOUBLE_EQ(pd["b_minus_a"][0].get<double>(), 0.5);
+  EXPECT_DOUBLE_EQ(pd["b_minus_a"][2].get<double>(), -0.25);
+  EXPECT_DOUBLE_EQ(pd["p_b_greater"].get<double>(), 3.0 / 8.0);
+  EXPECT_EQ(pd["patterns"], 8);
+  EXPECT_EQ(pd["b_higher"], 2);
+  // l2_at_4.5 is twice l2_avg in these CSVs: the same signs, the same p.
+  EXPECT_DOUBLE_EQ(j["metrics"]["l2_at_4.5"]["paired"]["p_b_greater"].get<double>(), 3.0 / 8.0);
+  EXPECT_NE(out.find("paired by start: B - A +0.5000 +0.2500 -0.2500, B higher in 2 of 3; sign-flip p = 3/8"),
+            std::string::npos)
+      << out;
+  EXPECT_NE(out.find("beyond the seed spread (paired p <= 0.05): no"), std::string::npos) << out;
+  // B one above A at every start: only the observed pattern reaches the sum 3, p = 1/8 > 0.05
+  // (three pairs can never be apart at 0.95; five can: 1/32).
+  std::string b_up = constant("pu1", 2.0) + "," + constant("pu2", 3.0) + "," + constant("pu3", 4.0);
+  ASSERT_EQ(run("--paired --a " + a + " --b " + b_up + " --json " + json.string(), out), 0) << out;
+  EXPECT_DOUBLE_EQ(nlohmann::json::parse(std::ifstream(json))["metrics"]["l2_avg_4.5"]["paired"]["p_b_greater"].get<double>(),
+                   1.0 / 8.0);
+  std::string a5 = a + "," + constant("pa4", 4.0) + "," + constant("pa5", 5.0);
+  b_up += "," + constant("pu4", 5.0) + "," + constant("pu5", 6.0);
+  ASSERT_EQ(run("--paired --a " + a5 + " --b " + b_up + " --json " + json.string(), out), 0) << out;
+  EXPECT_DOUBLE_EQ(nlohmann::json::parse(std::ifstream(json))["metrics"]["l2_avg_4.5"]["paired"]["p_b_greater"].get<double>(),
+                   1.0 / 32.0);
+  EXPECT_NE(out.find("beyond the seed spread (paired p <= 0.05): yes"), std::string::npos) << out;
+  // Without --paired there is no paired block.
+  ASSERT_EQ(run("--a " + a + " --b " + b + " --json " + json.string(), out), 0) << out;
+  EXPECT_FALSE(nlohmann::json::parse(std::ifstream(json))["metrics"]["l2_avg_4.5"].contains("paired"));
+  // Unequal seed counts cannot be paired.
+  EXPECT_EQ(run("--paired --a with=" + a + " --b without=" + constant("pb", 1.0), out), 2);
+  EXPECT_NE(out.find("--paired: arm 'with' has 3 CSVs and arm 'without' 1"), std::string::npos) << out;
+}
+
 // Session 12: the frames of hazard-twin worlds (two drawn sequences of one world) are compared
 // apart from the others. Twin-ness is read here from seal/sequences.json directly.
 TEST_F(CompareCli, HazardTwinWorldsAreComparedApart) {

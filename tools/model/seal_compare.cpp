@@ -5,6 +5,9 @@
 // source_sequence), and reports for l2_avg_4.5, l2_at_4.5 and col_any_4.5:
 //   - each seed's mean and the arms' means, B - A;
 //   - an exact one-sided permutation test across the seeds (seal::metrics::permutation_p_greater);
+//   - with --paired (the i-th CSVs of both arms share their training start: the same earlier
+//     stage, the same seed), the per-start differences and an exact sign-flip test of them
+//     (seal::metrics::sign_flip_p_greater), which the verdict then uses;
 //   - a bootstrap over worlds of the seed-averaged per-frame differences (cluster_bootstrap);
 //   - the same per future_yield_hidden class (0: whom the ego yields to is in its own camera or
 //     nobody, 1: in neither camera, 2: only in the RSU camera) when the sidecars store it;
@@ -227,6 +230,7 @@ struct Options {
   int resamples = 4000;
   double level = 0.95;
   std::uint64_t seed = 1;
+  bool paired = false;  // the i-th runs of A and B share their training start
 };
 
 // One metric over a subset of frames: per-seed means, permutation test, bootstrap over worlds.
@@ -268,6 +272,14 @@ nlohmann::json compare(const Metric& m, const Arm& a, const Arm& b,
   j["b_minus_a_relative"] = ma != 0.0 ? (mb - ma) / ma : std::nan("");
   j["permutation"] = {{"p_b_greater", mt::permutation_p_greater(sa, sb)},
                       {"splits", mt::permutation_splits(sa.size(), sb.size())}};
+  if (opt.paired) {
+    std::vector<double> d;
+    for (std::size_t i = 0; i < sa.size(); ++i) d.push_back(sb[i] - sa[i]);
+    j["paired"] = {{"b_minus_a", d},
+                   {"p_b_greater", mt::sign_flip_p_greater(d)},
+                   {"patterns", std::uint64_t{1} << d.size()},
+                   {"b_higher", std::count_if(d.begin(), d.end(), [](double x) { return x > 0.0; })}};
+  }
   j["bootstrap"] = {{"level", opt.level},
                     {"resamples", opt.resamples},
                     {"seed", opt.seed},
@@ -279,11 +291,12 @@ nlohmann::json compare(const Metric& m, const Arm& a, const Arm& b,
   return j;
 }
 
-std::string seeds_text(const nlohmann::json& s, double scale) {
+std::string seeds_text(const nlohmann::json& s, double scale, bool signed_values = false) {
   std::string out;
   char buf[32];
   for (const auto& v : s) {
-    std::snprintf(buf, sizeof buf, "%s%.4f", out.empty() ? "" : " ", v.get<double>() * scale);
+    std::snprintf(buf, sizeof buf, signed_values ? "%s%+.4f" : "%s%.4f", out.empty() ? "" : " ",
+                  v.get<double>() * scale);
     out += buf;
   }
   return out;
@@ -311,12 +324,24 @@ void print_metric(const Metric& m, const nlohmann::json& j, const Arm& a, const 
       std::round(p_value * static_cast<double>(splits)), static_cast<unsigned long long>(splits),
       p_value, 100.0 * level, bs["lo"].get<double>() * s, bs["hi"].get<double>() * s,
       bs["worlds_b_higher"].get<std::size_t>(), bs["worlds_a_higher"].get<std::size_t>());
-  const bool seeds_apart = p_value <= 1.0 - level;
+  double verdict_p = p_value;
+  if (j.contains("paired")) {
+    const auto& pd = j["paired"];
+    const double pp = pd["p_b_greater"].get<double>();
+    const auto patterns = pd["patterns"].get<std::uint64_t>();
+    std::printf("  paired by start: B - A %s, B higher in %d of %zu; sign-flip p = %.0f/%llu = %.3f\n",
+                seeds_text(pd["b_minus_a"], s, true).c_str(), pd["b_higher"].get<int>(),
+                pd["b_minus_a"].size(), std::round(pp * static_cast<double>(patterns)),
+                static_cast<unsigned long long>(patterns), pp);
+    verdict_p = pp;
+  }
+  const bool seeds_apart = verdict_p <= 1.0 - level;
   const bool worlds_apart = bs["lo"].get<double>() > 0.0;
   std::printf(
-      "  B higher than A beyond the seed spread (p <= %.2f): %s; beyond the test worlds (interval "
+      "  B higher than A beyond the seed spread (%sp <= %.2f): %s; beyond the test worlds (interval "
       "above 0): %s\n",
-      1.0 - level, seeds_apart ? "yes" : "no", worlds_apart ? "yes" : "no");
+      j.contains("paired") ? "paired " : "", 1.0 - level, seeds_apart ? "yes" : "no",
+      worlds_apart ? "yes" : "no");
 }
 
 }  // namespace
@@ -345,6 +370,10 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(0.5, 0.999));
   app.add_option("--seed", opt.seed, "Bootstrap random seed (default 1)");
   app.add_option("--json", json_path, "Write the comparison here");
+  app.add_flag("--paired", opt.paired,
+               "The i-th CSV of A and of B come from the same training start (same earlier stage and "
+               "seed): test the per-start differences with an exact sign-flip test (needs as many "
+               "CSVs in A as in B, at most 20)");
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -356,6 +385,12 @@ int main(int argc, char** argv) {
   try {
     const Arm a = parse_arm(a_spec, "A");
     const Arm b = parse_arm(b_spec, "B");
+    if (opt.paired && a.files.size() != b.files.size())
+      throw InputError("--paired: arm '" + a.name + "' has " + std::to_string(a.files.size()) +
+                       " CSVs and arm '" + b.name + "' " + std::to_string(b.files.size()) +
+                       " (the i-th of each must come from the same training start)");
+    if (opt.paired && a.files.size() > 20)
+      throw InputError("--paired: at most 20 pairs (got " + std::to_string(a.files.size()) + ")");
     check_same_frames(a, b);
     const auto info = frame_info(data, a.runs.front());
     std::vector<FrameKey> keys;
@@ -370,6 +405,7 @@ int main(int argc, char** argv) {
     out["data"] = data;
     out["a"] = {{"name", a.name}, {"csv", a.files}};
     out["b"] = {{"name", b.name}, {"csv", b.files}};
+    out["paired"] = opt.paired;
     std::printf("A = %s (%zu seeds), B = %s (%zu seeds), %s: %zu frames\n", a.name.c_str(),
                 a.runs.size(), b.name.c_str(), b.runs.size(), data.c_str(), keys.size());
     for (const Metric& m : kMetrics) {

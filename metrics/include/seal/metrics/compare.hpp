@@ -1,6 +1,7 @@
 // Statistics for comparing two arms of an experiment evaluated on the same frames, each arm
 // trained with several seeds (e.g. the planner with and without infrastructure images):
-// an exact permutation test across the seeds and a bootstrap over clusters (worlds) of the
+// an exact permutation test across the seeds (or, for seeds paired by their training start, a
+// sign-flip test of the paired differences) and a bootstrap over clusters (worlds) of the
 // paired per-frame differences. Used by seal-compare.
 //
 // Pure functions; thread-safe. Bad arguments throw std::invalid_argument saying which.
@@ -22,6 +23,13 @@ namespace seal::metrics {
 
 // Number of splits permutation_p_greater enumerates: C(n_a + n_b, n_a).
 [[nodiscard]] std::uint64_t permutation_splits(std::size_t n_a, std::size_t n_b);
+
+// One-sided exact paired (sign-flip) test: `d` holds the per-pair differences b_i - a_i of two
+// arms whose i-th runs share everything but the factor compared (e.g. the same training start).
+// Under "no difference" each d_i is as likely to have either sign, so every one of the 2^n sign
+// patterns is enumerated and the share whose mean is at least the observed mean is returned
+// (ties count; the observed pattern is one of them, so p >= 2^-n). Needs 1 to 20 values.
+[[nodiscard]] double sign_flip_p_greater(const std::vector<double>& d);
 
 // Quantile of `values` (need not be sorted) by linear interpolation between order statistics
 // (Hyndman-Fan type 7, R's default): q in [0, 1]; values non-empty.
