@@ -184,6 +184,35 @@ TEST_F(TrainCli, InitFromStartsAStageFromAnEarlierOneAndRejectsItWithEncoderFrom
   EXPECT_NE(out.find("needs hazard_token: true"), std::string::npos) << out;
 }
 
+// data.vocabulary_from (session 16): a stage trained on more folders than the model it starts
+// from keeps that model's text vocabulary (built from the listed folders) so init_from works.
+TEST_F(TrainCli, VocabularyFromLetsInitFromTrainOnMoreFolders) {
+  const std::string gen = bin_ + "/seal-gen --out " + (dir_ / "spd_more").string() +
+                          " --sequences 2 --frames-per-sequence 3 --seed 8 --resolution 320x180 --threads 1 --no-maps"
+                          " > /dev/null 2>&1";
+  ASSERT_EQ(std::system(gen.c_str()), 0) << gen;
+  const std::string stage = "  - name: s\n    preset: tiny\n    epochs: 1\n    batch_size: 2\n    max_steps: 2\n";
+  std::string out;
+  ASSERT_EQ(run("vocab_base", "seed: 3\nthreads: 1\nout_dir: run_vocab_base\ndata:\n  train: [spd]\nstages:\n" + stage, out),
+            0)
+      << out;
+  const std::string more = "seed: 3\nthreads: 1\nout_dir: run_vocab_more\ndata:\n  train: [spd, spd_more]\n";
+  const std::string init = "stages:\n" + stage + "    init_from: run_vocab_base/s.pt\n";
+  // The premise: the two folders' descriptions give another vocabulary (word counts order it).
+  EXPECT_EQ(run("vocab_refused", more + init, out), 2) << out;
+  EXPECT_NE(out.find("its text vocabulary differs"), std::string::npos) << out;
+  ASSERT_EQ(run("vocab_kept", more + "  vocabulary_from: [spd]\n" + init, out), 0) << out;
+  EXPECT_NE(out.find("text vocabulary from 4 descriptions of data.vocabulary_from"), std::string::npos) << out;
+  seal::model::PlannerOptions o;
+  o.model_path = (dir_ / "run_vocab_more" / "s.pt").string();
+  EXPECT_NO_THROW(seal::model::Planner planner(o));
+  // A folder that is not an SPD folder, and an empty list.
+  EXPECT_EQ(run("vocab_missing", more + "  vocabulary_from: [nope]\n" + init, out), 2) << out;
+  EXPECT_NE(out.find("data.vocabulary_from: nope"), std::string::npos) << out;
+  EXPECT_EQ(run("vocab_empty", more + "  vocabulary_from: []\n" + init, out), 2) << out;
+  EXPECT_NE(out.find("vocab_empty.yaml:6: field 'data.vocabulary_from'"), std::string::npos) << out;
+}
+
 // encoder_only (session 12): a stage that trains only the image encoder and the hazard-cell head
 // from an earlier stage, scored on the validation folder in the CSV; the combinations it cannot
 // train are refused with file, line, field and value.

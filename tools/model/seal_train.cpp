@@ -10,6 +10,9 @@
 //          into world_folds folds, spd_dataset.hpp world_folds; those of leave_out_fold are dropped;
 //          seal-eval --world-folds / --fold evaluates exactly them; the text vocabulary is
 //          still built from all of data.train, so init_from a model trained on it works)
+//          vocabulary_from: [SPD dirs]  (the text vocabulary is built from these folders'
+//          descriptions instead of data.train's: init_from a model trained on them while
+//          training on more folders; words they lack read as [UNK])
 //   stages:                 (required; run in order)
 //     - name: teacher
 //       preset: teacher     (tiny | base | teacher | florence-base)
@@ -62,6 +65,7 @@
 
 #include "seal/model/config.hpp"
 #include "seal/model/trainer.hpp"
+#include "seal/scenarios/spd.hpp"
 #include "hazard_maps.hpp"
 #include "spd_dataset.hpp"
 
@@ -96,6 +100,7 @@ struct Config {
   std::vector<std::string> train, val;
   std::size_t max_train = 0, max_val = 0;
   int world_folds = 0, leave_out_fold = -1;  // cross-fitting: drop the training worlds of that fold
+  std::vector<std::string> vocabulary_from;   // the text vocabulary's folders (default: data.train)
   std::vector<Stage> stages;
 };
 
@@ -169,10 +174,13 @@ Config read_config(const std::string& path) {
   r.get(root, "final", "final", c.final_path);
   const auto data = root["data"];
   if (!data || !data.IsMap()) r.fail(root, "data", "required map with 'train'");
-  check_keys(r, data, "data.", {"train", "val", "max_train", "max_val", "world_folds", "leave_out_fold"});
+  check_keys(r, data, "data.", {"train", "val", "max_train", "max_val", "world_folds", "leave_out_fold", "vocabulary_from"});
   c.train = r.list(data, "train", "data.train");
   if (c.train.empty()) r.fail(data, "data.train", "at least one SPD folder");
   c.val = r.list(data, "val", "data.val");
+  c.vocabulary_from = r.list(data, "vocabulary_from", "data.vocabulary_from");
+  if (data["vocabulary_from"] && c.vocabulary_from.empty())
+    r.fail(data["vocabulary_from"], "data.vocabulary_from", "at least one SPD folder (or leave the key out)");
   r.get(data, "max_train", "data.max_train", c.max_train);
   r.get(data, "max_val", "data.max_val", c.max_val);
   r.get(data, "world_folds", "data.world_folds", c.world_folds);
@@ -381,7 +389,7 @@ int main(int argc, char** argv) {
     if (!cfg.val.empty())
       val = seal::model::tools::load_spd(cfg.val, first.view_height, first.view_width, cfg.threads, cfg.max_val, !quiet,
                                          grid);  // hazard-cell targets for the validation score (trainer.hpp)
-    std::vector<std::string> vocabulary;  // all of data.train's descriptions when a fold is left out
+    std::vector<std::string> vocabulary;  // all of data.train's when a fold is left out; or data.vocabulary_from's
     if (cfg.world_folds > 0) {
       for (const auto& s : train.samples) vocabulary.push_back(s.description);
       const auto before = train.samples.size();
@@ -390,6 +398,21 @@ int main(int argc, char** argv) {
       std::fprintf(stderr, "seal-train: world fold %d of %d left out: %zu of %zu training samples kept\n",
                    cfg.leave_out_fold, cfg.world_folds, train.samples.size(), before);
       if (train.samples.empty()) throw sm::ConfigError("data.leave_out_fold left no training samples");
+    }
+    if (!cfg.vocabulary_from.empty()) {
+      vocabulary.clear();
+      for (const auto& dir : cfg.vocabulary_from) {
+        std::vector<seal::scenarios::Sample> samples;
+        try {
+          samples = seal::scenarios::load_samples(dir);
+        } catch (const seal::scenarios::SpdError& e) {
+          throw sm::ConfigError("data.vocabulary_from: " + dir + ": " + e.what());
+        }
+        for (const auto& s : samples) vocabulary.push_back(s.description);
+      }
+      if (vocabulary.empty()) throw sm::ConfigError("data.vocabulary_from: the folders hold no samples");
+      std::fprintf(stderr, "seal-train: text vocabulary from %zu descriptions of data.vocabulary_from\n",
+                   vocabulary.size());
     }
     std::size_t counts[3] = {0, 0, 0};
     for (const auto& s : train.samples) ++counts[std::clamp(s.scenario_label, 0, 2)];
