@@ -391,7 +391,8 @@ int main(int argc, char** argv) {
                                          grid);  // hazard-cell targets for the validation score (trainer.hpp)
     std::vector<std::string> vocabulary;  // all of data.train's when a fold is left out; or data.vocabulary_from's
     if (cfg.world_folds > 0) {
-      for (const auto& s : train.samples) vocabulary.push_back(s.description);
+      if (cfg.vocabulary_from.empty())
+        for (const auto& s : train.samples) vocabulary.push_back(s.description);
       const auto before = train.samples.size();
       const auto folds = seal::model::tools::world_folds(cfg.train, train, cfg.world_folds);
       seal::model::tools::select_fold(train, folds, cfg.leave_out_fold, false);
@@ -400,7 +401,6 @@ int main(int argc, char** argv) {
       if (train.samples.empty()) throw sm::ConfigError("data.leave_out_fold left no training samples");
     }
     if (!cfg.vocabulary_from.empty()) {
-      vocabulary.clear();
       for (const auto& dir : cfg.vocabulary_from) {
         std::vector<seal::scenarios::Sample> samples;
         try {
