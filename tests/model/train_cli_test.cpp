@@ -245,7 +245,13 @@ TEST_F(TrainCli, EncoderOnlyStageScoresTheCellHeadOnValidationAndRejectsWhatItCa
   const std::string eval_cmd = bin_ + "/seal-eval --quiet --threads 1 --oracle-hazard-map --data " +
                                (dir_ / "spd").string() + " --json " + oracle_eval.string() + " --checkpoint ";
   ASSERT_EQ(std::system((eval_cmd + (dir_ / "run_enc" / "cells.pt").string() + " > /dev/null 2>&1").c_str()), 0);
-  EXPECT_TRUE(nlohmann::json::parse(std::ifstream(oracle_eval))["model"]["oracle_hazard_map"].get<bool>());
+  const auto oracle_json = nlohmann::json::parse(std::ifstream(oracle_eval));
+  EXPECT_TRUE(oracle_json["model"]["oracle_hazard_map"].get<bool>());
+  // No frame of this folder is marked: the map's frame AUC is undefined and written as null.
+  EXPECT_EQ(oracle_json["hazard_map"]["source"], "oracle");
+  EXPECT_EQ(oracle_json["hazard_map"]["marked"], 0);
+  EXPECT_EQ(oracle_json["hazard_map"]["frames"], oracle_json["overall"]["frames"]);
+  EXPECT_TRUE(oracle_json["hazard_map"]["frame_auc"].is_null()) << oracle_json["hazard_map"];
   const int rc = std::system((eval_cmd + (dir_ / "run_enc" / "vonly.pt").string() + " > /dev/null 2>&1").c_str());
   EXPECT_EQ(WIFEXITED(rc) ? WEXITSTATUS(rc) : -1, 2);
   // --hazard-maps-out writes the map each frame's token read; --hazard-maps feeds such a file back
@@ -421,6 +427,38 @@ TEST_F(TrainCli, CrossFittingSplitsByWorldAndTrainsOnGivenMaps) {
   EXPECT_GT(rows[1], 0u);
   EXPECT_EQ(rows[0] + rows[1], static_cast<std::size_t>(frames));
   EXPECT_EQ(fold_of_world.size(), worlds.size());
+  // seal-eval scores the map the token read as a frame detector (session 17): the oracle map (the
+  // dataset's hazard-cell targets) is non-zero exactly on the frames whose sidecar says the expert
+  // yields to a road user only the RSU sees, so its frame AUC is 1; the counts are the sidecar's.
+  int labelled = 0, marked = 0;
+  for (const auto& e : fs::directory_iterator(xf / "seal" / "frames")) {
+    const int y = nlohmann::json::parse(std::ifstream(e.path())).value("future_yield_hidden", -1);
+    labelled += y >= 0;
+    marked += y == 2;
+  }
+  ASSERT_GT(marked, 0);
+  ASSERT_LT(marked, labelled);
+  const auto oracle_json = dir_ / "xf_oracle.json";
+  ASSERT_EQ(eval_rc("--oracle-hazard-map --json " + oracle_json.string(), "xf_oracle"), 0) << out;
+  auto h = nlohmann::json::parse(std::ifstream(oracle_json))["hazard_map"];
+  EXPECT_EQ(h["source"], "oracle");
+  EXPECT_EQ(h["frames"], labelled);
+  EXPECT_EQ(h["marked"], marked);
+  EXPECT_DOUBLE_EQ(h["frame_auc"].get<double>(), 1.0) << h;
+  EXPECT_NE(out.find("RSU hazard map the token read (oracle): frame AUC 1.000 over " + std::to_string(labelled) +
+                     " frames, " + std::to_string(marked) + " marked"),
+            std::string::npos)
+      << out;
+  // The model's own head (two training steps): some AUC, over the same frames; a vehicle-only
+  // model has no map to score.
+  const auto head_json = dir_ / "xf_head.json";
+  ASSERT_EQ(eval_rc("--json " + head_json.string(), "xf_head"), 0) << out;
+  h = nlohmann::json::parse(std::ifstream(head_json))["hazard_map"];
+  EXPECT_EQ(h["source"], "head");
+  EXPECT_EQ(h["frames"], labelled);
+  EXPECT_EQ(h["marked"], marked);
+  EXPECT_GE(h["frame_auc"].get<double>(), 0.0);
+  EXPECT_LE(h["frame_auc"].get<double>(), 1.0);
   EXPECT_EQ(eval_rc("--world-folds 2 --fold 2", "xf_fold2"), 2);
   EXPECT_NE(out.find("--fold 2 must be below --world-folds 2"), std::string::npos) << out;
   EXPECT_NE(eval_rc("--fold 1", "xf_fold_only"), 0);

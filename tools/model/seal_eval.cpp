@@ -3,7 +3,11 @@
 // collision col_at / col_any at 2.5 / 3.5 / 4.5 s), evaluates the constant-velocity baseline on
 // the same frames, prints the paper-style tables and writes DESIGN.md's results JSON
 // (baseline under baselines.constant_velocity) plus a per-frame CSV. Written atomically, also
-// on SIGINT / SIGTERM with the frames evaluated so far.
+// on SIGINT / SIGTERM with the frames evaluated so far. For a model with a hazard token it also
+// scores the RSU hazard map the token read (the model's own head, --oracle-hazard-map or
+// --hazard-maps) as a frame detector of the hidden hazard: ROC AUC of the map's largest cell
+// against "the expert yields within 5 s to a road user only the RSU camera sees now" (sidecar
+// future_yield_hidden == 2), over the frames whose sidecar says either way.
 #include <CLI/CLI.hpp>
 #include <algorithm>
 #include <atomic>
@@ -19,6 +23,7 @@
 #include <string>
 #include <vector>
 
+#include "seal/metrics/compare.hpp"
 #include "seal/metrics/planning.hpp"
 #include "seal/metrics/summary.hpp"
 #include "seal/model/planner.hpp"
@@ -210,6 +215,9 @@ int main(int argc, char** argv) {
            "model_l2_at_3.5,model_l2_at_4.5,model_col_any_4.5,cv_col_any_4.5,excluded_from_collision,inference_ms,"
            "model_dx_4.5,model_dy_4.5\n";
     std::size_t failures = 0, label_correct = 0, evaluated = 0, cut = 0;
+    // The hazard map the token read, as a frame detector (see the file comment).
+    std::vector<double> map_scores;
+    std::vector<bool> map_marked;
     auto finish = [&]() {
       nlohmann::json out;
       out["scenario"] = "seal-eval";
@@ -221,6 +229,14 @@ int main(int argc, char** argv) {
                       {"descriptions_cut", cut},
                       {"predicted_label_accuracy", evaluated ? static_cast<double>(label_correct) / evaluated : 0.0}};
       auto m = model_summary.to_json();
+      if (info.hazard_token) {
+        const auto marked = static_cast<std::size_t>(std::count(map_marked.begin(), map_marked.end(), true));
+        const bool both = marked > 0 && marked < map_marked.size();
+        out["hazard_map"] = {{"source", oracle_map ? "oracle" : (!maps_in.empty() ? "given" : "head")},
+                             {"frames", map_marked.size()},
+                             {"marked", marked},
+                             {"frame_auc", both ? nlohmann::json(mt::roc_auc(map_scores, map_marked)) : nlohmann::json()}};
+      }
       if (world_folds > 0) out["data"] = {{"folders", data}, {"world_folds", world_folds}, {"fold", fold}};
       out["overall"] = m["overall"];
       if (m.contains("by_weather")) out["by_weather"] = m["by_weather"];
@@ -232,6 +248,16 @@ int main(int argc, char** argv) {
                    out.value("by_weather", nlohmann::json::object()));
       const auto cvj = out["baselines"]["constant_velocity"];
       print_tables("constant velocity (same frames)", cvj["overall"], cvj.value("by_weather", nlohmann::json::object()));
+      if (out.contains("hazard_map")) {
+        const auto& h = out["hazard_map"];
+        std::printf("\nRSU hazard map the token read (%s): ", h["source"].get<std::string>().c_str());
+        if (h["frame_auc"].is_null())
+          std::printf("no frame AUC (%zu frames with a sidecar target, %zu marked: needs both kinds)\n",
+                      h["frames"].get<std::size_t>(), h["marked"].get<std::size_t>());
+        else
+          std::printf("frame AUC %.3f over %zu frames, %zu marked (future_yield_hidden == 2)\n",
+                      h["frame_auc"].get<double>(), h["frames"].get<std::size_t>(), h["marked"].get<std::size_t>());
+      }
       if (failures) std::printf("\n%zu frames had no plan (errors counted, not scored)\n", failures);
       if (cut)
         std::printf("\n%zu of %zu descriptions were longer than the model reads (%d tokens with [CLS]) and were cut\n",
@@ -289,6 +315,12 @@ int main(int argc, char** argv) {
       lat.total_ms = lat.preprocess_ms + lat.inference_ms + lat.postprocess_ms;
       rec.latency = lat;
       model_summary.add(rec);
+      if (info.hazard_token && s.rsu_hazard >= 0) {
+        map_scores.push_back(r.plan->hazard_map.empty()
+                                 ? 0.0
+                                 : *std::max_element(r.plan->hazard_map.begin(), r.plan->hazard_map.end()));
+        map_marked.push_back(s.rsu_hazard == 1);
+      }
       if (!maps_out.empty()) {
         maps_csv << s.sequence_id << "," << meta.vehicle_frame_id;
         for (const float v : r.plan->hazard_map) maps_csv << "," << v;
