@@ -41,5 +41,13 @@ $(foreach s,$(SEEDS),$(eval $(call seed_rules,$(s))))
 train: $(foreach s,$(SEEDS),runs/s17-bigoracle$(call sfx,$(s))/teacher.pt runs/s17-bigvonly$(call sfx,$(s))/teacher_noinfra.pt)
 all: data/s18-test/.made
 all: $(foreach s,$(SEEDS),out/s17/t18-bigoracle-seed$(s).json out/s17/t18-bigvonly-seed$(s).json out/s17/t18-vonly-plain-seed$(s).json)
-.PHONY: all train
+# Secondary (declared with the plan, run after `all`): session 15's fcoracle, the same planner on the
+# cell stage of data/s10-train alone, seeds 1-6 on data/s18-test: does the better head help it?
+define fc_rules
+out/s17/t18-fcoracle-seed$(1).json: runs/s15-fcoracle$(call sfx,$(1))/teacher.pt | data/s18-test/.made
+	$(EVAL_T18) --checkpoint $$< --json $$@ --csv out/s17/t18-fcoracle-seed$(1).csv > $$@.log 2>&1
+endef
+$(foreach s,$(SEEDS),$(eval $(call fc_rules,$(s))))
+fc: $(foreach s,$(SEEDS),out/s17/t18-fcoracle-seed$(s).json)
+.PHONY: all train fc
 .DEFAULT_GOAL := all
