@@ -1,0 +1,47 @@
+# The replication planned in session 17 (model card "Session 17", Replication): the three arms of
+# models/session17.mk (bigoracle, its like-for-like control bigvonly, the best vehicle-only recipe
+# vonly-plain) from six NEW training starts, seeds 7-12 (each its own stage 1, cell stage and
+# planner stages), evaluated on a fourth held-out set, data/s19-test, made here. The criterion was
+# committed with this file, before any of these runs existed. From the project root:
+#   make -f models/session17-replication.mk -j2 -k    (B=DIR: where the seal-* binaries are; default build/bin)
+# About 4 h of one core per seed pair on this 2-core VM (stage 1 ~13 min, cell stage ~9, bigoracle
+# ~8, bigvonly ~4, vonly-plain ~6 per seed, ~3.5 min per evaluation); make resumes where it stopped
+# (a training that was interrupted restarts). Needs data/s10-train, data/s12-val, data/s17-train.
+# Never run it with -B.
+B ?= build/bin
+SEEDS := 7 8 9 10 11 12
+EVAL_T19 = $(B)/seal-eval --data data/s19-test --threads 1 --quiet
+
+out/s17r:
+	mkdir -p $@
+# The fourth held-out set: the data/s16-test commands with seal-gen seed 919 and weather seed 99.
+data/s19-test/.made: | out/s17r
+	$(B)/seal-gen --out data/s19-test --sequences 480 --frames-per-sequence 5 --seed 919 --resolution 640x360 --threads 1 --hidden-hazards 0.7 --hazard-twins --decisive-hazards --stats > out/s17r/gen-s19-test.log 2>&1
+	$(B)/seal-weather --in data/s19-test --out data/s19-test --seed 99 --jobs 1 --score-width 160 --contact-rows 0 > out/s17r/weather-s19-test.log 2>&1
+	touch $@
+
+define seed_rules
+runs/s11-warm-stage1-seed$(1)/teacher_noinfra_epoch004.pt: | out/s17r
+	$(B)/seal-train --config models/train-s11-warm-stage1-seed$(1).yaml --quiet > out/s17r/train-stage1-seed$(1).log 2>&1
+runs/s11-warm-vonly-plain-seed$(1)/teacher_noinfra.pt: runs/s11-warm-stage1-seed$(1)/teacher_noinfra_epoch004.pt
+	$(B)/seal-train --config models/train-s11-warm-vonly-plain-seed$(1).yaml --quiet > out/s17r/train-vonly-plain-seed$(1).log 2>&1
+runs/s16-bigcells-seed$(1)/cells.pt: runs/s11-warm-stage1-seed$(1)/teacher_noinfra_epoch004.pt
+	$(B)/seal-train --config models/train-s16-bigcells-seed$(1).yaml --quiet > out/s17r/train-bigcells-seed$(1).log 2>&1
+runs/s17-bigoracle-seed$(1)/teacher.pt: runs/s16-bigcells-seed$(1)/cells.pt
+	$(B)/seal-train --config models/train-s17-bigoracle-seed$(1).yaml --quiet > out/s17r/train-bigoracle-seed$(1).log 2>&1
+runs/s17-bigvonly-seed$(1)/teacher_noinfra.pt: runs/s16-bigcells-seed$(1)/cells.pt
+	$(B)/seal-train --config models/train-s17-bigvonly-seed$(1).yaml --quiet > out/s17r/train-bigvonly-seed$(1).log 2>&1
+out/s17r/t19-bigoracle-seed$(1).json: runs/s17-bigoracle-seed$(1)/teacher.pt | data/s19-test/.made
+	$(EVAL_T19) --checkpoint $$< --json $$@ --csv out/s17r/t19-bigoracle-seed$(1).csv --hazard-maps-out out/s17r/maps-bigoracle-seed$(1).csv > $$@.log 2>&1
+out/s17r/t19-bigvonly-seed$(1).json: runs/s17-bigvonly-seed$(1)/teacher_noinfra.pt | data/s19-test/.made
+	$(EVAL_T19) --checkpoint $$< --json $$@ --csv out/s17r/t19-bigvonly-seed$(1).csv > $$@.log 2>&1
+out/s17r/t19-vonly-plain-seed$(1).json: runs/s11-warm-vonly-plain-seed$(1)/teacher_noinfra.pt | data/s19-test/.made
+	$(EVAL_T19) --checkpoint $$< --json $$@ --csv out/s17r/t19-vonly-plain-seed$(1).csv > $$@.log 2>&1
+endef
+$(foreach s,$(SEEDS),$(eval $(call seed_rules,$(s))))
+
+# `train` first (no test number can be seen before every model exists), then `all`.
+train: $(foreach s,$(SEEDS),runs/s17-bigoracle-seed$(s)/teacher.pt runs/s17-bigvonly-seed$(s)/teacher_noinfra.pt runs/s11-warm-vonly-plain-seed$(s)/teacher_noinfra.pt)
+all: $(foreach s,$(SEEDS),out/s17r/t19-bigoracle-seed$(s).json out/s17r/t19-bigvonly-seed$(s).json out/s17r/t19-vonly-plain-seed$(s).json)
+.PHONY: all train
+.DEFAULT_GOAL := all
