@@ -2,7 +2,7 @@
 # models/session17.mk (bigoracle, its like-for-like control bigvonly, the best vehicle-only recipe
 # vonly-plain) from six NEW training starts, seeds 7-12 (each its own stage 1, cell stage and
 # planner stages), evaluated on a fourth held-out set, data/s19-test, made here. The criterion was
-# committed with this file, before any of these runs existed. From the project root:
+# committed with this file, before any of these runs had finished. From the project root:
 #   make -f models/session17-replication.mk -j2 -k    (B=DIR: where the seal-* binaries are; default build/bin)
 # About 5 h of one core, 2.5-3 h of this 2-core VM (per seed: stage 1 ~13 min, cell stage ~9,
 # bigoracle ~8, bigvonly ~4, vonly-plain ~6; ~3.5 min per evaluation); make resumes where it stopped

@@ -168,6 +168,12 @@ TEST_F(CompareCli, PairedSeedsUseTheSignFlipTest) {
             std::string::npos)
       << out;
   EXPECT_NE(out.find("beyond the seed spread (paired p <= 0.05): no"), std::string::npos) << out;
+  // Three pairs can never reach 0.05 (1/8 at best): said up front, and the fewest that can (5).
+  EXPECT_DOUBLE_EQ(j["smallest_p"].get<double>(), 1.0 / 8.0);
+  EXPECT_NE(out.find("note: with 3 pairs the smallest one-sided p is 1/8 = 0.125 > 0.05, so no difference can be "
+                     "beyond the seed spread; that needs at least 5 pairs, every one agreeing"),
+            std::string::npos)
+      << out;
   // B one above A at every start: only the observed pattern reaches the sum 3, p = 1/8 > 0.05
   // (three pairs can never be apart at 0.95; five can: 1/32).
   std::string b_up = constant("pu1", 2.0) + "," + constant("pu2", 3.0) + "," + constant("pu3", 4.0);
@@ -180,9 +186,20 @@ TEST_F(CompareCli, PairedSeedsUseTheSignFlipTest) {
   EXPECT_DOUBLE_EQ(nlohmann::json::parse(std::ifstream(json))["metrics"]["l2_avg_4.5"]["paired"]["p_b_greater"].get<double>(),
                    1.0 / 32.0);
   EXPECT_NE(out.find("beyond the seed spread (paired p <= 0.05): yes"), std::string::npos) << out;
-  // Without --paired there is no paired block.
+  EXPECT_EQ(out.find("note: with"), std::string::npos) << out;  // five pairs can: 1/32
+  EXPECT_DOUBLE_EQ(nlohmann::json::parse(std::ifstream(json))["smallest_p"].get<double>(), 1.0 / 32.0);
+  // Without --paired there is no paired block; 3 + 3 seeds can reach 1/20 = 0.05, no note.
   ASSERT_EQ(run("--a " + a + " --b " + b + " --json " + json.string(), out), 0) << out;
   EXPECT_FALSE(nlohmann::json::parse(std::ifstream(json))["metrics"]["l2_avg_4.5"].contains("paired"));
+  EXPECT_DOUBLE_EQ(nlohmann::json::parse(std::ifstream(json))["smallest_p"].get<double>(), 1.0 / 20.0);
+  EXPECT_EQ(out.find("note: with"), std::string::npos) << out;
+  // 2 + 2 seeds: 1/6 at best; 3 + 3 is the fewest equal arms that can reach 0.05.
+  const std::string a2 = constant("pa1", 1.0) + "," + constant("pa2", 2.0);
+  ASSERT_EQ(run("--a " + a2 + " --b " + constant("pb1", 1.5) + "," + constant("pb2", 2.25), out), 0) << out;
+  EXPECT_NE(out.find("note: with 2 + 2 seeds the smallest one-sided p is 1/6 = 0.167 > 0.05, so no difference can "
+                     "be beyond the seed spread; that needs at least 3 + 3 seeds, every one apart"),
+            std::string::npos)
+      << out;
   // Unequal seed counts cannot be paired.
   EXPECT_EQ(run("--paired --a with=" + a + " --b without=" + constant("pb", 1.0), out), 2);
   EXPECT_NE(out.find("--paired: arm 'with' has 3 CSVs and arm 'without' 1"), std::string::npos) << out;

@@ -408,6 +408,28 @@ int main(int argc, char** argv) {
     out["paired"] = opt.paired;
     std::printf("A = %s (%zu seeds), B = %s (%zu seeds), %s: %zu frames\n", a.name.c_str(),
                 a.runs.size(), b.name.c_str(), b.runs.size(), data.c_str(), keys.size());
+    // The smallest one-sided p the seeds can give (every seed agreeing): 1 / 2^pairs paired,
+    // 1 / C(n_a + n_b, n_a) unpaired. Above 1 - level no difference can be beyond the seed spread,
+    // which a user planning the runs should hear before reading any "no".
+    const std::uint64_t outcomes =
+        opt.paired ? (std::uint64_t{1} << a.runs.size()) : mt::permutation_splits(a.runs.size(), b.runs.size());
+    const double smallest_p = 1.0 / static_cast<double>(outcomes);
+    out["smallest_p"] = smallest_p;
+    if (smallest_p > 1.0 - opt.level) {
+      std::size_t need = 1;
+      if (opt.paired)
+        while (1.0 / static_cast<double>(std::uint64_t{1} << need) > 1.0 - opt.level) ++need;
+      else
+        while (1.0 / static_cast<double>(mt::permutation_splits(need, need)) > 1.0 - opt.level) ++need;
+      std::printf(
+          "note: with %s the smallest one-sided p is 1/%llu = %.3f > %.2f, so no difference can be beyond the "
+          "seed spread; that needs at least %s\n",
+          opt.paired ? (std::to_string(a.runs.size()) + " pairs").c_str()
+                     : (std::to_string(a.runs.size()) + " + " + std::to_string(b.runs.size()) + " seeds").c_str(),
+          static_cast<unsigned long long>(outcomes), smallest_p, 1.0 - opt.level,
+          opt.paired ? (std::to_string(need) + " pairs, every one agreeing").c_str()
+                     : (std::to_string(need) + " + " + std::to_string(need) + " seeds, every one apart").c_str());
+    }
     for (const Metric& m : kMetrics) {
       auto j = compare(m, a, b, keys, info, opt);
       print_metric(m, j, a, b, opt.level);
