@@ -4,8 +4,8 @@
 # planner stages), evaluated on a fourth held-out set, data/s19-test, made here. The criterion was
 # committed with this file, before any of these runs had finished. From the project root:
 #   make -f models/session17-replication.mk -j2 -k    (B=DIR: where the seal-* binaries are; default build/bin)
-# About 5 h of one core, 2.5 h of this 2-core VM (per seed: stage 1 ~13 min, cell stage ~8.5,
-# bigoracle ~8, bigvonly ~5, vonly-plain ~6; ~2.5 min per evaluation); make resumes where it stopped
+# About 4.5 h of one core, 2.2-2.5 h of this 2-core VM (per seed, two jobs: stage 1 ~10 min,
+# cell stage ~8.5, bigoracle ~8, bigvonly ~5, vonly-plain ~4.5; ~2.5 min per evaluation); make resumes where it stopped
 # (a training that was interrupted restarts). Needs data/s10-train, data/s12-val, data/s17-train.
 # Never run it with -B.
 B ?= build/bin
