@@ -6,8 +6,10 @@
 #   make -f models/session17-replication.mk -j2 -k    (B=DIR: where the seal-* binaries are; default build/bin)
 # About 4.5 h of one core, 2.2-2.5 h of this 2-core VM (per seed, two jobs: stage 1 ~10 min,
 # cell stage ~8.5, bigoracle ~8, bigvonly ~5, vonly-plain ~4.5; ~2.5 min per evaluation); make resumes where it stopped
-# (a training that was interrupted restarts). Needs data/s10-train, data/s12-val, data/s17-train.
-# Never run it with -B.
+# (a training that was interrupted restarts). It makes the training and validation folders it
+# needs (data/s10-train, data/s12-val, data/s17-train) with the commands the model card lists, so a
+# fresh checkout needs only the built binaries; where those folders already exist from an earlier
+# run, `touch data/<name>/.made` keeps them. Never run it with -B.
 B ?= build/bin
 SEEDS := 7 8 9 10 11 12
 EVAL_T19 = $(B)/seal-eval --data data/s19-test --threads 1 --quiet
@@ -20,14 +22,28 @@ data/s19-test/.made: | out/s17r
 	$(B)/seal-weather --in data/s19-test --out data/s19-test --seed 99 --jobs 1 --score-width 160 --contact-rows 0 > out/s17r/weather-s19-test.log 2>&1
 	touch $@
 
+# The training and validation folders, as the model card made them (sessions 10, 12 and 16).
+data/s10-train/.made: | out/s17r
+	$(B)/seal-gen --out data/s10-train --sequences 1200 --frames-per-sequence 4 --seed 901 --resolution 640x360 --threads 2 --hidden-hazards 0.7 --hazard-twins --decisive-hazards --stats > out/s17r/gen-s10-train.log 2>&1
+	$(B)/seal-weather --in data/s10-train --out data/s10-train --sequences $$(seq -f %04g 0 399) --seed 91 --jobs 2 --score-width 160 --contact-rows 0 > out/s17r/weather-s10-train.log 2>&1
+	touch $@
+data/s12-val/.made: | out/s17r
+	$(B)/seal-gen --out data/s12-val --sequences 200 --frames-per-sequence 4 --seed 905 --resolution 640x360 --threads 1 --hidden-hazards 0.7 --hazard-twins --decisive-hazards --stats > out/s17r/gen-s12-val.log 2>&1
+	$(B)/seal-weather --in data/s12-val --out data/s12-val --sequences $$(seq -f %04g 0 66) --seed 95 --jobs 1 --score-width 160 --contact-rows 0 > out/s17r/weather-s12-val.log 2>&1
+	touch $@
+data/s17-train/.made: | out/s17r
+	$(B)/seal-gen --out data/s17-train --sequences 3600 --frames-per-sequence 4 --seed 917 --resolution 640x360 --threads 2 --hidden-hazards 0.7 --hazard-twins --decisive-hazards --stats > out/s17r/gen-s17-train.log 2>&1
+	$(B)/seal-weather --in data/s17-train --out data/s17-train --sequences $$(seq -f %04g 0 1199) --seed 97 --jobs 2 --score-width 160 --contact-rows 0 > out/s17r/weather-s17-train.log 2>&1
+	touch $@
+
 define seed_rules
-runs/s11-warm-stage1-seed$(1)/teacher_noinfra_epoch004.pt: | out/s17r
+runs/s11-warm-stage1-seed$(1)/teacher_noinfra_epoch004.pt: | out/s17r data/s10-train/.made
 	$(B)/seal-train --config models/train-s11-warm-stage1-seed$(1).yaml --quiet > out/s17r/train-stage1-seed$(1).log 2>&1
 runs/s11-warm-vonly-plain-seed$(1)/teacher_noinfra.pt: runs/s11-warm-stage1-seed$(1)/teacher_noinfra_epoch004.pt
 	$(B)/seal-train --config models/train-s11-warm-vonly-plain-seed$(1).yaml --quiet > out/s17r/train-vonly-plain-seed$(1).log 2>&1
-runs/s16-bigcells-seed$(1)/cells.pt: runs/s11-warm-stage1-seed$(1)/teacher_noinfra_epoch004.pt
+runs/s16-bigcells-seed$(1)/cells.pt: runs/s11-warm-stage1-seed$(1)/teacher_noinfra_epoch004.pt | data/s12-val/.made data/s17-train/.made
 	$(B)/seal-train --config models/train-s16-bigcells-seed$(1).yaml --quiet > out/s17r/train-bigcells-seed$(1).log 2>&1
-runs/s17-bigoracle-seed$(1)/teacher.pt: runs/s16-bigcells-seed$(1)/cells.pt
+runs/s17-bigoracle-seed$(1)/teacher.pt: runs/s16-bigcells-seed$(1)/cells.pt | data/s12-val/.made
 	$(B)/seal-train --config models/train-s17-bigoracle-seed$(1).yaml --quiet > out/s17r/train-bigoracle-seed$(1).log 2>&1
 runs/s17-bigvonly-seed$(1)/teacher_noinfra.pt: runs/s16-bigcells-seed$(1)/cells.pt
 	$(B)/seal-train --config models/train-s17-bigvonly-seed$(1).yaml --quiet > out/s17r/train-bigvonly-seed$(1).log 2>&1
