@@ -9,7 +9,10 @@
 # (a training that was interrupted restarts). It makes the training and validation folders it
 # needs (data/s10-train, data/s12-val, data/s17-train) with the commands the model card lists, so a
 # fresh checkout needs only the built binaries; where those folders already exist from an earlier
-# run, `touch data/<name>/.made` keeps them. Never run it with -B.
+# run, `touch data/<name>/.made` keeps them. Never run it with -B. Before a session ends,
+# `make -f models/session17-replication.mk save` copies the finished evaluations into
+# models/results/s17r (commit them); the next session's `all` restores those and trains and
+# evaluates only the rest.
 B ?= build/bin
 SEEDS := 7 8 9 10 11 12
 EVAL_T19 = $(B)/seal-eval --data data/s19-test --threads 1 --quiet
@@ -36,6 +39,22 @@ data/s17-train/.made: | out/s17r
 	$(B)/seal-weather --in data/s17-train --out data/s17-train --sequences $$(seq -f %04g 0 1199) --seed 97 --jobs 2 --score-width 160 --contact-rows 0 > out/s17r/weather-s17-train.log 2>&1
 	touch $@
 
+# An evaluation a session committed (models/results/s17r: the seal-eval JSON and the gzipped
+# per-frame CSV, `make ... save`) is restored from there, not re-run, and its model is not trained
+# again: a replication longer than one session (each starts on a bare machine) goes on where the
+# last one stopped. $(1) arm, $(2) seed, $(3) checkpoint, $(4) extra seal-eval flags.
+RESULTS := models/results/s17r
+define eval_rule
+ifeq ($(wildcard $(RESULTS)/t19-$(1)-seed$(2).json),)
+out/s17r/t19-$(1)-seed$(2).json: $(3) | data/s19-test/.made
+	$(EVAL_T19) --checkpoint $$< --json $$@ --csv out/s17r/t19-$(1)-seed$(2).csv $(4) > $$@.log 2>&1
+else
+out/s17r/t19-$(1)-seed$(2).json: $(RESULTS)/t19-$(1)-seed$(2).json | out/s17r
+	gunzip -c $(RESULTS)/t19-$(1)-seed$(2).csv.gz > out/s17r/t19-$(1)-seed$(2).csv
+	cp $$< $$@
+endif
+endef
+
 define seed_rules
 runs/s11-warm-stage1-seed$(1)/teacher_noinfra_epoch004.pt: | out/s17r data/s10-train/.made
 	$(B)/seal-train --config models/train-s11-warm-stage1-seed$(1).yaml --quiet > out/s17r/train-stage1-seed$(1).log 2>&1
@@ -47,17 +66,21 @@ runs/s17-bigoracle-seed$(1)/teacher.pt: runs/s16-bigcells-seed$(1)/cells.pt | da
 	$(B)/seal-train --config models/train-s17-bigoracle-seed$(1).yaml --quiet > out/s17r/train-bigoracle-seed$(1).log 2>&1
 runs/s17-bigvonly-seed$(1)/teacher_noinfra.pt: runs/s16-bigcells-seed$(1)/cells.pt
 	$(B)/seal-train --config models/train-s17-bigvonly-seed$(1).yaml --quiet > out/s17r/train-bigvonly-seed$(1).log 2>&1
-out/s17r/t19-bigoracle-seed$(1).json: runs/s17-bigoracle-seed$(1)/teacher.pt | data/s19-test/.made
-	$(EVAL_T19) --checkpoint $$< --json $$@ --csv out/s17r/t19-bigoracle-seed$(1).csv --hazard-maps-out out/s17r/maps-bigoracle-seed$(1).csv > $$@.log 2>&1
-out/s17r/t19-bigvonly-seed$(1).json: runs/s17-bigvonly-seed$(1)/teacher_noinfra.pt | data/s19-test/.made
-	$(EVAL_T19) --checkpoint $$< --json $$@ --csv out/s17r/t19-bigvonly-seed$(1).csv > $$@.log 2>&1
-out/s17r/t19-vonly-plain-seed$(1).json: runs/s11-warm-vonly-plain-seed$(1)/teacher_noinfra.pt | data/s19-test/.made
-	$(EVAL_T19) --checkpoint $$< --json $$@ --csv out/s17r/t19-vonly-plain-seed$(1).csv > $$@.log 2>&1
+$(call eval_rule,bigoracle,$(1),runs/s17-bigoracle-seed$(1)/teacher.pt,--hazard-maps-out out/s17r/maps-bigoracle-seed$(1).csv)
+$(call eval_rule,bigvonly,$(1),runs/s17-bigvonly-seed$(1)/teacher_noinfra.pt,)
+$(call eval_rule,vonly-plain,$(1),runs/s11-warm-vonly-plain-seed$(1)/teacher_noinfra.pt,)
 endef
 $(foreach s,$(SEEDS),$(eval $(call seed_rules,$(s))))
 
 # `train` first (no test number can be seen before every model exists), then `all`.
-train: $(foreach s,$(SEEDS),runs/s17-bigoracle-seed$(s)/teacher.pt runs/s17-bigvonly-seed$(s)/teacher_noinfra.pt runs/s11-warm-vonly-plain-seed$(s)/teacher_noinfra.pt)
-all: $(foreach s,$(SEEDS),out/s17r/t19-bigoracle-seed$(s).json out/s17r/t19-bigvonly-seed$(s).json out/s17r/t19-vonly-plain-seed$(s).json)
-.PHONY: all train
+# (`train` leaves out the models whose evaluation was committed.)
+needed = $(if $(wildcard $(RESULTS)/t19-$(1)-seed$(2).json),,$(3))
+train: $(foreach s,$(SEEDS),$(call needed,bigoracle,$(s),runs/s17-bigoracle-seed$(s)/teacher.pt) $(call needed,bigvonly,$(s),runs/s17-bigvonly-seed$(s)/teacher_noinfra.pt) $(call needed,vonly-plain,$(s),runs/s11-warm-vonly-plain-seed$(s)/teacher_noinfra.pt))
+all: $(foreach s,$(SEEDS),out/s17r/t19-bigoracle-seed$(s).json out/s17r/t19-bigvonly-seed$(s).json out/s17r/t19-vonly-plain-seed$(s).json) | data/s19-test/.made
+# Copies every finished evaluation into models/results/s17r (JSON, per-frame CSV gzipped), to commit.
+save:
+	mkdir -p $(RESULTS)
+	for j in out/s17r/t19-*-seed*.json; do n=$$(basename $${j%.json}); test -s out/s17r/$$n.csv || continue; \
+	  cp $$j $(RESULTS)/$$n.json; gzip -9nc out/s17r/$$n.csv > $(RESULTS)/$$n.csv.gz; done
+.PHONY: all train save
 .DEFAULT_GOAL := all
