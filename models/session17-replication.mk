@@ -82,5 +82,15 @@ save:
 	mkdir -p $(RESULTS)
 	for j in out/s17r/t19-*-seed*.json; do n=$$(basename $${j%.json}); test -s out/s17r/$$n.csv || continue; \
 	  cp $$j $(RESULTS)/$$n.json; gzip -9nc out/s17r/$$n.csv > $(RESULTS)/$$n.csv.gz; done
-.PHONY: all train save
+# The comparisons of the criterion (model card "Session 17 / Replication"; run in session 19), and
+# the secondary bigvonly vs vonly-plain: seal-compare --paired over seeds 7-12, text and JSON into
+# out/s17r/compare-t19-*. Session 19's outputs are committed in models/results/s17r/.
+arm_csvs = $(subst $(eval) ,$(comma),$(foreach s,$(SEEDS),out/s17r/t19-$(1)-seed$(s).csv))
+comma := ,
+COMPARE = $(B)/seal-compare --paired --data data/s19-test
+compare: all
+	$(COMPARE) --a bigoracle=$(call arm_csvs,bigoracle) --b bigvonly=$(call arm_csvs,bigvonly) --json out/s17r/compare-t19-bigoracle-bigvonly.json > out/s17r/compare-t19-bigoracle-bigvonly.txt
+	$(COMPARE) --a bigoracle=$(call arm_csvs,bigoracle) --b vonly=$(call arm_csvs,vonly-plain) --json out/s17r/compare-t19-bigoracle-vonly.json > out/s17r/compare-t19-bigoracle-vonly.txt
+	$(COMPARE) --a bigvonly=$(call arm_csvs,bigvonly) --b vonly=$(call arm_csvs,vonly-plain) --json out/s17r/compare-t19-bigvonly-vonly.json > out/s17r/compare-t19-bigvonly-vonly.txt
+.PHONY: all train save compare
 .DEFAULT_GOAL := all
