@@ -85,8 +85,10 @@ save:
 # The comparisons of the criterion (model card "Session 17 / Replication"; run in session 19), and
 # the secondary bigvonly vs vonly-plain: seal-compare --paired over seeds 7-12, text and JSON into
 # out/s17r/compare-t19-*. Session 19's outputs are committed in models/results/s17r/.
-arm_csvs = $(subst $(eval) ,$(comma),$(foreach s,$(SEEDS),out/s17r/t19-$(1)-seed$(s).csv))
+empty :=
+space := $(empty) $(empty)
 comma := ,
+arm_csvs = $(subst $(space),$(comma),$(strip $(foreach s,$(SEEDS),out/s17r/t19-$(1)-seed$(s).csv)))
 COMPARE = $(B)/seal-compare --paired --data data/s19-test
 compare: all
 	$(COMPARE) --a bigoracle=$(call arm_csvs,bigoracle) --b bigvonly=$(call arm_csvs,bigvonly) --json out/s17r/compare-t19-bigoracle-bigvonly.json > out/s17r/compare-t19-bigoracle-bigvonly.txt
