@@ -105,6 +105,15 @@ TEST_F(ReportTest, WritesMarkdownHtmlAndPlotScriptsWithoutGnuplot) {
   EXPECT_TRUE(fs::exists(dir_ / "report.html"));
   EXPECT_TRUE(fs::exists(dir_ / "plots" / "l2-vs-bandwidth-weather.gp"));
   EXPECT_TRUE(fs::exists(dir_ / "plots" / "pareto-l2-vs-bits.dat"));
+  {
+    // b0..b6 are one point (0.3 Mbit/s, 1.50 m): one label names them all; a3..a6 differ in L2.
+    std::ifstream dat(dir_ / "plots" / "pareto-l2-vs-bits.dat");
+    std::stringstream d;
+    d << dat.rdbuf();
+    EXPECT_NE(d.str().find("\"b0, b1, b2, b3, b4, b5, b6\""), std::string::npos) << d.str();
+    EXPECT_EQ(d.str().find("\"b3\""), std::string::npos) << d.str();
+    EXPECT_NE(d.str().find("\"a5\""), std::string::npos) << d.str();
+  }
   std::ifstream md(dir_ / "report.md");
   std::stringstream ss;
   ss << md.rdbuf();

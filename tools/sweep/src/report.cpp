@@ -693,6 +693,16 @@ Built build(const ReportInput& in) {
       labels.style = "labels offset 0.8,0.6 left font ',8'";
       for (std::size_t k = 0; k < idx.size(); ++k) {
         all.xy.emplace_back(cost[k], err[k]);
+        // Points that coincide on the plot (within 10 % in rate, 2 mm in L2; e.g. one encoding at
+        // several caps above its rate) share one label naming them all; separate labels would
+        // print over each other.
+        auto same = std::find_if(labels.xy.begin(), labels.xy.end(), [&](const std::pair<double, double>& q) {
+          return std::abs(std::log(cost[k] / q.first)) < 0.1 && std::abs(err[k] - q.second) <= 0.002;
+        });
+        if (same != labels.xy.end()) {
+          labels.text[static_cast<std::size_t>(same - labels.xy.begin())] += ", " + rows[idx[k]].id;
+          continue;
+        }
         labels.xy.emplace_back(cost[k], err[k]);
         labels.text.push_back(rows[idx[k]].id);
       }
