@@ -5,6 +5,7 @@
 #include <optional>
 #include <thread>
 
+#include "seal/common/files.hpp"
 #include "seal/idl/time.hpp"
 #include "seal/idl/topics.hpp"
 #include "seal/model/planner.hpp"

@@ -10,6 +10,7 @@
 
 #include "seal/agents/infra_inbox.hpp"
 #include "seal/agents/plan_fallback.hpp"
+#include "seal/common/files.hpp"
 #include "seal/idl/time.hpp"
 #include "seal/idl/topics.hpp"
 #include "seal/model/planner.hpp"
@@ -18,7 +19,7 @@
 namespace seal::agents {
 
 namespace dds = eprosima::fastdds::dds;
-using seal::metrics::Pose2;
+using seal::geometry::Pose2;
 
 namespace {
 

@@ -12,7 +12,7 @@ namespace {
 
 using seal::geometry::Box2;
 using seal::geometry::FutureObstacles;
-using seal::metrics::Pose2;
+using seal::geometry::Pose2;
 
 std::vector<Pose2> straight(double speed) {
   std::vector<Pose2> t;

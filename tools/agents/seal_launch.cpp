@@ -38,6 +38,7 @@
 #include "seal/agents/run_files.hpp"
 #include "seal/agents/scenario.hpp"
 #include "seal/common/cli.hpp"
+#include "seal/common/files.hpp"
 #include "seal/common/process.hpp"
 
 namespace fs = std::filesystem;

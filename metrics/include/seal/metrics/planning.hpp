@@ -25,7 +25,7 @@ namespace seal::metrics {
 
 inline constexpr std::array<double, 3> kHorizons = {2.5, 3.5, 4.5};  // [s]
 
-// Kept under this name for the agents and seal-eval, which name it seal::metrics::Pose2.
+// The metrics take trajectories as geometry poses (ego frame, x forward, y left).
 using Pose2 = seal::geometry::Pose2;
 
 // Per-frame result; index i of each array is kHorizons[i].

@@ -2,7 +2,7 @@
 //
 // A plan is kNumWaypoints waypoints every kWaypointDt seconds (t = 0.5 ... 5.0 s) in the ego
 // frame at planning time: x forward [m], y left [m], yaw [rad] counter-clockwise from +x
-// (same convention as seal::metrics::Pose2, copied here so model/ links nothing else).
+// (same convention as seal::geometry::Pose2, copied here so model/ links nothing else).
 //
 // Token sequence: x_1, y_1, x_2, y_2, ..., x_10, y_10 (K = 20 tokens). Vocabulary:
 // 0 [BOS] (decoder start, never emitted), 1 .. x_bins the x bins, then y_bins y bins.
