@@ -5,7 +5,6 @@
 find_package(yaml-cpp REQUIRED)
 find_package(nlohmann_json REQUIRED)
 find_package(OpenSSL REQUIRED)
-find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc)
 
 seal_add_library(agents_config
   SOURCES src/scenario.cpp src/deployment.cpp src/dataset_prep.cpp src/run_files.cpp
@@ -17,4 +16,4 @@ seal_embed_text(seal_agents_config ${PROJECT_SOURCE_DIR}/schemas/scenario.schema
 seal_add_library(agents
   SOURCES src/participant.cpp src/run.cpp src/infra_inbox.cpp src/rsu_agent.cpp src/vehicle_agent.cpp
   PUBLIC seal::agents_config seal::idl seal::channel seal::scenarios seal::metrics fastrtps
-  PRIVATE seal::model opencv_core opencv_imgproc nlohmann_json::nlohmann_json)
+  PRIVATE seal::model nlohmann_json::nlohmann_json)

@@ -20,6 +20,7 @@ seal_add_library(scenarios
   src/expert_planner.cpp
   src/renderer.cpp
   src/description.cpp
+  src/scene_facts.cpp
   src/generator.cpp
   PUBLIC seal::geometry opencv_core opencv_imgproc opencv_imgcodecs
   PRIVATE seal::common Eigen3::Eigen yaml-cpp nlohmann_json::nlohmann_json Threads::Threads)

@@ -1,7 +1,6 @@
 #include "seal/agents/rsu_agent.hpp"
 
 #include <cstdio>
-#include <opencv2/imgproc.hpp>
 #include <optional>
 #include <thread>
 
@@ -30,14 +29,7 @@ seal::scenarios::RgbImage rescale(const seal::scenarios::RgbImage& in, double sc
   if (scale >= 1.0) return in;
   const int w = std::max(1, static_cast<int>(std::lround(in.width * scale)));
   const int h = std::max(1, static_cast<int>(std::lround(in.height * scale)));
-  cv::Mat src(in.height, in.width, CV_8UC3, const_cast<std::uint8_t*>(in.data.data()));
-  seal::scenarios::RgbImage out;
-  out.width = w;
-  out.height = h;
-  out.data.resize(static_cast<std::size_t>(w) * h * 3);
-  cv::Mat dst(h, w, CV_8UC3, out.data.data());
-  cv::resize(src, dst, dst.size(), 0, 0, cv::INTER_AREA);
-  return out;
+  return seal::scenarios::resize_rgb(in, w, h);
 }
 
 // Fills `frame` for sample `s`; returns an error string on failure.

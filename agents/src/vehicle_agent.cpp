@@ -5,7 +5,6 @@
 #include <functional>
 #include <map>
 #include <nlohmann/json.hpp>
-#include <opencv2/imgproc.hpp>
 #include <sstream>
 
 #include "seal/agents/infra_inbox.hpp"
@@ -87,13 +86,10 @@ std::string decode_infra(const idl::CameraFrame& f, int w, int h, seal::scenario
         f.data().size() != static_cast<std::size_t>(f.width()) * f.height() * 3) {
       return "infra_raw_size_mismatch";
     }
-    cv::Mat src(static_cast<int>(f.height()), static_cast<int>(f.width()), CV_8UC3,
-                const_cast<std::uint8_t*>(f.data().data()));
-    out.width = w;
-    out.height = h;
-    out.data.resize(static_cast<std::size_t>(w) * h * 3);
-    cv::Mat dst(h, w, CV_8UC3, out.data.data());
-    cv::resize(src, dst, dst.size(), 0, 0, cv::INTER_AREA);
+    const seal::scenarios::RgbImage raw{static_cast<int>(f.width()),
+                                        static_cast<int>(f.height()),
+                                        {f.data().begin(), f.data().end()}};
+    out = seal::scenarios::resize_rgb(raw, w, h);
     return {};
   }
   return "infra_unknown_encoding";

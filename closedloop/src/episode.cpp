@@ -2,6 +2,7 @@
 #include "seal/closedloop/episode.hpp"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <stdexcept>
 
@@ -19,6 +20,11 @@ namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr double kTtcStep = 0.1;  // [s]
+
+using Clock = std::chrono::steady_clock;
+double ms_since(Clock::time_point t0) {
+  return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+}
 
 // A planning tick as the collision analysis needs it.
 struct PlanTick {
@@ -97,28 +103,55 @@ class EpisodeRun {
     return h;
   }
 
-  // Calls the planner; a valid plan replaces the tracked one.
-  bool plan(double t) {
+  // Renders both cameras (EpisodeOptions::visibility), calls the planner; a valid plan replaces
+  // the tracked one.
+  bool plan(double t, TickRecord& rec) {
     ++r_.plans;
+    std::optional<Capture> capture;
+    const auto t_render = Clock::now();
+    if (cameras_) capture = cameras_->capture(w_, static_cast<std::uint64_t>(r_.plans));
+    r_.render_ms += ms_since(t_render);
     const Agent& e = w_.agents()[0];
-    const PlannerInput in{w_,        t,
-                          ego_.pose, ego_.v,
-                          e.a,       ego_.yaw_rate,
-                          history(), seal::scenarios::intention_name(w_.config().intention)};
+    const PlannerInput in{.world = w_,
+                          .capture = capture ? &*capture : nullptr,
+                          .t = t,
+                          .ego_pose = ego_.pose,
+                          .speed = ego_.v,
+                          .accel = e.a,
+                          .yaw_rate = ego_.yaw_rate,
+                          .history = history(),
+                          .intention = seal::scenarios::intention_name(w_.config().intention)};
+    const auto t_plan = Clock::now();
     const std::optional<Plan> p = planner_(in);
+    r_.plan_ms += ms_since(t_plan);
     bool valid = false;
     if (p) {
       TrackedPlan tp{p->waypoints, p->dt, ego_.pose, t};
       if (!seal::control::plan_error(tp, o_.limits)) {
+        if (o_.record_scene)
+          for (const Pose2& wp : tp.waypoints) rec.plan.push_back(compose(ego_.pose, wp));
         plan_ = std::move(tp);
         valid = true;
       }
     }
     if (!valid) ++r_.invalid_plans;
     PlanTick pt{t, driven_, ego_.v, {}};
-    if (cameras_) pt.seen = cameras_->see(w_);
+    if (capture) pt.seen = std::move(capture->seen);
+    if (o_.record_scene) rec.seen = pt.seen;
     ticks_.push_back(std::move(pt));
     return valid;
+  }
+
+  // Arc length of the ego box's front on its path; its stop line (-1: none) and signal now.
+  struct StopLine {
+    double front = 0, stop = -1;
+    int signal = 2;
+  };
+  StopLine stop_line() const {
+    const Agent& e = w_.agents()[0];
+    if (e.path < 0) return {};
+    const Path& p = w_.map().paths[static_cast<std::size_t>(e.path)];
+    return {e.s + kEgoCentreOffset + kEgoLength / 2, p.stop_s, w_.signal_state(p.arm_in)};
   }
 
   // One world step; false when the episode ends with it.
@@ -126,16 +159,24 @@ class EpisodeRun {
     const double t = w_.time();
     TickRecord rec;
     rec.planned = k % o_.plan_every == 0;
-    if (rec.planned) rec.plan_valid = plan(t);
+    if (rec.planned) rec.plan_valid = plan(t, rec);
+    const auto t_step = Clock::now();
     const VehicleState next = plan_ ? seal::control::track(ego_, *plan_, t, World::kDt, o_.limits)
                                     : seal::control::brake_to_stop(ego_, World::kDt, o_.limits);
     comfort(next);
+    const StopLine before = stop_line();
     w_.step(seal::scenarios::EgoMotion{next.pose.x, next.pose.y, next.pose.yaw, next.v,
                                        (next.v - ego_.v) / World::kDt, next.yaw_rate});
+    const double front = stop_line().front;
+    // The expert counts a front within 0.5 m past the line as stopped at it.
+    rec.red_light = before.stop > 0 && before.signal == 0 && before.front <= before.stop + 0.5 &&
+                    front > before.stop + 0.5 && !w_.ego_route_done();
+    r_.red_lights += rec.red_light;
     driven_ += std::hypot(next.pose.x - ego_.pose.x, next.pose.y - ego_.pose.y);
     ego_ = next;
     record_pose();
     r_.driven_time += World::kDt;
+    r_.distance = driven_;
     r_.max_route_offset = std::max(r_.max_route_offset, std::abs(w_.ego_route_offset()));
     const bool hit = collided();
     rec.ttc = hit ? 0.0 : time_to_collision(w_, o_.ttc_horizon);
@@ -143,15 +184,29 @@ class EpisodeRun {
     rec.t = w_.time();
     rec.ego = ego_;
     rec.route_progress = w_.ego_route_progress() - progress0_;
-    if (o_.record_ticks) r_.ticks.push_back(rec);
-    if (w_.ego_route_done()) r_.route_done = true;
+    if (o_.record_scene) rec.agents = w_.snapshot().agents;
+    r_.step_ms += ms_since(t_step);
+    if (o_.record_ticks) r_.ticks.push_back(std::move(rec));
+    if (w_.ego_route_done()) {
+      r_.route_done = true;
+      r_.completion_time = r_.driven_time;
+    }
     return !hit && !r_.route_done;
   }
 
   void comfort(const VehicleState& next) {
     const double decel = -next.a;
     r_.max_decel = std::max(r_.max_decel, decel);
-    r_.max_abs_jerk = std::max(r_.max_abs_jerk, std::abs(next.a - ego_.a) / World::kDt);
+    r_.max_accel = std::max(r_.max_accel, next.a);
+    // Jerk of the 0.5 s moving average of the command (a raw 10 Hz difference mostly measures
+    // the controller's own jerk limit at each braking onset).
+    accels_.push_back(next.a);
+    constexpr std::size_t kWindow = 5;
+    if (accels_.size() > kWindow) {
+      const std::size_t n = accels_.size();
+      const double jerk = (accels_[n - 1] - accels_[n - 1 - kWindow]) / (kWindow * World::kDt);
+      r_.max_abs_jerk = std::max(r_.max_abs_jerk, std::abs(jerk));
+    }
     r_.max_lateral_accel = std::max(r_.max_lateral_accel, std::abs(next.v * next.yaw_rate));
     const bool hard = decel > o_.hard_brake;
     if (hard && !hard_) ++r_.hard_brakes;
@@ -202,6 +257,7 @@ class EpisodeRun {
   std::optional<TrackedPlan> plan_;
   std::vector<Pose2> poses_;     // ego pose after every world step since t = 0
   std::vector<PlanTick> ticks_;  // planning ticks
+  std::vector<double> accels_;   // acceleration command of every closed-loop step
   double driven_ = 0;            // [m] since the warmup
   double progress0_ = 0;         // [m] route progress at the warmup's end
   double min_ttc_ = kInf;

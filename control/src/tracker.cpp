@@ -166,11 +166,6 @@ void check_step(double step) {
 
 }  // namespace
 
-Pose2 compose(const Pose2& a, const Pose2& b) {
-  const double c = std::cos(a.yaw), s = std::sin(a.yaw);
-  return {a.x + c * b.x - s * b.y, a.y + s * b.x + c * b.y, wrap_angle(a.yaw + b.yaw)};
-}
-
 std::optional<std::string> plan_error(const TrackedPlan& plan, const VehicleLimits& limits) {
   if (plan.waypoints.empty()) return "plan has no waypoints";
   if (!(plan.dt > 0.0 && plan.dt <= 5.0)) return "plan dt must be in (0, 5] s";

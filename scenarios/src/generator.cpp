@@ -11,6 +11,7 @@
 
 #include "seal/scenarios/description.hpp"
 #include "seal/scenarios/renderer.hpp"
+#include "seal/scenarios/scene_facts.hpp"
 #include "seal/scenarios/spd.hpp"
 #include "seal/scenarios/world.hpp"
 
@@ -146,46 +147,6 @@ bool decisive_pair(const Recorded& a, const Recorded& b, int frames) {
 bool relevant_agent(const AgentState& a, const AgentState& ego) {
   if (!a.active || a.parked || a.id == 0) return false;
   return std::hypot(a.x - ego.x, a.y - ego.y) <= kRelevantRange;
-}
-
-SceneFacts base_facts(const Recorded& rec, const WorldSnapshot& snap) {
-  SceneFacts f;
-  f.layout = layout_name(rec.map.layout);
-  f.intention = intention_name(rec.cfg.intention);
-  f.lanes_per_direction = rec.map.lanes_per_direction;
-  f.signalised = rec.map.signalised;
-  f.signal_state = snap.signal_state.empty() ? 2 : snap.signal_state[0];
-  const AgentState& ego = snap.agents[0];
-  f.ego_speed = ego.v;
-  // Arm 0 runs along +x direction of angle 0; the ego approaches from +x towards the origin.
-  const double stop = rec.map.layout == Layout::kStraight ? 3.0 : rec.map.box_half + 4.0;
-  const double along =
-      ego.x * std::cos(rec.map.arm_angles[0]) + ego.y * std::sin(rec.map.arm_angles[0]);
-  f.distance_to_junction =
-      along - seal::geometry::kEgoCentreOffset - seal::geometry::kEgoLength / 2 - stop;
-  return f;
-}
-
-SeenAgent seen(const AgentState& a, const AgentState& ego, const WorldMap& map) {
-  const Pose2 p = relative_pose({ego.x, ego.y, ego.yaw}, {a.x, a.y, a.yaw});
-  SeenAgent s;
-  s.cls = a.cls;
-  s.x = p.x;
-  s.y = p.y;
-  s.heading = p.yaw;
-  s.speed = a.v;
-  s.parked = a.parked;
-  if (a.cls == ObstacleClass::kPedestrian) {
-    const double wr = map.lanes_per_direction * map.lane_width + map.shoulder;
-    for (const auto& cw : map.crosswalks) {
-      const double dx = cw.b.x - cw.a.x, dy = cw.b.y - cw.a.y, len = std::hypot(dx, dy);
-      const double t = ((a.x - cw.a.x) * dx + (a.y - cw.a.y) * dy) / (len * len);
-      const double lat = std::abs((a.x - cw.a.x) * dy - (a.y - cw.a.y) * dx) / len;
-      const double along = t * len - len / 2;
-      if (lat < cw.width && std::abs(along) < wr) s.on_crosswalk = true;
-    }
-  }
-  return s;
 }
 
 // Draws the world of sequence `seq`, re-drawn after an expert collision. `world_seq` is set to
@@ -423,19 +384,14 @@ struct SequenceRun {
     const AgentState& ego = vs.agents[0];
     const RenderResult& vr = f.vr;
     const RenderResult& ir = f.ir;
-    const Pose2 ego_now{ego.x, ego.y, ego.yaw};
     int infra_only = 0;
-    SceneFacts vfacts = base_facts(rec, vs), ifacts = vfacts;
+    SceneFacts vfacts = scene_facts(rec.map, rec.cfg, vs), ifacts = vfacts;
     for (std::size_t a = 1; a < vs.agents.size(); ++a) {
       const AgentState& ag = vs.agents[a];
       const bool sv = vr.visibility[a].visible(opt.width, opt.height);
       const bool si = a < ir.visibility.size() && ir.visibility[a].visible(opt.width, opt.height);
-      if (sv && ag.active) vfacts.agents.push_back(seen(ag, ego, map));
-      if (si && ag.active) ifacts.agents.push_back(seen(is.agents[a], ego, map));
-      if (ag.parked && ag.active && sv) {
-        const Pose2 p = relative_pose(ego_now, {ag.x, ag.y, ag.yaw});
-        if (p.x > 0 && p.x < 40 && p.y < -1.0) vfacts.occluder_right = true;
-      }
+      if (sv && ag.active) add_vehicle_seen(vfacts, ag, ego, map);
+      if (si && ag.active) ifacts.agents.push_back(seen_agent(is.agents[a], ego, map));
       if (!relevant_agent(ag, ego)) continue;
       ++res.stats.relevant_agents;
       res.stats.seen_vehicle += sv;

@@ -154,6 +154,20 @@ DecodeResult decode_rgb_full(std::span<const std::uint8_t> bytes) {
   return decode_rgb(bytes, header->width, header->height);
 }
 
+RgbImage resize_rgb(const RgbImage& rgb, int width, int height) {
+  if (rgb.width < 1 || rgb.height < 1 ||
+      rgb.data.size() != static_cast<std::size_t>(rgb.width) * rgb.height * 3 || width < 1 ||
+      height < 1)
+    throw std::invalid_argument("resize_rgb: image data does not match its size, or target < 1");
+  if (rgb.width == width && rgb.height == height) return rgb;
+  const cv::Mat src(rgb.height, rgb.width, CV_8UC3, const_cast<std::uint8_t*>(rgb.data.data()));
+  RgbImage out{width, height,
+               std::vector<std::uint8_t>(static_cast<std::size_t>(width) * height * 3)};
+  cv::Mat dst(height, width, CV_8UC3, out.data.data());
+  cv::resize(src, dst, dst.size(), 0, 0, cv::INTER_AREA);
+  return out;
+}
+
 std::optional<std::vector<std::uint8_t>> read_file_bytes(const std::filesystem::path& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) return std::nullopt;

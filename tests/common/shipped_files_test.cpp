@@ -29,6 +29,7 @@ const std::vector<Shipped> kShipped = {
     {"scenarios/presets/weather", "weather-preset", 4},
     {"models", "train-config", 10},
     {"experiments/rsu-view/configs", "train-config", 5},
+    {"experiments/closed-loop", "closed-loop", 2},
 };
 
 TEST(ShippedFiles, ValidateAgainstTheirSchemaAndNameIt) {

@@ -1,126 +1,273 @@
-// seal-closedloop: plays closed-loop episodes in process (lockstep, no DDS) with a reference
-// planner and prints one line per episode and a summary (docs/closed-loop.md).
+// seal-closedloop: a closed-loop evaluation in process (lockstep, no DDS): every arm of an
+// evaluation file drives the same generated worlds; per-episode metrics go to episodes.csv as
+// they are measured, the aggregates with bootstrap intervals to results.json
+// (docs/closed-loop.md). Ctrl-C stops after the current episode and writes partial results.
 #include <CLI/CLI.hpp>
+#include <atomic>
 #include <chrono>
 #include <cmath>
+#include <csignal>
 #include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <memory>
 #include <string>
 #include <vector>
 
-#include "seal/closedloop/episode.hpp"
+#include "seal/closedloop/config.hpp"
+#include "seal/closedloop/evaluation.hpp"
+#include "seal/closedloop/model_planner.hpp"
 #include "seal/closedloop/planners.hpp"
 #include "seal/closedloop/worlds.hpp"
 #include "seal/common/cli.hpp"
+#include "seal/common/files.hpp"
+#include "seal/model/planner.hpp"
 
 namespace {
 using namespace seal::closedloop;
+namespace fs = std::filesystem;
+
+std::atomic<bool> g_stop{false};
+extern "C" void on_signal(int) { g_stop = true; }
 
 struct Args {
-  std::uint64_t data_seed = 1;
-  int episodes = 20;
-  std::string planner = "expert";
-  double hidden_hazards = 0.7;
-  bool hidden_only = false;
-  double duration = 20.0;
-  int plan_hz = 2;
-  bool no_visibility = false;
+  std::string config;
+  std::vector<std::string> set;
+  std::string out;
+  int episodes = 0;
+  bool ticks = false;
+  bool quiet = false;
 };
 
-std::string seconds_or_never(double t) {
-  if (t < 0) return "never";
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.1f s", t);
-  return buf;
-}
+// Wall time and the loop's shares, per arm.
+struct ArmTiming {
+  double wall_ms = 0, render_ms = 0, plan_ms = 0, step_ms = 0, model_ms = 0, driven_s = 0;
+};
 
-void print_episode(int i, const EpisodeWorld& ew, const EpisodeResult& r) {
-  std::printf("episode %3d  %-9s %-8s %-6s  ", i, seal::scenarios::layout_name(ew.config.layout),
-              seal::scenarios::intention_name(ew.config.intention),
-              ew.config.hidden_hazard ? "hazard" : "-");
-  if (r.collided) {
-    std::printf(
-        "COLLISION with %s %d%s at %.1f s (at %.1f s vehicle camera %s, RSU %s; first seen: "
-        "vehicle %s, RSU %s)",
-        r.other_class.c_str(), r.other_id, r.other_parked ? " (parked)" : "", r.collision_time,
-        r.last_avoidable_time, r.seen_by_vehicle ? "saw it" : "did not",
-        r.seen_by_rsu ? "saw it" : "did not", seconds_or_never(r.first_seen_vehicle).c_str(),
-        seconds_or_never(r.first_seen_rsu).c_str());
-  } else {
-    std::printf("%s", r.route_done ? "route done" : "no collision");
+class Evaluation {
+ public:
+  Evaluation(ClosedLoopConfig c, const Args& a) : c_(std::move(c)), a_(a) {
+    if (a_.episodes > 0) c_.episodes = a_.episodes;
+    if (!a_.out.empty()) c_.out_dir = a_.out;
+    eo_.warmup = c_.warmup_s;
+    eo_.duration = c_.duration_s;
+    eo_.plan_every = 10 / c_.plan_hz;
+    eo_.camera_width = c_.camera_width;
+    eo_.camera_height = c_.camera_height;
+    eo_.camera_seed = c_.camera_seed;
+    eo_.record_ticks = a_.ticks;
+    wo_.data_seed = c_.world_seed;
+    wo_.hidden_hazard_rate = c_.hidden_hazards;
+    wo_.hidden_hazard_only = c_.hidden_only;
+    wo_.seconds = c_.warmup_s + c_.duration_s;
+    for (Arm arm : c_.arms) {
+      if (arm == Arm::kPlanner || arm == Arm::kVehicleOnly) needs_model_ = true;
+    }
   }
-  char ttc[32] = "inf";
-  if (!std::isinf(r.min_ttc)) std::snprintf(ttc, sizeof ttc, "%.1f s", r.min_ttc);
-  std::printf("  progress %.1f/%.1f m  min TTC %s  hard brakes %d  max decel %.1f m/s^2\n",
-              r.progress, r.route_length, ttc, r.hard_brakes, r.max_decel);
-}
 
-int run(const Args& a) {
-  const Planner planner = a.planner == "expert" ? expert_planner() : constant_velocity_planner();
-  EpisodeOptions eo;
-  eo.duration = a.duration;
-  eo.plan_every = 10 / a.plan_hz;
-  eo.visibility = !a.no_visibility;
-  eo.record_ticks = false;
-  WorldSetOptions wo;
-  wo.data_seed = a.data_seed;
-  wo.hidden_hazard_rate = a.hidden_hazards;
-  wo.hidden_hazard_only = a.hidden_only;
-  wo.seconds = eo.warmup + eo.duration;
-  int collisions = 0, done = 0, hard = 0, seen_vehicle = 0, seen_rsu = 0, invalid = 0;
-  double progress = 0, driven = 0;
-  const auto t0 = std::chrono::steady_clock::now();
-  for (int i = 0; i < a.episodes; ++i) {
-    const EpisodeWorld ew = episode_world(wo, i);
-    const EpisodeResult r =
-        run_episode(seal::scenarios::World(ew.config, ew.world_seed), planner, eo);
-    print_episode(i, ew, r);
-    collisions += r.collided;
-    seen_vehicle += r.collided && r.seen_by_vehicle;
-    seen_rsu += r.collided && r.seen_by_rsu;
-    done += r.route_done;
-    hard += r.hard_brakes;
-    invalid += r.invalid_plans;
-    progress += r.progress;
-    driven += r.driven_time;
+  // Loads the model (bad file: an error before anything runs) and opens the output files.
+  void prepare() {
+    if (needs_model_) {
+      if (!fs::exists(c_.model))
+        throw seal::common::LocatedError(c_.file, 0, 0, "model", "no such model file: " + c_.model);
+      model_ = std::make_unique<seal::model::Planner>(seal::model::PlannerOptions{
+          .model_path = c_.model, .device = seal::model::Device::kCpu, .threads = c_.threads});
+    }
+    fs::create_directories(c_.out_dir);
+    episodes_csv_.open(fs::path(c_.out_dir) / "episodes.csv");
+    episodes_csv_ << episode_csv_header();
+    if (a_.ticks) {
+      ticks_csv_.open(fs::path(c_.out_dir) / "ticks.csv");
+      ticks_csv_ << tick_csv_header();
+    }
   }
-  const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  const double n = a.episodes;
-  std::printf(
-      "%s: %d episodes, collisions %d (%.1f %%; the other party seen at the last avoidable tick by "
-      "the "
-      "vehicle camera %d, by the RSU %d), route done %d, mean progress %.1f m, hard brakes %.2f "
-      "per "
-      "episode, invalid plans %d; %.1f s driven in %.1f s (%.1fx real time)\n",
-      a.planner.c_str(), a.episodes, collisions, 100.0 * collisions / n, seen_vehicle, seen_rsu,
-      done, progress / n, hard / n, invalid, driven, secs, driven / std::max(secs, 1e-9));
-  return 0;
-}
+
+  int run() {
+    prepare();
+    const auto t0 = std::chrono::steady_clock::now();
+    int done = 0;
+    for (int i = 0; i < c_.episodes && !g_stop; ++i) {
+      play(i);
+      done = i + 1;
+      progress(done, t0);
+    }
+    write_results(done);
+    print_table();
+    return g_stop ? 130 : 0;
+  }
+
+ private:
+  Planner planner_for(Arm arm, ModelPlannerStats* stats) {
+    switch (arm) {
+      case Arm::kPlanner: return model_planner(*model_, {.use_rsu = true}, stats);
+      case Arm::kVehicleOnly: return model_planner(*model_, {.use_rsu = false}, stats);
+      case Arm::kConstantVelocity: return constant_velocity_planner();
+      case Arm::kExpert: return expert_planner();
+    }
+    return expert_planner();
+  }
+
+  // Every arm on world i; the expert first (the reference of route progress).
+  void play(int i) {
+    const EpisodeWorld ew = episode_world(wo_, i);
+    const seal::scenarios::World world(ew.config, ew.world_seed);
+    std::map<Arm, EpisodeResult> results;
+    std::map<Arm, OpenLoopFigures> open_loop;
+    std::vector<Arm> order{Arm::kExpert};
+    for (Arm arm : c_.arms)
+      if (arm != Arm::kExpert) order.push_back(arm);
+    for (Arm arm : order) {
+      ModelPlannerStats stats;
+      const bool model_arm = arm == Arm::kPlanner || arm == Arm::kVehicleOnly;
+      Planner p = planner_for(arm, &stats);
+      if (model_arm) p = with_open_loop(std::move(p), &open_loop[arm]);
+      const auto t = std::chrono::steady_clock::now();
+      results[arm] = run_episode(world, p, eo_);
+      ArmTiming& tm = timing_[arm];
+      tm.wall_ms +=
+          std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t).count();
+      tm.render_ms += results[arm].render_ms;
+      tm.plan_ms += results[arm].plan_ms;
+      tm.step_ms += results[arm].step_ms;
+      tm.model_ms += stats.model_ms;
+      tm.driven_s += results[arm].driven_time;
+      finish_open_loop(open_loop[arm]);
+    }
+    for (Arm arm : c_.arms) {
+      const EpisodeMetrics m = episode_metrics(i, arm_name(arm), ew.config, results[arm],
+                                               results[Arm::kExpert], open_loop[arm]);
+      metrics_[arm].push_back(m);
+      episodes_csv_ << episode_csv_row(m);
+      if (a_.ticks) ticks_csv_ << tick_csv_rows(i, arm_name(arm), results[arm]);
+    }
+    episodes_csv_.flush();
+    if (a_.ticks) ticks_csv_.flush();
+  }
+
+  void progress(int done, std::chrono::steady_clock::time_point t0) const {
+    if (a_.quiet) return;
+    const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    std::string line;
+    for (Arm arm : c_.arms) {
+      int hits = 0;
+      for (const auto& m : metrics_.at(arm)) hits += m.collided;
+      line += std::string("  ") + arm_name(arm) + " " + std::to_string(hits);
+    }
+    std::fprintf(stderr, "[%d/%d] %.0f s, eta %.0f s; collisions:%s\n", done, c_.episodes, s,
+                 s / done * (c_.episodes - done), line.c_str());
+  }
+
+  nlohmann::json timing_json() const {
+    nlohmann::json t = nlohmann::json::object();
+    for (const auto& [arm, tm] : timing_) {
+      t[arm_name(arm)] = {{"wall_s", tm.wall_ms / 1000},
+                          {"driven_s", tm.driven_s},
+                          {"real_time_factor", tm.driven_s / std::max(tm.wall_ms / 1000, 1e-9)},
+                          {"render_share", tm.render_ms / std::max(tm.wall_ms, 1e-9)},
+                          {"plan_share", tm.plan_ms / std::max(tm.wall_ms, 1e-9)},
+                          {"model_share", tm.model_ms / std::max(tm.wall_ms, 1e-9)},
+                          {"controller_world_share", tm.step_ms / std::max(tm.wall_ms, 1e-9)}};
+    }
+    return t;
+  }
+
+  void write_results(int done) {
+    nlohmann::json arms = nlohmann::json::array(), diffs = nlohmann::json::array(),
+                   episodes = nlohmann::json::array();
+    if (done > 0) {
+      for (Arm arm : c_.arms) {
+        summaries_.push_back(summarise(metrics_[arm], c_.bootstrap, c_.world_seed));
+        arms.push_back(to_json(summaries_.back()));
+        for (const auto& m : metrics_[arm]) episodes.push_back(to_json(m));
+      }
+      for (const auto& [a, b] :
+           std::vector<std::pair<Arm, Arm>>{{Arm::kVehicleOnly, Arm::kPlanner},
+                                            {Arm::kConstantVelocity, Arm::kPlanner},
+                                            {Arm::kExpert, Arm::kPlanner}}) {
+        if (metrics_.count(a) && metrics_.count(b))
+          diffs.push_back(
+              to_json(paired_difference(metrics_[a], metrics_[b], c_.bootstrap, c_.world_seed)));
+      }
+    }
+    const nlohmann::json j = {
+        {"closed_loop",
+         {{"name", c_.name},
+          {"config", c_.file},
+          {"clock", c_.clock},
+          {"complete", done == c_.episodes},
+          {"episodes_planned", c_.episodes},
+          {"episodes_done", done},
+          {"world_seed", c_.world_seed},
+          {"hidden_hazards", c_.hidden_hazards},
+          {"hidden_only", c_.hidden_only},
+          {"duration_s", c_.duration_s},
+          {"plan_hz", c_.plan_hz},
+          {"camera", std::to_string(c_.camera_width) + "x" + std::to_string(c_.camera_height)},
+          {"model", needs_model_ ? c_.model : ""},
+          {"score_formula",
+           "[no collision] * [no red light] * [progress_ratio >= 0.2] * (5 min(1, progress_ratio) "
+           "+ 5 [min TTC >= 0.95 s] + 2 [comfortable]) / 12"},
+          {"arms", arms},
+          {"differences", diffs},
+          {"timing", timing_json()},
+          {"episodes", episodes}}}};
+    seal::common::write_file_atomic(fs::path(c_.out_dir) / "results.json", j.dump(2) + "\n");
+  }
+
+  void print_table() const {
+    std::printf("%-18s %8s %22s %22s %22s %16s\n", "arm", "episodes", "collision rate [95% CI]",
+                "score [95% CI]", "progress/expert", "real time");
+    for (const ArmSummary& s : summaries_) {
+      const ArmTiming& tm = timing_.at(s.arm == "planner"             ? Arm::kPlanner
+                                       : s.arm == "vehicle-only"      ? Arm::kVehicleOnly
+                                       : s.arm == "constant-velocity" ? Arm::kConstantVelocity
+                                                                      : Arm::kExpert);
+      std::printf(
+          "%-18s %8d  %5.3f [%5.3f, %5.3f]  %5.3f [%5.3f, %5.3f]  %5.3f [%5.3f, %5.3f] %14.1fx\n",
+          s.arm.c_str(), s.episodes, s.collision_rate.mean, s.collision_rate.lo,
+          s.collision_rate.hi, s.score.mean, s.score.lo, s.score.hi, s.progress_ratio.mean,
+          s.progress_ratio.lo, s.progress_ratio.hi,
+          tm.driven_s / std::max(tm.wall_ms / 1000, 1e-9));
+    }
+    std::printf("results: %s\n", (fs::path(c_.out_dir) / "results.json").c_str());
+  }
+
+  ClosedLoopConfig c_;
+  const Args& a_;
+  EpisodeOptions eo_;
+  WorldSetOptions wo_;
+  bool needs_model_ = false;
+  std::unique_ptr<seal::model::Planner> model_;
+  std::ofstream episodes_csv_, ticks_csv_;
+  std::map<Arm, std::vector<EpisodeMetrics>> metrics_;
+  std::map<Arm, ArmTiming> timing_;
+  std::vector<ArmSummary> summaries_;
+};
 
 }  // namespace
 
 int main(int argc, char** argv) {
   Args a;
   CLI::App app{
-      "seal-closedloop: closed-loop episodes (lockstep, in process) with a reference planner"};
-  app.add_option("--data-seed", a.data_seed, "seed of the episode worlds");
-  app.add_option("--episodes", a.episodes, "number of episodes")->check(CLI::Range(1, 1000000));
-  app.add_option("--planner", a.planner, "expert or constant-velocity")
-      ->check(CLI::IsMember({"expert", "constant-velocity"}));
-  app.add_option("--hidden-hazards", a.hidden_hazards,
-                 "share of four-way worlds with a hidden hazard")
-      ->check(CLI::Range(0.0, 1.0));
-  app.add_flag("--hidden-only", a.hidden_only, "only worlds with a hidden hazard");
-  app.add_option("--duration", a.duration, "closed-loop seconds per episode")
-      ->check(CLI::Range(0.1, 3600.0));
-  app.add_option("--plan-hz", a.plan_hz, "planning rate (divides 10 Hz)")
-      ->check(CLI::IsMember({1, 2, 5, 10}));
-  app.add_flag("--no-visibility", a.no_visibility,
-               "do not render the cameras (no seen-by figures)");
+      "seal-closedloop: a closed-loop evaluation (lockstep, in process): every arm of CONFIG "
+      "drives the same generated worlds; writes episodes.csv, results.json (and ticks.csv) to "
+      "the evaluation's out_dir"};
+  app.add_option("config", a.config,
+                 "closed-loop evaluation file (schemas/closed-loop.schema.json)")
+      ->required()
+      ->check(CLI::ExistingFile);
+  app.add_option("--set", a.set, "override a field: key=value (repeatable)");
+  app.add_option("--out", a.out, "results folder (overrides out_dir)");
+  app.add_option("--episodes", a.episodes, "number of episodes (overrides episodes)")
+      ->check(CLI::Range(1, 100000));
+  app.add_flag("--ticks", a.ticks, "also write ticks.csv (one row per world step)");
+  app.add_flag("--quiet", a.quiet, "no progress lines on stderr");
   if (const auto rc = seal::common::parse_cli(app, argc, argv, "seal-closedloop")) return *rc;
-  try {
-    return run(a);
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "seal-closedloop: %s\n", e.what());
-    return 1;
-  }
+  return seal::common::run_reporting<seal::model::CheckpointError>("seal-closedloop", [&] {
+    Evaluation ev(load_closed_loop_config(a.config, a.set), a);
+    std::signal(SIGINT, on_signal);
+    std::signal(SIGTERM, on_signal);
+    return ev.run();
+  });
 }

@@ -14,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "seal/closedloop/sightings.hpp"
 #include "seal/control/tracker.hpp"
 #include "seal/geometry/pose.hpp"
 #include "seal/scenarios/world.hpp"
@@ -22,8 +23,11 @@ namespace seal::closedloop {
 
 // What a planner is given at a planning tick. Ego-frame quantities are relative to the ego's
 // rear-axle pose now. `world` is the ground truth: only the privileged expert reads it.
+// `capture`: both cameras' images of this instant and what they show (EpisodeOptions::
+// visibility; nullptr without), what a vehicle's and an RSU's cameras deliver.
 struct PlannerInput {
   const seal::scenarios::World& world;
+  const Capture* capture = nullptr;
   double t = 0;                    // [s] scenario time
   seal::geometry::Pose2 ego_pose;  // rear axle, world (local) frame
   double speed = 0, accel = 0, yaw_rate = 0;
@@ -55,6 +59,8 @@ struct EpisodeOptions {
   double hard_brake = 4.0;   // [m/s^2] a hard-braking event: deceleration beyond this
   double ttc_horizon = 5.0;  // [s] constant-velocity look-ahead of the time-to-collision
   bool record_ticks = true;  // fill EpisodeResult::ticks
+  // Also keep every road user's state, the sightings and the plan in each TickRecord (replays).
+  bool record_scene = false;
 };
 
 // One world step of an episode (after the step).
@@ -65,6 +71,12 @@ struct TickRecord {
   bool plan_valid = false;                               // ... whose plan was valid
   double ttc = std::numeric_limits<double>::infinity();  // [s] at this step
   double route_progress = 0;                             // [m]
+  bool red_light = false;  // the ego's box front crossed its stop line on red in this step
+  // EpisodeOptions::record_scene: the road users after the step (index 0 the ego), and on
+  // planning ticks what each camera saw and the new valid plan's waypoints in the world frame.
+  std::vector<seal::scenarios::AgentState> agents;
+  Sightings seen;
+  std::vector<seal::geometry::Pose2> plan;
 };
 
 struct EpisodeResult {
@@ -80,17 +92,24 @@ struct EpisodeResult {
   bool seen_by_vehicle = false, seen_by_rsu = false;
   // First planning tick at which each camera saw the other party (-1: never before the crash).
   double first_seen_vehicle = -1, first_seen_rsu = -1;
-  bool route_done = false;  // reached the route's end
-  double progress = 0;      // [m] along the route during the episode
-  double route_length = 0;  // [m] left at the episode's start
-  double driven_time = 0;   // [s] closed-loop time simulated
+  bool route_done = false;      // reached the route's end
+  double completion_time = -1;  // [s] closed-loop time to the route's end (-1: not reached)
+  double progress = 0;          // [m] along the route during the episode
+  double route_length = 0;      // [m] left at the episode's start
+  double driven_time = 0;       // [s] closed-loop time simulated
+  double distance = 0;          // [m] driven (path length of the ego's rear axle)
   double min_ttc = std::numeric_limits<double>::infinity();  // [s]
+  int red_lights = 0;                // stop lines crossed on red (TickRecord::red_light)
   int hard_brakes = 0;               // onsets of deceleration beyond hard_brake
   double max_decel = 0;              // [m/s^2] largest deceleration command
-  double max_abs_jerk = 0;           // [m/s^3] of the acceleration command
+  double max_accel = 0;              // [m/s^2] largest acceleration command
+  double max_abs_jerk = 0;  // [m/s^3] of the acceleration command's 0.5 s moving average
   double max_lateral_accel = 0;      // [m/s^2] v * yaw rate
   double max_route_offset = 0;       // [m] largest |lateral offset| from the route's path
   int plans = 0, invalid_plans = 0;  // planning ticks; of those without a valid plan
+  // Wall time [ms] spent rendering the cameras, in the planner callback, and in the controller
+  // and world steps with the per-step metrics (time-to-collision, collision test).
+  double render_ms = 0, plan_ms = 0, step_ms = 0;
   std::vector<TickRecord> ticks;
 };
 

@@ -103,8 +103,4 @@ struct TrackedPlan {
 [[nodiscard]] VehicleState brake_to_stop(const VehicleState& state, double step = 0.1,
                                          const VehicleLimits& limits = {});
 
-// Pose b (given in the frame of pose a) in a's parent frame; inverse of relative_pose.
-[[nodiscard]] seal::geometry::Pose2 compose(const seal::geometry::Pose2& a,
-                                            const seal::geometry::Pose2& b);
-
 }  // namespace seal::control

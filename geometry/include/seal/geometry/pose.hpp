@@ -27,4 +27,10 @@ struct Pose2 {
   return {c * dx + s * dy, -s * dx + c * dy, wrap_angle(b.yaw - a.yaw)};
 }
 
+// Pose b, given in the frame of pose a, in a's parent frame (the inverse of relative_pose).
+[[nodiscard]] inline Pose2 compose(const Pose2& a, const Pose2& b) {
+  const double c = std::cos(a.yaw), s = std::sin(a.yaw);
+  return {a.x + c * b.x - s * b.y, a.y + s * b.x + c * b.y, wrap_angle(a.yaw + b.yaw)};
+}
+
 }  // namespace seal::geometry

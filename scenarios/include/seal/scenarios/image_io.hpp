@@ -63,6 +63,10 @@ struct ImageHeader {
 // PNG, compression level 0..9 (1 = fast, the default).
 [[nodiscard]] std::vector<std::uint8_t> encode_png(const RgbImage& rgb, int compression = 1);
 
+// `rgb` resized to exactly width x height by cv::INTER_AREA (a copy when the size matches).
+// Throws std::invalid_argument for an image whose data size does not match or a target < 1.
+[[nodiscard]] RgbImage resize_rgb(const RgbImage& rgb, int width, int height);
+
 // Reads a whole file; nullopt when it cannot be opened.
 [[nodiscard]] std::optional<std::vector<std::uint8_t>> read_file_bytes(
     const std::filesystem::path& path);

@@ -1,0 +1,43 @@
+// Closed-loop evaluation files (schemas/closed-loop.schema.json): which worlds, the episode
+// length, the clock, the cameras and the arms. Errors are seal::common::LocatedError
+// ("file:line:col: field: message").
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+namespace seal::closedloop {
+
+enum class Arm { kPlanner, kVehicleOnly, kConstantVelocity, kExpert };
+[[nodiscard]] const char* arm_name(Arm a);  // "planner", "vehicle-only", ...
+
+struct ClosedLoopConfig {
+  std::string file;  // where it was read from ("" when built in code)
+  std::string name;
+  std::string clock = "lockstep";
+  int episodes = 1;
+  std::uint64_t world_seed = 0;
+  double hidden_hazards = 0.7;
+  bool hidden_only = false;
+  double duration_s = 20.0, warmup_s = 2.5;
+  int plan_hz = 2;
+  int camera_width = 640, camera_height = 360;
+  std::uint64_t camera_seed = 1;
+  std::string model = "models/seal-base.pt";
+  int threads = 1;
+  std::vector<Arm> arms;  // as listed; the expert is added last when not listed (the reference)
+  int bootstrap = 2000;
+  std::string out_dir = "runs/closed-loop";
+};
+
+// Reads a file; `overrides` are `key.path=value` (seal::common::apply_overrides) applied before
+// validation, so a bad value given with --set is reported against "--set".
+[[nodiscard]] ClosedLoopConfig load_closed_loop_config(
+    const std::filesystem::path& file, const std::vector<std::string>& overrides = {});
+[[nodiscard]] ClosedLoopConfig parse_closed_loop_config(
+    const std::string& yaml_text, const std::string& file,
+    const std::vector<std::string>& overrides = {});
+
+}  // namespace seal::closedloop

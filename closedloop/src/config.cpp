@@ -1,0 +1,92 @@
+// Closed-loop evaluation files (config.hpp).
+#include "seal/closedloop/config.hpp"
+
+#include <yaml-cpp/yaml.h>
+
+#include <algorithm>
+#include <cstdio>
+
+#include "seal/common/config.hpp"
+#include "seal/common/files.hpp"
+#include "seal_embedded/closed_loop_schema.hpp"
+
+namespace seal::closedloop {
+namespace {
+
+const seal::common::Schema& schema() {
+  static const seal::common::Schema s(seal::embedded::closed_loop_schema);
+  return s;
+}
+
+template <typename T>
+void read(const YAML::Node& root, const char* key, T& out) {
+  if (const YAML::Node n = root[key]) out = n.as<T>();
+}
+
+Arm parse_arm(const std::string& s) {
+  if (s == "planner") return Arm::kPlanner;
+  if (s == "vehicle-only") return Arm::kVehicleOnly;
+  if (s == "constant-velocity") return Arm::kConstantVelocity;
+  return Arm::kExpert;  // the schema's enum admits nothing else
+}
+
+}  // namespace
+
+const char* arm_name(Arm a) {
+  switch (a) {
+    case Arm::kPlanner: return "planner";
+    case Arm::kVehicleOnly: return "vehicle-only";
+    case Arm::kConstantVelocity: return "constant-velocity";
+    case Arm::kExpert: return "expert";
+  }
+  return "?";
+}
+
+ClosedLoopConfig parse_closed_loop_config(const std::string& yaml_text, const std::string& file,
+                                          const std::vector<std::string>& overrides) {
+  YAML::Node root = seal::common::parse_yaml(yaml_text, file);
+  if (!root.IsMap()) seal::common::fail_at(root, file, "", "a closed-loop file is a mapping");
+  const std::set<std::string> from_set = seal::common::apply_overrides(root, overrides);
+  schema().validate(root, file, from_set);
+  ClosedLoopConfig c;
+  c.file = file;
+  read(root, "name", c.name);
+  read(root, "clock", c.clock);
+  read(root, "episodes", c.episodes);
+  read(root, "world_seed", c.world_seed);
+  read(root, "hidden_hazards", c.hidden_hazards);
+  read(root, "hidden_only", c.hidden_only);
+  read(root, "duration_s", c.duration_s);
+  read(root, "warmup_s", c.warmup_s);
+  read(root, "plan_hz", c.plan_hz);
+  if (const YAML::Node n = root["camera"])
+    std::sscanf(n.as<std::string>().c_str(), "%dx%d", &c.camera_width, &c.camera_height);
+  read(root, "camera_seed", c.camera_seed);
+  read(root, "model", c.model);
+  read(root, "threads", c.threads);
+  read(root, "bootstrap", c.bootstrap);
+  read(root, "out_dir", c.out_dir);
+  if (const YAML::Node arms = root["arms"]) {
+    for (const YAML::Node& a : arms) c.arms.push_back(parse_arm(a.as<std::string>()));
+  } else {
+    c.arms = {Arm::kPlanner, Arm::kVehicleOnly, Arm::kConstantVelocity};
+  }
+  if (std::find(c.arms.begin(), c.arms.end(), Arm::kExpert) == c.arms.end())
+    c.arms.push_back(Arm::kExpert);
+  if (c.camera_width > 7680 || c.camera_height > 4320)
+    seal::common::fail_at(root["camera"], file, "camera", "at most 7680x4320", from_set);
+  return c;
+}
+
+ClosedLoopConfig load_closed_loop_config(const std::filesystem::path& file,
+                                         const std::vector<std::string>& overrides) {
+  std::string text;
+  try {
+    text = seal::common::read_file(file);
+  } catch (const std::exception& e) {
+    throw seal::common::LocatedError(file.string(), 0, 0, "", e.what());
+  }
+  return parse_closed_loop_config(text, file.string(), overrides);
+}
+
+}  // namespace seal::closedloop

@@ -1,0 +1,85 @@
+// seal-closedloop end to end: lockstep determinism (two runs of the same evaluation give
+// byte-identical per-episode metrics, the shipped planner's arms included), the results files,
+// and bad input (exit 2, nothing written).
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "../model/tool_runner.hpp"
+
+namespace {
+namespace fs = std::filesystem;
+using namespace seal::model::testing;
+
+class ClosedLoopTool : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    ASSERT_FALSE(bin_dir().empty()) << "SEAL_BIN_DIR";
+    dir_ = fresh_dir("seal_closedloop_tool_test");
+    const char* src = std::getenv("SEAL_SOURCE_DIR");
+    ASSERT_NE(src, nullptr);
+    std::ofstream(dir_ / "eval.yaml")
+        << "name: t\nepisodes: 2\nworld_seed: 17\nhidden_hazards: 1.0\nhidden_only: true\n"
+           "duration_s: 4\ncamera: 320x180\nbootstrap: 200\n"
+           "model: "
+        << (fs::path(src) / "models/seal-base.pt").string() << "\n";
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+  int run(const std::string& args, std::string* out) {
+    return run_tool("seal-closedloop", words((dir_ / "eval.yaml").string() + " --quiet " + args),
+                    out);
+  }
+  fs::path dir_;
+};
+
+TEST_F(ClosedLoopTool, LockstepRunsAreByteIdentical) {
+  std::string out;
+  ASSERT_EQ(run("--out " + (dir_ / "a").string() + " --ticks", &out), 0) << out;
+  ASSERT_EQ(run("--out " + (dir_ / "b").string() + " --ticks", &out), 0) << out;
+  const std::string a = slurp(dir_ / "a/episodes.csv");
+  EXPECT_EQ(a, slurp(dir_ / "b/episodes.csv"));
+  EXPECT_EQ(slurp(dir_ / "a/ticks.csv"), slurp(dir_ / "b/ticks.csv"));
+  // Header + 2 episodes x 4 arms.
+  EXPECT_EQ(std::count(a.begin(), a.end(), '\n'), 9);
+  const auto j = nlohmann::json::parse(slurp(dir_ / "a/results.json"))["closed_loop"];
+  EXPECT_TRUE(j["complete"].get<bool>());
+  EXPECT_EQ(j["episodes_done"], 2);
+  ASSERT_EQ(j["arms"].size(), 4u);
+  EXPECT_EQ(j["arms"][0]["arm"], "planner");
+  EXPECT_EQ(j["episodes"].size(), 8u);
+  // The model arms planned at every tick (2 Hz over 4 s, less after an early end).
+  for (const auto& e : j["episodes"]) {
+    EXPECT_EQ(e["invalid_plans"], 0) << e.dump();
+    if (e["arm"] == "planner" || e["arm"] == "vehicle-only") {
+      EXPECT_GT(e["open_loop"]["ticks"].get<int>(), 0) << e.dump();
+    }
+  }
+  EXPECT_EQ(j["differences"][0]["a"], "vehicle-only");
+  EXPECT_EQ(j["differences"][0]["b"], "planner");
+}
+
+TEST_F(ClosedLoopTool, BadInputExitsTwoAndStartsNothing) {
+  const fs::path out_dir = dir_ / "never";
+  for (const std::string set :
+       {"clock=realtime", "duration_s=-1", "episodes=0", "world_seed=abc"}) {
+    std::string out;
+    EXPECT_EQ(run("--set " + set + " --out " + out_dir.string(), &out), 2) << set << ": " << out;
+    EXPECT_NE(out.find("--set"), std::string::npos) << out;
+    EXPECT_FALSE(fs::exists(out_dir)) << set;
+  }
+  std::ofstream(dir_ / "bad.yaml") << "name: t\nepisodes: 2\nworld_seed: 1\nclock: warp\n";
+  std::string out;
+  EXPECT_EQ(run_tool("seal-closedloop", {(dir_ / "bad.yaml").string()}, &out), 2);
+  EXPECT_NE(out.find("bad.yaml:4:8: clock"), std::string::npos) << out;
+  std::ofstream(dir_ / "nomodel.yaml")
+      << "name: t\nepisodes: 1\nworld_seed: 1\nmodel: /nonexistent.pt\nout_dir: "
+      << out_dir.string() << "\n";
+  EXPECT_EQ(run_tool("seal-closedloop", {(dir_ / "nomodel.yaml").string()}, &out), 2);
+  EXPECT_NE(out.find("model"), std::string::npos) << out;
+  EXPECT_FALSE(fs::exists(out_dir));
+}
+
+}  // namespace
