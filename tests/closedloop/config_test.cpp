@@ -108,8 +108,8 @@ TEST(ClosedLoopConfig, ShippedFilesLoad) {
   const char* src = std::getenv("SEAL_SOURCE_DIR");
   ASSERT_NE(src, nullptr);
   int n = 0;
-  for (const auto& e :
-       std::filesystem::directory_iterator(std::filesystem::path(src) / "experiments/closed-loop")) {
+  for (const auto& e : std::filesystem::directory_iterator(std::filesystem::path(src) /
+                                                           "experiments/closed-loop")) {
     if (e.path().extension() != ".yaml") continue;
     const ClosedLoopConfig c = load_closed_loop_config(e.path());
     EXPECT_GE(c.episodes, 200) << e.path();  // enough worlds for the intervals the docs state

@@ -103,7 +103,7 @@ struct EpisodeResult {
   int hard_brakes = 0;               // onsets of deceleration beyond hard_brake
   double max_decel = 0;              // [m/s^2] largest deceleration command
   double max_accel = 0;              // [m/s^2] largest acceleration command
-  double max_abs_jerk = 0;  // [m/s^3] of the acceleration command's 0.5 s moving average
+  double max_abs_jerk = 0;           // [m/s^3] of the acceleration command's 0.5 s moving average
   double max_lateral_accel = 0;      // [m/s^2] v * yaw rate
   double max_route_offset = 0;       // [m] largest |lateral offset| from the route's path
   int plans = 0, invalid_plans = 0;  // planning ticks; of those without a valid plan
