@@ -4,7 +4,7 @@
 # seal::closedloop_model — the SEAL planner (seal::model, LibTorch) as a closed-loop planner.
 seal_add_library(closedloop
   SOURCES src/episode.cpp src/planners.cpp src/sightings.cpp src/worlds.cpp src/config.cpp
-          src/evaluation.cpp
+          src/evaluation.cpp src/replay.cpp
   PUBLIC seal::control seal::scenarios seal::geometry seal::metrics
   PRIVATE seal::common)
 seal_embed_text(seal_closedloop ${PROJECT_SOURCE_DIR}/schemas/closed-loop.schema.json closed_loop_schema)

@@ -1,6 +1,6 @@
 // seal-closedloop end to end: lockstep determinism (two runs of the same evaluation give
 // byte-identical per-episode metrics, the shipped planner's arms included), the results files,
-// and bad input (exit 2, nothing written).
+// --replay's page, and bad input (exit 2, nothing written).
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -59,6 +59,22 @@ TEST_F(ClosedLoopTool, LockstepRunsAreByteIdentical) {
   }
   EXPECT_EQ(j["differences"][0]["a"], "vehicle-only");
   EXPECT_EQ(j["differences"][0]["b"], "planner");
+}
+
+// --replay N: replay.html holds the first N episodes with every arm; without it, no page.
+TEST_F(ClosedLoopTool, ReplayWritesThePage) {
+  std::string out;
+  const std::string arms = " --set arms=[constant-velocity,expert] --out ";
+  ASSERT_EQ(run("--replay 1" + arms + (dir_ / "r").string(), &out), 0) << out;
+  const std::string html = slurp(dir_ / "r/replay.html");
+  EXPECT_NE(html.find("\"name\":\"constant-velocity\""), std::string::npos);
+  EXPECT_NE(html.find("\"name\":\"expert\""), std::string::npos);
+  EXPECT_NE(html.find("\"episode\":0,"), std::string::npos);
+  EXPECT_EQ(html.find("\"episode\":1,"), std::string::npos);  // 2 episodes run, 1 kept
+  EXPECT_NE(out.find("replay.html (1 episodes)"), std::string::npos) << out;
+  ASSERT_EQ(run(arms.substr(1) + (dir_ / "n").string(), &out), 0) << out;
+  EXPECT_TRUE(fs::exists(dir_ / "n/results.json"));
+  EXPECT_FALSE(fs::exists(dir_ / "n/replay.html"));
 }
 
 TEST_F(ClosedLoopTool, BadInputExitsTwoAndStartsNothing) {

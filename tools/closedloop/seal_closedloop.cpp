@@ -19,6 +19,7 @@
 #include "seal/closedloop/evaluation.hpp"
 #include "seal/closedloop/model_planner.hpp"
 #include "seal/closedloop/planners.hpp"
+#include "seal/closedloop/replay.hpp"
 #include "seal/closedloop/worlds.hpp"
 #include "seal/common/cli.hpp"
 #include "seal/common/files.hpp"
@@ -38,6 +39,7 @@ struct Args {
   int episodes = 0;
   bool ticks = false;
   bool quiet = false;
+  int replay = 0;  // --replay: episodes recorded for replay.html
 };
 
 // Wall time and the loop's shares, per arm.
@@ -94,6 +96,7 @@ class Evaluation {
     }
     write_results(done);
     print_table();
+    write_replay();
     return g_stop ? 130 : 0;
   }
 
@@ -117,13 +120,15 @@ class Evaluation {
     std::vector<Arm> order{Arm::kExpert};
     for (Arm arm : c_.arms)
       if (arm != Arm::kExpert) order.push_back(arm);
+    EpisodeOptions eo = eo_;  // --replay: the first episodes also keep their scene
+    if (i < a_.replay) eo.record_scene = eo.record_ticks = true;
     for (Arm arm : order) {
       ModelPlannerStats stats;
       const bool model_arm = arm == Arm::kPlanner || arm == Arm::kVehicleOnly;
       Planner p = planner_for(arm, &stats);
       if (model_arm) p = with_open_loop(std::move(p), &open_loop[arm]);
       const auto t = std::chrono::steady_clock::now();
-      results[arm] = run_episode(world, p, eo_);
+      results[arm] = run_episode(world, p, eo);
       ArmTiming& tm = timing_[arm];
       tm.wall_ms +=
           std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t).count();
@@ -134,15 +139,34 @@ class Evaluation {
       tm.driven_s += results[arm].driven_time;
       finish_open_loop(open_loop[arm]);
     }
+    Replayed* kept =
+        i < a_.replay ? &replays_.emplace_back(Replayed{i, world.map(), {}, {}}) : nullptr;
     for (Arm arm : c_.arms) {
       const EpisodeMetrics m = episode_metrics(i, arm_name(arm), ew.config, results[arm],
                                                results[Arm::kExpert], open_loop[arm]);
       metrics_[arm].push_back(m);
       episodes_csv_ << episode_csv_row(m);
       if (a_.ticks) ticks_csv_ << tick_csv_rows(i, arm_name(arm), results[arm]);
+      if (kept) kept->metrics[arm] = m;
     }
+    if (kept) kept->results = std::move(results);
     episodes_csv_.flush();
     if (a_.ticks) ticks_csv_.flush();
+  }
+
+  // --replay: the kept episodes as <out_dir>/replay.html (after Ctrl-C, those done).
+  void write_replay() const {
+    if (a_.replay == 0) return;
+    std::vector<ReplayEpisode> episodes;
+    for (const Replayed& r : replays_) {
+      ReplayEpisode& e = episodes.emplace_back(ReplayEpisode{
+          .episode = r.episode, .map = &r.map, .arms = {}, .expert = &r.results.at(Arm::kExpert)});
+      for (Arm arm : c_.arms)
+        e.arms.push_back({arm_name(arm), &r.results.at(arm), &r.metrics.at(arm)});
+    }
+    const fs::path file = fs::path(c_.out_dir) / "replay.html";
+    seal::common::write_file_atomic(file, replay_html(c_.name + " (closed-loop replay)", episodes));
+    std::printf("replay: %s (%zu episodes)\n", file.c_str(), episodes.size());
   }
 
   void progress(int done, std::chrono::steady_clock::time_point t0) const {
@@ -243,6 +267,14 @@ class Evaluation {
   std::map<Arm, std::vector<EpisodeMetrics>> metrics_;
   std::map<Arm, ArmTiming> timing_;
   std::vector<ArmSummary> summaries_;
+  // --replay: the first episodes' map, results (with their scene) and metrics.
+  struct Replayed {
+    int episode = 0;
+    seal::scenarios::WorldMap map;
+    std::map<Arm, EpisodeResult> results;
+    std::map<Arm, EpisodeMetrics> metrics;
+  };
+  std::vector<Replayed> replays_;
 };
 
 }  // namespace
@@ -263,6 +295,11 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(1, 100000));
   app.add_flag("--ticks", a.ticks, "also write ticks.csv (one row per world step)");
   app.add_flag("--quiet", a.quiet, "no progress lines on stderr");
+  app.add_option("--replay", a.replay,
+                 "also write replay.html: a self-contained bird's-eye replay of the first N "
+                 "episodes (every arm, the expert's ego as a ghost, who each camera saw, the "
+                 "plans); those episodes keep every world step in memory (default 0: none)")
+      ->check(CLI::Range(0, 100000));
   if (const auto rc = seal::common::parse_cli(app, argc, argv, "seal-closedloop")) return *rc;
   return seal::common::run_reporting<seal::model::CheckpointError>("seal-closedloop", [&] {
     Evaluation ev(load_closed_loop_config(a.config, a.set), a);
