@@ -1,19 +1,22 @@
 # seal::agents_config — what a launcher needs without DDS, LibTorch or OpenCV: scenario files,
 # deployment checks (addresses, DDS Security files), dataset preparation and run records.
 # seal-launch links only this.
-# seal::agents — the DDS participant setup and the RSU and vehicle agents on top of it.
+# seal::agents — the DDS participant setup and the RSU and vehicle agents on top of it, and the
+# closed-loop world, RSU and vehicle processes.
 find_package(yaml-cpp REQUIRED)
 find_package(nlohmann_json REQUIRED)
 find_package(OpenSSL REQUIRED)
 
 seal_add_library(agents_config
   SOURCES src/scenario.cpp src/deployment.cpp src/dataset_prep.cpp src/run_files.cpp
-  PUBLIC seal::common seal::channel
+  PUBLIC seal::common seal::channel seal::closedloop_config
   PRIVATE yaml-cpp OpenSSL::Crypto)
 target_compile_definitions(seal_agents_config PRIVATE SEAL_VERSION="${PROJECT_VERSION}")
 seal_embed_text(seal_agents_config ${PROJECT_SOURCE_DIR}/schemas/scenario.schema.json scenario_schema)
 
 seal_add_library(agents
   SOURCES src/participant.cpp src/run.cpp src/infra_inbox.cpp src/rsu_agent.cpp src/vehicle_agent.cpp
-  PUBLIC seal::agents_config seal::idl seal::channel seal::scenarios seal::metrics fastrtps
+          src/closed_loop_world.cpp src/closed_loop_vehicle.cpp src/closed_loop_rsu.cpp
+  PUBLIC seal::agents_config seal::idl seal::channel seal::scenarios seal::metrics seal::closedloop
+         fastrtps
   PRIVATE seal::model nlohmann_json::nlohmann_json)

@@ -4,6 +4,7 @@
 #include <type_traits>
 
 #include "seal/idl/time.hpp"
+#include "seal/scenarios/image_io.hpp"
 
 namespace seal::agents {
 
@@ -161,6 +162,29 @@ std::uint64_t InfraInbox::oversized() const {
 bool InfraInbox::rsu_finished() const {
   std::lock_guard lock(mutex_);
   return rsu_finished_;
+}
+
+std::string decode_infra_frame(const idl::CameraFrame& f, int w, int h,
+                               seal::scenarios::RgbImage& out) {
+  const std::string& enc = f.encoding();
+  if (enc == "jpeg" || enc == "png") {
+    auto r = seal::scenarios::decode_rgb(f.data(), w, h);
+    if (!r.ok()) return "infra_decode_error";
+    out = std::move(r.image);
+    return {};
+  }
+  if (enc == "raw") {
+    if (f.width() == 0 || f.height() == 0 ||
+        f.data().size() != static_cast<std::size_t>(f.width()) * f.height() * 3) {
+      return "infra_raw_size_mismatch";
+    }
+    const seal::scenarios::RgbImage raw{static_cast<int>(f.width()),
+                                        static_cast<int>(f.height()),
+                                        {f.data().begin(), f.data().end()}};
+    out = seal::scenarios::resize_rgb(raw, w, h);
+    return {};
+  }
+  return "infra_unknown_encoding";
 }
 
 }  // namespace seal::agents

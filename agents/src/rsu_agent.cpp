@@ -50,7 +50,24 @@ std::string fill_camera_frame(const ScenarioConfig& c, const seal::scenarios::Sa
   }
   auto decoded = seal::scenarios::decode_rgb_full(*bytes);
   if (!decoded.ok()) return "cannot decode " + s.infra_image.string() + ": " + decoded.error;
-  const seal::scenarios::RgbImage img = rescale(decoded.image, c.rsu.scale);
+  encode_camera_image(c, decoded.image, frame);
+  return {};
+}
+
+// One tick's payload, encoded before its capture instant (encoding is the RSU's own cost).
+struct Prepared {
+  idl::CameraFrame frame;
+  idl::VisualTokens tokens;
+  std::string error;
+  bool has_infra = false;
+};
+
+}  // namespace
+
+void encode_camera_image(const ScenarioConfig& c, const seal::scenarios::RgbImage& image,
+                         idl::CameraFrame& frame) {
+  const seal::scenarios::RgbImage img = rescale(image, c.rsu.scale);
+  frame.scale(static_cast<float>(c.rsu.scale));
   frame.width(static_cast<std::uint32_t>(img.width));
   frame.height(static_cast<std::uint32_t>(img.height));
   switch (c.rsu.encoding) {
@@ -70,18 +87,7 @@ std::string fill_camera_frame(const ScenarioConfig& c, const seal::scenarios::Sa
       frame.data(img.data);
       break;
   }
-  return {};
 }
-
-// One tick's payload, encoded before its capture instant (encoding is the RSU's own cost).
-struct Prepared {
-  idl::CameraFrame frame;
-  idl::VisualTokens tokens;
-  std::string error;
-  bool has_infra = false;
-};
-
-}  // namespace
 
 struct RsuAgent::Impl {
   Impl(const ScenarioConfig& config, const RsuOptions& opts, const Clock& clk,

@@ -119,6 +119,7 @@ class Reader {
                          const std::string& what) const {
     seal::common::fail_at(node, file_, field, what, from_set_);
   }
+  [[nodiscard]] const std::set<std::string>& from_set() const { return from_set_; }
 
   // `map[key]` when present and not null.
   static std::optional<YAML::Node> child(const YAML::Node& map, const std::string& key) {
@@ -276,6 +277,8 @@ void read_discovery(const Reader& r, const YAML::Node& root, ScenarioConfig& c) 
 
 void read_dataset(const Reader& r, const YAML::Node& root, ScenarioConfig& c) {
   const YAML::Node ds = root["dataset"];
+  if (!ds && !root["closed_loop"])
+    r.fail(root, "dataset", "missing: a replay plays a dataset (only closed_loop runs need none)");
   r.path(ds, "path", c.dataset.path);
   Reader::get(ds, "generate", c.dataset.generate);
   Reader::get(ds, "sequences", c.dataset.sequences);
@@ -356,10 +359,27 @@ void read_links(const Reader& r, const YAML::Node& root, ScenarioConfig& c) {
   }
 }
 
+// closed_loop: the episodes, and what the agents can do in closed loop (the world renders the RSU
+// camera: there is no stored frame to send, and the token encoder is not wired in yet).
+void read_closed_loop(const Reader& r, const YAML::Node& root, ScenarioConfig& c) {
+  const YAML::Node block = root["closed_loop"];
+  if (!block) return;
+  c.closed_loop = seal::closedloop::scenario_closed_loop(block, r.file(), c.name, r.from_set());
+  const YAML::Node enc = root["rsu"]["encoding"];
+  const bool supported =
+      c.rsu.encoding == RsuEncoding::kJpeg || c.rsu.encoding == RsuEncoding::kPng ||
+      c.rsu.encoding == RsuEncoding::kRaw || c.rsu.encoding == RsuEncoding::kNone;
+  if (c.rsu.enabled && !supported) {
+    r.fail(enc ? enc : block, "rsu.encoding",
+           "closed loop sends the rendered RSU camera: jpeg, png, raw or none (not " +
+               std::string(encoding_name(c.rsu.encoding)) + ")");
+  }
+}
+
 // The validated tree with absolute paths: what the agents read back from the run folder.
 std::string resolved_yaml(const YAML::Node& root, const ScenarioConfig& c) {
   YAML::Node resolved = YAML::Clone(root);
-  resolved["dataset"]["path"] = c.dataset.path.string();
+  if (root["dataset"]) resolved["dataset"]["path"] = c.dataset.path.string();
   resolved["vehicle"]["model"] = c.vehicle.model.string();
   if (!c.dds.profiles_file.empty()) resolved["dds"]["profiles_file"] = c.dds.profiles_file.string();
   if (!c.security.pki.empty()) resolved["security"]["pki"] = c.security.pki.string();
@@ -389,6 +409,7 @@ ScenarioConfig parse_scenario(const std::string& yaml_text, const std::string& f
   read_dataset(r, root, c);
   read_agents(r, root, c);
   read_links(r, root, c);
+  read_closed_loop(r, root, c);
   c.resolved_yaml = resolved_yaml(root, c);
   return c;
 }

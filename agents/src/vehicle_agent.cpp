@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "listener.hpp"
 #include "seal/agents/infra_inbox.hpp"
 #include "seal/agents/plan_fallback.hpp"
 #include "seal/common/files.hpp"
@@ -21,24 +22,6 @@ namespace dds = eprosima::fastdds::dds;
 using seal::geometry::Pose2;
 
 namespace {
-
-// Hands every valid sample a reader takes to `handler`.
-template <class T>
-class Listener : public dds::DataReaderListener {
- public:
-  using Handler = std::function<void(T&&)>;
-  explicit Listener(Handler h) : handler_(std::move(h)) {}
-  void on_data_available(dds::DataReader* reader) override {
-    T sample;
-    dds::SampleInfo info;
-    while (reader->take_next_sample(&sample, &info) == ReturnCode_t::RETCODE_OK) {
-      if (info.valid_data) handler_(std::move(sample));
-    }
-  }
-
- private:
-  Handler handler_;
-};
 
 std::string csv_row(const TickRecord& r) {
   std::ostringstream os;
@@ -69,30 +52,6 @@ std::vector<Pose2> to_poses(const seal::model::Trajectory& t) {
   std::vector<Pose2> out;
   for (const auto& p : t) out.push_back({p.x, p.y, p.yaw});
   return out;
-}
-
-// Decodes an infrastructure CameraFrame to the model's view size (same path as seal-eval for
-// jpeg / png). Returns an error string on failure.
-std::string decode_infra(const idl::CameraFrame& f, int w, int h, seal::scenarios::RgbImage& out) {
-  const std::string& enc = f.encoding();
-  if (enc == "jpeg" || enc == "png") {
-    auto r = seal::scenarios::decode_rgb(f.data(), w, h);
-    if (!r.ok()) return "infra_decode_error";
-    out = std::move(r.image);
-    return {};
-  }
-  if (enc == "raw") {
-    if (f.width() == 0 || f.height() == 0 ||
-        f.data().size() != static_cast<std::size_t>(f.width()) * f.height() * 3) {
-      return "infra_raw_size_mismatch";
-    }
-    const seal::scenarios::RgbImage raw{static_cast<int>(f.width()),
-                                        static_cast<int>(f.height()),
-                                        {f.data().begin(), f.data().end()}};
-    out = seal::scenarios::resize_rgb(raw, w, h);
-    return {};
-  }
-  return "infra_unknown_encoding";
 }
 
 seal::model::VisualTokens to_model_tokens(const idl::VisualTokens& t) {
@@ -334,7 +293,7 @@ TickViews VehicleAgent::Impl::decode_views(const seal::scenarios::Sample& s,
   // Without its own camera the vehicle cannot plan this tick.
   if (!v.own.ok()) rec.reason = "vehicle_image_error";
   if (infra.frame) {
-    const std::string err = decode_infra(infra.frame->sample, vw, vh, v.infra_image);
+    const std::string err = decode_infra_frame(infra.frame->sample, vw, vh, v.infra_image);
     if (err.empty())
       v.have_infra_image = true;
     else

@@ -42,12 +42,11 @@ const char* arm_name(Arm a) {
   return "?";
 }
 
-ClosedLoopConfig parse_closed_loop_config(const std::string& yaml_text, const std::string& file,
-                                          const std::vector<std::string>& overrides) {
-  YAML::Node root = seal::common::parse_yaml(yaml_text, file);
-  if (!root.IsMap()) seal::common::fail_at(root, file, "", "a closed-loop file is a mapping");
-  const std::set<std::string> from_set = seal::common::apply_overrides(root, overrides);
-  schema().validate(root, file, from_set);
+namespace {
+
+// The fields of a validated document or block.
+ClosedLoopConfig read_config(const YAML::Node& root, const std::string& file,
+                             const std::set<std::string>& from_set, const std::string& prefix) {
   ClosedLoopConfig c;
   c.file = file;
   read(root, "name", c.name);
@@ -62,6 +61,7 @@ ClosedLoopConfig parse_closed_loop_config(const std::string& yaml_text, const st
   if (const YAML::Node n = root["camera"])
     std::sscanf(n.as<std::string>().c_str(), "%dx%d", &c.camera_width, &c.camera_height);
   read(root, "camera_seed", c.camera_seed);
+  read(root, "plan_timeout_s", c.plan_timeout_s);
   read(root, "model", c.model);
   read(root, "threads", c.threads);
   read(root, "bootstrap", c.bootstrap);
@@ -74,7 +74,45 @@ ClosedLoopConfig parse_closed_loop_config(const std::string& yaml_text, const st
   if (std::find(c.arms.begin(), c.arms.end(), Arm::kExpert) == c.arms.end())
     c.arms.push_back(Arm::kExpert);
   if (c.camera_width > 7680 || c.camera_height > 4320)
-    seal::common::fail_at(root["camera"], file, "camera", "at most 7680x4320", from_set);
+    seal::common::fail_at(root["camera"], file, prefix + "camera", "at most 7680x4320", from_set);
+  return c;
+}
+
+}  // namespace
+
+ClosedLoopConfig parse_closed_loop_config(const std::string& yaml_text, const std::string& file,
+                                          const std::vector<std::string>& overrides) {
+  YAML::Node root = seal::common::parse_yaml(yaml_text, file);
+  if (!root.IsMap()) seal::common::fail_at(root, file, "", "a closed-loop file is a mapping");
+  const std::set<std::string> from_set = seal::common::apply_overrides(root, overrides);
+  schema().validate(root, file, from_set);
+  ClosedLoopConfig c = read_config(root, file, from_set, "");
+  if (c.name.empty()) c.name = std::filesystem::path(file).stem().string();
+  return c;
+}
+
+ClosedLoopConfig scenario_closed_loop(const YAML::Node& block, const std::string& file,
+                                      const std::string& scenario_name,
+                                      const std::set<std::string>& from_set) {
+  const std::string prefix = "closed_loop.";
+  std::set<std::string> block_set;  // the block's own fields that came from --set
+  for (const std::string& f : from_set)
+    if (f.rfind(prefix, 0) == 0) block_set.insert(f.substr(prefix.size()));
+  for (const seal::common::LocatedError& e : schema().violations(block, file, block_set)) {
+    throw seal::common::LocatedError(e.file(), e.line(), e.column(),
+                                     seal::common::join_field("closed_loop", e.field()),
+                                     e.message());
+  }
+  for (const char* key : {"arms", "model", "threads", "out_dir"}) {
+    if (block[key])
+      seal::common::fail_at(block[key], file, prefix + key,
+                            "not used by seal-launch: the vehicle process is the planner "
+                            "(vehicle.*) and the run folder holds the results",
+                            from_set);
+  }
+  ClosedLoopConfig c = read_config(block, file, from_set, prefix);
+  c.arms.clear();
+  if (c.name.empty()) c.name = scenario_name;
   return c;
 }
 

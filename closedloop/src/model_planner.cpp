@@ -2,11 +2,10 @@
 #include "seal/closedloop/model_planner.hpp"
 
 #include <chrono>
-#include <random>
 
+#include "seal/closedloop/describe.hpp"
 #include "seal/model/planner.hpp"
 #include "seal/scenarios/image_io.hpp"
-#include "seal/scenarios/scene_facts.hpp"
 
 namespace seal::closedloop {
 namespace {
@@ -14,19 +13,6 @@ namespace {
 using Clock = std::chrono::steady_clock;
 double ms_since(Clock::time_point t0) {
   return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
-}
-
-// The vehicle camera's view described as seal-gen describes a recorded frame.
-std::string vehicle_description(const PlannerInput& in, std::mt19937_64& rng) {
-  const seal::scenarios::WorldSnapshot snap = in.world.snapshot();
-  seal::scenarios::SceneFacts facts =
-      seal::scenarios::scene_facts(in.world.map(), in.world.config(), snap);
-  const auto& ego = snap.agents[0];
-  for (std::size_t a = 1; a < snap.agents.size(); ++a) {
-    if (snap.agents[a].active && a < in.capture->seen.vehicle.size() && in.capture->seen.vehicle[a])
-      seal::scenarios::add_vehicle_seen(facts, snap.agents[a], ego, in.world.map());
-  }
-  return seal::scenarios::describe_vehicle_view(facts, rng);
 }
 
 }  // namespace
@@ -48,10 +34,8 @@ Planner model_planner(seal::model::Planner& model, const ModelPlannerOptions& op
         seal::scenarios::resize_rgb(in.capture->vehicle, w, h);
     seal::scenarios::RgbImage rsu;
     if (options.use_rsu) rsu = seal::scenarios::resize_rgb(in.capture->rsu, w, h);
-    std::mt19937_64 rng(options.description_seed ^
-                        static_cast<std::uint64_t>(std::llround(in.t * 10.0)) *
-                            0x9E3779B97F4A7C15ull);
-    const std::string text = vehicle_description(in, rng);
+    const std::string text =
+        describe_vehicle_camera(in.world, in.capture->seen, options.description_seed);
     st.prepare_ms += ms_since(t0);
 
     const auto t1 = Clock::now();

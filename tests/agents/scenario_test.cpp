@@ -131,6 +131,53 @@ TEST(ScenarioErrors, NameFileLineAndField) {
                "transport", "need transport: shim");
 }
 
+const char* kClosedLoop = R"(name: t
+closed_loop:
+  episodes: 3
+  world_seed: 5
+rsu:
+  encoding: jpeg
+vehicle:
+  model: models/m.pt
+)";
+
+TEST(ScenarioClosedLoop, BlockReadWithoutADataset) {
+  const seal::agents::ScenarioConfig c = parse_scenario(kClosedLoop, "s.yaml", {}, "/base");
+  ASSERT_TRUE(c.closed_loop.has_value());
+  EXPECT_EQ(c.closed_loop->episodes, 3);
+  EXPECT_EQ(c.closed_loop->world_seed, 5u);
+  EXPECT_EQ(c.closed_loop->name, "t");
+  EXPECT_EQ(c.closed_loop->clock, "lockstep");
+  EXPECT_TRUE(c.closed_loop->arms.empty());  // the vehicle process is the arm
+  EXPECT_DOUBLE_EQ(c.closed_loop->plan_timeout_s, 30.0);
+  // The resolved copy the agents read back keeps the block and adds no dataset.
+  const seal::agents::ScenarioConfig back =
+      parse_scenario(c.resolved_yaml, "resolved.yaml", {}, "/base");
+  ASSERT_TRUE(back.closed_loop.has_value());
+  EXPECT_EQ(back.closed_loop->episodes, 3);
+  EXPECT_FALSE(parse_scenario(kMinimal, "s.yaml", {}, "/base").closed_loop.has_value());
+}
+
+TEST(ScenarioClosedLoop, BadValuesNameTheirField) {
+  const std::string k = kClosedLoop;
+  auto with = [&](const std::string& from, const std::string& to) {
+    std::string s = k;
+    s.replace(s.find(from), from.size(), to);
+    return s;
+  };
+  expect_error(with("  episodes: 3", "  episodes: 0"), 3, "closed_loop.episodes", "");
+  expect_error(with("  world_seed: 5", "  world_seed: abc"), 4, "closed_loop.world_seed", "");
+  expect_error(with("  episodes: 3", "  episodes: 3\n  clock: realtime"), 4, "closed_loop.clock",
+               "");
+  expect_error(with("  episodes: 3", "  episodes: 3\n  duration_s: -2"), 4,
+               "closed_loop.duration_s", "");
+  expect_error(with("  episodes: 3", "  episodes: 3\n  arms: [expert]"), 4, "closed_loop.arms",
+               "not used by seal-launch");
+  expect_error(with("  encoding: jpeg", "  encoding: tokens-fp16"), 6, "rsu.encoding",
+               "closed loop sends the rendered RSU camera");
+  expect_error(k, 0, "closed_loop.episodes", "", {"closed_loop.episodes=-4"});
+}
+
 // Every scenario file the repository ships passes the schema and the reader.
 TEST(ScenarioSchema, ShippedScenariosValidate) {
   const seal::common::Schema schema(seal::agents::scenario_schema_text());

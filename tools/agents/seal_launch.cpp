@@ -197,6 +197,30 @@ void print_summary(const nlohmann::json& r, const fs::path& run_dir) {
   std::printf("\n");
 }
 
+// The closed-loop table of a run: the vehicle's arm and the expert reference, with intervals.
+void print_closed_loop(const nlohmann::json& cl, const fs::path& run_dir) {
+  std::printf("\nSEAL-V2X closed-loop run '%s' -> %s: %s/%s episodes%s\n",
+              cl.value("name", "?").c_str(), run_dir.c_str(), cl["episodes_done"].dump().c_str(),
+              cl["episodes_planned"].dump().c_str(),
+              cl.value("complete", false) ? "" : " (incomplete)");
+  std::printf(
+      "| arm | episodes | collision rate [95%% CI] | score [95%% CI] | progress / expert |\n");
+  std::printf("|---|---|---|---|---|\n");
+  const auto iv = [](const nlohmann::json& i) {
+    if (i["mean"].is_null()) return std::string("-");
+    char buf[96];
+    std::snprintf(buf, sizeof buf, "%.3f [%.3f, %.3f]", i["mean"].get<double>(),
+                  i["lo"].get<double>(), i["hi"].get<double>());
+    return std::string(buf);
+  };
+  for (const auto& a : cl["arms"]) {
+    std::printf("| %s | %s | %s | %s | %s |\n", a.value("arm", "?").c_str(),
+                a["episodes"].dump().c_str(), iv(a["collision_rate"]).c_str(),
+                iv(a["score"]).c_str(), iv(a["progress_ratio"]).c_str());
+  }
+  std::printf("\n");
+}
+
 // The command line.
 struct LaunchArgs {
   std::string scenario_file;
@@ -213,9 +237,9 @@ struct LaunchArgs {
 std::optional<int> parse_args(int argc, char** argv, LaunchArgs& a) {
   CLI::App app{
       "seal-launch: run a scenario end to end — dataset on first use, seal-vehicle and seal-rsu as "
-      "separate processes over DDS through the channel shim — and collect results into "
-      "runs/<scenario>-<timestamp>/ (results.json, frames.csv, channel counters, logs, "
-      "resolved.yaml)."};
+      "separate processes over DDS through the channel shim (closed loop: seal-world too) — and "
+      "collect results into runs/<scenario>-<timestamp>/ (results.json, frames.csv or "
+      "episodes.csv, channel counters, logs, resolved.yaml)."};
   app.add_option("scenario", a.scenario_file, "scenario YAML (e.g. scenarios/default.yaml)")
       ->required();
   app.add_option("--set", a.sets,
@@ -246,6 +270,7 @@ struct LaunchPlan {
   fs::path bin;
   std::vector<std::string> vehicle_cmd;
   std::vector<std::string> rsu_cmd;
+  std::vector<std::string> world_cmd;  // closed loop: seal-world, on the vehicle's host
   bool run_server = false;
   std::vector<std::string> server_cmd;  // when run_server
 };
@@ -279,6 +304,11 @@ LaunchPlan make_plan(const LaunchArgs& a, ScenarioConfig c) {
   p.vehicle_cmd.insert(p.vehicle_cmd.end(), common.begin(), common.end());
   p.rsu_cmd = {(agent_bin(c.rsu.placement.host) / "seal-rsu").string()};
   p.rsu_cmd.insert(p.rsu_cmd.end(), common.begin(), common.end());
+  if (c.closed_loop) {
+    p.world_cmd = {(agent_bin(c.vehicle.placement.host) / "seal-world").string()};
+    p.world_cmd.insert(p.world_cmd.end(), common.begin(), common.end());
+    p.world_cmd = on_host(c.vehicle.placement.host, p.world_cmd);
+  }
   p.vehicle_cmd = on_host(c.vehicle.placement.host, p.vehicle_cmd);
   p.rsu_cmd = on_host(c.rsu.placement.host, p.rsu_cmd);
   p.run_server =
@@ -322,9 +352,17 @@ void print_dry_run(const LaunchPlan& p, const std::string& scenario_file) {
   const bool present = seal::agents::dataset_present(c.dataset.path);
   std::printf("scenario   %s (%s)\n", c.name.c_str(), scenario_file.c_str());
   std::printf("config     sha256 %s\n", seal::agents::sha256_hex(c.resolved_yaml).c_str());
-  std::printf("dataset    %s (%s)\n", c.dataset.path.c_str(),
-              present ? "present" : (c.dataset.generate ? "will be generated" : "MISSING"));
-  if (!present && c.dataset.generate) {
+  if (c.closed_loop) {
+    std::printf(
+        "closed loop %d episodes of %.1f s, world seed %llu, hidden hazards %.2f%s, %d Hz\n",
+        c.closed_loop->episodes, c.closed_loop->duration_s,
+        static_cast<unsigned long long>(c.closed_loop->world_seed), c.closed_loop->hidden_hazards,
+        c.closed_loop->hidden_only ? " (only)" : "", c.closed_loop->plan_hz);
+  } else {
+    std::printf("dataset    %s (%s)\n", c.dataset.path.c_str(),
+                present ? "present" : (c.dataset.generate ? "will be generated" : "MISSING"));
+  }
+  if (!c.closed_loop && !present && c.dataset.generate) {
     for (const auto& g :
          seal::agents::dataset_commands(c.dataset, c.dataset.path, c.dataset.weathers, p.bin)) {
       std::printf("  generate: %s\n", join(g).c_str());
@@ -354,6 +392,7 @@ void print_dry_run(const LaunchPlan& p, const std::string& scenario_file) {
               c.frames > 0 ? std::to_string(c.frames).c_str() : "all samples", c.rate_hz,
               c.time_scale, c.timeout_s);
   if (p.run_server) std::printf("server     %s\n", join(p.server_cmd).c_str());
+  if (c.closed_loop) std::printf("world      %s\n", join(p.world_cmd).c_str());
   std::printf("vehicle    %s\n", join(p.vehicle_cmd).c_str());
   if (c.rsu.enabled)
     std::printf("rsu        %s\n", join(p.rsu_cmd).c_str());
@@ -462,9 +501,10 @@ struct AgentsOutcome {
   bool interrupted = false;
 };
 
-// Starts the agents (pids.json lists them) and waits for them. They are stopped (SIGTERM, then
-// SIGKILL after 10 s) on Ctrl-C, after the scenario's timeout, or when the RSU outlives the
-// vehicle by 10 s.
+// Starts the agents (pids.json lists them; closed loop: the world too) and waits for them. They
+// are stopped (SIGTERM, then SIGKILL after 10 s) on Ctrl-C, after the scenario's timeout, when
+// the RSU outlives the vehicle by 10 s, and in closed loop 5 s after the world ended or as soon as
+// the vehicle ended 5 s before it.
 AgentsOutcome run_agents(const LaunchPlan& p, pid_t server_pid) {
   AgentsOutcome out;
   const auto t_start = std::chrono::steady_clock::now();
@@ -481,6 +521,8 @@ AgentsOutcome run_agents(const LaunchPlan& p, pid_t server_pid) {
   };
   start(p.vehicle_cmd, "vehicle");
   if (p.c.rsu.enabled) start(p.rsu_cmd, "rsu");
+  if (p.c.closed_loop) start(p.world_cmd, "world");
+  std::optional<std::chrono::steady_clock::time_point> world_done;
   {
     nlohmann::json pids;
     for (const auto& [pid, name] : children) pids[name] = pid;
@@ -505,12 +547,18 @@ AgentsOutcome run_agents(const LaunchPlan& p, pid_t server_pid) {
       out.exit_codes[name] = seal::common::exit_code(status);
       children.erase(pid);
       if (name == "vehicle") vehicle_done = std::chrono::steady_clock::now();
+      if (name == "world") world_done = std::chrono::steady_clock::now();
       continue;
     }
     const auto now = std::chrono::steady_clock::now();
     const bool over_time = now - t_start > std::chrono::duration<double>(p.c.timeout_s);
     const bool rsu_lingers = vehicle_done && now - *vehicle_done > std::chrono::seconds(10);
-    if ((g_stop || over_time || rsu_lingers) && !term_sent) {
+    // Closed loop: the world's end ends the run (the agents leave on its FINISHED, or are
+    // stopped 5 s later); without its vehicle the world has nobody to plan for.
+    const bool world_over = world_done && now - *world_done > std::chrono::seconds(5);
+    const bool world_alone = p.c.closed_loop && vehicle_done && !world_done &&
+                             now - *vehicle_done > std::chrono::seconds(5);
+    if ((g_stop || over_time || rsu_lingers || world_over || world_alone) && !term_sent) {
       out.interrupted = g_stop;
       out.timed_out = over_time && !g_stop;
       for (const auto& [child, name] : children) kill(child, SIGTERM);
@@ -577,12 +625,29 @@ int launch_exit_code(const LaunchPlan& p, const AgentsOutcome& o) {
     return o.exit_codes.count(name) ? o.exit_codes.at(name) : -1;
   };
   const int vrc = code("vehicle");
-  if (vrc != 0) {
+  // Closed loop: an agent stopped after the world had finished has done its part.
+  const bool world_ok = p.c.closed_loop && code("world") == 0;
+  const auto stopped = [](int rc) { return rc == 130 || rc == 143; };
+  if (vrc != 0 && !(world_ok && stopped(vrc))) {
     std::fprintf(stderr, "seal-launch: seal-vehicle failed (exit %d), see %s\n", vrc,
                  (p.run_dir / "vehicle.log").c_str());
     return 4;
   }
+  const int wrc = code("world");
+  if (p.c.closed_loop && wrc != 0) {
+    std::fprintf(stderr, "seal-launch: seal-world failed (exit %d), see %s\n", wrc,
+                 (p.run_dir / "world.log").c_str());
+    return 4;
+  }
   const int rrc = code("rsu");
+  if (world_ok) {
+    // Closed loop: a lost RSU is a network fault the run measures, not a failed run.
+    if (rrc != 0 && !stopped(rrc))
+      std::fprintf(stderr,
+                   "seal-launch: seal-rsu ended early (exit %d); the world drove on without it\n",
+                   rrc);
+    return 0;
+  }
   if (p.c.rsu.enabled && o.exit_codes.count("rsu") && rrc != 0 && rrc != 143) {
     std::fprintf(stderr, "seal-launch: seal-rsu failed (exit %d), see %s\n", rrc,
                  (p.run_dir / "rsu.log").c_str());
@@ -595,9 +660,12 @@ int launch_exit_code(const LaunchPlan& p, const AgentsOutcome& o) {
 int launch(const LaunchPlan& p, const std::vector<std::string>& sets) {
   fs::create_directories(p.run_dir);
   const seal::agents::DatasetPrep prep{p.bin, p.run_dir / "dataset.log", "seal-launch"};
-  if (const int rc = seal::agents::ensure_dataset(p.c.dataset, p.c.dataset.weathers, prep, g_stop);
-      rc != 0)
-    return rc;
+  if (!p.c.closed_loop) {  // closed loop renders its worlds; no dataset
+    if (const int rc =
+            seal::agents::ensure_dataset(p.c.dataset, p.c.dataset.weathers, prep, g_stop);
+        rc != 0)
+      return rc;
+  }
   seal::common::write_file_atomic(p.run_dir / "resolved.yaml", p.c.resolved_yaml);
   if (const int rc = prepare_ssh_hosts(p); rc != 0) return rc;
   DiscoveryServer server;
@@ -611,6 +679,7 @@ int launch(const LaunchPlan& p, const std::vector<std::string>& sets) {
   const nlohmann::json results = collect_results(p, outcome, sets);
   seal::common::write_file_atomic(p.run_dir / "results.json", results.dump(2) + "\n");
   if (results.contains("overall")) print_summary(results, p.run_dir);
+  if (results.contains("closed_loop")) print_closed_loop(results["closed_loop"], p.run_dir);
   return launch_exit_code(p, outcome);
 }
 

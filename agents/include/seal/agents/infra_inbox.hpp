@@ -25,6 +25,7 @@
 
 #include "seal/agents/run.hpp"
 #include "seal/idl/topics.hpp"
+#include "seal/scenarios/image_io.hpp"
 
 namespace seal::agents {
 
@@ -114,5 +115,11 @@ class InfraInbox {
   bool rsu_finished_ = false;
   std::optional<std::int64_t> start_t0_;
 };
+
+// Decodes an infrastructure CameraFrame (jpeg / png through decode_rgb, as seal-eval reads
+// stored frames; raw rgb8 resized with INTER_AREA) to w x h in `out`. Returns "" or the reason:
+// infra_decode_error, infra_raw_size_mismatch, infra_unknown_encoding.
+[[nodiscard]] std::string decode_infra_frame(const idl::CameraFrame& f, int w, int h,
+                                             seal::scenarios::RgbImage& out);
 
 }  // namespace seal::agents

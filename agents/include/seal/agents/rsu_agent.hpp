@@ -16,6 +16,8 @@
 #include <memory>
 
 #include "seal/agents/run.hpp"
+#include "seal/idl/topics.hpp"
+#include "seal/scenarios/image_io.hpp"
 
 namespace seal::agents {
 
@@ -60,5 +62,10 @@ class RsuAgent {
 // Exit codes: 0 done, 1 error, 6 no vehicle at the barrier, 130 stopped by signal.
 int run_rsu(const ScenarioConfig& config, const RsuOptions& options, const Clock& clock,
             const std::atomic<bool>& stop);
+
+// `image` as the scenario's RSU sends it (rsu.encoding jpeg / png / raw at rsu.scale and
+// rsu.quality): encoding, size, scale, quality and data of `frame`; other encodings send raw.
+void encode_camera_image(const ScenarioConfig& config, const seal::scenarios::RgbImage& image,
+                         idl::CameraFrame& frame);
 
 }  // namespace seal::agents

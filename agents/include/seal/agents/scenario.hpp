@@ -11,12 +11,14 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <string_view>
 #include <vector>
 
 #include "seal/channel/link_profile.hpp"
+#include "seal/closedloop/config.hpp"
 #include "seal/common/config.hpp"
 
 namespace seal::agents {
@@ -168,6 +170,9 @@ struct ScenarioConfig {
   VehicleConfig vehicle;
   LinkConfig rsu_to_vehicle;
   LinkConfig vehicle_to_rsu;
+  // closed_loop: the world process (seal-world) plays these episodes with the vehicle as the
+  // planner (docs/closed-loop.md); absent: the agents replay the dataset's samples.
+  std::optional<seal::closedloop::ClosedLoopConfig> closed_loop;
   std::vector<std::string> set_overrides;  // "--set" values applied, for the record
   // The validated tree as YAML (overrides applied, paths absolute): the run folder's
   // resolved.yaml, which load_scenario reads back to the same configuration.

@@ -5,8 +5,13 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <set>
 #include <string>
 #include <vector>
+
+namespace YAML {
+class Node;
+}
 
 namespace seal::closedloop {
 
@@ -25,6 +30,7 @@ struct ClosedLoopConfig {
   int plan_hz = 2;
   int camera_width = 640, camera_height = 360;
   std::uint64_t camera_seed = 1;
+  double plan_timeout_s = 30.0;  // seal-launch runs: wall wait for the vehicle's plan
   std::string model = "models/seal-base.pt";
   int threads = 1;
   std::vector<Arm> arms;  // as listed; the expert is added last when not listed (the reference)
@@ -36,6 +42,13 @@ struct ClosedLoopConfig {
 // validation, so a bad value given with --set is reported against "--set".
 [[nodiscard]] ClosedLoopConfig load_closed_loop_config(
     const std::filesystem::path& file, const std::vector<std::string>& overrides = {});
+// A scenario's closed_loop block (seal-launch runs): validated against the same schema, errors
+// at "closed_loop.<field>"; arms, model, threads and out_dir are the scenario's and rejected.
+// `from_set`: the dotted fields --set gave (as seal::common::apply_overrides returns them).
+[[nodiscard]] ClosedLoopConfig scenario_closed_loop(const YAML::Node& block,
+                                                    const std::string& file,
+                                                    const std::string& scenario_name,
+                                                    const std::set<std::string>& from_set);
 [[nodiscard]] ClosedLoopConfig parse_closed_loop_config(
     const std::string& yaml_text, const std::string& file,
     const std::vector<std::string>& overrides = {});

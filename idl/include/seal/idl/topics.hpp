@@ -26,6 +26,8 @@ using EgoState = msg::EgoState_;
 using EgoStatePubSubType = msg::EgoState_PubSubType;
 using PlannedTrajectory = msg::PlannedTrajectory_;
 using PlannedTrajectoryPubSubType = msg::PlannedTrajectory_PubSubType;
+using VehicleObservation = msg::VehicleObservation_;
+using VehicleObservationPubSubType = msg::VehicleObservation_PubSubType;
 using RunControl = msg::RunControl_;
 using RunControlPubSubType = msg::RunControl_PubSubType;
 
@@ -36,6 +38,10 @@ inline constexpr std::string_view kInfraTokens = "rt/seal/infra/visual_tokens";
 inline constexpr std::string_view kEgoState = "rt/seal/vehicle/ego_state";
 inline constexpr std::string_view kTrajectory = "rt/seal/vehicle/planned_trajectory";
 inline constexpr std::string_view kRunControl = "rt/seal/run_control";
+// Closed loop: the world process to the vehicle (on board) and to the RSU (its camera, raw).
+inline constexpr std::string_view kVehicleObservation = "rt/seal/world/vehicle_observation";
+inline constexpr std::string_view kRsuCameraRaw = "rt/seal/world/rsu_camera";
+inline constexpr std::string_view kWorldControl = "rt/seal/world/control";
 // seal-ping and the loopback tests.
 inline constexpr std::string_view kPing = "rt/seal/ping";
 inline constexpr std::string_view kPong = "rt/seal/pong";

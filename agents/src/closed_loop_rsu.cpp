@@ -1,0 +1,125 @@
+// The RSU process of a closed-loop run (closed_loop.hpp): encodes each RSU camera image the
+// world renders and sends it to the vehicle through the channel shim.
+#include <condition_variable>
+#include <cstdio>
+#include <deque>
+#include <mutex>
+
+#include "listener.hpp"
+#include "seal/agents/closed_loop.hpp"
+#include "seal/common/files.hpp"
+#include "seal/idl/qos.hpp"
+#include "seal/idl/topics.hpp"
+
+namespace seal::agents {
+namespace dds = eprosima::fastdds::dds;
+
+namespace {
+
+class Rsu {
+ public:
+  Rsu(const ScenarioConfig& c, const RsuOptions& o, const std::atomic<bool>& stop)
+      : c_(c), o_(o), stop_(stop) {
+    v2x_ = make_agent_participant(c, Role::kRsu, o.peers, o.interfaces);
+    camera_w_ = v2x_.participant->make_writer(idl::topics::kInfraCamera,
+                                              dds::TypeSupport(new idl::CameraFramePubSubType()),
+                                              idl::default_preset(idl::TopicKind::kSensor));
+  }
+
+  // Meets the vehicle on the V2X link first, then opens the on-board reader the world waits for.
+  int run() {
+    const auto barrier = std::chrono::milliseconds(static_cast<int>(o_.barrier_timeout_s * 1000));
+    if (!wait_for_readers(camera_w_, 1, barrier)) {
+      std::fprintf(stderr, "seal-rsu: no vehicle within %.0f s\n", o_.barrier_timeout_s);
+      write_channel();
+      return stop_ ? 130 : 6;
+    }
+    onboard_ =
+        make_onboard_participant(c_, Role::kRsu, "seal-rsu-onboard", o_.peers, o_.interfaces);
+    control_r_ = onboard_->make_reader(
+        idl::topics::kWorldControl, dds::TypeSupport(new idl::RunControlPubSubType()),
+        idl::default_preset(idl::TopicKind::kControl), &control_listener_);
+    raw_r_ = onboard_->make_reader(idl::topics::kRsuCameraRaw,
+                                   dds::TypeSupport(new idl::CameraFramePubSubType()),
+                                   idl::QosPreset{idl::TopicKind::kReliable, 8}, &raw_listener_);
+    bool world_seen = false;
+    int sent = 0;
+    while (!stop_) {
+      if (std::optional<idl::CameraFrame> f = next()) {
+        send(std::move(*f));
+        ++sent;
+        continue;
+      }
+      const bool writer = has_writer(raw_r_);
+      world_seen = world_seen || writer;
+      if (finished_ || (world_seen && !writer)) break;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(300));  // the last frame leaves
+    write_channel();
+    std::fprintf(stderr, "seal-rsu: %d frames sent (%s)\n", sent, encoding_name(c_.rsu.encoding));
+    return stop_ ? 130 : 0;
+  }
+
+ private:
+  std::optional<idl::CameraFrame> next() {
+    std::unique_lock lock(mutex_);
+    cv_.wait_for(lock, std::chrono::milliseconds(100), [&] { return !queue_.empty(); });
+    if (queue_.empty()) return std::nullopt;
+    idl::CameraFrame f = std::move(queue_.front());
+    queue_.pop_front();
+    return f;
+  }
+
+  // The world's raw image encoded as the scenario's RSU sends it; stamp and tick unchanged.
+  void send(idl::CameraFrame&& raw) {
+    if (c_.rsu.encoding == RsuEncoding::kNone) return;
+    const seal::scenarios::RgbImage img{static_cast<int>(raw.width()),
+                                        static_cast<int>(raw.height()), std::move(raw.data())};
+    idl::CameraFrame out;
+    out.header(raw.header());
+    out.header().frame_id("rsu0/camera");
+    out.sequence_id(raw.sequence_id());
+    out.frame_index(raw.frame_index());
+    encode_camera_image(c_, img, out);
+    camera_w_->write(&out);
+  }
+
+  void write_channel() {
+    if (v2x_.shim)
+      seal::common::write_file_atomic(o_.run_dir / "channel-rsu.json",
+                                      v2x_.shim->stats().to_json());
+  }
+
+  const ScenarioConfig& c_;
+  const RsuOptions& o_;
+  const std::atomic<bool>& stop_;
+  std::mutex mutex_;
+  std::condition_variable cv_;
+  std::deque<idl::CameraFrame> queue_;
+  std::atomic<bool> finished_{false};
+  Listener<idl::CameraFrame> raw_listener_{[this](idl::CameraFrame&& f) {
+    {
+      std::lock_guard lock(mutex_);
+      queue_.push_back(std::move(f));
+    }
+    cv_.notify_one();
+  }};
+  Listener<idl::RunControl> control_listener_{[this](idl::RunControl&& m) {
+    if (m.command() == static_cast<unsigned char>(idl::RunCommand::kFinished)) finished_ = true;
+  }};
+  AgentParticipant v2x_;
+  std::unique_ptr<Participant> onboard_;
+  dds::DataWriter* camera_w_ = nullptr;
+  dds::DataReader* control_r_ = nullptr;
+  dds::DataReader* raw_r_ = nullptr;
+};
+
+}  // namespace
+
+int run_closed_loop_rsu(const ScenarioConfig& config, const RsuOptions& options,
+                        const std::atomic<bool>& stop) {
+  Rsu r(config, options, stop);
+  return r.run();
+}
+
+}  // namespace seal::agents

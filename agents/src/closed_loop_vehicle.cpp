@@ -1,0 +1,235 @@
+// The vehicle process of a closed-loop run (closed_loop.hpp): plans each observation the world
+// sends with the SEAL planner and the RSU frame of its tick when one arrives in time.
+#include <condition_variable>
+#include <cstdio>
+#include <deque>
+#include <fstream>
+#include <mutex>
+
+#include "listener.hpp"
+#include "seal/agents/closed_loop.hpp"
+#include "seal/agents/infra_inbox.hpp"
+#include "seal/agents/plan_fallback.hpp"
+#include "seal/idl/qos.hpp"
+#include "seal/idl/time.hpp"
+#include "seal/idl/topics.hpp"
+#include "seal/model/planner.hpp"
+
+namespace seal::agents {
+namespace dds = eprosima::fastdds::dds;
+
+namespace {
+
+// One tick as plans.csv records it.
+struct PlanRecord {
+  std::uint32_t tick = 0, episode = 0, episode_tick = 0;
+  std::string status = "planned", reason;
+  bool infra_used = false;
+  double infra_age_ms = -1, inference_ms = 0, total_ms = 0;
+};
+
+class Vehicle {
+ public:
+  Vehicle(const ScenarioConfig& c, const VehicleOptions& o, const std::atomic<bool>& stop)
+      : c_(c),
+        o_(o),
+        stop_(stop),
+        rule_(InfraRule::from(c)),
+        fallback_(c.vehicle.fallback),
+        planner_({.model_path = c.vehicle.model.string(),
+                  .device = seal::model::parse_device(c.vehicle.device),
+                  .threads = c.vehicle.threads}) {
+    rule_.descriptors = false;  // closed loop sends frames only
+    planner_.warm_up();
+    const auto sensor = idl::default_preset(idl::TopicKind::kSensor);
+    const auto reliable = idl::QosPreset{idl::TopicKind::kReliable, 8};
+    if (rule_.use_infra) {
+      v2x_ = make_agent_participant(c, Role::kVehicle, o.peers, o.interfaces);
+      v2x_.participant->make_reader(idl::topics::kInfraCamera,
+                                    dds::TypeSupport(new idl::CameraFramePubSubType()), sensor,
+                                    &frame_listener_);
+    }
+    onboard_ =
+        make_onboard_participant(c, Role::kVehicle, "seal-vehicle-onboard", o.peers, o.interfaces);
+    traj_w_ =
+        onboard_->make_writer(idl::topics::kTrajectory,
+                              dds::TypeSupport(new idl::PlannedTrajectoryPubSubType()), reliable);
+    control_r_ = onboard_->make_reader(
+        idl::topics::kWorldControl, dds::TypeSupport(new idl::RunControlPubSubType()),
+        idl::default_preset(idl::TopicKind::kControl), &control_listener_);
+    obs_r_ = onboard_->make_reader(idl::topics::kVehicleObservation,
+                                   dds::TypeSupport(new idl::VehicleObservationPubSubType()),
+                                   reliable, &obs_listener_);
+    std::fprintf(stderr, "seal-vehicle: closed loop, model %s, %s\n",
+                 c.vehicle.model.filename().c_str(),
+                 rule_.use_infra ? "with the RSU view" : "vehicle only");
+  }
+
+  int run() {
+    std::ofstream csv(o_.run_dir / "plans.csv");
+    csv << "tick,episode,episode_tick,status,reason,infra_used,infra_age_ms,inference_ms,"
+           "total_ms\n";
+    bool world_seen = false;
+    int planned = 0;
+    while (!stop_) {
+      std::optional<idl::VehicleObservation> obs = next_observation();
+      if (obs) {
+        const PlanRecord r = plan(*obs);
+        ++planned;
+        csv << r.tick << ',' << r.episode << ',' << r.episode_tick << ',' << r.status << ','
+            << r.reason << ',' << (r.infra_used ? 1 : 0) << ',' << r.infra_age_ms << ','
+            << r.inference_ms << ',' << r.total_ms << '\n';
+        continue;
+      }
+      const bool writer = has_writer(obs_r_);
+      world_seen = world_seen || writer;
+      if (finished_ || (world_seen && !writer)) break;
+    }
+    csv.flush();
+    std::fprintf(stderr, "seal-vehicle: %d plans; %s\n", planned,
+                 stop_       ? "stopped"
+                 : finished_ ? "the world finished"
+                             : "the world went away");
+    return stop_ ? 130 : 0;
+  }
+
+ private:
+  std::optional<idl::VehicleObservation> next_observation() {
+    std::unique_lock lock(mutex_);
+    cv_.wait_for(lock, std::chrono::milliseconds(100), [&] { return !queue_.empty(); });
+    if (queue_.empty()) return std::nullopt;
+    idl::VehicleObservation o = std::move(queue_.front());
+    queue_.pop_front();
+    return o;
+  }
+
+  // The RSU frame of this tick (policy wait: up to wait_ms for it), decoded to the view size.
+  std::optional<seal::scenarios::RgbImage> infra_view(const idl::VehicleObservation& obs,
+                                                      std::int64_t tick_ns, PlanRecord& rec) {
+    if (!rule_.use_infra) return std::nullopt;
+    std::optional<std::int64_t> until;
+    if (c_.vehicle.policy == StalenessPolicy::kWait)
+      until = clock_.now_ns() + static_cast<std::int64_t>(c_.vehicle.wait_ms * 1e6);
+    const InfraChoice choice = inbox_.choose(obs.tick(), tick_ns, rule_, until, clock_, stop_);
+    if (!choice.frame) {
+      rec.reason = "no_fresh_infra";
+      return std::nullopt;
+    }
+    seal::scenarios::RgbImage img;
+    const std::string err = decode_infra_frame(choice.frame->sample, planner_.view_width(),
+                                               planner_.view_height(), img);
+    if (!err.empty()) {
+      rec.reason = err;
+      return std::nullopt;
+    }
+    rec.infra_age_ms = static_cast<double>(tick_ns - choice.frame->capture_ns) * 1e-6;
+    return img;
+  }
+
+  PlanRecord plan(const idl::VehicleObservation& obs) {
+    const std::int64_t t0 = clock_.now_ns();
+    PlanRecord rec;
+    rec.tick = obs.tick();
+    rec.episode = obs.episode();
+    rec.episode_tick = obs.episode_tick();
+    const std::int64_t tick_ns = idl::to_ns(obs.header().stamp());
+    const std::optional<seal::scenarios::RgbImage> infra = infra_view(obs, tick_ns, rec);
+    seal::model::Trajectory traj{};
+    bool valid = false;
+    seal::scenarios::RgbImage own;
+    const std::string own_err =
+        decode_infra_frame(obs.camera(), planner_.view_width(), planner_.view_height(), own);
+    if (own_err.empty()) {
+      seal::model::PlanInput in;
+      in.vehicle = {own.data.data(), own.height, own.width};
+      if (infra)
+        in.infra_image = seal::model::ImageView{infra->data.data(), infra->height, infra->width};
+      in.description = obs.description();
+      in.scenario_label = obs.scenario_label();
+      in.label_source = seal::model::LabelSource::kOracle;
+      in.ego_speed = obs.speed();
+      in.ego_accel = obs.acceleration();
+      in.ego_yaw_rate = obs.yaw_rate();
+      const seal::model::PlanResult r = planner_.plan(in);
+      if (r.ok()) {
+        traj = r.plan->waypoints;
+        rec.inference_ms = r.plan->timing.inference_ms;
+        rec.infra_used = r.plan->infra_used;
+        valid = trajectory_valid(traj, c_.vehicle.max_waypoint_m);
+        if (!valid) rec.reason = "invalid_trajectory";
+      } else {
+        rec.reason = r.error;
+      }
+    } else {
+      rec.reason = "vehicle_image_error";
+    }
+    const PlanFallback::Outcome out = fallback_.resolve(traj, valid);
+    rec.status = valid ? "planned" : out.status;
+    rec.total_ms = static_cast<double>(clock_.now_ns() - t0) * 1e-6;
+    publish(obs, out.trajectory, rec);
+    return rec;
+  }
+
+  void publish(const idl::VehicleObservation& obs, const seal::model::Trajectory& traj,
+               const PlanRecord& rec) {
+    idl::PlannedTrajectory t;
+    t.header().stamp(obs.header().stamp());
+    t.header().frame_id("vehicle0/ego");
+    t.sequence_id("episode-" + std::to_string(obs.episode()));
+    t.frame_index(obs.tick());
+    t.dt(0.5f);
+    for (const auto& wp : traj) {
+      t.x().push_back(static_cast<float>(wp.x));
+      t.y().push_back(static_cast<float>(wp.y));
+      t.yaw().push_back(static_cast<float>(wp.yaw));
+    }
+    t.model_id(c_.vehicle.model.filename().string());
+    t.status(rec.status == "planned" ? 0 : rec.status == "fallback_last_valid" ? 1 : 2);
+    t.used_infrastructure(rec.infra_used);
+    t.infra_age_ms(static_cast<float>(rec.infra_age_ms));
+    t.inference_ms(static_cast<float>(rec.inference_ms));
+    t.total_ms(static_cast<float>(rec.total_ms));
+    traj_w_->write(&t);
+  }
+
+  const ScenarioConfig& c_;
+  const VehicleOptions& o_;
+  const std::atomic<bool>& stop_;
+  InfraRule rule_;
+  PlanFallback fallback_;
+  seal::model::Planner planner_;
+  WallClock clock_;
+  InfraInbox inbox_;
+  std::mutex mutex_;
+  std::condition_variable cv_;
+  std::deque<idl::VehicleObservation> queue_;
+  std::atomic<bool> finished_{false};
+  Listener<idl::CameraFrame> frame_listener_{
+      [this](idl::CameraFrame&& f) { inbox_.add_frame(std::move(f), clock_.now_ns()); }};
+  Listener<idl::VehicleObservation> obs_listener_{[this](idl::VehicleObservation&& o) {
+    {
+      std::lock_guard lock(mutex_);
+      queue_.push_back(std::move(o));
+    }
+    cv_.notify_one();
+  }};
+  Listener<idl::RunControl> control_listener_{[this](idl::RunControl&& m) {
+    if (m.command() == static_cast<unsigned char>(idl::RunCommand::kFinished)) finished_ = true;
+  }};
+  // Declared after the listeners: destroyed (readers first) before them.
+  AgentParticipant v2x_;
+  std::unique_ptr<Participant> onboard_;
+  dds::DataWriter* traj_w_ = nullptr;
+  dds::DataReader* control_r_ = nullptr;
+  dds::DataReader* obs_r_ = nullptr;
+};
+
+}  // namespace
+
+int run_closed_loop_vehicle(const ScenarioConfig& config, const VehicleOptions& options,
+                            const std::atomic<bool>& stop) {
+  Vehicle v(config, options, stop);
+  return v.run();
+}
+
+}  // namespace seal::agents

@@ -1,0 +1,343 @@
+// The world process of a closed-loop run (closed_loop.hpp).
+#include <condition_variable>
+#include <cstdio>
+#include <fastdds/dds/publisher/DataWriter.hpp>
+#include <fastdds/dds/subscriber/DataReader.hpp>
+#include <fastdds/dds/subscriber/DataReaderListener.hpp>
+#include <fastdds/dds/subscriber/SampleInfo.hpp>
+#include <fstream>
+#include <map>
+#include <mutex>
+#include <thread>
+
+#include "seal/agents/closed_loop.hpp"
+#include "seal/closedloop/describe.hpp"
+#include "seal/closedloop/evaluation.hpp"
+#include "seal/closedloop/planners.hpp"
+#include "seal/closedloop/worlds.hpp"
+#include "seal/common/files.hpp"
+#include "seal/idl/qos.hpp"
+#include "seal/idl/time.hpp"
+#include "seal/idl/topics.hpp"
+
+namespace seal::agents {
+namespace dds = eprosima::fastdds::dds;
+namespace cl = seal::closedloop;
+
+std::unique_ptr<Participant> make_onboard_participant(const ScenarioConfig& config, Role role,
+                                                      const std::string& name,
+                                                      const std::vector<std::string>& peers,
+                                                      const std::vector<std::string>& interfaces) {
+  ParticipantOptions o = agent_participant_options(config, role, peers, interfaces);
+  o.name = name;
+  o.transport = config.transport == TransportSetting::kShm       ? TransportKind::kShm
+                : config.transport == TransportSetting::kProfile ? TransportKind::kProfile
+                                                                 : TransportKind::kUdp;
+  return std::make_unique<Participant>(o);
+}
+
+namespace {
+
+// The vehicle's trajectories by run tick, as the listener receives them.
+class TrajectoryInbox : public dds::DataReaderListener {
+ public:
+  void on_data_available(dds::DataReader* reader) override {
+    idl::PlannedTrajectory t;
+    dds::SampleInfo info;
+    while (reader->take_next_sample(&t, &info) == ReturnCode_t::RETCODE_OK) {
+      if (!info.valid_data) continue;
+      std::lock_guard lock(mutex_);
+      plans_[t.frame_index()] = t;
+    }
+    cv_.notify_all();
+  }
+  // The trajectory of run tick `g`, waiting up to `timeout_s` (or until `stop`).
+  std::optional<idl::PlannedTrajectory> wait(std::uint32_t g, double timeout_s,
+                                             const std::atomic<bool>& stop) {
+    const auto until = std::chrono::steady_clock::now() +
+                       std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                           std::chrono::duration<double>(timeout_s));
+    std::unique_lock lock(mutex_);
+    // Wakes every 50 ms to see `stop`.
+    while (!plans_.count(g) && !stop && std::chrono::steady_clock::now() < until)
+      cv_.wait_for(lock, std::chrono::milliseconds(50));
+    auto it = plans_.find(g);
+    if (it == plans_.end()) return std::nullopt;
+    idl::PlannedTrajectory t = std::move(it->second);
+    plans_.erase(plans_.begin(), std::next(it));
+    return t;
+  }
+
+ private:
+  std::mutex mutex_;
+  std::condition_variable cv_;
+  std::map<std::uint32_t, idl::PlannedTrajectory> plans_;
+};
+
+idl::CameraFrame raw_frame(const seal::scenarios::RgbImage& img, const std::string& frame_id,
+                           std::int64_t stamp_ns, const std::string& episode, std::uint32_t g) {
+  idl::CameraFrame f;
+  f.header().stamp(idl::to_time(stamp_ns));
+  f.header().frame_id(frame_id);
+  f.sequence_id(episode);
+  f.frame_index(g);
+  f.encoding("raw");
+  f.width(static_cast<std::uint32_t>(img.width));
+  f.height(static_cast<std::uint32_t>(img.height));
+  f.scale(1.0f);
+  f.quality(0);
+  f.data(img.data);
+  return f;
+}
+
+// Wire figures of one episode.
+struct WireCounts {
+  int plans = 0, timeouts = 0, fallbacks = 0, infra_used = 0;
+  double infra_age_ms = 0;  // sum over the ticks that used an RSU frame
+  double vehicle_ms = 0;    // the vehicle's own time per plan (PlannedTrajectory::total_ms), summed
+};
+
+// Wall time of the run's loop [ms]: rendering, waiting for plans (the vehicle's time inside), the
+// controller and world steps; and the scenario time driven [s].
+struct LoopTiming {
+  double wall_ms = 0, render_ms = 0, plan_ms = 0, vehicle_ms = 0, step_ms = 0, driven_s = 0;
+};
+
+class World {
+ public:
+  World(const ScenarioConfig& c, const WorldOptions& o, const std::atomic<bool>& stop)
+      : c_(c), cl_(*c.closed_loop), o_(o), stop_(stop) {
+    arm_ = !c.rsu.enabled || c.vehicle.policy == StalenessPolicy::kVehicleOnly ||
+                   c.rsu.encoding == RsuEncoding::kNone
+               ? "vehicle-only"
+               : "planner";
+    eo_.warmup = cl_.warmup_s;
+    eo_.duration = cl_.duration_s;
+    eo_.plan_every = 10 / cl_.plan_hz;
+    eo_.camera_width = cl_.camera_width;
+    eo_.camera_height = cl_.camera_height;
+    eo_.camera_seed = cl_.camera_seed;
+    eo_.record_ticks = false;
+    wo_.data_seed = cl_.world_seed;
+    wo_.hidden_hazard_rate = cl_.hidden_hazards;
+    wo_.hidden_hazard_only = cl_.hidden_only;
+    wo_.seconds = cl_.warmup_s + cl_.duration_s;
+    p_ = make_onboard_participant(c, Role::kVehicle, "seal-world", o.peers, o.interfaces);
+    const auto reliable = idl::QosPreset{idl::TopicKind::kReliable, 8};
+    obs_w_ = p_->make_writer(idl::topics::kVehicleObservation,
+                             dds::TypeSupport(new idl::VehicleObservationPubSubType()), reliable);
+    rsu_w_ = p_->make_writer(idl::topics::kRsuCameraRaw,
+                             dds::TypeSupport(new idl::CameraFramePubSubType()), reliable);
+    control_w_ = p_->make_writer(idl::topics::kWorldControl,
+                                 dds::TypeSupport(new idl::RunControlPubSubType()),
+                                 idl::default_preset(idl::TopicKind::kControl));
+    traj_r_ = p_->make_reader(idl::topics::kTrajectory,
+                              dds::TypeSupport(new idl::PlannedTrajectoryPubSubType()), reliable,
+                              &inbox_);
+  }
+
+  int run() {
+    if (const int rc = wait_for_agents(); rc != 0) return rc;
+    fs_create();
+    const auto t0 = std::chrono::steady_clock::now();
+    int done = 0;
+    for (int i = 0; i < cl_.episodes && !stop_; ++i) {
+      if (!play(i)) break;
+      done = i + 1;
+      const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      int hits = 0;
+      for (const auto& m : metrics_) hits += m.collided;
+      std::fprintf(stderr, "seal-world: episode %d/%d done, %.0f s, collisions %d\n", done,
+                   cl_.episodes, s, hits);
+    }
+    write_results(done);
+    idl::RunControl fin = run_control(wall_clock_ns(), c_.name, "world", idl::RunCommand::kFinished,
+                                      static_cast<std::size_t>(tick_));
+    control_w_->write(&fin);
+    std::this_thread::sleep_for(std::chrono::milliseconds(300));  // let FINISHED leave
+    return stop_ && done < cl_.episodes ? 130 : 0;
+  }
+
+ private:
+  // The vehicle's observation reader and trajectory writer, then (up to 10 s) the RSU's reader.
+  int wait_for_agents() {
+    const auto barrier = std::chrono::milliseconds(static_cast<int>(o_.barrier_timeout_s * 1000));
+    if (!wait_for_readers(obs_w_, 1, barrier) || !wait_for_writers(traj_r_, 1, barrier)) {
+      std::fprintf(stderr, "seal-world: no vehicle within %.0f s\n", o_.barrier_timeout_s);
+      return stop_ ? 130 : 6;
+    }
+    if (c_.rsu.enabled && !wait_for_readers(rsu_w_, 1, std::chrono::seconds(10)))
+      std::fprintf(stderr, "seal-world: no RSU within 10 s; the vehicle plans without it\n");
+    return 0;
+  }
+
+  void fs_create() {
+    std::filesystem::create_directories(o_.run_dir);
+    csv_.open(o_.run_dir / "episodes.csv");
+    csv_ << cl::episode_csv_header();
+  }
+
+  // The planner of an episode: the vehicle process, over the wire.
+  cl::Planner remote(int episode, WireCounts& wc) {
+    return [this, episode, &wc](const cl::PlannerInput& in) -> std::optional<cl::Plan> {
+      const std::uint32_t g = tick_++;
+      const std::int64_t stamp = static_cast<std::int64_t>(g * 1e9 / cl_.plan_hz);
+      const std::string ep = "episode-" + std::to_string(episode);
+      idl::VehicleObservation obs;
+      obs.header().stamp(idl::to_time(stamp));
+      obs.header().frame_id("vehicle/camera");
+      obs.episode(static_cast<std::uint32_t>(episode));
+      obs.episode_tick(static_cast<std::uint32_t>(episode_tick_++));
+      obs.tick(g);
+      obs.x(in.ego_pose.x);
+      obs.y(in.ego_pose.y);
+      obs.yaw(static_cast<float>(in.ego_pose.yaw));
+      obs.speed(static_cast<float>(in.speed));
+      obs.acceleration(static_cast<float>(in.accel));
+      obs.yaw_rate(static_cast<float>(in.yaw_rate));
+      obs.intention(in.intention);
+      obs.scenario_label(0);
+      if (in.capture) {
+        obs.description(cl::describe_vehicle_camera(in.world, in.capture->seen, 1));
+        obs.camera(raw_frame(in.capture->vehicle, "vehicle/camera", stamp, ep, g));
+        idl::CameraFrame rsu = raw_frame(in.capture->rsu, "rsu/camera", stamp, ep, g);
+        rsu_w_->write(&rsu);
+      }
+      obs_w_->write(&obs);
+      ++wc.plans;
+      const auto t = inbox_.wait(g, cl_.plan_timeout_s, stop_);
+      if (!t) {
+        ++wc.timeouts;
+        return std::nullopt;
+      }
+      wc.vehicle_ms += t->total_ms();
+      if (t->used_infrastructure()) {
+        ++wc.infra_used;
+        wc.infra_age_ms += t->infra_age_ms();
+      }
+      // Fallback "last valid": no new plan; the ego keeps tracking the one it has.
+      if (t->status() == static_cast<unsigned char>(idl::PlanStatus::kFallbackLastValid)) {
+        ++wc.fallbacks;
+        return std::nullopt;
+      }
+      cl::Plan plan;
+      plan.dt = t->dt();
+      for (std::size_t k = 0; k < t->x().size() && k < t->y().size(); ++k)
+        plan.waypoints.push_back({t->x()[k], t->y()[k], k < t->yaw().size() ? t->yaw()[k] : 0.0});
+      return plan;
+    };
+  }
+
+  // Episode i; false when stopped during it (the episode is not recorded).
+  bool play(int i) {
+    const cl::EpisodeWorld ew = cl::episode_world(wo_, i);
+    const seal::scenarios::World world(ew.config, ew.world_seed);
+    cl::EpisodeOptions ref = eo_;
+    ref.visibility = false;
+    const cl::EpisodeResult expert = cl::run_episode(world, cl::expert_planner(), ref);
+    WireCounts wc;
+    episode_tick_ = 0;
+    const auto t0 = std::chrono::steady_clock::now();
+    const cl::EpisodeResult r = cl::run_episode(world, remote(i, wc), eo_);
+    timing_.wall_ms +=
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    timing_.render_ms += r.render_ms;
+    timing_.plan_ms += r.plan_ms;
+    timing_.vehicle_ms += wc.vehicle_ms;
+    timing_.step_ms += r.step_ms;
+    timing_.driven_s += r.driven_time;
+    if (stop_) return false;
+    metrics_.push_back(cl::episode_metrics(i, arm_, ew.config, r, expert));
+    expert_.push_back(cl::episode_metrics(i, "expert", ew.config, expert, expert));
+    wire_.push_back(wc);
+    csv_ << cl::episode_csv_row(metrics_.back());
+    csv_.flush();
+    return true;
+  }
+
+  void write_results(int done) {
+    nlohmann::json arms = nlohmann::json::array(), diffs = nlohmann::json::array(),
+                   episodes = nlohmann::json::array(), wire = nlohmann::json::array();
+    if (done > 0) {
+      arms.push_back(cl::to_json(cl::summarise(metrics_, cl_.bootstrap, cl_.world_seed)));
+      arms.push_back(cl::to_json(cl::summarise(expert_, cl_.bootstrap, cl_.world_seed)));
+      diffs.push_back(
+          cl::to_json(cl::paired_difference(expert_, metrics_, cl_.bootstrap, cl_.world_seed)));
+      for (std::size_t k = 0; k < metrics_.size(); ++k) {
+        episodes.push_back(cl::to_json(metrics_[k]));
+        const WireCounts& w = wire_[k];
+        wire.push_back(
+            {{"episode", metrics_[k].episode},
+             {"plans", w.plans},
+             {"timeouts", w.timeouts},
+             {"fallbacks", w.fallbacks},
+             {"infra_used", w.infra_used},
+             {"infra_age_ms_mean", w.infra_used > 0 ? nlohmann::json(w.infra_age_ms / w.infra_used)
+                                                    : nlohmann::json(nullptr)}});
+      }
+    }
+    const nlohmann::json j = {
+        {"closed_loop",
+         {{"name", cl_.name},
+          {"clock", cl_.clock},
+          {"over_dds", true},
+          {"complete", done == cl_.episodes},
+          {"episodes_planned", cl_.episodes},
+          {"episodes_done", done},
+          {"world_seed", cl_.world_seed},
+          {"hidden_hazards", cl_.hidden_hazards},
+          {"hidden_only", cl_.hidden_only},
+          {"duration_s", cl_.duration_s},
+          {"plan_hz", cl_.plan_hz},
+          {"camera", std::to_string(cl_.camera_width) + "x" + std::to_string(cl_.camera_height)},
+          {"arm", arm_},
+          {"arms", arms},
+          {"differences", diffs},
+          {"wire", wire},
+          {"timing",
+           {{"wall_s", timing_.wall_ms / 1000},
+            {"driven_s", timing_.driven_s},
+            {"real_time_factor", timing_.driven_s / std::max(timing_.wall_ms / 1000, 1e-9)},
+            {"render_share", timing_.render_ms / std::max(timing_.wall_ms, 1e-9)},
+            {"vehicle_share", timing_.vehicle_ms / std::max(timing_.wall_ms, 1e-9)},
+            {"wire_share",
+             (timing_.plan_ms - timing_.vehicle_ms) / std::max(timing_.wall_ms, 1e-9)},
+            {"controller_world_share", timing_.step_ms / std::max(timing_.wall_ms, 1e-9)}}},
+          {"episodes", episodes}}}};
+    seal::common::write_file_atomic(o_.run_dir / "results.json", j.dump(2) + "\n");
+  }
+
+  const ScenarioConfig& c_;
+  const seal::closedloop::ClosedLoopConfig& cl_;
+  const WorldOptions& o_;
+  const std::atomic<bool>& stop_;
+  std::string arm_;
+  cl::EpisodeOptions eo_;
+  cl::WorldSetOptions wo_;
+  std::unique_ptr<Participant> p_;
+  dds::DataWriter* obs_w_ = nullptr;
+  dds::DataWriter* rsu_w_ = nullptr;
+  dds::DataWriter* control_w_ = nullptr;
+  dds::DataReader* traj_r_ = nullptr;
+  TrajectoryInbox inbox_;
+  std::uint32_t tick_ = 0;
+  int episode_tick_ = 0;
+  std::ofstream csv_;
+  std::vector<cl::EpisodeMetrics> metrics_, expert_;
+  std::vector<WireCounts> wire_;
+  LoopTiming timing_;
+};
+
+}  // namespace
+
+int run_world(const ScenarioConfig& config, const WorldOptions& options,
+              const std::atomic<bool>& stop) {
+  if (!config.closed_loop) {
+    std::fprintf(stderr, "seal-world: the scenario has no closed_loop block\n");
+    return 2;
+  }
+  World w(config, options, stop);
+  return w.run();
+}
+
+}  // namespace seal::agents

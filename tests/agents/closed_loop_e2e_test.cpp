@@ -1,0 +1,192 @@
+// Closed loop over DDS through seal-launch: seal-world, seal-rsu and seal-vehicle as three
+// processes, the RSU camera through the channel shim. Lockstep determinism (two runs, same seeds,
+// ideal link: byte-identical per-episode metrics), killing the RSU (the run completes without it)
+// or the world (the run ends with partial results), and bad closed_loop values (exit 2, nothing
+// started). Uses the shipped checkpoint. Domains 60..69.
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "seal/common/files.hpp"
+#include "seal/common/process.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+const fs::path kBin = SEAL_BIN_DIR;
+const fs::path kSource = SEAL_SOURCE_DIR;
+
+json read_json(const fs::path& p) { return json::parse(seal::common::read_file(p)); }
+
+int count_lines(const fs::path& p) {
+  if (!fs::exists(p)) return 0;
+  std::ifstream in(p);
+  int n = 0;
+  for (std::string line; std::getline(in, line);) ++n;
+  return n;
+}
+
+class ClosedLoopDds : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    root_ = fs::temp_directory_path() / ("seal-cl-e2e-" + std::to_string(getpid()));
+    fs::create_directories(root_);
+    fs::current_path(kSource);  // scenarios/closed-loop.yaml names models/seal-base.pt
+  }
+  void TearDown() override { fs::remove_all(root_); }
+
+  // seal-launch scenarios/closed-loop.yaml with small episodes and `sets`.
+  std::vector<std::string> command(const std::string& run, int domain,
+                                   const std::vector<std::string>& sets) const {
+    std::vector<std::string> args = {(kBin / "seal-launch").string(),
+                                     (kSource / "scenarios/closed-loop.yaml").string(),
+                                     "--out",
+                                     (root_ / run).string(),
+                                     "--set",
+                                     "domain_id=" + std::to_string(domain),
+                                     "--set",
+                                     "closed_loop.camera=320x180",
+                                     "--set",
+                                     "timeout_s=300"};
+    for (const auto& s : sets) {
+      args.push_back("--set");
+      args.push_back(s);
+    }
+    return args;
+  }
+
+  fs::path root_;
+};
+
+TEST_F(ClosedLoopDds, ThreeProcessesLockstepRunsAreByteIdentical) {
+  const std::vector<std::string> small = {"closed_loop.episodes=2", "closed_loop.duration_s=4"};
+  std::string log;
+  ASSERT_EQ(seal::common::run_capture(command("a", 60, small), &log), 0) << log;
+  ASSERT_EQ(seal::common::run_capture(command("b", 61, small), &log), 0) << log;
+  const std::string a = seal::common::read_file(root_ / "a/episodes.csv");
+  EXPECT_EQ(a, seal::common::read_file(root_ / "b/episodes.csv"));
+  EXPECT_EQ(count_lines(root_ / "a/episodes.csv"), 3);  // header + 2 episodes
+  // World, RSU and vehicle ran as processes of their own.
+  const json pids = read_json(root_ / "a/pids.json");
+  EXPECT_TRUE(pids.contains("world") && pids.contains("rsu") && pids.contains("vehicle"))
+      << pids.dump();
+  const json r = read_json(root_ / "a/results.json");
+  const json& cl = r["closed_loop"];
+  EXPECT_TRUE(cl["complete"].get<bool>()) << cl.dump();
+  EXPECT_TRUE(cl["over_dds"].get<bool>());
+  EXPECT_EQ(cl["arm"], "planner");
+  ASSERT_EQ(cl["arms"].size(), 2u);
+  EXPECT_EQ(cl["arms"][1]["arm"], "expert");
+  // Every tick planned over the wire, nearly all with the RSU frame of the same tick.
+  int plans = 0, used = 0, timeouts = 0;
+  for (const auto& w : cl["wire"]) {
+    plans += w["plans"].get<int>();
+    used += w["infra_used"].get<int>();
+    timeouts += w["timeouts"].get<int>();
+  }
+  EXPECT_GT(plans, 0);
+  EXPECT_EQ(timeouts, 0);
+  EXPECT_EQ(used, plans);
+  EXPECT_EQ(count_lines(root_ / "a/plans.csv"), plans + 1);
+  EXPECT_TRUE(r.contains("launch"));
+  EXPECT_TRUE(r["channel"].contains("rsu")) << "the RSU's shim counters";
+}
+
+// Starts seal-launch and returns its pid once the world has finished `episodes` episodes.
+pid_t start_and_wait(const std::vector<std::string>& args, const fs::path& run, int episodes) {
+  seal::common::SpawnOptions o;
+  o.log = run.string() + ".log";
+  o.truncate_log = true;
+  const pid_t pid = seal::common::spawn(args, o);
+  for (int i = 0; i < 1200 && count_lines(run / "episodes.csv") < episodes + 1; ++i)
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  return pid;
+}
+
+int agent_pid(const fs::path& run, const char* name) {
+  return read_json(run / "pids.json")[name].get<int>();
+}
+
+TEST_F(ClosedLoopDds, KillingTheRsuLeavesWorldAndVehicleDriving) {
+  const fs::path run = root_ / "kill-rsu";
+  const pid_t launch = start_and_wait(
+      command("kill-rsu", 62,
+              {"closed_loop.episodes=3", "closed_loop.duration_s=4", "vehicle.wait_ms=200"}),
+      run, 1);
+  ASSERT_GT(launch, 0);
+  ASSERT_EQ(kill(agent_pid(run, "rsu"), SIGKILL), 0);
+  const int rc = seal::common::wait_exit(launch);
+  EXPECT_EQ(rc, 0) << seal::common::read_file(run.string() + ".log");
+  const json cl = read_json(run / "results.json")["closed_loop"];
+  EXPECT_TRUE(cl["complete"].get<bool>());
+  EXPECT_EQ(cl["episodes_done"], 3);
+  // The last episode planned without the RSU: its frames stopped coming.
+  const json& last = cl["wire"].back();
+  EXPECT_EQ(last["infra_used"], 0) << cl["wire"].dump();
+  EXPECT_EQ(last["timeouts"], 0);
+}
+
+TEST_F(ClosedLoopDds, KillingTheWorldEndsTheRunWithPartialResults) {
+  const fs::path run = root_ / "kill-world";
+  const pid_t launch = start_and_wait(
+      command("kill-world", 63, {"closed_loop.episodes=50", "closed_loop.duration_s=4"}), run, 1);
+  ASSERT_GT(launch, 0);
+  ASSERT_EQ(kill(agent_pid(run, "world"), SIGTERM), 0);
+  const auto t0 = std::chrono::steady_clock::now();
+  const int rc = seal::common::wait_exit(launch);
+  EXPECT_LT(std::chrono::steady_clock::now() - t0, std::chrono::seconds(30));
+  EXPECT_EQ(rc, 4);  // the world did not finish
+  const json r = read_json(run / "results.json");
+  const json& cl = r["closed_loop"];
+  EXPECT_FALSE(cl["complete"].get<bool>());
+  EXPECT_GE(cl["episodes_done"].get<int>(), 1);
+  EXPECT_LT(cl["episodes_done"].get<int>(), 50);
+  EXPECT_EQ(cl["episodes"].size(), cl["episodes_done"].get<std::size_t>());
+  EXPECT_TRUE(r.contains("launch"));
+}
+
+TEST_F(ClosedLoopDds, BadClosedLoopValuesStartNothing) {
+  const struct {
+    std::string set, field;
+  } cases[] = {{"closed_loop.clock=sundial", "closed_loop.clock"},
+               {"closed_loop.duration_s=-1", "closed_loop.duration_s"},
+               {"closed_loop.episodes=0", "closed_loop.episodes"},
+               {"closed_loop.world_seed=abc", "closed_loop.world_seed"}};
+  for (const auto& c : cases) {
+    std::string log;
+    const fs::path run = root_ / "never";
+    std::vector<std::string> args = command("never", 64, {c.set});
+    EXPECT_EQ(seal::common::run_capture(args, &log), 2) << c.set << ": " << log;
+    EXPECT_NE(log.find("--set:0:0: " + c.field), std::string::npos) << log;
+    EXPECT_FALSE(fs::exists(run)) << c.set;
+  }
+  // In a file: its line and column.
+  std::string text = seal::common::read_file(kSource / "scenarios/closed-loop.yaml");
+  const std::string from = "  episodes: 20", to = "  episodes: 0";
+  text.replace(text.find(from), from.size(), to);
+  const fs::path bad = root_ / "bad.yaml";
+  std::ofstream(bad) << text;
+  int line = 1;
+  for (std::size_t i = 0; i < text.find(to); ++i) line += text[i] == '\n';
+  std::string log;
+  EXPECT_EQ(seal::common::run_capture({(kBin / "seal-launch").string(), bad.string(), "--out",
+                                       (root_ / "never").string()},
+                                      &log),
+            2);
+  EXPECT_NE(log.find(bad.string() + ":" + std::to_string(line) + ":13: closed_loop.episodes"),
+            std::string::npos)
+      << log;
+}
+
+}  // namespace
