@@ -8,7 +8,7 @@ seed: 7
 timeout_s: 1800
 transport: shim
 closed_loop:
-  clock: lockstep
+  clock: lockstep         # realtime: the world steps at time_scale and never waits
   episodes: 20
   world_seed: 17          # held out: training data uses 301
   hidden_hazards: 1.0

@@ -56,7 +56,8 @@ class Rsu {
     }
     std::this_thread::sleep_for(std::chrono::milliseconds(300));  // the last frame leaves
     write_channel();
-    std::fprintf(stderr, "seal-rsu: %d frames sent (%s)\n", sent, encoding_name(c_.rsu.encoding));
+    std::fprintf(stderr, "seal-rsu: %d frames sent (%s), %d skipped\n", sent,
+                 encoding_name(c_.rsu.encoding), skipped_);
     return stop_ ? 130 : 0;
   }
 
@@ -65,8 +66,11 @@ class Rsu {
     std::unique_lock lock(mutex_);
     cv_.wait_for(lock, std::chrono::milliseconds(100), [&] { return !queue_.empty(); });
     if (queue_.empty()) return std::nullopt;
-    idl::CameraFrame f = std::move(queue_.front());
-    queue_.pop_front();
+    // The newest only: one that waited behind it is late already (realtime), and in lockstep
+    // there is one at a time.
+    idl::CameraFrame f = std::move(queue_.back());
+    skipped_ += static_cast<int>(queue_.size()) - 1;
+    queue_.clear();
     return f;
   }
 
@@ -97,6 +101,7 @@ class Rsu {
   std::condition_variable cv_;
   std::deque<idl::CameraFrame> queue_;
   std::atomic<bool> finished_{false};
+  int skipped_ = 0;  // queued samples passed over for a newer one
   Listener<idl::CameraFrame> raw_listener_{[this](idl::CameraFrame&& f) {
     {
       std::lock_guard lock(mutex_);

@@ -86,7 +86,7 @@ class Vehicle {
       if (finished_ || (world_seen && !writer)) break;
     }
     csv.flush();
-    std::fprintf(stderr, "seal-vehicle: %d plans; %s\n", planned,
+    std::fprintf(stderr, "seal-vehicle: %d plans, %d observations skipped; %s\n", planned, skipped_,
                  stop_       ? "stopped"
                  : finished_ ? "the world finished"
                              : "the world went away");
@@ -98,8 +98,11 @@ class Vehicle {
     std::unique_lock lock(mutex_);
     cv_.wait_for(lock, std::chrono::milliseconds(100), [&] { return !queue_.empty(); });
     if (queue_.empty()) return std::nullopt;
-    idl::VehicleObservation o = std::move(queue_.front());
-    queue_.pop_front();
+    // The newest only: one that waited behind it is late already (realtime), and in lockstep
+    // there is one at a time.
+    idl::VehicleObservation o = std::move(queue_.back());
+    skipped_ += static_cast<int>(queue_.size()) - 1;
+    queue_.clear();
     return o;
   }
 
@@ -204,6 +207,7 @@ class Vehicle {
   std::condition_variable cv_;
   std::deque<idl::VehicleObservation> queue_;
   std::atomic<bool> finished_{false};
+  int skipped_ = 0;  // queued samples passed over for a newer one
   Listener<idl::CameraFrame> frame_listener_{
       [this](idl::CameraFrame&& f) { inbox_.add_frame(std::move(f), clock_.now_ns()); }};
   Listener<idl::VehicleObservation> obs_listener_{[this](idl::VehicleObservation&& o) {

@@ -67,6 +67,18 @@ class TrajectoryInbox : public dds::DataReaderListener {
     plans_.erase(plans_.begin(), std::next(it));
     return t;
   }
+  // Realtime: the newest trajectory of a tick >= `first` that has arrived, if any; older ones
+  // (superseded, or of an earlier episode) are dropped and counted in `dropped`.
+  std::optional<idl::PlannedTrajectory> newest(std::uint32_t first, int& dropped) {
+    std::lock_guard lock(mutex_);
+    std::optional<idl::PlannedTrajectory> out;
+    for (auto it = plans_.begin(); it != plans_.end(); it = plans_.erase(it)) {
+      if (it->first < first) continue;
+      if (out) ++dropped;
+      out = std::move(it->second);
+    }
+    return out;
+  }
 
  private:
   std::mutex mutex_;
@@ -95,6 +107,10 @@ struct WireCounts {
   int plans = 0, timeouts = 0, fallbacks = 0, infra_used = 0;
   double infra_age_ms = 0;  // sum over the ticks that used an RSU frame
   double vehicle_ms = 0;    // the vehicle's own time per plan (PlannedTrajectory::total_ms), summed
+  // Realtime: plans applied, superseded before they were applied, and their delay [s of
+  // scenario time] from their tick to the step they were applied at, summed.
+  int applied = 0, superseded = 0;
+  double plan_delay_s = 0;
 };
 
 // Wall time of the run's loop [ms]: rendering, waiting for plans (the vehicle's time inside), the
@@ -118,6 +134,7 @@ class World {
     eo_.camera_height = cl_.camera_height;
     eo_.camera_seed = cl_.camera_seed;
     eo_.record_ticks = false;
+    realtime_ = cl_.clock == "realtime";
     wo_.data_seed = cl_.world_seed;
     wo_.hidden_hazard_rate = cl_.hidden_hazards;
     wo_.hidden_hazard_only = cl_.hidden_only;
@@ -177,55 +194,98 @@ class World {
     csv_ << cl::episode_csv_header();
   }
 
-  // The planner of an episode: the vehicle process, over the wire.
+  // Publishes run tick g's observation and RSU image, on board.
+  void publish(const cl::PlannerInput& in, int episode, std::uint32_t g) {
+    const std::int64_t stamp = static_cast<std::int64_t>(g * 1e9 / cl_.plan_hz);
+    const std::string ep = "episode-" + std::to_string(episode);
+    idl::VehicleObservation obs;
+    obs.header().stamp(idl::to_time(stamp));
+    obs.header().frame_id("vehicle/camera");
+    obs.episode(static_cast<std::uint32_t>(episode));
+    obs.episode_tick(g - episode_first_tick_);
+    obs.tick(g);
+    obs.x(in.ego_pose.x);
+    obs.y(in.ego_pose.y);
+    obs.yaw(static_cast<float>(in.ego_pose.yaw));
+    obs.speed(static_cast<float>(in.speed));
+    obs.acceleration(static_cast<float>(in.accel));
+    obs.yaw_rate(static_cast<float>(in.yaw_rate));
+    obs.intention(in.intention);
+    obs.scenario_label(0);
+    if (in.capture) {
+      obs.description(cl::describe_vehicle_camera(in.world, in.capture->seen, 1));
+      obs.camera(raw_frame(in.capture->vehicle, "vehicle/camera", stamp, ep, g));
+      idl::CameraFrame rsu = raw_frame(in.capture->rsu, "rsu/camera", stamp, ep, g);
+      rsu_w_->write(&rsu);
+    }
+    obs_w_->write(&obs);
+  }
+
+  // The planner of an episode: the vehicle process, over the wire. Lockstep: waits for the
+  // trajectory of this tick. Realtime: only publishes; plans come in through arrival().
   cl::Planner remote(int episode, WireCounts& wc) {
     return [this, episode, &wc](const cl::PlannerInput& in) -> std::optional<cl::Plan> {
       const std::uint32_t g = tick_++;
-      const std::int64_t stamp = static_cast<std::int64_t>(g * 1e9 / cl_.plan_hz);
-      const std::string ep = "episode-" + std::to_string(episode);
-      idl::VehicleObservation obs;
-      obs.header().stamp(idl::to_time(stamp));
-      obs.header().frame_id("vehicle/camera");
-      obs.episode(static_cast<std::uint32_t>(episode));
-      obs.episode_tick(static_cast<std::uint32_t>(episode_tick_++));
-      obs.tick(g);
-      obs.x(in.ego_pose.x);
-      obs.y(in.ego_pose.y);
-      obs.yaw(static_cast<float>(in.ego_pose.yaw));
-      obs.speed(static_cast<float>(in.speed));
-      obs.acceleration(static_cast<float>(in.accel));
-      obs.yaw_rate(static_cast<float>(in.yaw_rate));
-      obs.intention(in.intention);
-      obs.scenario_label(0);
-      if (in.capture) {
-        obs.description(cl::describe_vehicle_camera(in.world, in.capture->seen, 1));
-        obs.camera(raw_frame(in.capture->vehicle, "vehicle/camera", stamp, ep, g));
-        idl::CameraFrame rsu = raw_frame(in.capture->rsu, "rsu/camera", stamp, ep, g);
-        rsu_w_->write(&rsu);
-      }
-      obs_w_->write(&obs);
+      publish(in, episode, g);
       ++wc.plans;
+      if (realtime_) {
+        made_[g] = {in.ego_pose, in.t};
+        return std::nullopt;
+      }
       const auto t = inbox_.wait(g, cl_.plan_timeout_s, stop_);
       if (!t) {
         ++wc.timeouts;
         return std::nullopt;
       }
-      wc.vehicle_ms += t->total_ms();
-      if (t->used_infrastructure()) {
-        ++wc.infra_used;
-        wc.infra_age_ms += t->infra_age_ms();
-      }
-      // Fallback "last valid": no new plan; the ego keeps tracking the one it has.
-      if (t->status() == static_cast<unsigned char>(idl::PlanStatus::kFallbackLastValid)) {
-        ++wc.fallbacks;
-        return std::nullopt;
-      }
-      cl::Plan plan;
-      plan.dt = t->dt();
-      for (std::size_t k = 0; k < t->x().size() && k < t->y().size(); ++k)
-        plan.waypoints.push_back({t->x()[k], t->y()[k], k < t->yaw().size() ? t->yaw()[k] : 0.0});
-      return plan;
+      count(*t, wc);
+      return to_plan(*t, wc);
     };
+  }
+
+  static void count(const idl::PlannedTrajectory& t, WireCounts& wc) {
+    wc.vehicle_ms += t.total_ms();
+    if (t.used_infrastructure()) {
+      ++wc.infra_used;
+      wc.infra_age_ms += t.infra_age_ms();
+    }
+  }
+
+  // The plan a trajectory carries; nullopt for the vehicle's fallback "last valid" (the ego keeps
+  // tracking the plan it has).
+  static std::optional<cl::Plan> to_plan(const idl::PlannedTrajectory& t, WireCounts& wc) {
+    if (t.status() == static_cast<unsigned char>(idl::PlanStatus::kFallbackLastValid)) {
+      ++wc.fallbacks;
+      return std::nullopt;
+    }
+    cl::Plan plan;
+    plan.dt = t.dt();
+    for (std::size_t k = 0; k < t.x().size() && k < t.y().size(); ++k)
+      plan.waypoints.push_back({t.x()[k], t.y()[k], k < t.yaw().size() ? t.yaw()[k] : 0.0});
+    return plan;
+  }
+
+  // Realtime: paces the world (scenario time t at wall0 + (t - t_first) / time_scale) and hands
+  // over the newest trajectory that has arrived, tracked from the pose and time of its tick.
+  std::optional<cl::Plan> arrival(double t, WireCounts& wc) {
+    if (!pace_) {
+      pace_ = {t, std::chrono::steady_clock::now()};
+    }
+    const auto due =
+        pace_->second + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                            std::chrono::duration<double>((t - pace_->first) / c_.time_scale));
+    std::this_thread::sleep_until(due);
+    const auto traj = inbox_.newest(episode_first_tick_, wc.superseded);
+    if (!traj) return std::nullopt;
+    const auto made = made_.find(traj->frame_index());
+    if (made == made_.end()) return std::nullopt;
+    count(*traj, wc);
+    std::optional<cl::Plan> plan = to_plan(*traj, wc);
+    if (!plan) return std::nullopt;
+    plan->origin = made->second.first;
+    plan->t0 = made->second.second;
+    ++wc.applied;
+    wc.plan_delay_s += t - made->second.second;
+    return plan;
   }
 
   // Episode i; false when stopped during it (the episode is not recorded).
@@ -236,9 +296,13 @@ class World {
     ref.visibility = false;
     const cl::EpisodeResult expert = cl::run_episode(world, cl::expert_planner(), ref);
     WireCounts wc;
-    episode_tick_ = 0;
+    episode_first_tick_ = tick_;
+    made_.clear();
+    pace_.reset();
+    cl::EpisodeOptions eo = eo_;
+    if (realtime_) eo.arrivals = [this, &wc](double t) { return arrival(t, wc); };
     const auto t0 = std::chrono::steady_clock::now();
-    const cl::EpisodeResult r = cl::run_episode(world, remote(i, wc), eo_);
+    const cl::EpisodeResult r = cl::run_episode(world, remote(i, wc), eo);
     timing_.wall_ms +=
         std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
     timing_.render_ms += r.render_ms;
@@ -272,6 +336,10 @@ class World {
              {"timeouts", w.timeouts},
              {"fallbacks", w.fallbacks},
              {"infra_used", w.infra_used},
+             {"applied", w.applied},
+             {"superseded", w.superseded},
+             {"plan_delay_s_mean",
+              w.applied > 0 ? nlohmann::json(w.plan_delay_s / w.applied) : nlohmann::json(nullptr)},
              {"infra_age_ms_mean", w.infra_used > 0 ? nlohmann::json(w.infra_age_ms / w.infra_used)
                                                     : nlohmann::json(nullptr)}});
       }
@@ -300,8 +368,10 @@ class World {
             {"real_time_factor", timing_.driven_s / std::max(timing_.wall_ms / 1000, 1e-9)},
             {"render_share", timing_.render_ms / std::max(timing_.wall_ms, 1e-9)},
             {"vehicle_share", timing_.vehicle_ms / std::max(timing_.wall_ms, 1e-9)},
-            {"wire_share",
-             (timing_.plan_ms - timing_.vehicle_ms) / std::max(timing_.wall_ms, 1e-9)},
+            // Realtime: the world does not wait for plans, so the wire has no share of its loop.
+            {"wire_share", realtime_ ? nlohmann::json(nullptr)
+                                     : nlohmann::json((timing_.plan_ms - timing_.vehicle_ms) /
+                                                      std::max(timing_.wall_ms, 1e-9))},
             {"controller_world_share", timing_.step_ms / std::max(timing_.wall_ms, 1e-9)}}},
           {"episodes", episodes}}}};
     seal::common::write_file_atomic(o_.run_dir / "results.json", j.dump(2) + "\n");
@@ -321,7 +391,11 @@ class World {
   dds::DataReader* traj_r_ = nullptr;
   TrajectoryInbox inbox_;
   std::uint32_t tick_ = 0;
-  int episode_tick_ = 0;
+  std::uint32_t episode_first_tick_ = 0;
+  bool realtime_ = false;
+  // Realtime: the ego pose and scenario time of each tick of the episode, and the pacing origin.
+  std::map<std::uint32_t, std::pair<seal::geometry::Pose2, double>> made_;
+  std::optional<std::pair<double, std::chrono::steady_clock::time_point>> pace_;
   std::ofstream csv_;
   std::vector<cl::EpisodeMetrics> metrics_, expert_;
   std::vector<WireCounts> wire_;

@@ -87,6 +87,12 @@ ClosedLoopConfig parse_closed_loop_config(const std::string& yaml_text, const st
   const std::set<std::string> from_set = seal::common::apply_overrides(root, overrides);
   schema().validate(root, file, from_set);
   ClosedLoopConfig c = read_config(root, file, from_set, "");
+  if (c.clock == "realtime")
+    seal::common::fail_at(root["clock"], file, "clock",
+                          "seal-closedloop runs in lockstep: the realtime clock needs the world, "
+                          "the RSU and the vehicle as processes (a scenario's closed_loop block, "
+                          "seal-launch)",
+                          from_set);
   if (c.name.empty()) c.name = std::filesystem::path(file).stem().string();
   return c;
 }

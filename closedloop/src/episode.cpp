@@ -124,22 +124,27 @@ class EpisodeRun {
     const auto t_plan = Clock::now();
     const std::optional<Plan> p = planner_(in);
     r_.plan_ms += ms_since(t_plan);
-    bool valid = false;
-    if (p) {
-      TrackedPlan tp{p->waypoints, p->dt, ego_.pose, t};
-      if (!seal::control::plan_error(tp, o_.limits)) {
-        if (o_.record_scene)
-          for (const Pose2& wp : tp.waypoints) rec.plan.push_back(compose(ego_.pose, wp));
-        plan_ = std::move(tp);
-        valid = true;
-      }
-    }
+    // With arrivals, a planning period counts as valid when a plan arrived during it.
+    const bool valid = (p && accept(*p, t, rec)) || (o_.arrivals && arrived_);
+    arrived_ = false;
     if (!valid) ++r_.invalid_plans;
     PlanTick pt{t, driven_, ego_.v, {}};
     if (capture) pt.seen = std::move(capture->seen);
     if (o_.record_scene) rec.seen = pt.seen;
     ticks_.push_back(std::move(pt));
     return valid;
+  }
+
+  // A valid plan replaces the tracked one; false when control::plan_error rejects it.
+  bool accept(const Plan& p, double t, TickRecord& rec) {
+    TrackedPlan tp{p.waypoints, p.dt, p.origin.value_or(ego_.pose), p.t0 >= 0 ? p.t0 : t};
+    if (seal::control::plan_error(tp, o_.limits)) return false;
+    if (o_.record_scene) {
+      rec.plan.clear();
+      for (const Pose2& wp : tp.waypoints) rec.plan.push_back(compose(tp.origin, wp));
+    }
+    plan_ = std::move(tp);
+    return true;
   }
 
   // Arc length of the ego box's front on its path; its stop line (-1: none) and signal now.
@@ -159,6 +164,10 @@ class EpisodeRun {
     const double t = w_.time();
     TickRecord rec;
     rec.planned = k % o_.plan_every == 0;
+    if (o_.arrivals) {
+      if (const std::optional<Plan> late = o_.arrivals(t))
+        arrived_ = accept(*late, t, rec) || arrived_;
+    }
     if (rec.planned) rec.plan_valid = plan(t, rec);
     const auto t_step = Clock::now();
     const VehicleState next = plan_ ? seal::control::track(ego_, *plan_, t, World::kDt, o_.limits)
@@ -261,7 +270,8 @@ class EpisodeRun {
   double driven_ = 0;            // [m] since the warmup
   double progress0_ = 0;         // [m] route progress at the warmup's end
   double min_ttc_ = kInf;
-  bool hard_ = false;  // braking hard in the last step
+  bool hard_ = false;     // braking hard in the last step
+  bool arrived_ = false;  // a valid plan arrived (EpisodeOptions::arrivals) since the last tick
 };
 
 }  // namespace

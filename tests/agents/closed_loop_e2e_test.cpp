@@ -1,8 +1,9 @@
 // Closed loop over DDS through seal-launch: seal-world, seal-rsu and seal-vehicle as three
 // processes, the RSU camera through the channel shim. Lockstep determinism (two runs, same seeds,
-// ideal link: byte-identical per-episode metrics), killing the RSU (the run completes without it)
-// or the world (the run ends with partial results), and bad closed_loop values (exit 2, nothing
-// started). Uses the shipped checkpoint. Domains 60..69.
+// ideal link: byte-identical per-episode metrics), the realtime clock (a delayed RSU frame is
+// late), killing the RSU (the run completes without it) or the world (the run ends with partial
+// results), and bad closed_loop values (exit 2, nothing started). Uses the shipped checkpoint.
+// Domains 60..69.
 #include <gtest/gtest.h>
 #include <signal.h>
 #include <unistd.h>
@@ -154,6 +155,47 @@ TEST_F(ClosedLoopDds, KillingTheWorldEndsTheRunWithPartialResults) {
   EXPECT_LT(cl["episodes_done"].get<int>(), 50);
   EXPECT_EQ(cl["episodes"].size(), cl["episodes_done"].get<std::size_t>());
   EXPECT_TRUE(r.contains("launch"));
+}
+
+// Realtime: the world steps at time_scale and never waits. A 300 ms link delay beyond the
+// vehicle's 100 ms wait makes every RSU frame one tick (500 ms) old when it is used; on an ideal
+// link the frame of the same tick is used. Plans are applied when they arrive, after their tick.
+TEST_F(ClosedLoopDds, RealtimeClockMakesADelayedFrameLate) {
+  const std::vector<std::string> rt = {"closed_loop.clock=realtime", "closed_loop.episodes=1",
+                                       "closed_loop.duration_s=5", "time_scale=1"};
+  auto with = [&](std::vector<std::string> v, const std::vector<std::string>& more) {
+    v.insert(v.end(), more.begin(), more.end());
+    return v;
+  };
+  std::string log;
+  ASSERT_EQ(seal::common::run_capture(
+                command("rt-delay", 65,
+                        with(rt, {"links.rsu_to_vehicle={name: slow, delay: {delay_ms: 300}}",
+                                  "vehicle.wait_ms=100"})),
+                &log),
+            0)
+      << log;
+  ASSERT_EQ(
+      seal::common::run_capture(command("rt-ideal", 66, with(rt, {"vehicle.wait_ms=1000"})), &log),
+      0)
+      << log;
+  const json slow = read_json(root_ / "rt-delay/results.json")["closed_loop"];
+  const json ideal = read_json(root_ / "rt-ideal/results.json")["closed_loop"];
+  EXPECT_EQ(slow["clock"], "realtime");
+  const json& ws = slow["wire"][0];
+  const json& wi = ideal["wire"][0];
+  // 10 ticks; the first has no earlier frame to fall back on.
+  EXPECT_EQ(ws["plans"], 10);
+  EXPECT_GE(ws["infra_used"].get<int>(), 8) << ws.dump();
+  EXPECT_NEAR(ws["infra_age_ms_mean"].get<double>(), 500.0, 1.0) << ws.dump();
+  EXPECT_GE(wi["infra_used"].get<int>(), 9) << wi.dump();
+  EXPECT_LT(wi["infra_age_ms_mean"].get<double>(), 100.0) << wi.dump();
+  // Plans are applied after their tick: at least the vehicle's 100 ms wait later.
+  EXPECT_GE(ws["applied"].get<int>(), 8);
+  EXPECT_GE(ws["plan_delay_s_mean"].get<double>(), 0.1);
+  EXPECT_LT(ws["plan_delay_s_mean"].get<double>(), 0.5);
+  // Realtime: 5 s of scenario time took about 5 s.
+  EXPECT_NEAR(slow["timing"]["real_time_factor"].get<double>(), 1.0, 0.2);
 }
 
 TEST_F(ClosedLoopDds, BadClosedLoopValuesStartNothing) {

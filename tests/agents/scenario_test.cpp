@@ -167,7 +167,7 @@ TEST(ScenarioClosedLoop, BadValuesNameTheirField) {
   };
   expect_error(with("  episodes: 3", "  episodes: 0"), 3, "closed_loop.episodes", "");
   expect_error(with("  world_seed: 5", "  world_seed: abc"), 4, "closed_loop.world_seed", "");
-  expect_error(with("  episodes: 3", "  episodes: 3\n  clock: realtime"), 4, "closed_loop.clock",
+  expect_error(with("  episodes: 3", "  episodes: 3\n  clock: sundial"), 4, "closed_loop.clock",
                "");
   expect_error(with("  episodes: 3", "  episodes: 3\n  duration_s: -2"), 4,
                "closed_loop.duration_s", "");

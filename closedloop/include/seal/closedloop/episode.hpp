@@ -39,9 +39,13 @@ struct PlannerInput {
 
 // A plan: waypoints[i] is the wanted rear-axle pose at t + (i + 1) * dt in the ego frame at
 // planning time (the planner's usual 10 waypoints every 0.5 s; any count works).
+// `origin` / `t0`: where and when the plan was made, when that was earlier than the tick it is
+// handed over at (a plan that arrived late, EpisodeOptions::arrivals); unset: now.
 struct Plan {
   std::vector<seal::geometry::Pose2> waypoints;
   double dt = 0.5;
+  std::optional<seal::geometry::Pose2> origin;
+  double t0 = -1;  // [s] scenario time; < 0: now
 };
 
 // nullopt (or a plan that control::plan_error rejects): no valid plan this tick; the ego keeps
@@ -61,6 +65,10 @@ struct EpisodeOptions {
   bool record_ticks = true;  // fill EpisodeResult::ticks
   // Also keep every road user's state, the sightings and the plan in each TickRecord (replays).
   bool record_scene = false;
+  // Plans that arrive between planning ticks (a realtime clock): called before every closed-loop
+  // world step with the scenario time; a plan it returns (stamped with its origin and t0)
+  // replaces the tracked one when valid, as a planning tick's plan does.
+  std::function<std::optional<Plan>(double t)> arrivals;
 };
 
 // One world step of an episode (after the step).
@@ -99,14 +107,16 @@ struct EpisodeResult {
   double driven_time = 0;       // [s] closed-loop time simulated
   double distance = 0;          // [m] driven (path length of the ego's rear axle)
   double min_ttc = std::numeric_limits<double>::infinity();  // [s]
-  int red_lights = 0;                // stop lines crossed on red (TickRecord::red_light)
-  int hard_brakes = 0;               // onsets of deceleration beyond hard_brake
-  double max_decel = 0;              // [m/s^2] largest deceleration command
-  double max_accel = 0;              // [m/s^2] largest acceleration command
-  double max_abs_jerk = 0;           // [m/s^3] of the acceleration command's 0.5 s moving average
-  double max_lateral_accel = 0;      // [m/s^2] v * yaw rate
-  double max_route_offset = 0;       // [m] largest |lateral offset| from the route's path
-  int plans = 0, invalid_plans = 0;  // planning ticks; of those without a valid plan
+  int red_lights = 0;            // stop lines crossed on red (TickRecord::red_light)
+  int hard_brakes = 0;           // onsets of deceleration beyond hard_brake
+  double max_decel = 0;          // [m/s^2] largest deceleration command
+  double max_accel = 0;          // [m/s^2] largest acceleration command
+  double max_abs_jerk = 0;       // [m/s^3] of the acceleration command's 0.5 s moving average
+  double max_lateral_accel = 0;  // [m/s^2] v * yaw rate
+  double max_route_offset = 0;   // [m] largest |lateral offset| from the route's path
+  // Planning ticks; of those without a valid plan (with EpisodeOptions::arrivals: planning
+  // periods in which no valid plan arrived).
+  int plans = 0, invalid_plans = 0;
   // Wall time [ms] spent rendering the cameras, in the planner callback, and in the controller
   // and world steps with the per-step metrics (time-to-collision, collision test).
   double render_ms = 0, plan_ms = 0, step_ms = 0;
