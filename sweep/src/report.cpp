@@ -226,6 +226,8 @@ struct PlotSeries {
   std::string style;  // gnuplot "with ..." clause
   std::vector<std::pair<double, double>> xy;
   std::vector<std::string> text;  // for "labels"
+  // Error bars (y low, y high) per point, for "yerrorlines" / "yerrorbars" styles.
+  std::vector<std::pair<double, double>> err;
 };
 
 struct PlotDef {
@@ -262,6 +264,7 @@ bool render(const PlotDef& p, const fs::path& dir, const std::string& gnuplot,
     dat += "# " + s.title + "\n";
     for (std::size_t i = 0; i < s.xy.size(); ++i) {
       dat += num(s.xy[i].first, 10) + " " + num(s.xy[i].second, 10);
+      if (i < s.err.size()) dat += " " + num(s.err[i].first, 10) + " " + num(s.err[i].second, 10);
       if (i < s.text.size()) dat += " \"" + s.text[i] + "\"";
       dat += "\n";
     }
@@ -269,7 +272,10 @@ bool render(const PlotDef& p, const fs::path& dir, const std::string& gnuplot,
     const bool labels = s.style.rfind("labels", 0) == 0;
     plot += std::string(plot.empty() ? "plot " : ", \\\n     ") +
             gp_quote((dir / (p.name + ".dat")).string()) + " index " + std::to_string(index) +
-            (labels ? " using 1:2:3" : " using 1:2") + " with " + s.style +
+            (labels          ? " using 1:2:3"
+             : s.err.empty() ? " using 1:2"
+                             : " using 1:2:3:4") +
+            " with " + s.style +
             (labels || s.title.empty() ? " notitle" : " title " + gp_quote(s.title));
     ++index;
   }
@@ -859,9 +865,405 @@ std::string paper_reference_sentence(const std::vector<PointRecord>& rows) {
   return s + ".";
 }
 
+// ---- Closed-loop sweeps: rows with a results.json closed_loop block (cl.* columns) ----
+
+const char* const kClArms[] = {"planner", "vehicle-only"};
+constexpr double kInfraShare = 0.9;  // the infra_used_share the summary looks for per series
+
+bool is_closed_loop(const std::vector<PointRecord>& rows) {
+  for (const auto& r : rows) {
+    const auto it = r.metrics.lower_bound("cl.");
+    if (it != r.metrics.end() && it->first.rfind("cl.", 0) == 0) return true;
+  }
+  return false;
+}
+
+// The vehicle's arm of a row ("planner", or "vehicle-only" when it used no RSU data); "" when
+// the row has no closed-loop figures.
+std::string vehicle_arm(const PointRecord& r) {
+  for (const char* a : kClArms) {
+    if (r.metrics.count(std::string("cl.") + a + ".collision_rate.mean")) return a;
+  }
+  return "";
+}
+
+// A closed-loop figure with its 95 % bootstrap interval.
+struct Estimate {
+  double mean = kNaN, lo = kNaN, hi = kNaN;
+  [[nodiscard]] bool valid() const { return std::isfinite(mean); }
+  [[nodiscard]] bool disjoint(const Estimate& o) const {
+    return std::isfinite(lo) && std::isfinite(hi) && std::isfinite(o.lo) && std::isfinite(o.hi) &&
+           (hi < o.lo || o.hi < lo);
+  }
+  [[nodiscard]] std::string str() const {
+    return fixed(mean, 2) + " [" + fixed(lo, 2) + ", " + fixed(hi, 2) + "]";
+  }
+};
+
+Estimate estimate(const PointRecord& r, const std::string& arm, const std::string& metric) {
+  const std::string k = "cl." + arm + "." + metric;
+  return {r.metric(k + ".mean"), r.metric(k + ".lo"), r.metric(k + ".hi")};
+}
+
+// Measured closed-loop rows: series along the x axis (grouped by the other axes the row sets)
+// and the points without an x value (e.g. a vehicle-only or a loss point beside a cap axis).
+struct ClContext {
+  const ReportInput& in;
+  std::optional<XAxis> x;
+  std::vector<Series> series;
+  std::vector<std::size_t> off_axis;
+  std::vector<std::size_t> all;  // every measured row with closed-loop figures, in order
+  std::pair<double, double> xr;
+};
+
+ClContext cl_context(const ReportInput& in, const std::optional<XAxis>& x) {
+  ClContext c{in, x, {}, {}, {}, {}};
+  std::map<std::string, std::size_t> at;
+  for (std::size_t i = 0; i < in.rows.size(); ++i) {
+    const PointRecord& r = in.rows[i];
+    if (r.status != "ok" || vehicle_arm(r).empty()) continue;
+    c.all.push_back(i);
+    if (!x || std::isnan(xval(r, x->axis))) {
+      c.off_axis.push_back(i);
+      continue;
+    }
+    std::string label;
+    for (const auto& a : in.spec->axes) {
+      if (a != x->axis && r.axes.count(a))
+        label += (label.empty() ? "" : ", ") + a + " " + r.axes.at(a);
+    }
+    if (label.empty()) label = vehicle_arm(r);
+    if (!at.count(label)) {
+      at[label] = c.series.size();
+      c.series.push_back({label, {}});
+    }
+    c.series[at[label]].rows.push_back(i);
+  }
+  if (x) {
+    const auto [lo, hi] = x_extent(in.rows, x->axis);
+    c.xr = x->log ? std::make_pair(lo / 1.6, hi * 1.6)
+                  : std::make_pair(lo - 0.05 * (hi - lo), hi + 0.05 * (hi - lo));
+  }
+  return c;
+}
+
+// A horizontal reference line with its label at the left edge.
+void add_hline(PlotDef& p, int label_id, double y, const std::string& text,
+               const std::string& color) {
+  p.extra.push_back("set arrow from graph 0, first " + num(y, 6) + " to graph 1, first " +
+                    num(y, 6) + " nohead dt 2 lw 1.5 lc rgb '" + color + "'");
+  p.extra.push_back("set label " + std::to_string(label_id) + " " + gp_quote(text) +
+                    " at graph 0.01, first " + num(y, 6) + " offset 0,0.6 font ',8' tc rgb '" +
+                    color + "'");
+}
+
+// The expert's figure averaged over the measured points (it drives the same worlds at every
+// point without the network, so the per-point values agree unless the worlds differ).
+Estimate expert_mean(const ClContext& c, const std::string& metric, double* spread = nullptr) {
+  Estimate e{0.0, 0.0, 0.0};
+  double lo_mean = kNaN, hi_mean = kNaN;
+  int n = 0;
+  for (std::size_t i : c.all) {
+    const Estimate v = estimate(c.in.rows[i], "expert", metric);
+    if (!v.valid()) continue;
+    e.mean += v.mean;
+    e.lo += v.lo;
+    e.hi += v.hi;
+    lo_mean = std::isnan(lo_mean) ? v.mean : std::min(lo_mean, v.mean);
+    hi_mean = std::isnan(hi_mean) ? v.mean : std::max(hi_mean, v.mean);
+    ++n;
+  }
+  if (spread) *spread = n ? hi_mean - lo_mean : kNaN;
+  if (n == 0) return {};
+  return {e.mean / n, e.lo / n, e.hi / n};
+}
+
+// `metric` of the vehicle's arm vs x with its 95 % intervals as error bars, one curve per series;
+// the expert (mean over the points) and off-axis vehicle-only points as reference lines.
+void add_cl_interval_plot(const ClContext& c, const std::string& metric, const std::string& what,
+                          const std::string& name, Built& b) {
+  const XAxis& x = *c.x;
+  PlotDef p;
+  p.name = name + "-vs-" + (x.bandwidth ? std::string("bandwidth") : x.axis);
+  p.title = what + " (95 % bootstrap intervals over episodes) vs " +
+            (x.bandwidth ? std::string("link cap") : x.axis);
+  p.xlabel = x.title;
+  p.ylabel = what;
+  p.logx = x.log;
+  p.xrange = c.xr;
+  double top = 0.0;
+  std::size_t k = 0;
+  for (const auto& s : c.series) {
+    std::vector<std::pair<double, Estimate>> pts;
+    for (std::size_t i : s.rows) {
+      const Estimate e = estimate(c.in.rows[i], vehicle_arm(c.in.rows[i]), metric);
+      if (e.valid()) pts.emplace_back(xval(c.in.rows[i], x.axis), e);
+    }
+    std::sort(pts.begin(), pts.end(),
+              [](const auto& p1, const auto& p2) { return p1.first < p2.first; });
+    PlotSeries ps;
+    ps.title = s.label;
+    ps.style = "yerrorlines lw 2 pt 7 ps 1.2 lc " + std::to_string(++k);
+    for (const auto& [xv, e] : pts) {
+      ps.xy.emplace_back(xv, e.mean);
+      ps.err.emplace_back(std::isfinite(e.lo) ? e.lo : e.mean, std::isfinite(e.hi) ? e.hi : e.mean);
+      top = std::max(top, ps.err.back().second);
+    }
+    p.series.push_back(ps);
+  }
+  const Estimate ex = expert_mean(c, metric);
+  if (ex.valid()) {
+    add_hline(p, 1, ex.mean, "expert (mean over the points) " + ex.str(), "#cc6666");
+    top = std::max(top, ex.mean);
+  }
+  int label = 2;
+  for (std::size_t i : c.off_axis) {
+    const PointRecord& r = c.in.rows[i];
+    if (vehicle_arm(r) != "vehicle-only") continue;
+    const Estimate e = estimate(r, "vehicle-only", metric);
+    if (!e.valid()) continue;
+    add_hline(p, label++, e.mean, "vehicle-only (" + r.id + ") " + e.str(), "#228833");
+    top = std::max(top, e.mean);
+  }
+  const double ymax = std::max(0.05, top * 1.15);
+  p.yrange = std::make_pair(-0.02 * ymax, ymax);  // a reference line at 0 stays visible
+  b.plots.push_back(p);
+}
+
+// Share of plans made with an RSU frame vs x, per series.
+void add_cl_infra_plot(const ClContext& c, Built& b) {
+  const XAxis& x = *c.x;
+  PlotDef p;
+  p.name = std::string("cl-infra-used-vs-") + (x.bandwidth ? "bandwidth" : x.axis);
+  p.title = "Share of plans made with an RSU frame (cl.infra_used_share) vs " +
+            (x.bandwidth ? std::string("link cap") : x.axis);
+  p.xlabel = x.title;
+  p.ylabel = "infra_used_share";
+  p.logx = x.log;
+  p.xrange = c.xr;
+  p.yrange = std::make_pair(-0.05, 1.05);
+  std::size_t k = 0;
+  for (const auto& s : c.series)
+    p.series.push_back(
+        series_from(curve_of(c.in.rows, s, x.axis, "cl.infra_used_share"), s.label, style(k++)));
+  b.plots.push_back(p);
+}
+
+// "... the smallest cap at which infra_used_share >= 0.9 is 2 Mbit/s (0.95) ..." per series.
+std::string infra_share_sentence(const ClContext& c, const Series& s) {
+  const XAxis& x = *c.x;
+  const Curve cv = curve_of(c.in.rows, s, x.axis, "cl.infra_used_share");
+  if (cv.x.empty()) return "";
+  std::vector<std::pair<double, double>> pts;
+  for (std::size_t i = 0; i < cv.x.size(); ++i) pts.emplace_back(cv.x[i], cv.y[i]);
+  std::sort(pts.begin(), pts.end());
+  const std::string xw = x.bandwidth ? "cap" : x.axis;
+  std::string out = "Plans made with an RSU frame (infra_used_share" +
+                    (c.series.size() > 1 ? ", " + s.label : std::string()) +
+                    "): " + fixed(pts.front().second, 2) + " at " + num(pts.front().first) +
+                    x.unit + " to " + fixed(pts.back().second, 2) + " at " + num(pts.back().first) +
+                    x.unit;
+  const auto first =
+      std::find_if(pts.begin(), pts.end(), [](const auto& q) { return q.second >= kInfraShare; });
+  if (first == pts.end()) {
+    const auto best = std::max_element(
+        pts.begin(), pts.end(), [](const auto& a, const auto& b) { return a.second < b.second; });
+    return out + "; it never reaches " + fixed(kInfraShare, 1) + " (at most " +
+           fixed(best->second, 2) + ", at " + num(best->first) + x.unit + ").";
+  }
+  out += "; the smallest " + xw + " at which it is >= " + fixed(kInfraShare, 1) + " is " +
+         num(first->first) + x.unit + " (" + fixed(first->second, 2) + ")";
+  const auto below =
+      std::find_if(first, pts.end(), [](const auto& q) { return q.second < kInfraShare; });
+  if (below != pts.end())
+    out += ", but it is below again at " + num(below->first) + x.unit + " (" +
+           fixed(below->second, 2) + ")";
+  return out + ".";
+}
+
+// Range of `metric` over every measured point and which pairs' 95 % intervals are disjoint.
+std::string interval_sentence(const ClContext& c, const std::string& metric,
+                              const std::string& what) {
+  std::vector<std::pair<std::size_t, Estimate>> pts;
+  for (std::size_t i : c.all) {
+    const Estimate e = estimate(c.in.rows[i], vehicle_arm(c.in.rows[i]), metric);
+    if (e.valid()) pts.emplace_back(i, e);
+  }
+  if (pts.empty()) return "";
+  const auto by_mean = [](const auto& a, const auto& b) { return a.second.mean < b.second.mean; };
+  const auto lo = std::min_element(pts.begin(), pts.end(), by_mean);
+  const auto hi = std::max_element(pts.begin(), pts.end(), by_mean);
+  const auto& rows = c.in.rows;
+  std::string s = what + " of the vehicle's arm (95 % intervals over episodes): from " +
+                  lo->second.str() + " (" + rows[lo->first].id + ") to " + hi->second.str() + " (" +
+                  rows[hi->first].id + ")";
+  if (pts.size() < 2) return s + "; one point, nothing to compare.";
+  std::vector<std::string> pairs;
+  for (std::size_t a = 0; a < pts.size(); ++a) {
+    for (std::size_t b2 = a + 1; b2 < pts.size(); ++b2) {
+      if (pts[a].second.disjoint(pts[b2].second))
+        pairs.push_back(rows[pts[a].first].id + " " + pts[a].second.str() + " vs " +
+                        rows[pts[b2].first].id + " " + pts[b2].second.str());
+    }
+  }
+  if (pairs.empty()) return s + "; no point differs beyond its interval.";
+  s += "; disjoint intervals (" + std::to_string(pairs.size()) + " pair" +
+       (pairs.size() > 1 ? "s" : "") + "): ";
+  for (std::size_t k = 0; k < pairs.size() && k < 4; ++k) s += (k ? "; " : "") + pairs[k];
+  if (pairs.size() > 4) s += "; and " + std::to_string(pairs.size() - 4) + " more";
+  return s + ".";
+}
+
+// "N points: ...; each plays E episodes of D s ...": the first sentence of a closed-loop report.
+std::string cl_count_sentence(const ClContext& c) {
+  const auto& rows = c.in.rows;
+  std::size_t failed = 0, pending = 0;
+  for (const auto& r : rows) {
+    if (r.status == "failed")
+      ++failed;
+    else if (r.status != "ok")
+      ++pending;
+  }
+  std::string s =
+      std::to_string(rows.size()) + " points: " + std::to_string(c.all.size()) + " measured";
+  if (failed) s += ", " + std::to_string(failed) + " failed";
+  if (pending) s += ", " + std::to_string(pending) + " not run yet";
+  if (!c.all.empty()) {
+    const PointRecord& r = rows[c.all.front()];
+    const auto& cl = c.in.spec->base.closed_loop;
+    s += "; each plays " + fixed(r.metric("cl.episodes_planned"), 0) + " closed-loop episodes of " +
+         num(r.metric("cl.duration_s")) + " s planning at " + num(r.metric("cl.plan_hz")) + " Hz" +
+         (cl ? " (" + cl->clock + " clock)" : std::string());
+  }
+  return s + ", " + fixed(c.in.elapsed_s / 60.0, 1) + " min of seal-launch wall time in all.";
+}
+
+// The points without an x value (vehicle-only, loss, delay, ...), each in one clause.
+std::string off_axis_sentence(const ClContext& c) {
+  if (c.off_axis.empty()) return "";
+  std::string s = c.x ? "Points off the " + c.x->axis + " axis" : std::string("Points");
+  for (std::size_t k = 0; k < c.off_axis.size(); ++k) {
+    const PointRecord& r = c.in.rows[c.off_axis[k]];
+    const std::string arm = vehicle_arm(r);
+    s += (k ? "; " : ": ") + r.id + " (" + arm + "): collision rate " +
+         estimate(r, arm, "collision_rate").str() + ", score " + estimate(r, arm, "score").str() +
+         ", RSU frame in " + fixed(r.metric("cl.infra_used_share"), 2) + " of plans";
+  }
+  return s + ".";
+}
+
+// The expert's figures, and timed-out plans / incomplete runs.
+void cl_reference_sentences(const ClContext& c, Built& b) {
+  double spread = kNaN;
+  const Estimate col = expert_mean(c, "collision_rate", &spread);
+  if (col.valid()) {
+    const Estimate score = expert_mean(c, "score");
+    b.sentences.push_back(
+        "Expert reference (the privileged expert on the same worlds, no network; mean over the " +
+        std::to_string(c.all.size()) + " points): collision rate " + col.str() + ", score " +
+        score.str() +
+        (spread > 1e-9 ? " (its per-point collision rates differ by " + fixed(spread, 2) +
+                             ": the points did not play the same worlds)"
+                       : std::string()) +
+        ".");
+  }
+  std::string late, incomplete;
+  double timeouts = 0, plans = 0;
+  for (std::size_t i : c.all) {
+    const PointRecord& r = c.in.rows[i];
+    const double t = r.metric("cl.timeouts");
+    if (t > 0) {
+      late += (late.empty() ? "" : ", ") + r.id + " " + fixed(t, 0);
+      timeouts += t;
+    }
+    if (!std::isnan(r.metric("cl.plans"))) plans += r.metric("cl.plans");
+    if (r.metric("cl.complete") == 0.0)
+      incomplete += (incomplete.empty() ? "" : ", ") + r.id + " (" +
+                    fixed(r.metric("cl.episodes_done"), 0) + " of " +
+                    fixed(r.metric("cl.episodes_planned"), 0) + " episodes)";
+  }
+  b.sentences.push_back(timeouts > 0
+                            ? fixed(timeouts, 0) + " of " + fixed(plans, 0) +
+                                  " plans did not arrive within plan_timeout_s (" + late + ")."
+                            : "No plan timed out (" + fixed(plans, 0) + " plans).");
+  if (!incomplete.empty()) b.sentences.push_back("Incomplete runs: " + incomplete + ".");
+}
+
+// A closed-loop sweep's plots and sentences.
+Built build_closed_loop(const ReportInput& in) {
+  Built b;
+  const ClContext c = cl_context(in, pick_x(*in.spec, in.rows));
+  b.sentences.push_back(cl_count_sentence(c));
+  if (c.x && !c.series.empty()) {
+    add_cl_interval_plot(c, "collision_rate", "collision rate", "cl-collision", b);
+    add_cl_interval_plot(c, "score", "score", "cl-score", b);
+    add_cl_infra_plot(c, b);
+    for (const auto& s : c.series) b.sentences.push_back(infra_share_sentence(c, s));
+  }
+  b.sentences.push_back(interval_sentence(c, "collision_rate", "Collision rate"));
+  b.sentences.push_back(interval_sentence(c, "score", "Score"));
+  b.sentences.push_back(off_axis_sentence(c));
+  cl_reference_sentences(c, b);
+  return b;
+}
+
+// The closed-loop points table: the vehicle's arm with intervals, the wire, the expert.
+std::string cl_table(const ReportInput& in) {
+  const SweepSpec& spec = *in.spec;
+  std::string t = "| point |", sep = "|---|";
+  for (const auto& a : spec.axes) {
+    t += " " + a + " |";
+    sep += "---|";
+  }
+  t += " arm | episodes | collision rate [95 %] | score [95 %] | progress ratio [95 %] | infra "
+       "used share | infra age mean [ms] | timeouts | expert collision rate | expert score | "
+       "closed-loop wall [s] | status |\n";
+  t += sep + "---|---|---|---|---|---|---|---|---|---|---|---|\n";
+  for (const auto& r : in.rows) {
+    const std::string arm = vehicle_arm(r);
+    t += "| " + r.id + " |";
+    for (const auto& a : spec.axes)
+      t += " " + (r.axes.count(a) ? r.axes.at(a) : std::string("-")) + " |";
+    t += " " + (arm.empty() ? std::string("-") : arm) + " | " +
+         fixed(r.metric("cl.episodes_done"), 0) + " |";
+    for (const char* m : {"collision_rate", "score", "progress_ratio"})
+      t += " " + (arm.empty() ? std::string("-") : estimate(r, arm, m).str()) + " |";
+    t += " " + fixed(r.metric("cl.infra_used_share"), 2) + " | " +
+         fixed(r.metric("cl.infra_age_ms_mean"), 0) + " | " + fixed(r.metric("cl.timeouts"), 0) +
+         " | " + fixed(r.metric("cl.expert.collision_rate.mean"), 2) + " | " +
+         fixed(r.metric("cl.expert.score.mean"), 2) + " | " +
+         fixed(r.metric("cl.timing.wall_s"), 1) + " | " + r.status +
+         (r.exit_code > 0 ? " (exit " + std::to_string(r.exit_code) + ")" : "") + " |\n";
+  }
+  return t;
+}
+
+std::string cl_details(const ReportInput& in) {
+  const SweepSpec& spec = *in.spec;
+  std::string d = "- sweep file: `" + spec.file.string() + "`; base scenario: `" +
+                  spec.scenario.string() + "`\n- applied to every point (`set`): ";
+  if (spec.set.empty()) d += "nothing";
+  for (std::size_t i = 0; i < spec.set.size(); ++i)
+    d += (i ? ", " : "") + std::string("`") + spec.set[i] + "`";
+  d += "\n- closed loop over DDS (docs/closed-loop.md, \"Over DDS\"): seal-world plays the same "
+       "generated worlds at every point (same world_seed) with seal-vehicle as the planner and "
+       "seal-rsu sending the RSU camera through the shim on the RSU->vehicle link; the expert "
+       "drives the same worlds in the world process, without the network.\n";
+  d += "- figures are the vehicle's arm (`planner`, or `vehicle-only` when it used no RSU data) "
+       "with 95 % percentile-bootstrap intervals over episodes; infra used share = plans made "
+       "with an RSU frame / plans (results.json closed_loop.wire).\n";
+  d += "- lockstep clock: the world waits for each plan, so a cap or a delay costs wall time; a "
+       "frame is late when it arrives more than vehicle.wait_ms of wall time after the "
+       "observation, stale when older than vehicle.staleness_ms of scenario time.\n";
+  d += "- every point's run folder (results.json, episodes.csv, plans.csv, logs, resolved.yaml) "
+       "is under `runs/<point>/`; all columns (cl.*) are in `points.csv` / `points.json`.\n";
+  return d;
+}
+
 // The report's plots and summary sentences, in report order.
 Built build(const ReportInput& in) {
   Built b;
+  if (is_closed_loop(in.rows)) return build_closed_loop(in);
   b.sentences.push_back(count_sentence(in));
   const auto x = pick_x(*in.spec, in.rows);
   if (x) add_curve_plots(in, *x, b);
@@ -1033,11 +1435,16 @@ ReportOutput write_report(const ReportInput& in, const fs::path& out_dir,
   for (const auto& p : out.plots)
     md += "### " + titles[p] + "\n\n![" + p + "](plots/" + p + ".png)\n\n([SVG](plots/" + p +
           ".svg))\n\n";
-  const std::string table = md_table(in), wtable = weather_table(in), ptable = paper_table();
+  // Closed-loop sweeps have no open-loop figures: their own table and notes, no paper table.
+  const bool closed_loop = is_closed_loop(in.rows);
+  const std::string table = closed_loop ? cl_table(in) : md_table(in);
+  const std::string wtable = weather_table(in), ptable = closed_loop ? "" : paper_table();
+  const std::string how = closed_loop ? cl_details(in) : details(in);
   md += "## Points\n\n" + table + "\n";
   if (!wtable.empty()) md += "### Per weather\n\n" + wtable + "\n";
-  md += "### The paper's figures (reference, not measured here)\n\n" + ptable + "\n";
-  md += "## How this was measured\n\n" + details(in);
+  if (!ptable.empty())
+    md += "### The paper's figures (reference, not measured here)\n\n" + ptable + "\n";
+  md += "## How this was measured\n\n" + how;
   seal::common::write_file_atomic(out_dir / "report.md", md);
 
   std::string html = "<!DOCTYPE html>\n<html><head><meta charset=\"utf-8\"><title>Sweep " +
@@ -1061,9 +1468,10 @@ ReportOutput write_report(const ReportInput& in, const fs::path& out_dir,
   }
   html += "<h2>Points</h2>\n" + html_table(table);
   if (!wtable.empty()) html += "<h3>Per weather</h3>\n" + html_table(wtable);
-  html += "<h3>The paper's figures (reference, not measured here)</h3>\n" + html_table(ptable);
+  if (!ptable.empty())
+    html += "<h3>The paper's figures (reference, not measured here)</h3>\n" + html_table(ptable);
   html += "<h2>How this was measured</h2>\n<ul>\n";
-  std::istringstream dl(details(in));
+  std::istringstream dl(how);
   for (std::string line; std::getline(dl, line);) {
     if (line.rfind("- ", 0) == 0) line.erase(0, 2);
     std::string clean;

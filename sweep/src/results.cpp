@@ -78,7 +78,55 @@ int column_rank(const std::string& c) {
   }
   if (starts("cv.")) return 6;
   if (starts("run.") || starts("launch.") || starts("channel.")) return 7;
+  if (starts("cl.")) return -1;  // closed-loop runs have no open-loop figures: theirs come first
   return 0;
+}
+
+// Sums of the closed-loop `wire` counters over the episodes (the world's per-episode record of
+// what went over DDS), and the share of plans that used an RSU frame.
+void flatten_wire(const nlohmann::json& wire, std::map<std::string, double>& out) {
+  double plans = 0, timeouts = 0, fallbacks = 0, used = 0, age_sum = 0;
+  for (const auto& e : wire) {
+    if (!e.is_object()) continue;
+    plans += e.value("plans", 0.0);
+    timeouts += e.value("timeouts", 0.0);
+    fallbacks += e.value("fallbacks", 0.0);
+    const double u = e.value("infra_used", 0.0);
+    used += u;
+    // The episode's mean age weighs as many plans as used a frame (null when none did).
+    if (u > 0 && e.contains("infra_age_ms_mean") && e["infra_age_ms_mean"].is_number())
+      age_sum += u * e["infra_age_ms_mean"].get<double>();
+  }
+  out["cl.plans"] = plans;
+  out["cl.timeouts"] = timeouts;
+  out["cl.fallbacks"] = fallbacks;
+  out["cl.infra_used"] = used;
+  if (plans > 0) out["cl.infra_used_share"] = used / plans;
+  if (used > 0) out["cl.infra_age_ms_mean"] = age_sum / used;
+}
+
+// The closed_loop block (seal-world / seal-closedloop results.json) under cl.* columns.
+void flatten_closed_loop(const nlohmann::json& cl, std::map<std::string, double>& out) {
+  for (const char* k : {"episodes_planned", "episodes_done", "complete", "duration_s", "plan_hz",
+                        "world_seed", "hidden_hazards"}) {
+    if (cl.contains(k)) flatten(cl[k], std::string("cl.") + k, out);
+  }
+  if (cl.contains("arms") && cl["arms"].is_array()) {
+    for (const auto& a : cl["arms"]) {
+      if (a.is_object() && a.contains("arm") && a["arm"].is_string())
+        flatten(a, "cl." + a["arm"].get<std::string>(), out);
+    }
+  }
+  if (cl.contains("differences") && cl["differences"].is_array()) {
+    for (const auto& d : cl["differences"]) {
+      if (!d.is_object() || !d.contains("a") || !d.contains("b") || !d["a"].is_string() ||
+          !d["b"].is_string())
+        continue;
+      flatten(d, "cl.diff." + d["a"].get<std::string>() + "-" + d["b"].get<std::string>(), out);
+    }
+  }
+  if (cl.contains("wire") && cl["wire"].is_array()) flatten_wire(cl["wire"], out);
+  if (cl.contains("timing")) flatten(cl["timing"], "cl.timing", out);
 }
 
 }  // namespace
@@ -107,6 +155,8 @@ std::map<std::string, double> flatten_results(const nlohmann::json& r) {
       if (k != "channel") flatten(v, "run." + k, out);
     }
   }
+  if (r.contains("closed_loop") && r["closed_loop"].is_object())
+    flatten_closed_loop(r["closed_loop"], out);
   if (r.contains("launch") && r["launch"].contains("wall_s"))
     out["launch.wall_s"] = r["launch"]["wall_s"].get<double>();
   if (const auto* e = rsu_egress(r)) {

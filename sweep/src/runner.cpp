@@ -52,6 +52,7 @@ int prepare_datasets(const std::vector<seal::agents::ScenarioConfig>& configs,
   static const std::atomic<bool> kNever{false};
   std::map<std::string, std::pair<const seal::agents::ScenarioConfig*, std::set<int>>> need;
   for (const auto& c : configs) {
+    if (c.closed_loop) continue;  // the world generates its episodes; no dataset to prepare
     auto& [cfg, weathers] = need[c.dataset.path.string()];
     if (!cfg) cfg = &c;
     for (auto w : c.dataset.weathers) weathers.insert(static_cast<int>(w));

@@ -1,11 +1,13 @@
 // Report: base64, and the summary sentences computed from synthetic rows (knee, best encoding,
-// Pareto front), plus the files write_report produces without gnuplot.
+// Pareto front), plus the files write_report produces without gnuplot; closed-loop rows (cl.*
+// columns): their interval plots and sentences.
 #include "seal/sweep/report.hpp"
 
 #include <gtest/gtest.h>
 #include <unistd.h>
 
 #include <algorithm>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -120,6 +122,187 @@ TEST_F(ReportTest, WritesMarkdownHtmlAndPlotScriptsWithoutGnuplot) {
   std::stringstream ss;
   ss << md.rdbuf();
   EXPECT_NE(ss.str().find("| a3 | 6.000000 | jpeg-stored |"), std::string::npos) << ss.str();
+}
+
+// Hand-made closed-loop rows: five caps (the planner arm), a loss point and a vehicle-only point
+// beside the cap axis, the expert in every row.
+class ClosedLoopReportTest : public ::testing::Test {
+ protected:
+  struct Fig {
+    double mean, lo, hi;
+  };
+  static void put(seal::sweep::PointRecord& r, const std::string& arm, const std::string& metric,
+                  Fig f) {
+    r.metrics["cl." + arm + "." + metric + ".mean"] = f.mean;
+    r.metrics["cl." + arm + "." + metric + ".lo"] = f.lo;
+    r.metrics["cl." + arm + "." + metric + ".hi"] = f.hi;
+  }
+  seal::sweep::PointRecord row(const std::string& id, const std::string& arm, Fig col, Fig score,
+                               double infra_share) {
+    seal::sweep::PointRecord r;
+    r.index = in_.rows.size();
+    r.id = id;
+    r.status = "ok";
+    r.exit_code = 0;
+    put(r, arm, "collision_rate", col);
+    put(r, arm, "score", score);
+    put(r, "expert", "collision_rate", {0.05, 0.0, 0.15});
+    put(r, "expert", "score", {0.9, 0.8, 1.0});
+    r.metrics["cl.infra_used_share"] = infra_share;
+    r.metrics["cl.plans"] = 800;
+    r.metrics["cl.timeouts"] = 0;
+    r.metrics["cl.episodes_done"] = 20;
+    r.metrics["cl.episodes_planned"] = 20;
+    r.metrics["cl.complete"] = 1;
+    r.metrics["cl.duration_s"] = 20;
+    r.metrics["cl.plan_hz"] = 2;
+    return r;
+  }
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() / ("seal-sweep-cl-report-" + std::to_string(::getpid()));
+    fs::create_directories(dir_);
+    spec_.name = "cl-synthetic";
+    spec_.axes = {"bandwidth_mbps", "loss", "vehicle.policy"};
+    const double bw[] = {0.5, 1, 2, 6, 12};
+    const double share[] = {0.0, 0.25, 0.95, 1.0, 1.0};
+    const Fig col[] = {{0.30, 0.10, 0.50},
+                       {0.25, 0.05, 0.45},
+                       {0.20, 0.05, 0.40},
+                       {0.15, 0.0, 0.35},
+                       {0.15, 0.0, 0.35}};
+    const Fig score[] = {{0.50, 0.30, 0.70},
+                         {0.55, 0.35, 0.75},
+                         {0.60, 0.40, 0.80},
+                         {0.65, 0.45, 0.85},
+                         {0.65, 0.45, 0.85}};
+    for (int i = 0; i < 5; ++i) {
+      std::ostringstream id;
+      id << "bw" << bw[i];
+      auto r = row(id.str(), "planner", col[i], score[i], share[i]);
+      r.axes = {{"bandwidth_mbps", id.str().substr(2)}};
+      r.axis_numbers = {{"bandwidth_mbps", bw[i]}};
+      in_.rows.push_back(r);
+    }
+    auto loss = row("loss0.01", "planner", {0.35, 0.15, 0.55}, {0.45, 0.25, 0.65}, 0.5);
+    loss.axes = {{"loss", "0.01"}};
+    loss.axis_numbers = {{"loss", 0.01}};
+    in_.rows.push_back(loss);
+    auto vo =
+        row("policy-vehicle-only", "vehicle-only", {0.40, 0.20, 0.60}, {0.45, 0.25, 0.65}, 0.0);
+    vo.axes = {{"vehicle.policy", "vehicle-only"}};
+    in_.rows.push_back(vo);
+    in_.spec = &spec_;
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+
+  std::string joined() const {
+    std::string all;
+    for (const auto& s : seal::sweep::summarise(in_)) all += s + "\n";
+    return all;
+  }
+  static std::string slurp(const fs::path& p) {
+    std::ifstream in(p);
+    std::stringstream ss;
+    ss << in.rdbuf();
+    return ss.str();
+  }
+
+  fs::path dir_;
+  seal::sweep::SweepSpec spec_;
+  seal::sweep::ReportInput in_;
+};
+
+TEST_F(ClosedLoopReportTest, SentencesFromTheRows) {
+  const std::string s = joined();
+  EXPECT_NE(s.find("7 points: 7 measured; each plays 20 closed-loop episodes of 20 s planning at "
+                   "2 Hz"),
+            std::string::npos)
+      << s;
+  EXPECT_NE(s.find("Plans made with an RSU frame (infra_used_share): 0.00 at 0.5 Mbit/s to 1.00 "
+                   "at 12 Mbit/s; the smallest cap at which it is >= 0.9 is 2 Mbit/s (0.95)."),
+            std::string::npos)
+      << s;
+  EXPECT_NE(s.find("Collision rate of the vehicle's arm (95 % intervals over episodes): from 0.15 "
+                   "[0.00, 0.35] (bw6) to 0.40 [0.20, 0.60] (policy-vehicle-only); no point "
+                   "differs beyond its interval."),
+            std::string::npos)
+      << s;
+  EXPECT_NE(
+      s.find("Expert reference (the privileged expert on the same worlds, no network; mean "
+             "over the 7 points): collision rate 0.05 [0.00, 0.15], score 0.90 [0.80, 1.00]."),
+      std::string::npos)
+      << s;
+  EXPECT_NE(s.find("policy-vehicle-only (vehicle-only): collision rate 0.40 [0.20, 0.60]"),
+            std::string::npos)
+      << s;
+  EXPECT_NE(s.find("No plan timed out (5600 plans)."), std::string::npos) << s;
+  EXPECT_EQ(s.find("L2 at 4.5 s"), std::string::npos) << s;  // no open-loop sentences
+}
+
+TEST_F(ClosedLoopReportTest, DisjointIntervalsAndAShareThatNeverArrives) {
+  put(in_.rows[4], "planner", "collision_rate", {0.02, 0.0, 0.08});
+  for (int i = 0; i < 5; ++i)
+    in_.rows[static_cast<std::size_t>(i)].metrics["cl.infra_used_share"] = 0.1 * i;
+  in_.rows[1].metrics["cl.timeouts"] = 3;
+  const std::string s = joined();
+  // bw12's [0.00, 0.08] lies below bw0.5's, the loss point's and the vehicle-only interval.
+  EXPECT_NE(s.find("; disjoint intervals (3 pairs): bw0.5 0.30 [0.10, 0.50] vs bw12 0.02 [0.00, "
+                   "0.08]; bw12 0.02 [0.00, 0.08] vs loss0.01 0.35 [0.15, 0.55]; bw12 0.02 [0.00, "
+                   "0.08] vs policy-vehicle-only 0.40 [0.20, 0.60]."),
+            std::string::npos)
+      << s;
+  EXPECT_EQ(s.find("Collision rate of the vehicle's arm (95 % intervals over episodes): from 0.02 "
+                   "[0.00, 0.08] (bw12) to 0.40 [0.20, 0.60] (policy-vehicle-only); no point"),
+            std::string::npos)
+      << s;
+  EXPECT_NE(s.find("it never reaches 0.9 (at most 0.40, at 12 Mbit/s)."), std::string::npos) << s;
+  EXPECT_NE(s.find("3 of 5600 plans did not arrive within plan_timeout_s (bw1 3)."),
+            std::string::npos)
+      << s;
+}
+
+TEST_F(ClosedLoopReportTest, CollisionAndScorePlotsWithIntervalsAndReferenceLines) {
+  const char* env = std::getenv("PATH");
+  std::string gnuplot;
+  for (std::stringstream path(env ? env : ""); std::getline(path, gnuplot, ':');) {
+    if (fs::exists(fs::path(gnuplot) / "gnuplot")) {
+      gnuplot = (fs::path(gnuplot) / "gnuplot").string();
+      break;
+    }
+    gnuplot.clear();
+  }
+  const auto out = seal::sweep::write_report(in_, dir_, gnuplot);
+  const fs::path plots = dir_ / "plots";
+  for (const char* name :
+       {"cl-collision-vs-bandwidth", "cl-score-vs-bandwidth", "cl-infra-used-vs-bandwidth"}) {
+    EXPECT_GT(fs::file_size(plots / (std::string(name) + ".dat")), 0u) << name;
+    EXPECT_GT(fs::file_size(plots / (std::string(name) + ".gp")), 0u) << name;
+    if (gnuplot.empty()) continue;
+    EXPECT_TRUE(std::find(out.plots.begin(), out.plots.end(), name) != out.plots.end()) << name;
+    EXPECT_GT(fs::file_size(plots / (std::string(name) + ".png")), 1000u) << name;
+    EXPECT_GT(fs::file_size(plots / (std::string(name) + ".svg")), 1000u) << name;
+  }
+  if (gnuplot.empty()) std::fprintf(stderr, "no gnuplot on PATH: PNG / SVG not checked\n");
+  // x, mean, lo, hi per cap, sorted by x; the off-axis points are reference lines, not points.
+  const std::string dat = slurp(plots / "cl-collision-vs-bandwidth.dat");
+  EXPECT_NE(dat.find("0.5 0.3 0.1 0.5\n1 0.25 0.05 0.45\n"), std::string::npos) << dat;
+  std::istringstream lines(dat);
+  int points = 0;
+  for (std::string line; std::getline(lines, line);) points += !line.empty() && line[0] != '#';
+  EXPECT_EQ(points, 5) << dat;
+  const std::string gp = slurp(plots / "cl-collision-vs-bandwidth.gp");
+  EXPECT_NE(gp.find("using 1:2:3:4 with yerrorlines"), std::string::npos) << gp;
+  EXPECT_NE(gp.find("expert (mean over the points) 0.05 [0.00, 0.15]"), std::string::npos) << gp;
+  EXPECT_NE(gp.find("vehicle-only (policy-vehicle-only) 0.40 [0.20, 0.60]"), std::string::npos)
+      << gp;
+  EXPECT_NE(slurp(plots / "cl-score-vs-bandwidth.gp").find("expert (mean over the points) 0.90"),
+            std::string::npos);
+  EXPECT_FALSE(fs::exists(plots / "l2-vs-bandwidth-weather.gp"));  // no open-loop plots
+  const std::string md = slurp(dir_ / "report.md");
+  EXPECT_NE(md.find("| bw2 | 2 | - | - | planner | 20 | 0.20 [0.05, 0.40] | 0.60 [0.40, 0.80] |"),
+            std::string::npos)
+      << md;
+  EXPECT_EQ(md.find("The paper's figures"), std::string::npos);
 }
 
 }  // namespace

@@ -42,6 +42,67 @@ TEST(FlattenResults, EveryNumericLeafUnderItsColumnName) {
   EXPECT_EQ(m.count("run.channel.links"), 0u);
 }
 
+// A seal-world results.json (closed loop over DDS) written by hand: two episodes, the planner
+// arm and the expert, with the per-episode wire counters.
+json closed_loop_results() {
+  return json::parse(R"({
+    "closed_loop": {"name": "closed-loop", "clock": "lockstep", "over_dds": true, "complete": false,
+      "episodes_planned": 3, "episodes_done": 2, "world_seed": 17, "duration_s": 4.0, "plan_hz": 2,
+      "arm": "planner",
+      "arms": [
+        {"arm": "planner", "episodes": 2, "collision_rate": {"mean": 0.5, "lo": 0.0, "hi": 1.0},
+         "score": {"mean": 0.4, "lo": 0.1, "hi": 0.7}, "progress_ratio": {"mean": 0.9, "lo": 0.8, "hi": 1.0},
+         "open_loop_l2_3s": {"mean": null, "lo": null, "hi": null}, "collisions_by_class": {"car": 1}},
+        {"arm": "expert", "episodes": 2, "collision_rate": {"mean": 0.0, "lo": 0.0, "hi": 0.0},
+         "score": {"mean": 0.95, "lo": 0.9, "hi": 1.0}}],
+      "differences": [{"a": "expert", "b": "planner", "episodes": 2,
+                       "collision_rate": {"mean": -0.5, "lo": -1.0, "hi": 0.0}}],
+      "wire": [{"episode": 0, "plans": 8, "timeouts": 1, "fallbacks": 0, "infra_used": 5, "infra_age_ms_mean": 100.0},
+               {"episode": 1, "plans": 8, "timeouts": 2, "fallbacks": 1, "infra_used": 7, "infra_age_ms_mean": 40.0},
+               {"episode": 2, "plans": 0, "timeouts": 0, "fallbacks": 0, "infra_used": 0, "infra_age_ms_mean": null}],
+      "timing": {"wall_s": 12.5, "real_time_factor": 0.64},
+      "episodes": [{"episode": 0, "collided": true}]},
+    "launch": {"wall_s": 20.0},
+    "channel": {"rsu": {"links": [{"link": "rsu egress default", "offered": {"datagrams": 10, "bytes": 5000},
+                                   "delivered": {"datagrams": 10, "bytes": 5000, "wire_bytes": 5280}}]}}
+  })");
+}
+
+TEST(FlattenResults, ClosedLoopArmsIntervalsAndWireCounters) {
+  const auto m = seal::sweep::flatten_results(closed_loop_results());
+  EXPECT_DOUBLE_EQ(m.at("cl.planner.collision_rate.mean"), 0.5);
+  EXPECT_DOUBLE_EQ(m.at("cl.planner.collision_rate.lo"), 0.0);
+  EXPECT_DOUBLE_EQ(m.at("cl.planner.collision_rate.hi"), 1.0);
+  EXPECT_DOUBLE_EQ(m.at("cl.planner.score.mean"), 0.4);
+  EXPECT_DOUBLE_EQ(m.at("cl.planner.progress_ratio.hi"), 1.0);
+  EXPECT_DOUBLE_EQ(m.at("cl.planner.episodes"), 2);
+  EXPECT_DOUBLE_EQ(m.at("cl.planner.collisions_by_class.car"), 1);
+  EXPECT_EQ(m.count("cl.planner.open_loop_l2_3s.mean"), 0u);  // null: not measured
+  EXPECT_DOUBLE_EQ(m.at("cl.expert.score.lo"), 0.9);
+  EXPECT_DOUBLE_EQ(m.at("cl.diff.expert-planner.collision_rate.mean"), -0.5);
+  // Sums over the episodes' wire counters: 12 of 16 plans used an RSU frame.
+  EXPECT_DOUBLE_EQ(m.at("cl.plans"), 16);
+  EXPECT_DOUBLE_EQ(m.at("cl.infra_used"), 12);
+  EXPECT_DOUBLE_EQ(m.at("cl.infra_used_share"), 12.0 / 16.0);
+  EXPECT_DOUBLE_EQ(m.at("cl.timeouts"), 3);
+  EXPECT_DOUBLE_EQ(m.at("cl.fallbacks"), 1);
+  EXPECT_DOUBLE_EQ(m.at("cl.infra_age_ms_mean"), (5 * 100.0 + 7 * 40.0) / 12.0);  // 65 ms
+  EXPECT_DOUBLE_EQ(m.at("cl.episodes_done"), 2);
+  EXPECT_DOUBLE_EQ(m.at("cl.episodes_planned"), 3);
+  EXPECT_DOUBLE_EQ(m.at("cl.complete"), 0.0);
+  EXPECT_DOUBLE_EQ(m.at("cl.timing.wall_s"), 12.5);
+  EXPECT_DOUBLE_EQ(m.at("launch.wall_s"), 20.0);
+  EXPECT_DOUBLE_EQ(m.at("channel.delivered_wire_bytes"), 5280);
+  EXPECT_EQ(m.count("cl.episodes.0.collided"), 0u);  // per-episode rows stay in episodes.csv
+  EXPECT_EQ(m.count("l2_at.4.5"), 0u);
+  // No RSU frame used at all: a share of 0 and no age.
+  auto r = closed_loop_results();
+  for (auto& e : r["closed_loop"]["wire"]) e["infra_used"] = 0;
+  const auto z = seal::sweep::flatten_results(r);
+  EXPECT_DOUBLE_EQ(z.at("cl.infra_used_share"), 0.0);
+  EXPECT_EQ(z.count("cl.infra_age_ms_mean"), 0u);
+}
+
 seal::agents::ScenarioConfig config(double rate_bps, double time_scale) {
   seal::agents::ScenarioConfig c;
   c.rate_hz = 2.0;

@@ -9,6 +9,12 @@
 // freshness vs x. Always, with two or more measured points: L2 at 4.5 s vs measured wire Mbit/s
 // with the Pareto front. The L2-vs-bandwidth plots also place the paper's comm. cost figures
 // (SEAL-METHOD.md: s^2*W*H*C*f bytes/s, converted to Mbit/s) on the same axis, labelled.
+//
+// Closed-loop sweeps (rows with cl.* columns) get their own plots, sentences and table instead:
+// collision rate and score of the vehicle's arm vs x with the 95 % intervals as error bars, the
+// expert's mean and any vehicle-only point off the x axis as reference lines, infra_used_share vs
+// x; the smallest x with infra_used_share >= 0.9, the pairs of points whose collision-rate (and
+// score) intervals are disjoint, the expert's figures, timeouts and incomplete runs.
 #pragma once
 
 #include <filesystem>

@@ -10,10 +10,20 @@
 //                         bps_wire / bps_payload, and the paper's raw-image figure bps_paper (B/s)
 //                         x 8
 //   link_wire_mbps        [Mbit/s, scenario time] the RSU egress link's delivered wire bytes over
-//   the
-//                         ticks' window (the link's own counter: everything the RSU sent, whoever
-//                         read it)
+//                         the ticks' window (the link's own counter: everything the RSU sent,
+//                         whoever read it)
 //   pred.*                the bandwidth model (see add_prediction)
+// Closed-loop runs (a results.json `closed_loop` block; docs/closed-loop.md):
+//   cl.<arm>.<metric>.mean / .lo / .hi   each arm's figures with their 95 % bootstrap interval;
+//                         arm = planner | vehicle-only (the vehicle's arm) | expert (reference),
+//                         metric = collision_rate, score, progress_ratio, collisions_per_km, ...
+//   cl.<arm>.episodes, cl.<arm>.collisions_by_class.<class>, cl.<arm>.collisions_seen_by.<who>
+//   cl.diff.<a>-<b>.<metric>.mean / .lo / .hi   the paired differences (a - b over the episodes)
+//   cl.episodes_done, cl.episodes_planned, cl.complete, cl.duration_s, cl.plan_hz, cl.world_seed
+//   cl.plans, cl.timeouts, cl.fallbacks, cl.infra_used   sums of the per-episode `wire` counters
+//   cl.infra_used_share   cl.infra_used / cl.plans: share of plans made with an RSU frame
+//   cl.infra_age_ms_mean  mean age of the RSU frames used (episode means weighted by infra_used)
+//   cl.timing.<key>       the closed-loop timing block (wall_s, real_time_factor, shares)
 #pragma once
 
 #include <map>
