@@ -12,7 +12,7 @@ seal_embed_text(seal_closedloop_config ${PROJECT_SOURCE_DIR}/schemas/closed-loop
 
 seal_add_library(closedloop
   SOURCES src/episode.cpp src/planners.cpp src/sightings.cpp src/worlds.cpp src/describe.cpp
-          src/evaluation.cpp src/replay.cpp
+          src/evaluation.cpp src/replay.cpp src/safety.cpp
   PUBLIC seal::closedloop_config seal::control seal::scenarios seal::geometry seal::metrics)
 
 seal_add_library(closedloop_model

@@ -24,12 +24,20 @@ class Rsu {
     camera_w_ = v2x_.participant->make_writer(idl::topics::kInfraCamera,
                                               dds::TypeSupport(new idl::CameraFramePubSubType()),
                                               idl::default_preset(idl::TopicKind::kSensor));
+    if (c.rsu.objects)
+      cpm_w_ = v2x_.participant->make_writer(
+          idl::topics::kInfraPerception,
+          dds::TypeSupport(new idl::CooperativePerceptionPubSubType()),
+          idl::default_preset(idl::TopicKind::kSensor));
   }
 
-  // Meets the vehicle on the V2X link first, then opens the on-board reader the world waits for.
+  // Meets the vehicle on the V2X link first (when it sends anything), then opens the on-board
+  // reader the world waits for.
   int run() {
     const auto barrier = std::chrono::milliseconds(static_cast<int>(o_.barrier_timeout_s * 1000));
-    if (!wait_for_readers(camera_w_, 1, barrier)) {
+    // The writer the vehicle reads: the camera's, or with encoding none the object list's.
+    dds::DataWriter* to_vehicle = c_.rsu.encoding != RsuEncoding::kNone ? camera_w_ : cpm_w_;
+    if (to_vehicle && !wait_for_readers(to_vehicle, 1, barrier)) {
       std::fprintf(stderr, "seal-rsu: no vehicle within %.0f s\n", o_.barrier_timeout_s);
       write_channel();
       return stop_ ? 130 : 6;
@@ -39,6 +47,10 @@ class Rsu {
     control_r_ = onboard_->make_reader(
         idl::topics::kWorldControl, dds::TypeSupport(new idl::RunControlPubSubType()),
         idl::default_preset(idl::TopicKind::kControl), &control_listener_);
+    if (cpm_w_)
+      onboard_->make_reader(idl::topics::kRsuPerception,
+                            dds::TypeSupport(new idl::CooperativePerceptionPubSubType()),
+                            idl::QosPreset{idl::TopicKind::kReliable, 8}, &cpm_listener_);
     raw_r_ = onboard_->make_reader(idl::topics::kRsuCameraRaw,
                                    dds::TypeSupport(new idl::CameraFramePubSubType()),
                                    idl::QosPreset{idl::TopicKind::kReliable, 8}, &raw_listener_);
@@ -56,8 +68,8 @@ class Rsu {
     }
     std::this_thread::sleep_for(std::chrono::milliseconds(300));  // the last frame leaves
     write_channel();
-    std::fprintf(stderr, "seal-rsu: %d frames sent (%s), %d skipped\n", sent,
-                 encoding_name(c_.rsu.encoding), skipped_);
+    std::fprintf(stderr, "seal-rsu: %d frames sent (%s), %d skipped, %d object lists sent\n", sent,
+                 encoding_name(c_.rsu.encoding), skipped_, cpm_sent_.load());
     return stop_ ? 130 : 0;
   }
 
@@ -109,12 +121,20 @@ class Rsu {
     }
     cv_.notify_one();
   }};
+  // The object list goes out as it comes in (a few hundred bytes: no encoding work).
+  Listener<idl::CooperativePerception> cpm_listener_{[this](idl::CooperativePerception&& m) {
+    m.header().frame_id("rsu0/perception");
+    cpm_w_->write(&m);
+    ++cpm_sent_;
+  }};
   Listener<idl::RunControl> control_listener_{[this](idl::RunControl&& m) {
     if (m.command() == static_cast<unsigned char>(idl::RunCommand::kFinished)) finished_ = true;
   }};
   AgentParticipant v2x_;
   std::unique_ptr<Participant> onboard_;
   dds::DataWriter* camera_w_ = nullptr;
+  dds::DataWriter* cpm_w_ = nullptr;
+  std::atomic<int> cpm_sent_{0};
   dds::DataReader* control_r_ = nullptr;
   dds::DataReader* raw_r_ = nullptr;
 };

@@ -1,4 +1,5 @@
 // The world process of a closed-loop run (closed_loop.hpp).
+#include <cmath>
 #include <condition_variable>
 #include <cstdio>
 #include <fastdds/dds/publisher/DataWriter.hpp>
@@ -19,6 +20,7 @@
 #include "seal/idl/qos.hpp"
 #include "seal/idl/time.hpp"
 #include "seal/idl/topics.hpp"
+#include "seal/scenarios/renderer.hpp"
 
 namespace seal::agents {
 namespace dds = eprosima::fastdds::dds;
@@ -102,6 +104,56 @@ idl::CameraFrame raw_frame(const seal::scenarios::RgbImage& img, const std::stri
   return f;
 }
 
+// What one camera shows as a CPM (oracle perception: the true state of the road users the
+// camera's visibility rule says it shows), relative to the station's reference position.
+struct Station {
+  std::uint32_t id = 0;
+  double x = 0, y = 0;
+  float yaw = 0, fov = 0, range = 0;
+};
+idl::CooperativePerception perception(const seal::scenarios::World& w,
+                                      const std::vector<bool>& seen, const Station& st,
+                                      std::int64_t stamp, const std::string& episode,
+                                      std::uint32_t g) {
+  idl::CooperativePerception m;
+  m.header().stamp(idl::to_time(stamp));
+  m.header().frame_id(st.id == 0 ? "vehicle/perception" : "rsu/perception");
+  m.sequence_id(episode);
+  m.frame_index(g);
+  m.station_id(st.id);
+  m.reference_x(st.x);
+  m.reference_y(st.y);
+  m.sensor_yaw(st.yaw);
+  m.sensor_fov(st.fov);
+  m.sensor_range(st.range);
+  const auto& agents = w.agents();
+  for (std::size_t i = 1; i < agents.size() && i < seen.size(); ++i) {
+    const auto& a = agents[i];
+    if (!a.active || !seen[i]) continue;
+    idl::PerceivedObject o;
+    o.object_id(static_cast<std::uint32_t>(a.id));
+    o.time_offset_ms(0.0f);
+    o.x(static_cast<float>(a.x - st.x));
+    o.y(static_cast<float>(a.y - st.y));
+    o.vx(static_cast<float>(a.v * std::cos(a.yaw)));
+    o.vy(static_cast<float>(a.v * std::sin(a.yaw)));
+    o.heading(static_cast<float>(a.yaw));
+    o.length(static_cast<float>(a.length));
+    o.width(static_cast<float>(a.width));
+    o.object_class(static_cast<std::uint8_t>(a.cls));
+    o.class_confidence(100);
+    o.existence_confidence(100);
+    m.objects().push_back(o);
+  }
+  return m;
+}
+
+// Horizontal field of view of a camera whose focal length is `zoom` times the reference one.
+float camera_fov(double zoom) {
+  return static_cast<float>(
+      2.0 * std::atan(seal::scenarios::kRefWidth / 2.0 / (seal::scenarios::kRefFocal * zoom)));
+}
+
 // Wire figures of one episode.
 struct WireCounts {
   int plans = 0, timeouts = 0, fallbacks = 0, infra_used = 0;
@@ -127,6 +179,8 @@ class World {
                    c.rsu.encoding == RsuEncoding::kNone
                ? "vehicle-only"
                : "planner";
+    if (c.vehicle.safety == SafetySetting::kVehicle) arm_ += "+safety";
+    if (c.vehicle.safety == SafetySetting::kCooperative) arm_ += "+cooperative-safety";
     eo_.warmup = cl_.warmup_s;
     eo_.duration = cl_.duration_s;
     eo_.plan_every = 10 / cl_.plan_hz;
@@ -145,6 +199,10 @@ class World {
                              dds::TypeSupport(new idl::VehicleObservationPubSubType()), reliable);
     rsu_w_ = p_->make_writer(idl::topics::kRsuCameraRaw,
                              dds::TypeSupport(new idl::CameraFramePubSubType()), reliable);
+    if (c.rsu.enabled && c.rsu.objects)
+      rsu_cpm_w_ =
+          p_->make_writer(idl::topics::kRsuPerception,
+                          dds::TypeSupport(new idl::CooperativePerceptionPubSubType()), reliable);
     control_w_ = p_->make_writer(idl::topics::kWorldControl,
                                  dds::TypeSupport(new idl::RunControlPubSubType()),
                                  idl::default_preset(idl::TopicKind::kControl));
@@ -217,6 +275,22 @@ class World {
       obs.camera(raw_frame(in.capture->vehicle, "vehicle/camera", stamp, ep, g));
       idl::CameraFrame rsu = raw_frame(in.capture->rsu, "rsu/camera", stamp, ep, g);
       rsu_w_->write(&rsu);
+    }
+    if (in.capture) {
+      obs.perception(
+          perception(in.world, in.capture->seen.vehicle,
+                     {0, in.ego_pose.x, in.ego_pose.y, static_cast<float>(in.ego_pose.yaw),
+                      camera_fov(1.0), static_cast<float>(cl::kVehicleLabelRange)},
+                     stamp, ep, g));
+      if (rsu_cpm_w_) {
+        const auto& map = in.world.map();
+        idl::CooperativePerception cpm = perception(
+            in.world, in.capture->seen.rsu,
+            {1, map.infra_position[0], map.infra_position[1], static_cast<float>(map.infra_yaw),
+             camera_fov(map.infra_zoom), static_cast<float>(cl::kRsuLabelRange)},
+            stamp, ep, g);
+        rsu_cpm_w_->write(&cpm);
+      }
     }
     obs_w_->write(&obs);
   }
@@ -387,6 +461,7 @@ class World {
   std::unique_ptr<Participant> p_;
   dds::DataWriter* obs_w_ = nullptr;
   dds::DataWriter* rsu_w_ = nullptr;
+  dds::DataWriter* rsu_cpm_w_ = nullptr;
   dds::DataWriter* control_w_ = nullptr;
   dds::DataReader* traj_r_ = nullptr;
   TrajectoryInbox inbox_;

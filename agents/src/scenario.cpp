@@ -38,6 +38,9 @@ const Names<StalenessPolicy> kPolicies = {{StalenessPolicy::kWait, "wait"},
 const Names<FallbackPolicy> kFallbacks = {{FallbackPolicy::kUseLastValid, "use_last_valid"},
                                           {FallbackPolicy::kStop, "stop"},
                                           {FallbackPolicy::kPublish, "publish"}};
+const Names<SafetySetting> kSafety = {{SafetySetting::kNone, "none"},
+                                      {SafetySetting::kVehicle, "vehicle"},
+                                      {SafetySetting::kCooperative, "cooperative"}};
 const Names<LabelSourceSetting> kLabelSources = {{LabelSourceSetting::kDescriptor, "descriptor"},
                                                  {LabelSourceSetting::kPredicted, "predicted"},
                                                  {LabelSourceSetting::kOracle, "oracle"}};
@@ -64,6 +67,7 @@ const char* name_in(const Names<E>& names, E value) {
 const char* encoding_name(RsuEncoding e) { return name_in(kEncodings, e); }
 const char* policy_name(StalenessPolicy p) { return name_in(kPolicies, p); }
 const char* fallback_name(FallbackPolicy p) { return name_in(kFallbacks, p); }
+const char* safety_name(SafetySetting s) { return name_in(kSafety, s); }
 const char* label_source_name(LabelSourceSetting s) { return name_in(kLabelSources, s); }
 const char* weather_name(Weather w) { return name_in(kWeathers, w); }
 const char* transport_setting_name(TransportSetting t) { return name_in(kTransports, t); }
@@ -337,6 +341,7 @@ void read_agents(const Reader& r, const YAML::Node& root, ScenarioConfig& c) {
   Reader::get(v, "staleness_ms", c.vehicle.staleness_ms);
   Reader::get(v, "wait_ms", c.vehicle.wait_ms);
   Reader::get(v, "fallback", c.vehicle.fallback, kFallbacks);
+  Reader::get(v, "safety", c.vehicle.safety, kSafety);
   Reader::get(v, "max_waypoint_m", c.vehicle.max_waypoint_m);
   Reader::get(v, "barrier_timeout_s", c.vehicle.barrier_timeout_s);
   r.placement(v, "vehicle", c.vehicle.placement);
@@ -363,12 +368,21 @@ void read_links(const Reader& r, const YAML::Node& root, ScenarioConfig& c) {
 // camera: there is no stored frame to send, and the token encoder is not wired in yet).
 void read_closed_loop(const Reader& r, const YAML::Node& root, ScenarioConfig& c) {
   const YAML::Node block = root["closed_loop"];
-  if (!block) return;
+  if (!block) {
+    if (c.vehicle.safety != SafetySetting::kNone)
+      r.fail(root["vehicle"]["safety"], "vehicle.safety",
+             "the safety layer acts in closed loop only (a closed_loop block)");
+    return;
+  }
   c.closed_loop = seal::closedloop::scenario_closed_loop(block, r.file(), c.name, r.from_set());
   const YAML::Node enc = root["rsu"]["encoding"];
   const bool supported =
       c.rsu.encoding == RsuEncoding::kJpeg || c.rsu.encoding == RsuEncoding::kPng ||
       c.rsu.encoding == RsuEncoding::kRaw || c.rsu.encoding == RsuEncoding::kNone;
+  if (c.vehicle.safety == SafetySetting::kCooperative && !(c.rsu.enabled && c.rsu.objects)) {
+    r.fail(root["vehicle"]["safety"], "vehicle.safety",
+           "cooperative safety acts on the RSU's object list: it needs rsu.objects: true");
+  }
   if (c.rsu.enabled && !supported) {
     r.fail(enc ? enc : block, "rsu.encoding",
            "closed loop sends the rendered RSU camera: jpeg, png, raw or none (not " +

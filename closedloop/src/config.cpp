@@ -26,6 +26,8 @@ void read(const YAML::Node& root, const char* key, T& out) {
 Arm parse_arm(const std::string& s) {
   if (s == "planner") return Arm::kPlanner;
   if (s == "vehicle-only") return Arm::kVehicleOnly;
+  if (s == "vehicle-only-safety") return Arm::kVehicleOnlySafety;
+  if (s == "cooperative-safety") return Arm::kCooperativeSafety;
   if (s == "constant-velocity") return Arm::kConstantVelocity;
   return Arm::kExpert;  // the schema's enum admits nothing else
 }
@@ -36,6 +38,8 @@ const char* arm_name(Arm a) {
   switch (a) {
     case Arm::kPlanner: return "planner";
     case Arm::kVehicleOnly: return "vehicle-only";
+    case Arm::kVehicleOnlySafety: return "vehicle-only-safety";
+    case Arm::kCooperativeSafety: return "cooperative-safety";
     case Arm::kConstantVelocity: return "constant-velocity";
     case Arm::kExpert: return "expert";
   }

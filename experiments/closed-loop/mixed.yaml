@@ -10,5 +10,5 @@ duration_s: 20
 plan_hz: 2
 camera: 640x360
 model: models/seal-base.pt
-arms: [planner, vehicle-only, constant-velocity, expert]
+arms: [planner, vehicle-only, vehicle-only-safety, cooperative-safety, constant-velocity, expert]
 out_dir: runs/closed-loop/mixed

@@ -1226,8 +1226,11 @@ std::string cl_table(const ReportInput& in) {
       t += " " + (r.axes.count(a) ? r.axes.at(a) : std::string("-")) + " |";
     t += " " + (arm.empty() ? std::string("-") : arm) + " | " +
          fixed(r.metric("cl.episodes_done"), 0) + " |";
-    for (const char* m : {"collision_rate", "score", "progress_ratio"})
-      t += " " + (arm.empty() ? std::string("-") : estimate(r, arm, m).str()) + " |";
+    for (const char* m : {"collision_rate", "score", "progress_ratio"}) {
+      t += ' ';  // appended piece by piece: GCC 12 warns (-Wrestrict) on " " + string here
+      t += arm.empty() ? std::string("-") : estimate(r, arm, m).str();
+      t += " |";
+    }
     t += " " + fixed(r.metric("cl.infra_used_share"), 2) + " | " +
          fixed(r.metric("cl.infra_age_ms_mean"), 0) + " | " + fixed(r.metric("cl.timeouts"), 0) +
          " | " + fixed(r.metric("cl.expert.collision_rate.mean"), 2) + " | " +

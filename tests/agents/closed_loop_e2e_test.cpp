@@ -198,6 +198,34 @@ TEST_F(ClosedLoopDds, RealtimeClockMakesADelayedFrameLate) {
   EXPECT_NEAR(slow["timing"]["real_time_factor"].get<double>(), 1.0, 0.2);
 }
 
+// The RSU's object list (CPM) through the shim and the vehicle's cooperative safety layer: every
+// tick the vehicle reads the list of its own tick, and the layer's interventions are recorded.
+TEST_F(ClosedLoopDds, CooperativeSafetyReadsTheRsuObjectList) {
+  std::string log;
+  ASSERT_EQ(seal::common::run_capture(
+                command("cpm", 67,
+                        {"closed_loop.episodes=3", "closed_loop.duration_s=6", "rsu.encoding=none",
+                         "rsu.objects=true", "vehicle.safety=cooperative"}),
+                &log),
+            0)
+      << log;
+  const json cl = read_json(root_ / "cpm/results.json")["closed_loop"];
+  EXPECT_EQ(cl["arm"], "vehicle-only+cooperative-safety");
+  std::ifstream in(root_ / "cpm/plans.csv");
+  std::string line;
+  std::getline(in, line);
+  ASSERT_NE(line.find("cpm_age_ms"), std::string::npos) << line;
+  int rows = 0, same_tick = 0;
+  while (std::getline(in, line)) {
+    ++rows;
+    if (line.substr(line.rfind(',') + 1) == "0") ++same_tick;  // cpm_age_ms, the last column
+  }
+  EXPECT_GT(rows, 0);
+  EXPECT_EQ(same_tick, rows);
+  EXPECT_NE(seal::common::read_file(root_ / "cpm/rsu.log").find("object lists sent"),
+            std::string::npos);
+}
+
 TEST_F(ClosedLoopDds, BadClosedLoopValuesStartNothing) {
   const struct {
     std::string set, field;

@@ -176,6 +176,14 @@ TEST(ScenarioClosedLoop, BadValuesNameTheirField) {
   expect_error(with("  encoding: jpeg", "  encoding: tokens-fp16"), 6, "rsu.encoding",
                "closed loop sends the rendered RSU camera");
   expect_error(k, 0, "closed_loop.episodes", "", {"closed_loop.episodes=-4"});
+  expect_error(with("  model: models/m.pt", "  model: models/m.pt\n  safety: cooperative"), 9,
+               "vehicle.safety", "needs rsu.objects: true");
+  expect_error(std::string(kMinimal) + "  safety: vehicle\n", 6, "vehicle.safety",
+               "closed loop only");
+  const seal::agents::ScenarioConfig c =
+      parse_scenario(with("  encoding: jpeg", "  encoding: none\n  objects: true"), "s.yaml",
+                     {"vehicle.safety=cooperative"}, "/base");
+  EXPECT_EQ(c.vehicle.safety, seal::agents::SafetySetting::kCooperative);
 }
 
 // Every scenario file the repository ships passes the schema and the reader.

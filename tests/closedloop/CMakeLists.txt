@@ -12,3 +12,4 @@ seal_add_test(NAME closedloop_config_test SOURCES config_test.cpp LIBS seal::clo
 seal_add_test(NAME closedloop_tool_test SOURCES tool_test.cpp
   LIBS seal::common nlohmann_json::nlohmann_json LABELS unit TIMEOUT 300)
 add_dependencies(closedloop_tool_test seal-closedloop)
+seal_add_test(NAME closedloop_safety_test SOURCES safety_test.cpp LIBS seal::closedloop LABELS unit TIMEOUT 60)

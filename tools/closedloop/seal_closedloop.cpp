@@ -20,6 +20,7 @@
 #include "seal/closedloop/model_planner.hpp"
 #include "seal/closedloop/planners.hpp"
 #include "seal/closedloop/replay.hpp"
+#include "seal/closedloop/safety.hpp"
 #include "seal/closedloop/worlds.hpp"
 #include "seal/common/cli.hpp"
 #include "seal/common/files.hpp"
@@ -64,7 +65,7 @@ class Evaluation {
     wo_.hidden_hazard_only = c_.hidden_only;
     wo_.seconds = c_.warmup_s + c_.duration_s;
     for (Arm arm : c_.arms) {
-      if (arm == Arm::kPlanner || arm == Arm::kVehicleOnly) needs_model_ = true;
+      if (model_arm(arm)) needs_model_ = true;
     }
   }
 
@@ -101,10 +102,21 @@ class Evaluation {
   }
 
  private:
-  Planner planner_for(Arm arm, ModelPlannerStats* stats) {
+  static bool model_arm(Arm arm) {
+    return arm == Arm::kPlanner || arm == Arm::kVehicleOnly || arm == Arm::kVehicleOnlySafety ||
+           arm == Arm::kCooperativeSafety;
+  }
+
+  Planner planner_for(Arm arm, ModelPlannerStats* stats, SafetyStats* safety) {
     switch (arm) {
       case Arm::kPlanner: return model_planner(*model_, {.use_rsu = true}, stats);
       case Arm::kVehicleOnly: return model_planner(*model_, {.use_rsu = false}, stats);
+      case Arm::kVehicleOnlySafety:
+        return with_safety(model_planner(*model_, {.use_rsu = false}, stats),
+                           {.vehicle = true, .rsu = false}, {}, safety);
+      case Arm::kCooperativeSafety:
+        return with_safety(model_planner(*model_, {.use_rsu = true}, stats),
+                           {.vehicle = true, .rsu = true}, {}, safety);
       case Arm::kConstantVelocity: return constant_velocity_planner();
       case Arm::kExpert: return expert_planner();
     }
@@ -124,9 +136,8 @@ class Evaluation {
     if (i < a_.replay) eo.record_scene = eo.record_ticks = true;
     for (Arm arm : order) {
       ModelPlannerStats stats;
-      const bool model_arm = arm == Arm::kPlanner || arm == Arm::kVehicleOnly;
-      Planner p = planner_for(arm, &stats);
-      if (model_arm) p = with_open_loop(std::move(p), &open_loop[arm]);
+      Planner p = planner_for(arm, &stats, &safety_[arm]);
+      if (model_arm(arm)) p = with_open_loop(std::move(p), &open_loop[arm]);
       const auto t = std::chrono::steady_clock::now();
       results[arm] = run_episode(world, p, eo);
       ArmTiming& tm = timing_[arm];
@@ -201,12 +212,18 @@ class Evaluation {
                    episodes = nlohmann::json::array();
     if (done > 0) {
       for (Arm arm : c_.arms) {
-        summaries_.push_back(summarise(metrics_[arm], c_.bootstrap, c_.world_seed));
-        arms.push_back(to_json(summaries_.back()));
+        summaries_.emplace_back(arm, summarise(metrics_[arm], c_.bootstrap, c_.world_seed));
+        arms.push_back(to_json(summaries_.back().second));
+        if (safety_.count(arm) && safety_[arm].checks > 0)
+          arms.back()["safety"] = {{"checks", safety_[arm].checks},
+                                   {"interventions", safety_[arm].interventions},
+                                   {"rsu_interventions", safety_[arm].rsu_interventions}};
         for (const auto& m : metrics_[arm]) episodes.push_back(to_json(m));
       }
       for (const auto& [a, b] :
            std::vector<std::pair<Arm, Arm>>{{Arm::kVehicleOnly, Arm::kPlanner},
+                                            {Arm::kVehicleOnlySafety, Arm::kCooperativeSafety},
+                                            {Arm::kPlanner, Arm::kCooperativeSafety},
                                             {Arm::kConstantVelocity, Arm::kPlanner},
                                             {Arm::kExpert, Arm::kPlanner}}) {
         if (metrics_.count(a) && metrics_.count(b))
@@ -240,15 +257,12 @@ class Evaluation {
   }
 
   void print_table() const {
-    std::printf("%-18s %8s %22s %22s %22s %16s\n", "arm", "episodes", "collision rate [95% CI]",
+    std::printf("%-20s %8s %22s %22s %22s %16s\n", "arm", "episodes", "collision rate [95% CI]",
                 "score [95% CI]", "progress/expert", "real time");
-    for (const ArmSummary& s : summaries_) {
-      const ArmTiming& tm = timing_.at(s.arm == "planner"             ? Arm::kPlanner
-                                       : s.arm == "vehicle-only"      ? Arm::kVehicleOnly
-                                       : s.arm == "constant-velocity" ? Arm::kConstantVelocity
-                                                                      : Arm::kExpert);
+    for (const auto& [arm, s] : summaries_) {
+      const ArmTiming& tm = timing_.at(arm);
       std::printf(
-          "%-18s %8d  %5.3f [%5.3f, %5.3f]  %5.3f [%5.3f, %5.3f]  %5.3f [%5.3f, %5.3f] %14.1fx\n",
+          "%-20s %8d  %5.3f [%5.3f, %5.3f]  %5.3f [%5.3f, %5.3f]  %5.3f [%5.3f, %5.3f] %14.1fx\n",
           s.arm.c_str(), s.episodes, s.collision_rate.mean, s.collision_rate.lo,
           s.collision_rate.hi, s.score.mean, s.score.lo, s.score.hi, s.progress_ratio.mean,
           s.progress_ratio.lo, s.progress_ratio.hi,
@@ -266,7 +280,8 @@ class Evaluation {
   std::ofstream episodes_csv_, ticks_csv_;
   std::map<Arm, std::vector<EpisodeMetrics>> metrics_;
   std::map<Arm, ArmTiming> timing_;
-  std::vector<ArmSummary> summaries_;
+  std::vector<std::pair<Arm, ArmSummary>> summaries_;
+  std::map<Arm, SafetyStats> safety_;
   // --replay: the first episodes' map, results (with their scene) and metrics.
   struct Replayed {
     int episode = 0;

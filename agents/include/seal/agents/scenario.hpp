@@ -51,6 +51,10 @@ enum class StalenessPolicy {
 enum class FallbackPolicy { kUseLastValid, kStop, kPublish };
 [[nodiscard]] const char* fallback_name(FallbackPolicy p);
 
+// Closed loop: the safety layer on the vehicle's trajectory (seal::closedloop::safety_check).
+enum class SafetySetting { kNone, kVehicle, kCooperative };
+[[nodiscard]] const char* safety_name(SafetySetting s);
+
 enum class LabelSourceSetting { kDescriptor, kPredicted, kOracle };
 [[nodiscard]] const char* label_source_name(LabelSourceSetting s);
 
@@ -111,7 +115,8 @@ struct VehicleConfig {
   double staleness_ms = 500.0;  // [ms] oldest infrastructure data counted as fresh
   double wait_ms = 300.0;       // [ms] kWait: longest wait for this tick's frame
   FallbackPolicy fallback = FallbackPolicy::kUseLastValid;
-  double max_waypoint_m = 80.0;     // [m] a waypoint farther than this is invalid
+  SafetySetting safety = SafetySetting::kNone;  // closed loop only
+  double max_waypoint_m = 80.0;                 // [m] a waypoint farther than this is invalid
   double barrier_timeout_s = 20.0;  // [s] wait this long for the RSU's START, then plan alone
   AgentPlacement placement;         // vehicle.host / vehicle.address / vehicle.identity
 };

@@ -15,7 +15,17 @@ class Node;
 
 namespace seal::closedloop {
 
-enum class Arm { kPlanner, kVehicleOnly, kConstantVelocity, kExpert };
+// The model with and without the RSU view, each also with the safety layer (safety.hpp) on
+// what its side perceives (vehicle-only-safety: the vehicle camera's road users;
+// cooperative-safety: those and the RSU camera's, the RSU's object list), and the references.
+enum class Arm {
+  kPlanner,
+  kVehicleOnly,
+  kVehicleOnlySafety,
+  kCooperativeSafety,
+  kConstantVelocity,
+  kExpert
+};
 [[nodiscard]] const char* arm_name(Arm a);  // "planner", "vehicle-only", ...
 
 struct ClosedLoopConfig {

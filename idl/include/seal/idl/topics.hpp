@@ -26,6 +26,9 @@ using EgoState = msg::EgoState_;
 using EgoStatePubSubType = msg::EgoState_PubSubType;
 using PlannedTrajectory = msg::PlannedTrajectory_;
 using PlannedTrajectoryPubSubType = msg::PlannedTrajectory_PubSubType;
+using PerceivedObject = msg::PerceivedObject_;
+using CooperativePerception = msg::CooperativePerception_;
+using CooperativePerceptionPubSubType = msg::CooperativePerception_PubSubType;
 using VehicleObservation = msg::VehicleObservation_;
 using VehicleObservationPubSubType = msg::VehicleObservation_PubSubType;
 using RunControl = msg::RunControl_;
@@ -35,12 +38,15 @@ namespace topics {
 inline constexpr std::string_view kInfraCamera = "rt/seal/infra/camera";
 inline constexpr std::string_view kInfraDescriptor = "rt/seal/infra/descriptor";
 inline constexpr std::string_view kInfraTokens = "rt/seal/infra/visual_tokens";
+inline constexpr std::string_view kInfraPerception = "rt/seal/infra/cpm";
 inline constexpr std::string_view kEgoState = "rt/seal/vehicle/ego_state";
 inline constexpr std::string_view kTrajectory = "rt/seal/vehicle/planned_trajectory";
 inline constexpr std::string_view kRunControl = "rt/seal/run_control";
 // Closed loop: the world process to the vehicle (on board) and to the RSU (its camera, raw).
 inline constexpr std::string_view kVehicleObservation = "rt/seal/world/vehicle_observation";
 inline constexpr std::string_view kRsuCameraRaw = "rt/seal/world/rsu_camera";
+// Closed loop: what the RSU's perception reports (oracle: the road users its camera shows).
+inline constexpr std::string_view kRsuPerception = "rt/seal/world/rsu_perception";
 inline constexpr std::string_view kWorldControl = "rt/seal/world/control";
 // seal-ping and the loopback tests.
 inline constexpr std::string_view kPing = "rt/seal/ping";

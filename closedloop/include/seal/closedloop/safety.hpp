@@ -1,0 +1,75 @@
+// A safety layer on a planner's trajectory: perceived objects (what a camera or an RSU's object
+// list reports: pose, speed, size, measurement time) are propagated to the planning time and
+// predicted at constant velocity over the plan's horizon; when the ego box along the plan (its
+// own timing) overlaps an object's inflated box, the plan is replaced by braking along the same
+// path to stop `stop_gap` before the first conflict. Otherwise the plan is kept. Pure functions.
+#pragma once
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "seal/closedloop/episode.hpp"
+#include "seal/geometry/box.hpp"
+
+namespace seal::closedloop {
+
+// One object as a perception source reports it (world frame).
+struct PerceivedObject {
+  int id = -1;
+  seal::geometry::ObstacleClass cls = seal::geometry::ObstacleClass::kCar;
+  double x = 0, y = 0, yaw = 0;  // [m], [rad] box centre and heading
+  double speed = 0;              // [m/s] along yaw
+  double length = 0, width = 0;  // [m]
+  double stamp = 0;              // [s] scenario time of the measurement
+  bool from_rsu = false;         // reported by the RSU (not seen by the vehicle's camera)
+};
+
+struct SafetyOptions {
+  double margin = 0.4;     // [m] added on every side of an object's box
+  double stop_gap = 2.0;   // [m] rear-axle distance kept before the first conflicting pose
+  double step = 0.1;       // [s] conflict check resolution
+  double min_decel = 1.0;  // [m/s^2] the gentlest braking plan
+  double max_decel = 8.0;  // [m/s^2] full braking (seal::control's limit)
+  double min_speed = 0.3;  // [m/s] below this the ego counts as standing (no check)
+};
+
+struct SafetyDecision {
+  bool intervened = false;
+  int object_id = -1;
+  bool object_from_rsu = false;
+  double conflict_time = -1;  // [s] after planning time, along the planner's plan
+  double decel = 0;           // [m/s^2] of the braking plan
+  Plan plan;                  // the plan to follow (the input when not intervening)
+};
+
+// `plan` in the ego frame of `ego` (world frame) at scenario time `t`, the ego moving at `speed`.
+// Objects behind the ego's rear axle at planning time are left out (a follower is its own
+// business); so is everything while the ego stands.
+[[nodiscard]] SafetyDecision safety_check(const Plan& plan, const seal::geometry::Pose2& ego,
+                                          double speed, double t,
+                                          const std::vector<PerceivedObject>& objects,
+                                          const SafetyOptions& options = {});
+
+// Counted over an episode by with_safety.
+struct SafetyStats {
+  int checks = 0, interventions = 0, rsu_interventions = 0;  // rsu: the object came from the RSU
+};
+
+// What the safety layer perceives: the road users each camera sees (oracle perception: their
+// true state when the visibility rule says the camera shows them; the perception issue replaces
+// it by a detector), from the vehicle's camera and/or the RSU's.
+struct SafetyPerception {
+  bool vehicle = true;
+  bool rsu = false;
+};
+
+// The objects `perception` gives at this planning tick (needs PlannerInput::capture).
+[[nodiscard]] std::vector<PerceivedObject> perceived_objects(const PlannerInput& in,
+                                                             const SafetyPerception& perception);
+
+// `inner` with the safety layer on its plans.
+[[nodiscard]] Planner with_safety(Planner inner, SafetyPerception perception,
+                                  SafetyOptions options = {}, SafetyStats* stats = nullptr);
+
+}  // namespace seal::closedloop
