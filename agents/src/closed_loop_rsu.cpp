@@ -34,19 +34,28 @@ class Rsu {
   // Meets the vehicle on the V2X link first (when it sends anything), then opens the on-board
   // reader the world waits for.
   int run() {
-    const auto barrier = std::chrono::milliseconds(static_cast<int>(o_.barrier_timeout_s * 1000));
-    // The writer the vehicle reads: the camera's, or with encoding none the object list's.
-    dds::DataWriter* to_vehicle = c_.rsu.encoding != RsuEncoding::kNone ? camera_w_ : cpm_w_;
-    if (to_vehicle && !wait_for_readers(to_vehicle, 1, barrier)) {
-      std::fprintf(stderr, "seal-rsu: no vehicle within %.0f s\n", o_.barrier_timeout_s);
-      write_channel();
-      return stop_ ? 130 : 6;
-    }
+    // The world's control first: a run that ends (or a vehicle that never reads from the RSU,
+    // e.g. policy vehicle-only) ends the wait below.
     onboard_ =
         make_onboard_participant(c_, Role::kRsu, "seal-rsu-onboard", o_.peers, o_.interfaces);
     control_r_ = onboard_->make_reader(
         idl::topics::kWorldControl, dds::TypeSupport(new idl::RunControlPubSubType()),
         idl::default_preset(idl::TopicKind::kControl), &control_listener_);
+    // The writer the vehicle reads: the camera's, or with encoding none the object list's.
+    dds::DataWriter* to_vehicle = c_.rsu.encoding != RsuEncoding::kNone ? camera_w_ : cpm_w_;
+    const auto until = std::chrono::steady_clock::now() +
+                       std::chrono::milliseconds(static_cast<int>(o_.barrier_timeout_s * 1000));
+    while (to_vehicle && !wait_for_readers(to_vehicle, 1, std::chrono::milliseconds(100))) {
+      if (stop_ || finished_ || std::chrono::steady_clock::now() >= until) {
+        write_channel();
+        if (finished_) {
+          std::fprintf(stderr, "seal-rsu: the run ended; no vehicle read from the RSU\n");
+          return 0;
+        }
+        std::fprintf(stderr, "seal-rsu: no vehicle within %.0f s\n", o_.barrier_timeout_s);
+        return stop_ ? 130 : 6;
+      }
+    }
     if (cpm_w_)
       onboard_->make_reader(idl::topics::kRsuPerception,
                             dds::TypeSupport(new idl::CooperativePerceptionPubSubType()),

@@ -241,7 +241,10 @@ class World {
       std::fprintf(stderr, "seal-world: no vehicle within %.0f s\n", o_.barrier_timeout_s);
       return stop_ ? 130 : 6;
     }
-    if (c_.rsu.enabled && !wait_for_readers(rsu_w_, 1, std::chrono::seconds(10)))
+    // The RSU matters when the vehicle reads its frames or its object list.
+    const bool rsu_used = c_.rsu.enabled && (arm_.rfind("vehicle-only", 0) != 0 ||
+                                             c_.vehicle.safety == SafetySetting::kCooperative);
+    if (rsu_used && !wait_for_readers(rsu_w_, 1, std::chrono::seconds(10)))
       std::fprintf(stderr, "seal-world: no RSU within 10 s; the vehicle plans without it\n");
     return 0;
   }
