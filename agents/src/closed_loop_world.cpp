@@ -213,7 +213,7 @@ class World {
 
   int run() {
     if (const int rc = wait_for_agents(); rc != 0) return rc;
-    fs_create();
+    open_outputs();
     const auto t0 = std::chrono::steady_clock::now();
     int done = 0;
     for (int i = 0; i < cl_.episodes && !stop_; ++i) {
@@ -249,7 +249,8 @@ class World {
     return 0;
   }
 
-  void fs_create() {
+  // episodes.csv in the run folder, its header written (rows follow episode by episode).
+  void open_outputs() {
     std::filesystem::create_directories(o_.run_dir);
     csv_.open(o_.run_dir / "episodes.csv");
     csv_ << cl::episode_csv_header();
