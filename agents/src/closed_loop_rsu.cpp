@@ -66,7 +66,7 @@ class Rsu {
     bool world_seen = false;
     int sent = 0;
     while (!stop_) {
-      if (std::optional<idl::CameraFrame> f = next()) {
+      if (std::optional<idl::CameraFrame> f = queue_.take()) {
         send(std::move(*f));
         ++sent;
         continue;
@@ -78,23 +78,11 @@ class Rsu {
     std::this_thread::sleep_for(std::chrono::milliseconds(300));  // the last frame leaves
     write_channel();
     std::fprintf(stderr, "seal-rsu: %d frames sent (%s), %d skipped, %d object lists sent\n", sent,
-                 encoding_name(c_.rsu.encoding), skipped_, cpm_sent_.load());
+                 encoding_name(c_.rsu.encoding), queue_.skipped(), cpm_sent_.load());
     return stop_ ? 130 : 0;
   }
 
  private:
-  std::optional<idl::CameraFrame> next() {
-    std::unique_lock lock(mutex_);
-    cv_.wait_for(lock, std::chrono::milliseconds(100), [&] { return !queue_.empty(); });
-    if (queue_.empty()) return std::nullopt;
-    // The newest only: one that waited behind it is late already (realtime), and in lockstep
-    // there is one at a time.
-    idl::CameraFrame f = std::move(queue_.back());
-    skipped_ += static_cast<int>(queue_.size()) - 1;
-    queue_.clear();
-    return f;
-  }
-
   // The world's raw image encoded as the scenario's RSU sends it; stamp and tick unchanged.
   void send(idl::CameraFrame&& raw) {
     if (c_.rsu.encoding == RsuEncoding::kNone) return;
@@ -118,18 +106,10 @@ class Rsu {
   const ScenarioConfig& c_;
   const RsuOptions& o_;
   const std::atomic<bool>& stop_;
-  std::mutex mutex_;
-  std::condition_variable cv_;
-  std::deque<idl::CameraFrame> queue_;
+  Latest<idl::CameraFrame> queue_;
   std::atomic<bool> finished_{false};
-  int skipped_ = 0;  // queued samples passed over for a newer one
-  Listener<idl::CameraFrame> raw_listener_{[this](idl::CameraFrame&& f) {
-    {
-      std::lock_guard lock(mutex_);
-      queue_.push_back(std::move(f));
-    }
-    cv_.notify_one();
-  }};
+  Listener<idl::CameraFrame> raw_listener_{
+      [this](idl::CameraFrame&& f) { queue_.push(std::move(f)); }};
   // The object list goes out as it comes in (a few hundred bytes: no encoding work).
   Listener<idl::CooperativePerception> cpm_listener_{[this](idl::CooperativePerception&& m) {
     m.header().frame_id("rsu0/perception");

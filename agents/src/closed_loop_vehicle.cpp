@@ -133,7 +133,7 @@ class Vehicle {
     bool world_seen = false;
     int planned = 0;
     while (!stop_) {
-      std::optional<idl::VehicleObservation> obs = next_observation();
+      std::optional<idl::VehicleObservation> obs = queue_.take();
       if (obs) {
         const PlanRecord r = plan(*obs);
         ++planned;
@@ -150,7 +150,7 @@ class Vehicle {
     csv.flush();
     std::fprintf(stderr,
                  "seal-vehicle: %d plans, %d observations skipped, %d safety interventions; %s\n",
-                 planned, skipped_, interventions_,
+                 planned, queue_.skipped(), interventions_,
                  stop_       ? "stopped"
                  : finished_ ? "the world finished"
                              : "the world went away");
@@ -158,18 +158,6 @@ class Vehicle {
   }
 
  private:
-  std::optional<idl::VehicleObservation> next_observation() {
-    std::unique_lock lock(mutex_);
-    cv_.wait_for(lock, std::chrono::milliseconds(100), [&] { return !queue_.empty(); });
-    if (queue_.empty()) return std::nullopt;
-    // The newest only: one that waited behind it is late already (realtime), and in lockstep
-    // there is one at a time.
-    idl::VehicleObservation o = std::move(queue_.back());
-    skipped_ += static_cast<int>(queue_.size()) - 1;
-    queue_.clear();
-    return o;
-  }
-
   // The RSU frame of this tick (policy wait: up to wait_ms for it), decoded to the view size.
   std::optional<seal::scenarios::RgbImage> infra_view(const idl::VehicleObservation& obs,
                                                       std::int64_t tick_ns, PlanRecord& rec) {
@@ -277,19 +265,12 @@ class Vehicle {
 
   void publish(const idl::VehicleObservation& obs, const seal::model::Trajectory& traj,
                const PlanRecord& rec) {
-    idl::PlannedTrajectory t;
+    idl::PlannedTrajectory t =
+        trajectory_message(traj, rec.status, c_.vehicle.model.filename().string());
     t.header().stamp(obs.header().stamp());
     t.header().frame_id("vehicle0/ego");
     t.sequence_id("episode-" + std::to_string(obs.episode()));
     t.frame_index(obs.tick());
-    t.dt(0.5f);
-    for (const auto& wp : traj) {
-      t.x().push_back(static_cast<float>(wp.x));
-      t.y().push_back(static_cast<float>(wp.y));
-      t.yaw().push_back(static_cast<float>(wp.yaw));
-    }
-    t.model_id(c_.vehicle.model.filename().string());
-    t.status(rec.status == "planned" ? 0 : rec.status == "fallback_last_valid" ? 1 : 2);
     t.used_infrastructure(rec.infra_used);
     t.infra_age_ms(static_cast<float>(rec.infra_age_ms));
     t.inference_ms(static_cast<float>(rec.inference_ms));
@@ -305,24 +286,16 @@ class Vehicle {
   seal::model::Planner planner_;
   WallClock clock_;
   InfraInbox inbox_;
-  std::mutex mutex_;
-  std::condition_variable cv_;
-  std::deque<idl::VehicleObservation> queue_;
+  Latest<idl::VehicleObservation> queue_;
   std::atomic<bool> finished_{false};
-  int skipped_ = 0;  // queued samples passed over for a newer one
   CpmInbox cpm_inbox_;
   int interventions_ = 0;
   Listener<idl::CooperativePerception> cpm_listener_{
       [this](idl::CooperativePerception&& m) { cpm_inbox_.add(std::move(m)); }};
   Listener<idl::CameraFrame> frame_listener_{
       [this](idl::CameraFrame&& f) { inbox_.add_frame(std::move(f), clock_.now_ns()); }};
-  Listener<idl::VehicleObservation> obs_listener_{[this](idl::VehicleObservation&& o) {
-    {
-      std::lock_guard lock(mutex_);
-      queue_.push_back(std::move(o));
-    }
-    cv_.notify_one();
-  }};
+  Listener<idl::VehicleObservation> obs_listener_{
+      [this](idl::VehicleObservation&& o) { queue_.push(std::move(o)); }};
   Listener<idl::RunControl> control_listener_{[this](idl::RunControl&& m) {
     if (m.command() == static_cast<unsigned char>(idl::RunCommand::kFinished)) finished_ = true;
   }};

@@ -181,18 +181,10 @@ class World {
                : "planner";
     if (c.vehicle.safety == SafetySetting::kVehicle) arm_ += "+safety";
     if (c.vehicle.safety == SafetySetting::kCooperative) arm_ += "+cooperative-safety";
-    eo_.warmup = cl_.warmup_s;
-    eo_.duration = cl_.duration_s;
-    eo_.plan_every = 10 / cl_.plan_hz;
-    eo_.camera_width = cl_.camera_width;
-    eo_.camera_height = cl_.camera_height;
-    eo_.camera_seed = cl_.camera_seed;
+    eo_ = cl::episode_options(cl_);
     eo_.record_ticks = false;
     realtime_ = cl_.clock == "realtime";
-    wo_.data_seed = cl_.world_seed;
-    wo_.hidden_hazard_rate = cl_.hidden_hazards;
-    wo_.hidden_hazard_only = cl_.hidden_only;
-    wo_.seconds = cl_.warmup_s + cl_.duration_s;
+    wo_ = cl::world_set_options(cl_);
     p_ = make_onboard_participant(c, Role::kVehicle, "seal-world", o.peers, o.interfaces);
     const auto reliable = idl::QosPreset{idl::TopicKind::kReliable, 8};
     obs_w_ = p_->make_writer(idl::topics::kVehicleObservation,
@@ -397,6 +389,21 @@ class World {
     return true;
   }
 
+  // Wall time of the loop and its shares (realtime: the world does not wait for plans, so the
+  // wire has no share of its loop).
+  nlohmann::json timing_json() const {
+    const double wall = std::max(timing_.wall_ms, 1e-9);
+    return {
+        {"wall_s", timing_.wall_ms / 1000},
+        {"driven_s", timing_.driven_s},
+        {"real_time_factor", timing_.driven_s / (wall / 1000)},
+        {"render_share", timing_.render_ms / wall},
+        {"vehicle_share", timing_.vehicle_ms / wall},
+        {"wire_share", realtime_ ? nlohmann::json(nullptr)
+                                 : nlohmann::json((timing_.plan_ms - timing_.vehicle_ms) / wall)},
+        {"controller_world_share", timing_.step_ms / wall}};
+  }
+
   void write_results(int done) {
     nlohmann::json arms = nlohmann::json::array(), diffs = nlohmann::json::array(),
                    episodes = nlohmann::json::array(), wire = nlohmann::json::array();
@@ -422,36 +429,15 @@ class World {
                                                     : nlohmann::json(nullptr)}});
       }
     }
-    const nlohmann::json j = {
-        {"closed_loop",
-         {{"name", cl_.name},
-          {"clock", cl_.clock},
-          {"over_dds", true},
-          {"complete", done == cl_.episodes},
-          {"episodes_planned", cl_.episodes},
-          {"episodes_done", done},
-          {"world_seed", cl_.world_seed},
-          {"hidden_hazards", cl_.hidden_hazards},
-          {"hidden_only", cl_.hidden_only},
-          {"duration_s", cl_.duration_s},
-          {"plan_hz", cl_.plan_hz},
-          {"camera", std::to_string(cl_.camera_width) + "x" + std::to_string(cl_.camera_height)},
-          {"arm", arm_},
-          {"arms", arms},
-          {"differences", diffs},
-          {"wire", wire},
-          {"timing",
-           {{"wall_s", timing_.wall_ms / 1000},
-            {"driven_s", timing_.driven_s},
-            {"real_time_factor", timing_.driven_s / std::max(timing_.wall_ms / 1000, 1e-9)},
-            {"render_share", timing_.render_ms / std::max(timing_.wall_ms, 1e-9)},
-            {"vehicle_share", timing_.vehicle_ms / std::max(timing_.wall_ms, 1e-9)},
-            // Realtime: the world does not wait for plans, so the wire has no share of its loop.
-            {"wire_share", realtime_ ? nlohmann::json(nullptr)
-                                     : nlohmann::json((timing_.plan_ms - timing_.vehicle_ms) /
-                                                      std::max(timing_.wall_ms, 1e-9))},
-            {"controller_world_share", timing_.step_ms / std::max(timing_.wall_ms, 1e-9)}}},
-          {"episodes", episodes}}}};
+    nlohmann::json block = cl::run_json(cl_, done);
+    block["over_dds"] = true;
+    block["arm"] = arm_;
+    block["arms"] = arms;
+    block["differences"] = diffs;
+    block["wire"] = wire;
+    block["timing"] = timing_json();
+    block["episodes"] = episodes;
+    const nlohmann::json j = {{"closed_loop", block}};
     seal::common::write_file_atomic(o_.run_dir / "results.json", j.dump(2) + "\n");
   }
 

@@ -102,6 +102,20 @@ bool trajectory_valid(const seal::model::Trajectory& t, double max_m) {
   return true;
 }
 
+idl::PlannedTrajectory trajectory_message(const seal::model::Trajectory& t,
+                                          const std::string& status, const std::string& model_id) {
+  idl::PlannedTrajectory out;
+  out.dt(static_cast<float>(seal::model::kWaypointDt));
+  for (const auto& wp : t) {
+    out.x().push_back(static_cast<float>(wp.x));
+    out.y().push_back(static_cast<float>(wp.y));
+    out.yaw().push_back(static_cast<float>(wp.yaw));
+  }
+  out.model_id(model_id);
+  out.status(status == "planned" ? 0 : status == "fallback_last_valid" ? 1 : 2);
+  return out;
+}
+
 PlanFallback::Outcome PlanFallback::resolve(const seal::model::Trajectory& candidate, bool valid) {
   if (valid) {
     last_valid_ = candidate;
@@ -350,19 +364,12 @@ PlanAttempt VehicleAgent::Impl::plan(const seal::scenarios::Sample& s, const Inf
 
 void VehicleAgent::Impl::publish(std::size_t k, std::int64_t tick_scn, std::int64_t t_start,
                                  const seal::model::Trajectory& traj, TickRecord& rec) {
-  idl::PlannedTrajectory out;
+  idl::PlannedTrajectory out =
+      trajectory_message(traj, rec.status, c.vehicle.model.filename().string());
   out.header().stamp(idl::to_time(tick_scn));
   out.header().frame_id("vehicle0/ego");
   out.sequence_id(samples[k].sequence_id);
   out.frame_index(static_cast<std::uint32_t>(k));
-  out.dt(0.5f);
-  for (const auto& wp : traj) {
-    out.x().push_back(static_cast<float>(wp.x));
-    out.y().push_back(static_cast<float>(wp.y));
-    out.yaw().push_back(static_cast<float>(wp.yaw));
-  }
-  out.model_id(c.vehicle.model.filename().string());
-  out.status(rec.status == "planned" ? 0 : rec.status == "fallback_last_valid" ? 1 : 2);
   out.used_infrastructure(rec.infra_used);
   out.infra_age_ms(static_cast<float>(rec.infra_age_ms));
   out.network_ms(static_cast<float>(rec.latency.network_ms));

@@ -24,11 +24,9 @@ void read(const YAML::Node& root, const char* key, T& out) {
 }
 
 Arm parse_arm(const std::string& s) {
-  if (s == "planner") return Arm::kPlanner;
-  if (s == "vehicle-only") return Arm::kVehicleOnly;
-  if (s == "vehicle-only-safety") return Arm::kVehicleOnlySafety;
-  if (s == "cooperative-safety") return Arm::kCooperativeSafety;
-  if (s == "constant-velocity") return Arm::kConstantVelocity;
+  for (Arm a : {Arm::kPlanner, Arm::kVehicleOnly, Arm::kVehicleOnlySafety, Arm::kCooperativeSafety,
+                Arm::kConstantVelocity})
+    if (s == arm_name(a)) return a;
   return Arm::kExpert;  // the schema's enum admits nothing else
 }
 

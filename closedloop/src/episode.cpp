@@ -308,6 +308,17 @@ double time_to_collision(const World& world, double horizon) {
   return best;
 }
 
+EpisodeOptions episode_options(const ClosedLoopConfig& c) {
+  EpisodeOptions o;
+  o.warmup = c.warmup_s;
+  o.duration = c.duration_s;
+  o.plan_every = 10 / c.plan_hz;
+  o.camera_width = c.camera_width;
+  o.camera_height = c.camera_height;
+  o.camera_seed = c.camera_seed;
+  return o;
+}
+
 EpisodeResult run_episode(World world, const Planner& planner, const EpisodeOptions& options) {
   check_options(options);
   EpisodeResult result;

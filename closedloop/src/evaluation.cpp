@@ -230,6 +230,23 @@ PairedDifference paired_difference(const std::vector<EpisodeMetrics>& a,
   return d;
 }
 
+nlohmann::json run_json(const ClosedLoopConfig& c, int done) {
+  return {{"name", c.name},
+          {"clock", c.clock},
+          {"complete", done == c.episodes},
+          {"episodes_planned", c.episodes},
+          {"episodes_done", done},
+          {"world_seed", c.world_seed},
+          {"hidden_hazards", c.hidden_hazards},
+          {"hidden_only", c.hidden_only},
+          {"duration_s", c.duration_s},
+          {"plan_hz", c.plan_hz},
+          {"camera", std::to_string(c.camera_width) + "x" + std::to_string(c.camera_height)},
+          {"score_formula",
+           "[no collision] * [no red light] * [progress_ratio >= 0.2] * (5 min(1, progress_ratio) "
+           "+ 5 [min TTC >= 0.95 s] + 2 [comfortable]) / 12"}};
+}
+
 nlohmann::json to_json(const EpisodeMetrics& m) {
   return {{"episode", m.episode},
           {"arm", m.arm},

@@ -30,6 +30,13 @@ bool expert_collides(const seal::scenarios::WorldConfig& cfg, std::uint64_t seed
 
 }  // namespace
 
+WorldSetOptions world_set_options(const ClosedLoopConfig& c) {
+  return {.data_seed = c.world_seed,
+          .hidden_hazard_rate = c.hidden_hazards,
+          .hidden_hazard_only = c.hidden_only,
+          .seconds = c.warmup_s + c.duration_s};
+}
+
 EpisodeWorld episode_world(const WorldSetOptions& o, int index) {
   constexpr int kMaxDraws = 1000;
   EpisodeWorld out;

@@ -53,17 +53,9 @@ class Evaluation {
   Evaluation(ClosedLoopConfig c, const Args& a) : c_(std::move(c)), a_(a) {
     if (a_.episodes > 0) c_.episodes = a_.episodes;
     if (!a_.out.empty()) c_.out_dir = a_.out;
-    eo_.warmup = c_.warmup_s;
-    eo_.duration = c_.duration_s;
-    eo_.plan_every = 10 / c_.plan_hz;
-    eo_.camera_width = c_.camera_width;
-    eo_.camera_height = c_.camera_height;
-    eo_.camera_seed = c_.camera_seed;
+    eo_ = episode_options(c_);
     eo_.record_ticks = a_.ticks;
-    wo_.data_seed = c_.world_seed;
-    wo_.hidden_hazard_rate = c_.hidden_hazards;
-    wo_.hidden_hazard_only = c_.hidden_only;
-    wo_.seconds = c_.warmup_s + c_.duration_s;
+    wo_ = world_set_options(c_);
     for (Arm arm : c_.arms) {
       if (model_arm(arm)) needs_model_ = true;
     }
@@ -231,28 +223,14 @@ class Evaluation {
               to_json(paired_difference(metrics_[a], metrics_[b], c_.bootstrap, c_.world_seed)));
       }
     }
-    const nlohmann::json j = {
-        {"closed_loop",
-         {{"name", c_.name},
-          {"config", c_.file},
-          {"clock", c_.clock},
-          {"complete", done == c_.episodes},
-          {"episodes_planned", c_.episodes},
-          {"episodes_done", done},
-          {"world_seed", c_.world_seed},
-          {"hidden_hazards", c_.hidden_hazards},
-          {"hidden_only", c_.hidden_only},
-          {"duration_s", c_.duration_s},
-          {"plan_hz", c_.plan_hz},
-          {"camera", std::to_string(c_.camera_width) + "x" + std::to_string(c_.camera_height)},
-          {"model", needs_model_ ? c_.model : ""},
-          {"score_formula",
-           "[no collision] * [no red light] * [progress_ratio >= 0.2] * (5 min(1, progress_ratio) "
-           "+ 5 [min TTC >= 0.95 s] + 2 [comfortable]) / 12"},
-          {"arms", arms},
-          {"differences", diffs},
-          {"timing", timing_json()},
-          {"episodes", episodes}}}};
+    nlohmann::json block = run_json(c_, done);
+    block["config"] = c_.file;
+    block["model"] = needs_model_ ? c_.model : "";
+    block["arms"] = arms;
+    block["differences"] = diffs;
+    block["timing"] = timing_json();
+    block["episodes"] = episodes;
+    const nlohmann::json j = {{"closed_loop", block}};
     seal::common::write_file_atomic(fs::path(c_.out_dir) / "results.json", j.dump(2) + "\n");
   }
 

@@ -6,6 +6,7 @@
 #include <string>
 
 #include "seal/agents/scenario.hpp"
+#include "seal/idl/topics.hpp"
 #include "seal/model/trajectory.hpp"
 
 namespace seal::agents {
@@ -31,5 +32,12 @@ class PlanFallback {
   FallbackPolicy policy_;
   std::optional<seal::model::Trajectory> last_valid_;
 };
+
+// The trajectory message the vehicle publishes (waypoints every 0.5 s, yaw included), with the
+// status code of a TickRecord::status ("planned" 0, "fallback_last_valid" 1, otherwise 2) and
+// the model's name; the caller fills header, sequence, frame index and timings.
+[[nodiscard]] idl::PlannedTrajectory trajectory_message(const seal::model::Trajectory& t,
+                                                        const std::string& status,
+                                                        const std::string& model_id);
 
 }  // namespace seal::agents

@@ -14,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "seal/closedloop/config.hpp"
 #include "seal/closedloop/sightings.hpp"
 #include "seal/control/tracker.hpp"
 #include "seal/geometry/pose.hpp"
@@ -122,6 +123,10 @@ struct EpisodeResult {
   double render_ms = 0, plan_ms = 0, step_ms = 0;
   std::vector<TickRecord> ticks;
 };
+
+// The episode an evaluation file or scenario block describes: warmup, duration, planning rate
+// and cameras (the rest at their defaults).
+[[nodiscard]] EpisodeOptions episode_options(const ClosedLoopConfig& config);
 
 // Runs one episode on `world` (taken by value: the caller's world is left as it was).
 [[nodiscard]] EpisodeResult run_episode(seal::scenarios::World world, const Planner& planner,

@@ -105,6 +105,10 @@ struct PairedDifference {
                                        const std::vector<double>& den, int resamples,
                                        std::uint64_t seed);
 
+// The closed_loop block's description of the run: name, clock, completeness, the worlds, the
+// episode, the camera and the score's formula (seal-closedloop and seal-world add their arms).
+[[nodiscard]] nlohmann::json run_json(const ClosedLoopConfig& config, int episodes_done);
+
 [[nodiscard]] nlohmann::json to_json(const EpisodeMetrics& m);
 [[nodiscard]] nlohmann::json to_json(const ArmSummary& s);
 [[nodiscard]] nlohmann::json to_json(const PairedDifference& d);

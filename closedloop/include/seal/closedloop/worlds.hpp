@@ -6,6 +6,7 @@
 
 #include <cstdint>
 
+#include "seal/closedloop/config.hpp"
 #include "seal/scenarios/world.hpp"
 
 namespace seal::closedloop {
@@ -22,6 +23,9 @@ struct EpisodeWorld {
   std::uint64_t world_seed = 0;
   int redraws = 0;  // draws rejected before this one
 };
+
+// The worlds of an evaluation file or scenario block (the expert check over warmup + duration).
+[[nodiscard]] WorldSetOptions world_set_options(const ClosedLoopConfig& config);
 
 // World `index` of the set (index >= 0). Throws std::runtime_error after 1000 rejected draws.
 [[nodiscard]] EpisodeWorld episode_world(const WorldSetOptions& options, int index);
