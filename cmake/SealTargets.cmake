@@ -4,8 +4,10 @@
 # (never for generated code, which is compiled with warnings off).
 function(seal_set_warnings target)
   target_compile_options(${target} PRIVATE
-    $<$<CXX_COMPILER_ID:GNU,Clang>:-Wall -Wextra -Wpedantic -Wshadow=local -Wnon-virtual-dtor
-      -Wcast-align -Wnull-dereference -Wimplicit-fallthrough>)
+    $<$<CXX_COMPILER_ID:GNU,Clang>:-Wall -Wextra -Wpedantic>
+    $<$<CXX_COMPILER_ID:GNU>:-Wshadow=local>  # clang has no -Wshadow=local
+    $<$<CXX_COMPILER_ID:GNU,Clang>:-Wnon-virtual-dtor -Wcast-align -Wnull-dereference
+      -Wimplicit-fallthrough>)
   if(SEAL_WERROR)
     target_compile_options(${target} PRIVATE $<$<CXX_COMPILER_ID:GNU,Clang>:-Werror>)
   endif()

@@ -214,11 +214,13 @@ std::vector<Item> plan_items(const WeatherRunOptions& o, const fs::path& root, S
     }
     for (const WeatherPreset& preset : o.presets) {
       // Idempotent: a copy of this source with this weather and preset already exists.
-      const bool exists = std::any_of(sidecar.begin(), sidecar.end(), [&](const auto& kv) {
-        return kv.second.source_sequence == seq &&
-               kv.second.scenario_label == static_cast<int>(preset.kind) &&
-               kv.second.weather_preset == preset.name;
-      });
+      // (`source` names the binding: clang 14 cannot capture structured bindings.)
+      const bool exists =
+          std::any_of(sidecar.begin(), sidecar.end(), [&, &source = seq](const auto& kv) {
+            return kv.second.source_sequence == source &&
+                   kv.second.scenario_label == static_cast<int>(preset.kind) &&
+                   kv.second.weather_preset == preset.name;
+          });
       if (exists) {
         ++skipped_existing;
         continue;
