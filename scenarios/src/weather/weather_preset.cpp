@@ -269,9 +269,11 @@ const common::Schema& weather_params_schema(WeatherKind kind) {
   return kind == WeatherKind::kFog ? fog : snow;
 }
 
-WeatherPreset load_weather_preset(const std::filesystem::path& path) {
+namespace {
+
+// A preset from its parsed tree; `path` names it in errors and gives the default name.
+WeatherPreset read_weather_preset(const YAML::Node& root, const std::filesystem::path& path) {
   const std::string file = path.string();
-  const YAML::Node root = common::load_yaml_file(path);
   weather_preset_schema().validate(root, file);
   WeatherPreset preset;
   preset.source = path;
@@ -292,6 +294,17 @@ WeatherPreset load_weather_preset(const std::filesystem::path& path) {
     check_cross_field(file, params, preset.snow, preset.ranged);
   }
   return preset;
+}
+
+}  // namespace
+
+WeatherPreset load_weather_preset(const std::filesystem::path& path) {
+  return read_weather_preset(common::load_yaml_file(path), path);
+}
+
+WeatherPreset parse_weather_preset(const std::string& yaml_text,
+                                   const std::filesystem::path& path) {
+  return read_weather_preset(common::parse_yaml(yaml_text, path.string()), path);
 }
 
 std::filesystem::path weather_preset_dir() {

@@ -51,6 +51,9 @@ struct WeatherPreset {
 
 // Parses a preset file (see file comment); throws WeatherConfigError.
 [[nodiscard]] WeatherPreset load_weather_preset(const std::filesystem::path& file);
+// Same, from YAML text; `file` names it in errors and its stem is the default name.
+[[nodiscard]] WeatherPreset parse_weather_preset(const std::string& yaml_text,
+                                                 const std::filesystem::path& file);
 
 // Directory of the project's presets: $SEAL_WEATHER_PRESETS when set, else the source tree's
 // scenarios/presets/weather (compiled in).
