@@ -14,9 +14,17 @@ set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 option(SEAL_WERROR "Treat warnings as errors in project targets" OFF)
 option(SEAL_MODEL_ONLY "Build only model/ and its tools (for a CUDA LibTorch given by Torch_DIR)" OFF)
 option(SEAL_BUILD_TESTS "Build the test suite" ON)
+# libFuzzer targets (tests/fuzz) and only the libraries they link, instrumented; needs clang
+# (CC=clang CXX=clang++), no LibTorch. tools/fuzz.sh configures it in build-fuzz.
+option(SEAL_FUZZ "Build only the libFuzzer targets of tests/fuzz (clang, ASan + UBSan)" OFF)
 
 list(APPEND CMAKE_MODULE_PATH ${PROJECT_SOURCE_DIR}/cmake)
 include(SealTargets)
+
+if(SEAL_FUZZ)
+  include(SealFuzz)
+  return()
+endif()
 
 if(SEAL_BUILD_TESTS)
   enable_testing()

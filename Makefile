@@ -4,7 +4,7 @@ BUILD_DIR ?= build
 JOBS ?= $(shell nproc)
 CTEST_ARGS ?=
 
-.PHONY: all build deps configure test demo clean format format-check
+.PHONY: all build deps configure test demo fuzz clean format format-check
 
 all: build
 
@@ -26,6 +26,12 @@ test: deps
 demo: deps
 	$(MAKE) build
 	./tools/demo.sh $(BUILD_DIR)
+
+# libFuzzer targets (clang, ASan + UBSan) built in build-fuzz, each run FUZZ_SECONDS on its
+# seeds; prints executions, exec/s and crashes per target (docs/reliability.md).
+FUZZ_SECONDS ?= 60
+fuzz: deps
+	FUZZ_SECONDS=$(FUZZ_SECONDS) JOBS=$(JOBS) ./tools/fuzz.sh
 
 FORMAT_FILES = git ls-files '*.hpp' '*.cpp' '*.h' '*.c'
 

@@ -14,6 +14,13 @@ seal_add_library(agents_config
 target_compile_definitions(seal_agents_config PRIVATE SEAL_VERSION="${PROJECT_VERSION}")
 seal_embed_text(seal_agents_config ${PROJECT_SOURCE_DIR}/schemas/scenario.schema.json scenario_schema)
 
+if(SEAL_FUZZ)
+  # The vehicle's frame decoding (decode_infra_frame) without the agents' DDS and LibTorch parts.
+  seal_add_library(agents_inbox SOURCES src/infra_inbox.cpp
+    PUBLIC seal::agents_config seal::idl seal::scenarios)
+  return()
+endif()
+
 seal_add_library(agents
   SOURCES src/participant.cpp src/run.cpp src/infra_inbox.cpp src/rsu_agent.cpp src/vehicle_agent.cpp
           src/closed_loop_world.cpp src/closed_loop_vehicle.cpp src/closed_loop_rsu.cpp

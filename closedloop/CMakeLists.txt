@@ -9,6 +9,9 @@ seal_add_library(closedloop_config
   SOURCES src/config.cpp
   PUBLIC seal::common)
 seal_embed_text(seal_closedloop_config ${PROJECT_SOURCE_DIR}/schemas/closed-loop.schema.json closed_loop_schema)
+if(SEAL_FUZZ)
+  return()  # the fuzz targets parse configs only
+endif()
 
 seal_add_library(closedloop
   SOURCES src/episode.cpp src/planners.cpp src/sightings.cpp src/worlds.cpp src/describe.cpp

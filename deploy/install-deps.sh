@@ -14,6 +14,7 @@ packages=(
   nlohmann-json3-dev libssl-dev openssl
   gnuplot-nox iproute2
   libvalijson-dev universal-ctags clang-format
+  clang libclang-rt-14-dev  # make fuzz: clang and its libFuzzer / sanitizer runtimes
   chromium  # closedloop_replay_test loads the HTML replay in headless chromium
 )
 
