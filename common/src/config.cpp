@@ -100,7 +100,63 @@ void reject_duplicate_keys(const YAML::Node& node, const std::string& file,
   }
 }
 
+void check_utf8_at(const YAML::Node& node, const std::string& file, const std::string& field,
+                   const std::set<std::string>& from_set) {
+  if (node.IsScalar() && !is_valid_utf8(node.Scalar()))
+    fail_at(node, file, field, "not valid UTF-8 text", from_set);
+  if (node.IsSequence()) {
+    for (std::size_t i = 0; i < node.size(); ++i)
+      check_utf8_at(node[i], file, field + "[" + std::to_string(i) + "]", from_set);
+  }
+  if (!node.IsMap()) return;
+  for (const auto& kv : node) {
+    check_utf8_at(kv.first, file, field, from_set);
+    check_utf8_at(kv.second, file, join_field(field, kv.first.Scalar()), from_set);
+  }
+}
+
+// The length of the UTF-8 sequence that starts at text[i], 0 when it is malformed.
+std::size_t utf8_sequence(std::string_view text, std::size_t i) {
+  const auto byte = [&](std::size_t k) { return static_cast<unsigned char>(text[k]); };
+  const unsigned char b = byte(i);
+  if (b < 0x80) return 1;
+  std::size_t n = 0;
+  unsigned char lo = 0x80, hi = 0xBF;  // allowed range of the second byte
+  if (b >= 0xC2 && b <= 0xDF) {
+    n = 2;
+  } else if (b >= 0xE0 && b <= 0xEF) {
+    n = 3;
+    if (b == 0xE0) lo = 0xA0;  // overlong
+    if (b == 0xED) hi = 0x9F;  // surrogates
+  } else if (b >= 0xF0 && b <= 0xF4) {
+    n = 4;
+    if (b == 0xF0) lo = 0x90;  // overlong
+    if (b == 0xF4) hi = 0x8F;  // above U+10FFFF
+  } else {
+    return 0;
+  }
+  if (i + n > text.size() || byte(i + 1) < lo || byte(i + 1) > hi) return 0;
+  for (std::size_t k = 2; k < n; ++k) {
+    if (byte(i + k) < 0x80 || byte(i + k) > 0xBF) return 0;
+  }
+  return n;
+}
+
 }  // namespace
+
+bool is_valid_utf8(std::string_view text) {
+  for (std::size_t i = 0; i < text.size();) {
+    const std::size_t n = utf8_sequence(text, i);
+    if (n == 0) return false;
+    i += n;
+  }
+  return true;
+}
+
+void check_utf8(const YAML::Node& node, const std::string& file,
+                const std::set<std::string>& from_set) {
+  check_utf8_at(node, file, "", from_set);
+}
 
 LocatedError::LocatedError(std::string file, int line, int column, std::string field,
                            const std::string& message)
@@ -145,6 +201,7 @@ YAML::Node parse_yaml(const std::string& text, const std::string& file) {
                        std::string("YAML syntax: ") + e.msg);
   }
   reject_duplicate_keys(root, file, "");
+  check_utf8(root, file);
   return root;
 }
 

@@ -473,6 +473,12 @@ const nlohmann::json& Schema::json() const { return impl_->doc; }
 
 std::vector<LocatedError> Schema::violations(const YAML::Node& doc, const std::string& file,
                                              const std::set<std::string>& from_set) const {
+  // valijson's string lengths read past their table on malformed UTF-8: reject it first.
+  try {
+    check_utf8(doc, file, from_set);
+  } catch (const LocatedError& e) {
+    return {e};
+  }
   const nlohmann::json& root = impl_->doc;
   const nlohmann::json value = to_json(root, doc, &root);
   valijson::Validator validator(valijson::Validator::kStrongTypes);

@@ -168,4 +168,39 @@ TEST(SchemaTest, ListItemsSetByOverrideAreReportedAgainstSet) {
 
 TEST(SchemaTest, BadSchemaIsRejected) { EXPECT_THROW(Schema("{not json"), std::invalid_argument); }
 
+// Fuzzing found it (tests/fuzz/corpus/*/crash-invalid-utf8.yaml): valijson's minLength read
+// past its UTF-8 table on a run of continuation bytes. Such text is now refused where it is.
+TEST(YamlTest, TextThatIsNotUtf8IsRefusedWhereItIs) {
+  try {
+    (void)seal::common::parse_yaml("a: 1\nname: \"x\\x80\"\n", "x.yaml");  // escapes: valid
+    (void)seal::common::parse_yaml("a: 1\nname: x\x80\x80\x80\x80\x80\x80\x80\n", "x.yaml");
+    FAIL();
+  } catch (const LocatedError& e) {
+    EXPECT_STREQ(e.what(), "x.yaml:2:7: name: not valid UTF-8 text");
+  }
+  EXPECT_THROW((void)seal::common::parse_yaml("\xff: 1\n", "x.yaml"), LocatedError);
+  EXPECT_THROW((void)seal::common::parse_yaml("l: [a, \"\xc3\"]\n", "x.yaml"), LocatedError);
+  EXPECT_NO_THROW((void)seal::common::parse_yaml("name: Straße 😀\n", "x.yaml"));
+}
+
+TEST(SchemaTest, TextThatIsNotUtf8FromSetIsAViolationNotACrash) {
+  const Schema s(kSchema);
+  YAML::Node doc = seal::common::parse_yaml("name: a\n", "f.yaml");
+  const auto keys = seal::common::apply_overrides(doc, {"name=x\x80\x80\x80\x80\x80\x80\x80"});
+  const auto v = s.violations(doc, "f.yaml", keys);
+  ASSERT_EQ(v.size(), 1u);
+  EXPECT_STREQ(v[0].what(), "--set:0:0: name: not valid UTF-8 text");
+}
+
+TEST(Utf8Test, WellFormedOnly) {
+  using seal::common::is_valid_utf8;
+  EXPECT_TRUE(is_valid_utf8(""));
+  EXPECT_TRUE(is_valid_utf8("a\xc3\xa9\xe2\x82\xac\xf0\x9f\x98\x80"));  // a, é, €, 😀
+  EXPECT_FALSE(is_valid_utf8("\x80"));                                  // lone continuation byte
+  EXPECT_FALSE(is_valid_utf8("\xc3"));                                  // truncated
+  EXPECT_FALSE(is_valid_utf8("\xc0\xaf"));                              // overlong '/'
+  EXPECT_FALSE(is_valid_utf8("\xed\xa0\x80"));                          // surrogate
+  EXPECT_FALSE(is_valid_utf8("\xf4\x90\x80\x80"));                      // above U+10FFFF
+}
+
 }  // namespace

@@ -47,8 +47,15 @@ class LocatedError : public std::runtime_error {
                           const std::string& message, const std::set<std::string>& from_set = {});
 
 // Parses YAML text; a syntax error is a LocatedError "YAML syntax: ...", a key given twice in
-// one mapping is one too ("duplicate key").
+// one mapping is one too ("duplicate key"), and so is text that is not UTF-8.
 [[nodiscard]] YAML::Node parse_yaml(const std::string& text, const std::string& file);
+// Whether `text` is well-formed UTF-8 (RFC 3629: no overlong forms, surrogates or code points
+// above U+10FFFF).
+[[nodiscard]] bool is_valid_utf8(std::string_view text);
+// Throws LocatedError at the first key or scalar under `node` that is not UTF-8 (the schema
+// validator and JSON output both need it; YAML files and --set values may hold any bytes).
+void check_utf8(const YAML::Node& node, const std::string& file,
+                const std::set<std::string>& from_set = {});
 // Reads and parses a file; an unreadable file is a LocatedError at 0:0.
 [[nodiscard]] YAML::Node load_yaml_file(const std::filesystem::path& path);
 
