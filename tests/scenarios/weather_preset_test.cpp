@@ -156,5 +156,21 @@ TEST(WeatherPreset, ParamNamesCoverEveryYamlField) {
   EXPECT_EQ(f.visibility_m, 33.0);
 }
 
+TEST(WeatherPreset, TextParsesAsTheFileDoes) {
+  const std::string text = edited("snow-light", "no-such-field", "");  // the file, unchanged
+  const WeatherPreset p = parse_weather_preset(text, "/elsewhere/my-snow.yaml");
+  const WeatherPreset f = find_weather_preset("snow-light");
+  EXPECT_EQ(p.name, f.name);  // the file's own name: field wins over the stem
+  EXPECT_EQ(p.kind, f.kind);
+  EXPECT_EQ(p.ranged.size(), f.ranged.size());
+  EXPECT_EQ(p.snow.flake_far_m, f.snow.flake_far_m);
+  try {
+    (void)parse_weather_preset("weather: fog\nparams: 3\n", "text.yaml");
+    FAIL();
+  } catch (const WeatherConfigError& e) {
+    EXPECT_EQ(e.file(), "text.yaml");
+  }
+}
+
 }  // namespace
 }  // namespace seal::scenarios
