@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <limits>
 #include <sstream>
 
 #include "seal/common/files.hpp"
@@ -95,7 +96,14 @@ std::array<double, 3> parse_vector3(const json& v, const fs::path& file, const s
 int as_int(const json& v, const fs::path& file, const std::string& field) {
   const double d = as_number(v, file, field);
   if (std::floor(d) != d) throw SpdError(file, field, "expected an integer");
+  // Converting a double outside int's range is undefined behaviour.
+  if (d < std::numeric_limits<int>::min() || d > std::numeric_limits<int>::max())
+    throw SpdError(file, field, "integer out of range");
   return static_cast<int>(d);
+}
+
+int get_int(const json& j, const char* key, const fs::path& file, const std::string& ctx) {
+  return as_int(member(j, key, file, ctx), file, ctx_field(ctx, key));
 }
 
 json pose_json(const seal::geometry::Pose2& p) { return json::array({p.x, p.y, p.yaw}); }
@@ -428,7 +436,7 @@ SidecarFrame parse_sidecar_frame(const json& j, const fs::path& file) {
         t.box.length = get_number(b, "l", file, c);
         t.box.width = get_number(b, "w", file, c);
         t.box.yaw = get_number(b, "yaw", file, c);
-        const int cls = static_cast<int>(get_number(b, "cls", file, c));
+        const int cls = get_int(b, "cls", file, c);
         if (cls < 0 || cls > 5) throw SpdError(file, c + ".cls", "class out of range 0..5");
         t.box.cls = static_cast<seal::geometry::ObstacleClass>(cls);
         t.track_id = get_string_or(b, "track_id", file, c);
@@ -438,10 +446,10 @@ SidecarFrame parse_sidecar_frame(const json& j, const fs::path& file) {
     f.future_obstacles = std::move(a);
   }
   if (j.contains("infra_only_agents")) {
-    f.infra_only_agents = static_cast<int>(get_number(j, "infra_only_agents", file, ""));
+    f.infra_only_agents = get_int(j, "infra_only_agents", file, "");
   }
   if (j.contains("future_yield_hidden")) {
-    f.future_yield_hidden = static_cast<int>(get_number(j, "future_yield_hidden", file, ""));
+    f.future_yield_hidden = get_int(j, "future_yield_hidden", file, "");
     if (f.future_yield_hidden < 0 || f.future_yield_hidden > 2)
       throw SpdError(file, "future_yield_hidden",
                      "must be 0, 1 or 2, got " + std::to_string(f.future_yield_hidden));

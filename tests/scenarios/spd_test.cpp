@@ -8,6 +8,7 @@
 #include <random>
 #include <string>
 
+#include "../../scenarios/src/spd_json.hpp"
 #include "seal/scenarios/image_io.hpp"
 
 namespace seal::scenarios {
@@ -405,6 +406,32 @@ TEST(Spd, NumericStringsAreAccepted) {
   EXPECT_DOUBLE_EQ(f.camera_labels[0].x, 10.5);
   EXPECT_DOUBLE_EQ(f.camera_labels[0].rotation, 0.25);
   fs::remove_all(root);
+}
+
+// Found by review of fuzz_spd_json (tests/fuzz/corpus/spd_json/crash-int-range.json): an integer
+// field beyond int's range was converted anyway (undefined behaviour).
+TEST(Spd, IntegerFieldsOutOfRangeAreErrors) {
+  const detail::json k = detail::json::parse(R"({"cam_K": [1, 0, 0, 0, 1, 0, 0, 0, 1]})");
+  for (const char* v : {"3000000000", "-3000000000", "1e300", "\"4e9\""}) {
+    detail::json j = k;
+    j["width"] = detail::json::parse(v);
+    try {
+      (void)detail::parse_intrinsic(j, "k.json");
+      ADD_FAILURE() << v;
+    } catch (const SpdError& e) {
+      EXPECT_EQ(e.field(), "width") << v;
+    }
+  }
+  detail::json ok = k;
+  ok["width"] = 2147483647;
+  EXPECT_EQ(detail::parse_intrinsic(ok, "k.json").width, 2147483647);
+  const auto labels = detail::json::parse(
+      R"([{"type": "Car", "truncated_state": 1e12, "3d_dimensions": {"h": 1, "w": 1, "l": 1},
+           "3d_location": {"x": 0, "y": 0, "z": 0}, "rotation": 0}])");
+  EXPECT_THROW((void)detail::parse_labels(labels, "l.json"), SpdError);
+  const auto sidecar =
+      detail::json::parse(R"({"vehicle_frame_id": "000000", "infra_only_agents": 1e12})");
+  EXPECT_THROW((void)detail::parse_sidecar_frame(sidecar, "s.json"), SpdError);
 }
 
 }  // namespace
