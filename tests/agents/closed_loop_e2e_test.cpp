@@ -3,7 +3,7 @@
 // ideal link: byte-identical per-episode metrics), the realtime clock (a delayed RSU frame is
 // late), killing the RSU (the run completes without it) or the world (the run ends with partial
 // results), and bad closed_loop values (exit 2, nothing started). Uses the shipped checkpoint.
-// Domains 60..69.
+// Domains 70..79.
 #include <gtest/gtest.h>
 #include <signal.h>
 #include <unistd.h>
@@ -73,8 +73,8 @@ class ClosedLoopDds : public ::testing::Test {
 TEST_F(ClosedLoopDds, ThreeProcessesLockstepRunsAreByteIdentical) {
   const std::vector<std::string> small = {"closed_loop.episodes=2", "closed_loop.duration_s=4"};
   std::string log;
-  ASSERT_EQ(seal::common::run_capture(command("a", 60, small), &log), 0) << log;
-  ASSERT_EQ(seal::common::run_capture(command("b", 61, small), &log), 0) << log;
+  ASSERT_EQ(seal::common::run_capture(command("a", 70, small), &log), 0) << log;
+  ASSERT_EQ(seal::common::run_capture(command("b", 71, small), &log), 0) << log;
   const std::string a = seal::common::read_file(root_ / "a/episodes.csv");
   EXPECT_EQ(a, seal::common::read_file(root_ / "b/episodes.csv"));
   EXPECT_EQ(count_lines(root_ / "a/episodes.csv"), 3);  // header + 2 episodes
@@ -122,7 +122,7 @@ int agent_pid(const fs::path& run, const char* name) {
 TEST_F(ClosedLoopDds, KillingTheRsuLeavesWorldAndVehicleDriving) {
   const fs::path run = root_ / "kill-rsu";
   const pid_t launch = start_and_wait(
-      command("kill-rsu", 62,
+      command("kill-rsu", 72,
               {"closed_loop.episodes=3", "closed_loop.duration_s=4", "vehicle.wait_ms=200"}),
       run, 1);
   ASSERT_GT(launch, 0);
@@ -141,7 +141,7 @@ TEST_F(ClosedLoopDds, KillingTheRsuLeavesWorldAndVehicleDriving) {
 TEST_F(ClosedLoopDds, KillingTheWorldEndsTheRunWithPartialResults) {
   const fs::path run = root_ / "kill-world";
   const pid_t launch = start_and_wait(
-      command("kill-world", 63, {"closed_loop.episodes=50", "closed_loop.duration_s=4"}), run, 1);
+      command("kill-world", 73, {"closed_loop.episodes=50", "closed_loop.duration_s=4"}), run, 1);
   ASSERT_GT(launch, 0);
   ASSERT_EQ(kill(agent_pid(run, "world"), SIGTERM), 0);
   const auto t0 = std::chrono::steady_clock::now();
@@ -169,14 +169,14 @@ TEST_F(ClosedLoopDds, RealtimeClockMakesADelayedFrameLate) {
   };
   std::string log;
   ASSERT_EQ(seal::common::run_capture(
-                command("rt-delay", 65,
+                command("rt-delay", 75,
                         with(rt, {"links.rsu_to_vehicle={name: slow, delay: {delay_ms: 300}}",
                                   "vehicle.wait_ms=100"})),
                 &log),
             0)
       << log;
   ASSERT_EQ(
-      seal::common::run_capture(command("rt-ideal", 66, with(rt, {"vehicle.wait_ms=1000"})), &log),
+      seal::common::run_capture(command("rt-ideal", 76, with(rt, {"vehicle.wait_ms=1000"})), &log),
       0)
       << log;
   const json slow = read_json(root_ / "rt-delay/results.json")["closed_loop"];
@@ -203,7 +203,7 @@ TEST_F(ClosedLoopDds, RealtimeClockMakesADelayedFrameLate) {
 TEST_F(ClosedLoopDds, CooperativeSafetyReadsTheRsuObjectList) {
   std::string log;
   ASSERT_EQ(seal::common::run_capture(
-                command("cpm", 67,
+                command("cpm", 77,
                         {"closed_loop.episodes=3", "closed_loop.duration_s=6", "rsu.encoding=none",
                          "rsu.objects=true", "vehicle.safety=cooperative"}),
                 &log),
@@ -236,7 +236,7 @@ TEST_F(ClosedLoopDds, BadClosedLoopValuesStartNothing) {
   for (const auto& c : cases) {
     std::string log;
     const fs::path run = root_ / "never";
-    std::vector<std::string> args = command("never", 64, {c.set});
+    std::vector<std::string> args = command("never", 74, {c.set});
     EXPECT_EQ(seal::common::run_capture(args, &log), 2) << c.set << ": " << log;
     EXPECT_NE(log.find("--set:0:0: " + c.field), std::string::npos) << log;
     EXPECT_FALSE(fs::exists(run)) << c.set;
