@@ -1,9 +1,13 @@
 // Checkpoint IO of SealNet (format in checkpoint.hpp).
 #include "checkpoint.hpp"
 
+#include <openssl/evp.h>
+
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <iostream>
+#include <memory>
 #include <sstream>
 #include <vector>
 
@@ -49,19 +53,95 @@ std::string read_text(torch::serialize::InputArchive& a, const std::string& key,
   return tensor_to_text(t);
 }
 
+// Incremental SHA-256 (OpenSSL EVP).
+class Sha256 {
+ public:
+  Sha256() : ctx_(EVP_MD_CTX_new(), EVP_MD_CTX_free) {
+    if (!ctx_ || EVP_DigestInit_ex(ctx_.get(), EVP_sha256(), nullptr) != 1)
+      throw CheckpointError("SHA-256 is not available (OpenSSL)");
+  }
+  void add(const void* data, std::size_t n) { EVP_DigestUpdate(ctx_.get(), data, n); }
+  // A length-prefixed string, so that ("ab", "c") and ("a", "bc") differ.
+  void add_text(const std::string& s) {
+    const std::uint64_t n = s.size();
+    add(&n, sizeof n);
+    add(s.data(), s.size());
+  }
+  std::string hex() {
+    unsigned char d[EVP_MAX_MD_SIZE];
+    unsigned int n = 0;
+    EVP_DigestFinal_ex(ctx_.get(), d, &n);
+    static const char* kHex = "0123456789abcdef";
+    std::string out;
+    for (unsigned int i = 0; i < n; ++i) {
+      out += kHex[d[i] >> 4];
+      out += kHex[d[i] & 15];
+    }
+    return out;
+  }
+
+ private:
+  std::unique_ptr<EVP_MD_CTX, decltype(&EVP_MD_CTX_free)> ctx_;
+};
+
+void add_tensor(Sha256& h, const std::string& name, const torch::Tensor& t) {
+  const auto c = t.detach().to(torch::kCPU).contiguous();
+  h.add_text(name);
+  h.add_text(std::string(c10::toString(c.scalar_type())));
+  for (const auto s : c.sizes()) h.add(&s, sizeof s);
+  h.add(c.data_ptr(), c.numel() * c.element_size());
+}
+
+// The network's stored tensors read back, each checked against the shape the config gives.
+void check_tensors(const std::string& path, nn::SealNet& net,
+                   const std::map<std::string, std::vector<std::int64_t>>& expected) {
+  auto check = [&](const std::string& name, const torch::Tensor& t) {
+    const auto it = expected.find(name);
+    if (it == expected.end() || t.sizes().vec() != it->second) {
+      std::ostringstream o;
+      o << path << ": tensor '" << name << "' has shape " << t.sizes() << ", the config expects ";
+      if (it == expected.end())
+        o << "no such tensor";
+      else
+        o << torch::IntArrayRef(it->second);
+      throw CheckpointError(o.str());
+    }
+    if (t.is_floating_point() && !torch::isfinite(t).all().item<bool>())
+      throw CheckpointError(path + ": tensor '" + name + "' holds NaN or Inf");
+  };
+  for (const auto& p : net->named_parameters()) check(p.key(), p.value());
+  for (const auto& p : net->named_buffers()) check(p.key(), p.value());
+}
+
 }  // namespace
+
+std::string content_digest(const std::string& config, const std::string& tokenizer,
+                           const std::string& meta, nn::SealNet& net) {
+  Sha256 h;
+  h.add_text(config);
+  h.add_text(tokenizer);
+  h.add_text(meta);
+  for (const auto& p : net->named_parameters()) add_tensor(h, p.key(), p.value());
+  for (const auto& p : net->named_buffers()) add_tensor(h, p.key(), p.value());
+  return h.hex();
+}
 
 void save_checkpoint(const std::string& path, const ModelConfig& config,
                      const TextTokenizer& tokenizer, nn::SealNet& net,
                      const std::map<std::string, std::string>& meta) {
   torch::serialize::OutputArchive archive;
+  const std::string config_text = to_text(config);
+  const std::string tokenizer_text = tokenizer.to_text();
+  const std::string meta_text = meta_to_text(meta);
   archive.write("format", text_to_tensor(kCheckpointFormat));
-  archive.write("config", text_to_tensor(to_text(config)));
-  archive.write("tokenizer", text_to_tensor(tokenizer.to_text()));
-  archive.write("meta", text_to_tensor(meta_to_text(meta)));
+  archive.write("config", text_to_tensor(config_text));
+  archive.write("tokenizer", text_to_tensor(tokenizer_text));
+  archive.write("meta", text_to_tensor(meta_text));
   torch::serialize::OutputArchive net_archive;
   net->save(net_archive);
   archive.write("net", net_archive);
+  archive.write("digest",
+                text_to_tensor(content_digest(config_text, tokenizer_text, meta_text, net)));
   const std::string tmp = path + ".tmp";
   try {
     archive.save_to(tmp);
@@ -104,17 +184,21 @@ LoadedModel load_checkpoint(const std::string& path, const torch::Device& device
                           e.what_without_backtrace());
   }
   const std::string format = read_text(archive, "format", path);
-  if (format != kCheckpointFormat)
+  const bool v1 = format == kCheckpointFormatV1;
+  if (format != kCheckpointFormat && !v1)
     throw CheckpointError(path + ": checkpoint format '" + format + "', expected '" +
                           kCheckpointFormat + "'");
+  const std::string config_text = read_text(archive, "config", path);
+  const std::string tokenizer_text = read_text(archive, "tokenizer", path);
+  const std::string meta_text = read_text(archive, "meta", path);
   LoadedModel m;
   try {
-    m.config = model_config_from_text(read_text(archive, "config", path));
-    m.tokenizer = TextTokenizer::from_text(read_text(archive, "tokenizer", path));
+    m.config = model_config_from_text(config_text);
+    m.tokenizer = TextTokenizer::from_text(tokenizer_text);
   } catch (const std::exception& e) {
     throw CheckpointError(path + ": bad config or vocabulary record: " + e.what());
   }
-  m.meta = meta_from_text(read_text(archive, "meta", path));
+  m.meta = meta_from_text(meta_text);
   m.net = nn::SealNet(m.config, static_cast<std::int64_t>(m.tokenizer.vocab_size()));
   std::map<std::string, std::vector<std::int64_t>> expected;
   for (const auto& p : m.net->named_parameters()) expected[p.key()] = p.value().sizes().vec();
@@ -128,22 +212,15 @@ LoadedModel load_checkpoint(const std::string& path, const torch::Device& device
     throw CheckpointError(
         path + ": network weights do not match the stored config: " + e.what_without_backtrace());
   }
-  auto check = [&](const std::string& name, const torch::Tensor& t) {
-    const auto it = expected.find(name);
-    if (it == expected.end() || t.sizes().vec() != it->second) {
-      std::ostringstream o;
-      o << path << ": tensor '" << name << "' has shape " << t.sizes() << ", the config expects ";
-      if (it == expected.end())
-        o << "no such tensor";
-      else
-        o << torch::IntArrayRef(it->second);
-      throw CheckpointError(o.str());
-    }
-    if (t.is_floating_point() && !torch::isfinite(t).all().item<bool>())
-      throw CheckpointError(path + ": tensor '" + name + "' holds NaN or Inf");
-  };
-  for (const auto& p : m.net->named_parameters()) check(p.key(), p.value());
-  for (const auto& p : m.net->named_buffers()) check(p.key(), p.value());
+  check_tensors(path, m.net, expected);
+  if (v1) {
+    std::cerr << "seal-model: " << path << ": format " << kCheckpointFormatV1
+              << " has no digest; its weights are not verified\n";
+  } else if (read_text(archive, "digest", path) !=
+             content_digest(config_text, tokenizer_text, meta_text, m.net)) {
+    throw CheckpointError(path +
+                          ": content does not match its SHA-256 digest (the file is damaged)");
+  }
   m.net->to(device);
   m.net->eval();
   return m;

@@ -6,6 +6,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 
 #include "modules.hpp"
 #include "seal/model/text_tokenizer.hpp"
@@ -14,6 +15,11 @@ namespace seal::model {
 namespace {
 
 namespace fs = std::filesystem;
+
+std::string read_bytes(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
 
 std::string temp_path(const std::string& name) {
   const auto dir = fs::temp_directory_path() / ("seal_model_ckpt_" + std::to_string(::getpid()));
@@ -156,6 +162,55 @@ TEST(Checkpoint, CorruptTruncatedAndMissingFilesAreClearErrors) {
   fs::copy_file(full, cut, fs::copy_options::overwrite_existing);
   fs::resize_file(cut, size / 2);
   EXPECT_THROW((void)load_checkpoint(cut, torch::kCPU), CheckpointError);
+}
+
+// 64 bytes flipped inside a stored weight tensor: the archive still reads (LibTorch does not check
+// its zip CRCs) and every shape matches, so only the digest can tell.
+TEST(Checkpoint, FlippedWeightBytesFailTheDigest) {
+  torch::manual_seed(3);
+  const auto cfg = preset("tiny");
+  const TextTokenizer tok;
+  nn::SealNet net(cfg, static_cast<std::int64_t>(tok.vocab_size()));
+  const auto path = temp_path("flipped.pt");
+  save_checkpoint(path, cfg, tok, net, {{"stage", "test"}});
+  EXPECT_NO_THROW((void)load_checkpoint(path, torch::kCPU));
+  // The largest parameter's bytes, found in the file by their first 32 bytes.
+  torch::Tensor big;
+  for (const auto& p : net->named_parameters())
+    if (!big.defined() || p.value().numel() > big.numel()) big = p.value().contiguous();
+  ASSERT_GE(big.numel() * 4, 160);
+  std::string bytes = read_bytes(path);
+  const std::string head(static_cast<const char*>(big.data_ptr()), 32);
+  const auto at = bytes.find(head);
+  ASSERT_NE(at, std::string::npos) << "tensor bytes not found in the archive";
+  for (std::size_t i = at + 64; i < at + 128; ++i) bytes[i] = static_cast<char>(~bytes[i]);
+  std::ofstream(path, std::ios::binary | std::ios::trunc) << bytes;
+  try {
+    (void)load_checkpoint(path, torch::kCPU);
+    FAIL() << "expected CheckpointError";
+  } catch (const CheckpointError& e) {
+    EXPECT_NE(std::string(e.what()).find("digest"), std::string::npos) << e.what();
+  }
+}
+
+// Files of the previous format (no digest record) still load.
+TEST(Checkpoint, VersionOneFilesWithoutDigestStillLoad) {
+  torch::manual_seed(4);
+  const auto cfg = preset("tiny");
+  const TextTokenizer tok;
+  nn::SealNet net(cfg, static_cast<std::int64_t>(tok.vocab_size()));
+  torch::serialize::OutputArchive archive, net_archive;
+  archive.write("format", text_to_tensor(kCheckpointFormatV1));
+  archive.write("config", text_to_tensor(to_text(cfg)));
+  archive.write("tokenizer", text_to_tensor(tok.to_text()));
+  archive.write("meta", text_to_tensor(""));
+  net->save(net_archive);
+  archive.write("net", net_archive);
+  const auto path = temp_path("v1.pt");
+  archive.save_to(path);
+  const auto m = load_checkpoint(path, torch::kCPU);
+  EXPECT_TRUE(
+      torch::equal(m.net->named_parameters()[0].value(), net->named_parameters()[0].value()));
 }
 
 TEST(Checkpoint, MismatchedWeightsAreRejected) {

@@ -9,8 +9,9 @@
 //                          .ego_speed = v});
 //   if (r.ok()) use(r.plan->waypoints); else count(r.error);
 //
-// Models: a checkpoint written by seal-train (format "seal-model-v1"), or a TorchScript module
-// (torch::jit::save) with this documented signature, so a model trained elsewhere plugs in:
+// Models: a checkpoint written by seal-train (format "seal-model-v2", checked against its
+// digest), or a TorchScript module (torch::jit::save) with this documented signature, so a model
+// trained elsewhere plugs in:
 //   forward(vehicle: Tensor[1,3,H,W] float32 RGB in [0,1],
 //           infra: Tensor[1,3,H,W] float32 (all zeros when absent), infra_present: bool,
 //           description: str, scenario_label: int (0 normal, 1 snow, 2 fog, -1 unknown),
