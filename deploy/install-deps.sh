@@ -11,7 +11,7 @@ packages=(
   libtorch-dev libopenblas0-openmp
   libopencv-dev libjpeg62-turbo-dev libeigen3-dev libboost-dev libyaml-cpp-dev
   libgtest-dev libgmock-dev libbenchmark-dev libcli11-dev libspdlog-dev
-  nlohmann-json3-dev libssl-dev openssl
+  nlohmann-json3-dev libssl-dev openssl zlib1g-dev
   gnuplot-nox iproute2
   libvalijson-dev universal-ctags clang-format
   chromium  # closedloop_replay_test loads the HTML replay in headless chromium

@@ -24,7 +24,9 @@ target_include_directories(seal_idl_generated SYSTEM PUBLIC ${CMAKE_CURRENT_BINA
 target_link_libraries(seal_idl_generated PUBLIC fastrtps fastcdr)
 set_target_properties(seal_idl_generated PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
-seal_add_library(idl SOURCES src/qos.cpp src/time.cpp PUBLIC seal_idl_generated fastrtps fastcdr)
+find_package(ZLIB REQUIRED)
+seal_add_library(idl SOURCES src/qos.cpp src/time.cpp src/integrity.cpp
+  PUBLIC seal_idl_generated fastrtps fastcdr PRIVATE ZLIB::ZLIB)
 
 # The IDL path, for other vendors' code generators (tests/dds interop with Cyclone's idlc).
 set(SEAL_IDL_FILE ${SEAL_IDL_FILE} PARENT_SCOPE)

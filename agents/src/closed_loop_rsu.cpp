@@ -8,6 +8,7 @@
 #include "listener.hpp"
 #include "seal/agents/closed_loop.hpp"
 #include "seal/common/files.hpp"
+#include "seal/idl/integrity.hpp"
 #include "seal/idl/qos.hpp"
 #include "seal/idl/topics.hpp"
 
@@ -94,6 +95,7 @@ class Rsu {
     out.sequence_id(raw.sequence_id());
     out.frame_index(raw.frame_index());
     encode_camera_image(c_, img, out);
+    idl::seal(out);
     camera_w_->write(&out);
   }
 
@@ -113,6 +115,7 @@ class Rsu {
   // The object list goes out as it comes in (a few hundred bytes: no encoding work).
   Listener<idl::CooperativePerception> cpm_listener_{[this](idl::CooperativePerception&& m) {
     m.header().frame_id("rsu0/perception");
+    idl::seal(m);
     cpm_w_->write(&m);
     ++cpm_sent_;
   }};

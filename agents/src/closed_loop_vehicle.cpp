@@ -13,6 +13,7 @@
 #include "seal/agents/infra_inbox.hpp"
 #include "seal/agents/plan_fallback.hpp"
 #include "seal/closedloop/safety.hpp"
+#include "seal/idl/integrity.hpp"
 #include "seal/idl/qos.hpp"
 #include "seal/idl/time.hpp"
 #include "seal/idl/topics.hpp"
@@ -39,9 +40,15 @@ struct PlanRecord {
 // The RSU's object lists by run tick, as the listener receives them.
 class CpmInbox {
  public:
+  // A list whose checksum does not match is counted and dropped.
   void add(idl::CooperativePerception&& m) {
+    const bool damaged = !idl::intact(m);
     {
       std::lock_guard lock(mutex_);
+      if (damaged) {
+        ++corrupt_;
+        return;
+      }
       lists_[m.frame_index()] = std::move(m);
       while (lists_.size() > 16) lists_.erase(lists_.begin());
     }
@@ -58,11 +65,16 @@ class CpmInbox {
     if (it == lists_.begin()) return std::nullopt;
     return std::prev(it)->second;
   }
+  [[nodiscard]] std::uint64_t corrupt() {
+    std::lock_guard lock(mutex_);
+    return corrupt_;
+  }
 
  private:
   std::mutex mutex_;
   std::condition_variable cv_;
   std::map<std::uint32_t, idl::CooperativePerception> lists_;
+  std::uint64_t corrupt_ = 0;
 };
 
 // A CPM's objects as the safety layer reads them (world frame, scenario seconds).
@@ -149,8 +161,10 @@ class Vehicle {
     }
     csv.flush();
     std::fprintf(stderr,
-                 "seal-vehicle: %d plans, %d observations skipped, %d safety interventions; %s\n",
+                 "seal-vehicle: %d plans, %d observations skipped, %d safety interventions, "
+                 "%llu damaged RSU samples dropped; %s\n",
                  planned, queue_.skipped(), interventions_,
+                 static_cast<unsigned long long>(inbox_.corrupt() + cpm_inbox_.corrupt()),
                  stop_       ? "stopped"
                  : finished_ ? "the world finished"
                              : "the world went away");

@@ -3,6 +3,7 @@
 #include <chrono>
 #include <type_traits>
 
+#include "seal/idl/integrity.hpp"
 #include "seal/idl/time.hpp"
 #include "seal/scenarios/image_io.hpp"
 
@@ -45,8 +46,13 @@ void InfraInbox::add(std::map<std::uint32_t, Received<T>>& map, T&& sample,
   r.receive_wall_ns = receive_wall_ns;
   r.capture_ns = idl::to_ns(sample.header().stamp());
   r.serialized_bytes = T::getCdrSerializedSize(sample);
+  const bool damaged = !idl::intact(sample);
   std::lock_guard lock(mutex_);
   if (counting_) payload_bytes_ += r.serialized_bytes;
+  if (damaged) {
+    ++corrupt_;
+    return;
+  }
   if constexpr (!std::is_same_v<T, idl::SceneDescriptor>) {  // descriptors carry no image data
     if (sample.data().size() > max_sample_bytes_) {
       ++oversized_;
@@ -74,7 +80,7 @@ void InfraInbox::add_descriptor(idl::SceneDescriptor&& descriptor, std::int64_t 
 
 void InfraInbox::add_control(const idl::RunControl& m) {
   std::lock_guard lock(mutex_);
-  if (m.agent_id() != "rsu") return;
+  if (m.agent_id() != "rsu" || !idl::intact(m)) return;
   if (m.command() == static_cast<unsigned char>(idl::RunCommand::kStart))
     start_t0_ = idl::to_ns(m.header().stamp());
   if (m.command() == static_cast<unsigned char>(idl::RunCommand::kFinished)) rsu_finished_ = true;
@@ -157,6 +163,11 @@ std::uint64_t InfraInbox::payload_bytes() const {
 std::uint64_t InfraInbox::oversized() const {
   std::lock_guard lock(mutex_);
   return oversized_;
+}
+
+std::uint64_t InfraInbox::corrupt() const {
+  std::lock_guard lock(mutex_);
+  return corrupt_;
 }
 
 bool InfraInbox::rsu_finished() const {

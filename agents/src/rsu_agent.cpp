@@ -5,6 +5,7 @@
 #include <thread>
 
 #include "seal/common/files.hpp"
+#include "seal/idl/integrity.hpp"
 #include "seal/idl/time.hpp"
 #include "seal/idl/topics.hpp"
 #include "seal/model/planner.hpp"
@@ -168,7 +169,7 @@ bool RsuAgent::Impl::vehicle_ready() const {
   idl::RunControl msg;
   dds::SampleInfo info;
   while (control_r->take_next_sample(&msg, &info) == ReturnCode_t::RETCODE_OK) {
-    if (info.valid_data && msg.agent_id() == "vehicle" &&
+    if (info.valid_data && idl::intact(msg) && msg.agent_id() == "vehicle" &&
         msg.command() == static_cast<unsigned char>(idl::RunCommand::kReady)) {
       ready = true;
     }
@@ -200,6 +201,7 @@ int RsuAgent::Impl::wait_for_vehicle() {
   idl::RunControl start =
       run_control(tl.t0_wall_ns, c.name, "rsu", idl::RunCommand::kStart, samples.size());
   start.header().frame_id("rsu0");
+  idl::seal(start);
   control_w->write(&start);
   std::fprintf(stderr, "seal-rsu: vehicle ready, START sent\n");
   return 0;
@@ -256,6 +258,7 @@ void RsuAgent::Impl::publish_descriptor(std::size_t k, const seal::scenarios::Sa
       d.objects().push_back(o);
     }
   }
+  idl::seal(d);
   desc_w->write(&d);
 }
 
@@ -266,12 +269,14 @@ void RsuAgent::Impl::publish_payload(std::size_t k, const seal::scenarios::Sampl
     p.frame.header().frame_id("rsu0/camera");
     p.frame.sequence_id(s.sequence_id);
     p.frame.frame_index(static_cast<std::uint32_t>(k));
+    idl::seal(p.frame);
     camera_w->write(&p.frame);
   } else if (encoder) {
     p.tokens.header().stamp(stamp);
     p.tokens.header().frame_id("rsu0/camera");
     p.tokens.sequence_id(s.sequence_id);
     p.tokens.frame_index(static_cast<std::uint32_t>(k));
+    idl::seal(p.tokens);
     tokens_w->write(&p.tokens);
   }
 }
@@ -299,6 +304,7 @@ bool RsuAgent::Impl::tick(std::size_t k) {
 void RsuAgent::Impl::finish() {
   idl::RunControl fin =
       run_control(clock.now_ns(), c.name, "rsu", idl::RunCommand::kFinished, published);
+  idl::seal(fin);
   control_w->write(&fin);
   control_w->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(2, 0));
   // Let the last best-effort samples leave the shim's queue.

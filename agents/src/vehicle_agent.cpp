@@ -11,6 +11,7 @@
 #include "seal/agents/infra_inbox.hpp"
 #include "seal/agents/plan_fallback.hpp"
 #include "seal/common/files.hpp"
+#include "seal/idl/integrity.hpp"
 #include "seal/idl/time.hpp"
 #include "seal/idl/topics.hpp"
 #include "seal/model/planner.hpp"
@@ -237,6 +238,7 @@ void VehicleAgent::Impl::open_participant() {
 void VehicleAgent::Impl::wait_for_start() {
   idl::RunControl ready =
       run_control(clock.now_ns(), c.name, "vehicle", idl::RunCommand::kReady, samples.size());
+  idl::seal(ready);
   control_w->write(&ready);
   if (c.rsu.enabled) {
     const double barrier_s =
@@ -467,6 +469,7 @@ nlohmann::json VehicleAgent::Impl::run_json(bool final_write, double window_s) c
   run["model_preset"] = planner.info().preset;
   run["device"] = planner.info().device;
   run["oversized_samples_skipped"] = inbox.oversized();
+  run["corrupt_samples_dropped"] = inbox.corrupt();
   run["rsu_finished"] = inbox.rsu_finished();
   run["window_s"] = window_s;
   if (ap.shim) run["channel"] = nlohmann::json::parse(ap.shim->stats().to_json());

@@ -9,6 +9,7 @@
 
 #include "seal/agents/infra_inbox.hpp"
 #include "seal/agents/plan_fallback.hpp"
+#include "seal/idl/integrity.hpp"
 #include "seal/idl/time.hpp"
 
 namespace {
@@ -37,6 +38,7 @@ seal::idl::CameraFrame frame(std::uint32_t k, std::int64_t capture_ns, std::size
   f.frame_index(k);
   f.encoding("jpeg");
   f.data(std::vector<std::uint8_t>(bytes, 0));
+  seal::idl::seal(f);
   return f;
 }
 
@@ -45,6 +47,7 @@ seal::idl::SceneDescriptor descriptor(std::uint32_t k, std::int64_t capture_ns, 
   d.header().stamp(seal::idl::to_time(capture_ns));
   d.frame_index(k);
   d.scenario_label(static_cast<std::uint8_t>(label));
+  seal::idl::seal(d);
   return d;
 }
 
@@ -53,6 +56,7 @@ seal::idl::VisualTokens tokens(std::uint32_t k, std::int64_t capture_ns) {
   t.header().stamp(seal::idl::to_time(capture_ns));
   t.frame_index(k);
   t.data(std::vector<std::uint8_t>(8, 1));
+  seal::idl::seal(t);
   return t;
 }
 
@@ -174,6 +178,49 @@ TEST(InfraInboxTest, OversizedSamplesAreCountedAndDroppedAndOldOnesForgotten) {
   EXPECT_EQ(inbox.payload_bytes(), before);
 }
 
+// The checksum is zlib's CRC-32 of the plain little-endian CDR before the checksum member: these
+// 64 bytes were laid out by hand (strings: length with the NUL, then the NUL-terminated bytes;
+// each 4-byte member 4-aligned, so 2 zero bytes pad the 6 data bytes) and their CRC computed
+// with Python's zlib.crc32.
+TEST(SampleIntegrity, ChecksumIsTheCrcOfTheCdrBeforeIt) {
+  seal::idl::CameraFrame f;
+  f.header().stamp().sec(1);
+  f.header().stamp().nanosec(2);
+  f.header().frame_id("a");
+  f.sequence_id("s");
+  f.frame_index(7);
+  f.encoding("raw");
+  f.width(2);
+  f.height(1);
+  f.scale(1.0F);
+  f.data({1, 2, 3, 4, 5, 6});
+  EXPECT_EQ(seal::idl::checksum(f), 0xabf5066dU);
+  seal::idl::seal(f);
+  EXPECT_EQ(f.checksum(), 0xabf5066dU);
+  EXPECT_TRUE(seal::idl::intact(f));
+  f.data()[5] ^= 0x10;  // one flipped bit in the image bytes
+  EXPECT_FALSE(seal::idl::intact(f));
+}
+
+TEST(InfraInboxTest, DamagedSamplesAreCountedAndDropped) {
+  InfraInbox inbox;
+  const StepClock clock;
+  auto flipped = frame(0, 0);
+  flipped.data()[3] ^= 0x01;
+  inbox.add_frame(std::move(flipped), 0);
+  auto late = descriptor(0, 0, 1);
+  late.frame_index(1);  // a flip in a header field is found too
+  inbox.add_descriptor(std::move(late), 0);
+  auto unsealed = tokens(0, 0);
+  unsealed.checksum(0);
+  inbox.add_tokens(std::move(unsealed), 0);
+  EXPECT_EQ(inbox.corrupt(), 3u);
+  EXPECT_FALSE(inbox.choose(0, 0, image_rule(), std::nullopt, clock, kRunning).frame);
+  inbox.add_frame(frame(0, 0), 0);
+  EXPECT_TRUE(inbox.choose(0, 0, image_rule(), std::nullopt, clock, kRunning).frame);
+  EXPECT_EQ(inbox.corrupt(), 3u);
+}
+
 TEST(InfraInboxTest, WaitEndsWhenTheTickIsCompleteOrAtTheDeadline) {
   InfraInbox inbox;
   const StepClock clock;
@@ -200,14 +247,19 @@ TEST(InfraInboxTest, StartAndFinishedComeFromTheRsuOnly) {
   seal::idl::RunControl m;
   m.agent_id("vehicle");
   m.command(static_cast<unsigned char>(seal::idl::RunCommand::kStart));
+  seal::idl::seal(m);
   inbox.add_control(m);
   EXPECT_FALSE(inbox.wait_for_start(0.01, kRunning));
   m.agent_id("rsu");
   m.header().stamp(seal::idl::to_time(123 * kMs));
+  inbox.add_control(m);  // damaged: changed after sealing
+  EXPECT_FALSE(inbox.wait_for_start(0.01, kRunning));
+  seal::idl::seal(m);
   inbox.add_control(m);
   EXPECT_EQ(inbox.wait_for_start(0.01, kRunning), 123 * kMs);
   EXPECT_FALSE(inbox.rsu_finished());
   m.command(static_cast<unsigned char>(seal::idl::RunCommand::kFinished));
+  seal::idl::seal(m);
   inbox.add_control(m);
   EXPECT_TRUE(inbox.rsu_finished());
 }

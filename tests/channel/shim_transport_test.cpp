@@ -5,6 +5,7 @@
 // is offered). Also checks that the stats add up and that shutdown leaves nothing scheduled.
 #include "seal/channel/shim_transport.hpp"
 
+#include <fastrtps/utils/IPLocator.h>
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -25,6 +26,7 @@
 #include <thread>
 #include <vector>
 
+#include "seal/idl/integrity.hpp"
 #include "seal/idl/qos.hpp"
 #include "seal/idl/topics.hpp"
 
@@ -86,10 +88,17 @@ struct Side {
   }
 };
 
-void make_side(Side& s, const ShimConfig& cfg) {
+// `user_port` > 0: the participant's user traffic arrives on 127.0.0.1:user_port.
+void make_side(Side& s, const ShimConfig& cfg, int domain = kDomain, std::uint32_t user_port = 0) {
   dds::DomainParticipantQos qos = dds::PARTICIPANT_QOS_DEFAULT;
   s.shim = seal::channel::install_shim(qos, cfg);
-  s.participant = dds::DomainParticipantFactory::get_instance()->create_participant(kDomain, qos);
+  if (user_port > 0) {
+    eprosima::fastrtps::rtps::Locator_t l;
+    eprosima::fastrtps::rtps::IPLocator::setIPv4(l, 127, 0, 0, 1);
+    l.port = user_port;
+    qos.wire_protocol().default_unicast_locator_list.push_back(l);
+  }
+  s.participant = dds::DomainParticipantFactory::get_instance()->create_participant(domain, qos);
   ASSERT_NE(s.participant, nullptr);
   dds::TypeSupport type(new seal::idl::CameraFramePubSubType());
   ASSERT_EQ(type.register_type(s.participant), ReturnCode_t::RETCODE_OK);
@@ -215,6 +224,89 @@ TEST(ShimTransportDds, CapDelayAndLossAreVisibleToAReader) {
   EXPECT_EQ(handle->active_transports(), 0);
   const auto after = handle->stats().links.front().counters;
   EXPECT_EQ(after.offered_datagrams, after.delivered_datagrams + after.dropped_total());
+}
+
+// Bits flipped in user-data datagrams only (the egress route to the reader's user port; discovery
+// stays clean, so the two always match): every frame the reader gets either equals what was sent
+// or fails its checksum, and some fail.
+TEST(ShimTransportDds, EveryCorruptedFrameFailsItsChecksum) {
+  constexpr int kCorruptDomain = 68;
+  constexpr std::uint32_t kUserPort = 17811;
+  LinkProfile flips;
+  flips.name = "test-corrupt-30pct";
+  flips.corrupt.probability = 0.3;
+  ShimConfig wcfg;
+  wcfg.name = "writer";
+  wcfg.egress_routes = {{"127.0.0.1", kUserPort, flips}};
+  wcfg.seed = 7;
+  wcfg.udp.interface_whitelist = {"127.0.0.1"};
+  ShimConfig rcfg;
+  rcfg.name = "reader";
+  rcfg.udp.interface_whitelist = {"127.0.0.1"};
+  Side w, r;
+  make_side(w, wcfg, kCorruptDomain);
+  make_side(r, rcfg, kCorruptDomain, kUserPort);
+
+  struct Frames : dds::DataReaderListener {
+    void on_data_available(dds::DataReader* reader) override {
+      seal::idl::CameraFrame f;
+      dds::SampleInfo info;
+      while (reader->take_next_sample(&f, &info) == ReturnCode_t::RETCODE_OK) {
+        std::lock_guard<std::mutex> lock(mutex);
+        if (info.valid_data) got.push_back(f);
+      }
+    }
+    void on_subscription_matched(dds::DataReader*,
+                                 const dds::SubscriptionMatchedStatus& s) override {
+      matched = s.current_count;
+    }
+    std::mutex mutex;
+    std::vector<seal::idl::CameraFrame> got;
+    std::atomic<int> matched{0};
+  } frames;
+  auto* sub = r.participant->create_subscriber(dds::SUBSCRIBER_QOS_DEFAULT);
+  auto* reader = sub->create_datareader(
+      r.topic, seal::idl::reader_qos({seal::idl::TopicKind::kSensor, 256}), &frames);
+  ASSERT_NE(reader, nullptr);
+  auto* pub = w.participant->create_publisher(dds::PUBLISHER_QOS_DEFAULT);
+  auto wqos = seal::idl::writer_qos({seal::idl::TopicKind::kSensor, 256});
+  wqos.publish_mode().kind = dds::SYNCHRONOUS_PUBLISH_MODE;
+  auto* writer = pub->create_datawriter(w.topic, wqos);
+  ASSERT_NE(writer, nullptr);
+  const auto deadline = Clock::now() + std::chrono::seconds(15);
+  while (frames.matched.load() == 0 && Clock::now() < deadline)
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  ASSERT_GT(frames.matched.load(), 0) << "writer and reader did not discover each other";
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+
+  constexpr int kFrames = 200;
+  std::vector<seal::idl::CameraFrame> sent;
+  for (int i = 0; i < kFrames; ++i) {
+    auto f = frame(static_cast<std::uint32_t>(i), 4096);
+    for (std::size_t j = 0; j < f.data().size(); ++j)
+      f.data()[j] = static_cast<std::uint8_t>(j * 31 + static_cast<std::size_t>(i));
+    seal::idl::seal(f);
+    ASSERT_TRUE(writer->write(&f));
+    sent.push_back(f);
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  }
+  std::this_thread::sleep_for(std::chrono::milliseconds(500));
+  std::lock_guard<std::mutex> lock(frames.mutex);
+  int damaged = 0;
+  for (const auto& f : frames.got) {
+    ASSERT_LT(f.frame_index(), sent.size());
+    const auto& original = sent[f.frame_index()];
+    const bool same = f.data() == original.data() && f.header() == original.header() &&
+                      f.width() == original.width() && f.checksum() == original.checksum();
+    EXPECT_EQ(seal::idl::intact(f), same) << "frame " << f.frame_index();
+    if (!same) ++damaged;
+  }
+  std::uint64_t corrupted = 0;
+  for (const auto& l : w.shim->stats().links) corrupted += l.counters.corrupted;
+  std::printf("%zu of %d frames received, %d damaged, %llu datagrams corrupted\n",
+              frames.got.size(), kFrames, damaged, static_cast<unsigned long long>(corrupted));
+  EXPECT_GT(damaged, 0);
+  EXPECT_LE(static_cast<std::uint64_t>(damaged), corrupted);
 }
 
 }  // namespace

@@ -1,5 +1,6 @@
 # DDS loopback and interoperability tests (label dds). Domains: loopback 10..29, interop 30..39.
 seal_add_test(NAME idl_qos_test SOURCES qos_test.cpp LIBS seal::idl LABELS unit)
+seal_add_test(NAME idl_integrity_test SOURCES integrity_test.cpp LIBS seal::idl LABELS unit)
 
 add_executable(seal-dds-echo dds_echo.cpp)
 target_link_libraries(seal-dds-echo PRIVATE seal::agents)

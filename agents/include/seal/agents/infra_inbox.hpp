@@ -68,15 +68,16 @@ struct InfraChoice {
 
 class InfraInbox {
  public:
-  // Frames and tokens whose data exceed `max_sample_bytes` are counted and dropped; each kind
-  // keeps its newest `keep` entries (memory stays bounded).
+  // Samples whose checksum does not match (seal/idl/integrity.hpp), and frames and tokens whose
+  // data exceed `max_sample_bytes`, are counted and dropped; each kind keeps its newest `keep`
+  // entries (memory stays bounded).
   explicit InfraInbox(std::size_t max_sample_bytes = 64u << 20, std::size_t keep = 64);
 
   void add_frame(idl::CameraFrame&& frame, std::int64_t receive_wall_ns);
   void add_tokens(idl::VisualTokens&& tokens, std::int64_t receive_wall_ns);
   void add_descriptor(idl::SceneDescriptor&& descriptor, std::int64_t receive_wall_ns);
   // START (its stamp is the wall time of scenario time 0) and FINISHED from the RSU; messages
-  // of other agents are ignored.
+  // of other agents, and damaged ones (checksum), are ignored.
   void add_control(const idl::RunControl& message);
 
   // Counts the serialized bytes of infrastructure samples received while on (the measurement
@@ -95,6 +96,7 @@ class InfraInbox {
 
   [[nodiscard]] std::uint64_t payload_bytes() const;
   [[nodiscard]] std::uint64_t oversized() const;
+  [[nodiscard]] std::uint64_t corrupt() const;
   [[nodiscard]] bool rsu_finished() const;
 
  private:
@@ -111,6 +113,7 @@ class InfraInbox {
   std::map<std::uint32_t, ReceivedDescriptor> descriptors_;
   std::uint64_t payload_bytes_ = 0;
   std::uint64_t oversized_ = 0;
+  std::uint64_t corrupt_ = 0;
   bool counting_ = false;
   bool rsu_finished_ = false;
   std::optional<std::int64_t> start_t0_;

@@ -5,6 +5,8 @@
 // must use these, never string literals.
 #pragma once
 
+#include <fastcdr/exceptions/Exception.h>
+
 #include <string_view>
 
 #include "seal_msgs/seal_msgsPubSubTypes.h"
@@ -12,27 +14,42 @@
 namespace seal::idl {
 
 namespace msg = ::seal_msgs::msg::dds_;
+
+// A generated type support whose deserialize() returns false for a malformed payload. The
+// generated code catches only fastcdr's NotEnoughMemoryException; a damaged encapsulation
+// header throws BadParamException through DataReader::take_next_sample and ends the process.
+template <class PubSubType>
+class Checked final : public PubSubType {
+ public:
+  bool deserialize(eprosima::fastrtps::rtps::SerializedPayload_t* payload, void* data) override {
+    try {
+      return PubSubType::deserialize(payload, data);
+    } catch (const eprosima::fastcdr::exception::Exception&) {
+      return false;
+    }
+  }
+};
 using Time = ::builtin_interfaces::msg::dds_::Time_;
 using Header = ::std_msgs::msg::dds_::Header_;
 
 using CameraFrame = msg::CameraFrame_;
-using CameraFramePubSubType = msg::CameraFrame_PubSubType;
+using CameraFramePubSubType = Checked<msg::CameraFrame_PubSubType>;
 using DetectedObject = msg::DetectedObject_;
 using SceneDescriptor = msg::SceneDescriptor_;
-using SceneDescriptorPubSubType = msg::SceneDescriptor_PubSubType;
+using SceneDescriptorPubSubType = Checked<msg::SceneDescriptor_PubSubType>;
 using VisualTokens = msg::VisualTokens_;
-using VisualTokensPubSubType = msg::VisualTokens_PubSubType;
+using VisualTokensPubSubType = Checked<msg::VisualTokens_PubSubType>;
 using EgoState = msg::EgoState_;
-using EgoStatePubSubType = msg::EgoState_PubSubType;
+using EgoStatePubSubType = Checked<msg::EgoState_PubSubType>;
 using PlannedTrajectory = msg::PlannedTrajectory_;
-using PlannedTrajectoryPubSubType = msg::PlannedTrajectory_PubSubType;
+using PlannedTrajectoryPubSubType = Checked<msg::PlannedTrajectory_PubSubType>;
 using PerceivedObject = msg::PerceivedObject_;
 using CooperativePerception = msg::CooperativePerception_;
-using CooperativePerceptionPubSubType = msg::CooperativePerception_PubSubType;
+using CooperativePerceptionPubSubType = Checked<msg::CooperativePerception_PubSubType>;
 using VehicleObservation = msg::VehicleObservation_;
-using VehicleObservationPubSubType = msg::VehicleObservation_PubSubType;
+using VehicleObservationPubSubType = Checked<msg::VehicleObservation_PubSubType>;
 using RunControl = msg::RunControl_;
-using RunControlPubSubType = msg::RunControl_PubSubType;
+using RunControlPubSubType = Checked<msg::RunControl_PubSubType>;
 
 namespace topics {
 inline constexpr std::string_view kInfraCamera = "rt/seal/infra/camera";
