@@ -1,8 +1,13 @@
 // Image decode/encode: the single preprocessing path (see image_io.hpp).
 #include "seal/scenarios/image_io.hpp"
 
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
 #include <algorithm>
-#include <fstream>
+#include <cerrno>
+#include <cstring>
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
@@ -20,7 +25,8 @@ std::optional<ImageHeader> probe_png(std::span<const std::uint8_t> b) {
            (std::uint32_t{b[o + 2]} << 8) | std::uint32_t{b[o + 3]};
   };
   const std::uint32_t w = be32(16), h = be32(20);
-  if (w == 0 || h == 0 || w > (1u << 16) || h > (1u << 16)) return std::nullopt;
+  // PNG allows up to 2^31 - 1; the caps (decode_rgb) say whether it is decoded.
+  if (w == 0 || h == 0 || w > 0x7fffffffu || h > 0x7fffffffu) return std::nullopt;
   return ImageHeader{ImageFormat::kPng, static_cast<int>(w), static_cast<int>(h)};
 }
 
@@ -55,10 +61,32 @@ std::optional<ImageHeader> probe_jpeg(std::span<const std::uint8_t> b) {
   return std::nullopt;
 }
 
-DecodeResult fail(std::string why) {
+DecodeResult fail(ImageFailure f, std::string why) {
   DecodeResult r;
+  r.failure = f;
   r.error = std::move(why);
   return r;
+}
+
+FileBytes file_fail(ImageFailure f, const std::filesystem::path& path, const std::string& why) {
+  FileBytes r;
+  r.failure = f;
+  r.error = "cannot read " + path.string() + ": " + why;
+  return r;
+}
+
+// The first problem of the header against the caps and the expected size; kNone when none.
+ImageFailure header_problem(const ImageHeader& h, SourceSize expected, std::string& why) {
+  why = dimensions_problem(h.width, h.height);
+  if (!why.empty()) return ImageFailure::kDimensionsOverCap;
+  if ((expected.width > 0 && expected.width != h.width) ||
+      (expected.height > 0 && expected.height != h.height)) {
+    why = "decode: image is " + std::to_string(h.width) + "x" + std::to_string(h.height) + " but " +
+          std::to_string(expected.width) + "x" + std::to_string(expected.height) +
+          " was expected (camera_intrinsic width/height)";
+    return ImageFailure::kSizeMismatch;
+  }
+  return ImageFailure::kNone;
 }
 
 RgbImage to_rgb(const cv::Mat& bgr) {
@@ -94,13 +122,63 @@ std::optional<ImageHeader> probe_image(std::span<const std::uint8_t> bytes) {
   return std::nullopt;
 }
 
-DecodeResult decode_rgb(std::span<const std::uint8_t> bytes, int target_width, int target_height) {
-  if (target_width <= 0 || target_height <= 0) {
-    return fail("decode: target size must be positive, got " + std::to_string(target_width) + "x" +
-                std::to_string(target_height));
+const char* failure_name(ImageFailure f) {
+  switch (f) {
+    case ImageFailure::kNone: return "ok";
+    case ImageFailure::kMissing: return "missing";
+    case ImageFailure::kUnreadable: return "unreadable";
+    case ImageFailure::kNotRegularFile: return "not_a_regular_file";
+    case ImageFailure::kFileTooLarge: return "file_too_large";
+    case ImageFailure::kEmptyFile: return "empty_file";
+    case ImageFailure::kNotJpegOrPng: return "not_jpeg_or_png";
+    case ImageFailure::kDimensionsOverCap: return "dimensions_over_cap";
+    case ImageFailure::kSizeMismatch: return "size_mismatch";
+    case ImageFailure::kCorrupt: return "corrupt";
+    case ImageFailure::kTruncated: return "truncated";
+    case ImageFailure::kBadTarget: return "bad_target";
   }
+  return "unknown";
+}
+
+std::string dimensions_problem(int width, int height) {
+  if (width <= kMaxImageSide && height <= kMaxImageSide &&
+      std::int64_t{width} * height <= kMaxImagePixels)
+    return "";
+  return "decode: image header says " + std::to_string(width) + "x" + std::to_string(height) +
+         ", over the cap of " + std::to_string(kMaxImageSide) + " px a side and " +
+         std::to_string(kMaxImagePixels) + " pixels";
+}
+
+DecodeResult decode_rgb(std::span<const std::uint8_t> bytes, int target_width, int target_height,
+                        SourceSize expected) {
+  if (target_width <= 0 || target_height <= 0) {
+    return fail(ImageFailure::kBadTarget, "decode: target size must be positive, got " +
+                                              std::to_string(target_width) + "x" +
+                                              std::to_string(target_height));
+  }
+  if (bytes.empty()) return fail(ImageFailure::kEmptyFile, "decode: no bytes (empty file)");
   const auto header = probe_image(bytes);
-  if (!header) return fail("decode: not a JPEG/PNG or header truncated");
+  if (!header)
+    return fail(ImageFailure::kNotJpegOrPng, "decode: not a JPEG/PNG or header truncated");
+  std::string why;
+  if (const auto problem = header_problem(*header, expected, why); problem != ImageFailure::kNone)
+    return fail(problem, why);
+  // libjpeg decodes truncated JPEGs partially without failing; require the end-of-image marker
+  // (checked first, so a cut file is "truncated" whether or not the decoder would fail).
+  if (header->format == ImageFormat::kJpeg) {
+    // EOI must appear in the tail (entropy-coded data never contains 0xFFD9; trailing
+    // vendor bytes after EOI are tolerated).
+    const std::size_t tail = std::min<std::size_t>(bytes.size(), 4096);
+    bool eoi = false;
+    for (std::size_t k = bytes.size() - tail; k + 1 < bytes.size(); ++k) {
+      if (bytes[k] == 0xFF && bytes[k + 1] == 0xD9) {
+        eoi = true;
+        break;
+      }
+    }
+    if (!eoi)
+      return fail(ImageFailure::kTruncated, "decode: truncated JPEG (no end-of-image marker)");
+  }
   int flag = cv::IMREAD_COLOR;
   int factor = 1;
   // Largest reduction r in {8,4,2} with target <= source / r in both dimensions.
@@ -120,24 +198,12 @@ DecodeResult decode_rgb(std::span<const std::uint8_t> bytes, int target_width, i
   try {
     decoded = cv::imdecode(buf, flag);
   } catch (const cv::Exception& e) {
-    return fail(std::string("decode: OpenCV error: ") + e.what());
+    return fail(ImageFailure::kCorrupt, std::string("decode: OpenCV error: ") + e.what());
   }
-  if (decoded.empty()) return fail("decode: corrupt or truncated image data");
-  // libjpeg decodes truncated JPEGs partially without failing; require the end-of-image marker.
-  if (header->format == ImageFormat::kJpeg) {
-    // EOI must appear in the tail (entropy-coded data never contains 0xFFD9; trailing
-    // vendor bytes after EOI are tolerated).
-    const std::size_t tail = std::min<std::size_t>(bytes.size(), 4096);
-    bool eoi = false;
-    for (std::size_t k = bytes.size() - tail; k + 1 < bytes.size(); ++k) {
-      if (bytes[k] == 0xFF && bytes[k + 1] == 0xD9) {
-        eoi = true;
-        break;
-      }
-    }
-    if (!eoi) return fail("decode: truncated JPEG (no end-of-image marker)");
-  }
-  if (decoded.channels() != 3) return fail("decode: unexpected channel count");
+  if (decoded.empty())
+    return fail(ImageFailure::kCorrupt, "decode: corrupt or truncated image data");
+  if (decoded.channels() != 3)
+    return fail(ImageFailure::kCorrupt, "decode: unexpected channel count");
   if (decoded.cols != target_width || decoded.rows != target_height) {
     cv::Mat resized;
     cv::resize(decoded, resized, cv::Size(target_width, target_height), 0, 0, cv::INTER_AREA);
@@ -145,12 +211,15 @@ DecodeResult decode_rgb(std::span<const std::uint8_t> bytes, int target_width, i
   }
   DecodeResult r;
   r.image = to_rgb(decoded);
+  r.source_width = header->width;
+  r.source_height = header->height;
   return r;
 }
 
 DecodeResult decode_rgb_full(std::span<const std::uint8_t> bytes) {
   const auto header = probe_image(bytes);
-  if (!header) return fail("decode: not a JPEG/PNG or header truncated");
+  if (!header)
+    return fail(ImageFailure::kNotJpegOrPng, "decode: not a JPEG/PNG or header truncated");
   return decode_rgb(bytes, header->width, header->height);
 }
 
@@ -168,23 +237,56 @@ RgbImage resize_rgb(const RgbImage& rgb, int width, int height) {
   return out;
 }
 
-std::optional<std::vector<std::uint8_t>> read_file_bytes(const std::filesystem::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return std::nullopt;
-  in.seekg(0, std::ios::end);
-  const auto size = in.tellg();
-  if (size < 0) return std::nullopt;
-  std::vector<std::uint8_t> bytes(static_cast<std::size_t>(size));
-  in.seekg(0, std::ios::beg);
-  if (size > 0 && !in.read(reinterpret_cast<char*>(bytes.data()), size)) return std::nullopt;
-  return bytes;
+FileBytes read_image_file(const std::filesystem::path& path, std::uintmax_t max_bytes) {
+  // O_NONBLOCK: opening a FIFO without a writer returns at once instead of waiting; fstat on
+  // the open descriptor then decides (no race between a check and the open).
+  const int fd = ::open(path.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC);
+  if (fd < 0) {
+    const int err = errno;
+    return file_fail(err == ENOENT ? ImageFailure::kMissing : ImageFailure::kUnreadable, path,
+                     std::strerror(err));
+  }
+  struct Closer {
+    int fd;
+    ~Closer() { ::close(fd); }
+  } closer{fd};
+  struct stat st {};
+  if (::fstat(fd, &st) != 0)
+    return file_fail(ImageFailure::kUnreadable, path, std::strerror(errno));
+  if (!S_ISREG(st.st_mode))
+    return file_fail(ImageFailure::kNotRegularFile, path,
+                     S_ISDIR(st.st_mode) ? "a directory, not a regular file"
+                                         : "not a regular file (FIFO, device or socket)");
+  const auto size = static_cast<std::uintmax_t>(st.st_size);
+  if (size > max_bytes)
+    return file_fail(ImageFailure::kFileTooLarge, path,
+                     std::to_string(size) + " bytes, over the cap of " + std::to_string(max_bytes));
+  if (size == 0) return file_fail(ImageFailure::kEmptyFile, path, "empty file (0 bytes)");
+  FileBytes r;
+  r.bytes.resize(static_cast<std::size_t>(size));
+  std::size_t got = 0;
+  while (got < r.bytes.size()) {
+    const ssize_t n = ::read(fd, r.bytes.data() + got, r.bytes.size() - got);
+    if (n < 0 && errno == EINTR) continue;
+    if (n < 0) return file_fail(ImageFailure::kUnreadable, path, std::strerror(errno));
+    if (n == 0) break;  // shrank while being read: decode what is there (truncation is caught)
+    got += static_cast<std::size_t>(n);
+  }
+  r.bytes.resize(got);
+  return r;
 }
 
-DecodeResult decode_rgb_file(const std::filesystem::path& path, int target_width,
-                             int target_height) {
-  auto bytes = read_file_bytes(path);
-  if (!bytes) return fail("decode: cannot read " + path.string());
-  auto r = decode_rgb(*bytes, target_width, target_height);
+std::optional<std::vector<std::uint8_t>> read_file_bytes(const std::filesystem::path& path) {
+  auto r = read_image_file(path);
+  if (!r.ok()) return std::nullopt;
+  return std::move(r.bytes);
+}
+
+DecodeResult decode_rgb_file(const std::filesystem::path& path, int target_width, int target_height,
+                             SourceSize expected) {
+  auto bytes = read_image_file(path);
+  if (!bytes.ok()) return fail(bytes.failure, "decode: " + bytes.error);
+  auto r = decode_rgb(bytes.bytes, target_width, target_height, expected);
   if (!r.ok()) r.error += " (" + path.string() + ")";
   return r;
 }
