@@ -126,6 +126,13 @@ std::string format_sequence_id(long n) {
 
 namespace {
 
+// Whether a sidecar file is there to be read: anything at the path (a dangling symlink or one
+// that cannot be stat'ed included, so reading it reports the problem) but nothing at all.
+bool present(const fs::path& p) {
+  std::error_code ec;
+  return fs::symlink_status(p, ec).type() != fs::file_type::not_found;
+}
+
 // Path of a data_info key: the dataset's value (kept in extra) or the default layout.
 std::string frame_rel_path(const SpdFrame& f, const std::string& key, const std::string& fallback) {
   auto it = f.extra.find(key);
@@ -288,6 +295,14 @@ SpdReader::SpdReader(fs::path root, ReaderOptions options)
   const fs::path coop_file = root_ / "cooperative" / "data_info.json";
   const json cj = detail::read_json_file(coop_file);
   if (!cj.is_array()) throw SpdError(coop_file, "", "expected a list of frame pairs");
+  // No pairs at all while there are infrastructure frames: a broken or partial download; every
+  // pair would silently be guessed from timestamps, so only on request.
+  if (cj.empty() && !infra_.empty() && !options_.pair_by_timestamp)
+    throw SpdError(coop_file, "",
+                   "lists no frame pairs, but infrastructure-side/data_info.json lists " +
+                       std::to_string(infra_.size()) +
+                       " frames (pairing every frame by timestamp needs "
+                       "ReaderOptions::pair_by_timestamp)");
   for (std::size_t i = 0; i < cj.size(); ++i) {
     coop_.push_back(detail::parse_coop(cj[i], coop_file, i));
     const auto& c = coop_.back();
@@ -299,7 +314,7 @@ SpdReader::SpdReader(fs::path root, ReaderOptions options)
                      "unknown infrastructure frame " + c.infrastructure_frame);
   }
   const fs::path seq_file = root_ / "seal" / "sequences.json";
-  if (options_.use_sidecar && fs::exists(seq_file)) {
+  if (options_.use_sidecar && present(seq_file)) {
     sidecar_sequences_ = detail::parse_sequences(detail::read_json_file(seq_file), seq_file);
   }
 }
@@ -348,9 +363,9 @@ SpdFrame SpdReader::read_frame(Side side, const std::string& frame_id, bool with
   }
   if (with_image) {
     const fs::path p = base / f.image_path;
-    auto bytes = read_file_bytes(p);
-    if (!bytes) throw SpdError(p, "image_path", "image missing or unreadable");
-    f.image_bytes = std::move(*bytes);
+    auto bytes = read_image_file(p);
+    if (!bytes.ok()) throw SpdError(p, "image_path", bytes.error);
+    f.image_bytes = std::move(bytes.bytes);
   }
   return f;
 }
@@ -358,7 +373,7 @@ SpdFrame SpdReader::read_frame(Side side, const std::string& frame_id, bool with
 std::optional<SidecarFrame> SpdReader::read_sidecar_frame(
     const std::string& vehicle_frame_id) const {
   const fs::path p = root_ / "seal" / "frames" / (vehicle_frame_id + ".json");
-  if (!fs::exists(p)) return std::nullopt;
+  if (!present(p)) return std::nullopt;
   SidecarFrame f = detail::parse_sidecar_frame(detail::read_json_file(p), p);
   if (f.vehicle_frame_id != vehicle_frame_id)
     throw SpdError(p, "vehicle_frame_id",
@@ -369,8 +384,8 @@ std::optional<SidecarFrame> SpdReader::read_sidecar_frame(
 std::optional<std::string> SpdReader::read_infra_description(
     const std::string& infra_frame_id) const {
   const fs::path p = root_ / "seal" / "infra_frames" / (infra_frame_id + ".json");
-  if (!fs::exists(p)) return std::nullopt;
-  return detail::get_string(detail::read_json_file(p), "description", p, "");
+  if (!present(p)) return std::nullopt;
+  return detail::parse_infra_description(detail::read_json_file(p), p);
 }
 
 namespace detail {
@@ -585,6 +600,7 @@ struct SampleLoader {
     if (!future(i, s)) return std::nullopt;
     ego_motion(i, s);
     obstacles_and_visibility(i, s);
+    image_sizes(i, s);
     infra_description(i, s);
     s.gt_collides = future_collides(s);
     return s;
@@ -675,9 +691,17 @@ struct SampleLoader {
       const double w = f.intrinsic.width, h = f.intrinsic.height;
       if (w > 0 && h > 0) {
         s.infra_hazard_known = true;
-        for (const auto& l : f.camera_labels) {
+        for (std::size_t k = 0; k < f.camera_labels.size(); ++k) {
+          const SpdLabel& l = f.camera_labels[k];
           const auto& ids = side->future_yield_hidden_ids;
           if (std::find(ids.begin(), ids.end(), l.track_id) == ids.end()) continue;
+          if (l.box_2d_missing)  // a 0-size box would silently mark no hazard cell
+            throw SpdError(reader.root() / side_folder(Side::kInfrastructure) /
+                               frame_rel_path(f, "label_camera_std_path",
+                                              detail::label_path(f.side, true, f.frame_id)),
+                           "[" + std::to_string(k) + "].2d_box",
+                           "missing, but track " + l.track_id +
+                               " is a hidden hazard of the sidecar (future_yield_hidden_ids)");
           auto frac = [](double v, double size) { return std::clamp(v / size, 0.0, 1.0); };
           s.infra_hazard_boxes.push_back(
               {frac(std::min(l.xmin, l.xmax), w), frac(std::min(l.ymin, l.ymax), h),
@@ -704,11 +728,26 @@ struct SampleLoader {
     }
   }
 
-  // The RSU description: sidecar file, else templated from the infrastructure labels.
+  // The image sizes the calibrations give (Sample::vehicle_image_width, ...).
+  void image_sizes(std::size_t i, Sample& s) {
+    const CameraIntrinsic& vk = vframe(vehicle[i].frame_id).intrinsic;
+    s.vehicle_image_width = vk.width;
+    s.vehicle_image_height = vk.height;
+    if (!inf) return;
+    const CameraIntrinsic& ik = iframe(infra[*inf].frame_id).intrinsic;
+    s.infra_image_width = ik.width;
+    s.infra_image_height = ik.height;
+  }
+
+  // The RSU description: the frame sidecar's, else seal/infra_frames, else templated from the
+  // infrastructure labels. The seal/infra_frames file is read (and so refused when malformed)
+  // whenever it is there, also when the frame sidecar already gives the text.
   void infra_description(std::size_t i, Sample& s) {
-    if (!s.infra_description.empty() || !inf) return;
-    if (auto d =
-            options.use_sidecar ? reader.read_infra_description(s.infra_frame_id) : std::nullopt) {
+    if (!inf) return;
+    const auto d =
+        options.use_sidecar ? reader.read_infra_description(s.infra_frame_id) : std::nullopt;
+    if (!s.infra_description.empty()) return;
+    if (d) {
       s.infra_description = *d;
       return;
     }
@@ -767,15 +806,50 @@ std::vector<Sample> load_samples(const fs::path& root, const ReaderOptions& opti
 
 namespace {
 
+// "16-bit 3-channel" for an OpenCV type.
+std::string pixel_type(int type) {
+  return std::to_string(CV_ELEM_SIZE1(type) * 8) + "-bit " + std::to_string(CV_MAT_CN(type)) +
+         "-channel";
+}
+
+// The PNG of a sidecar map decoded unchanged; SpdError when it is not one within the caps of
+// the expected size.
+cv::Mat decode_map_png(const fs::path& p, SourceSize expected) {
+  const FileBytes file = read_image_file(p);
+  if (!file.ok()) throw SpdError(p, "", file.error);
+  const auto h = probe_image(file.bytes);
+  if (!h || h->format != ImageFormat::kPng)
+    throw SpdError(p, "", "not a PNG (or its header is truncated)");
+  if (const auto why = dimensions_problem(h->width, h->height); !why.empty())
+    throw SpdError(p, "", why);
+  if ((expected.width > 0 && h->width != expected.width) ||
+      (expected.height > 0 && h->height != expected.height))
+    throw SpdError(p, "size",
+                   std::to_string(h->width) + "x" + std::to_string(h->height) + ", the image is " +
+                       std::to_string(expected.width) + "x" + std::to_string(expected.height));
+  const cv::Mat buf(1, static_cast<int>(file.bytes.size()), CV_8UC1,
+                    const_cast<std::uint8_t*>(file.bytes.data()));
+  cv::Mat m;
+  try {
+    m = cv::imdecode(buf, cv::IMREAD_UNCHANGED);
+  } catch (const cv::Exception& e) {
+    throw SpdError(p, "", std::string("cannot decode the PNG: ") + e.what());
+  }
+  if (m.empty()) throw SpdError(p, "", "cannot decode the PNG (corrupt or truncated)");
+  return m;
+}
+
 // A sidecar map PNG (seal/<kind>/<side>/<frame>.png) of one OpenCV type as row-major pixels.
 template <class Map, class Pixel>
 std::optional<Map> read_map(const fs::path& root, const char* kind, Side side,
-                            const std::string& frame_id, int type, const char* expected,
+                            const std::string& frame_id, int type, SourceSize expected,
                             std::vector<Pixel> Map::*pixels) {
   const fs::path p = root / "seal" / kind / side_short(side) / (frame_id + ".png");
-  if (!fs::exists(p)) return std::nullopt;
-  const cv::Mat m = cv::imread(p.string(), cv::IMREAD_UNCHANGED);
-  if (m.empty() || m.type() != type) throw SpdError(p, "", std::string("expected ") + expected);
+  if (!present(p)) return std::nullopt;
+  const cv::Mat m = decode_map_png(p, expected);
+  if (m.type() != type)
+    throw SpdError(
+        p, "", "expected a PNG of " + pixel_type(type) + " pixels, got " + pixel_type(m.type()));
   Map out;
   out.width = m.cols;
   out.height = m.rows;
@@ -788,15 +862,14 @@ std::optional<Map> read_map(const fs::path& root, const char* kind, Side side,
 
 }  // namespace
 
-std::optional<DepthMap> read_depth(const fs::path& root, Side side, const std::string& frame_id) {
-  return read_map(root, "depth", side, frame_id, CV_16UC1, "a 16-bit single-channel PNG",
-                  &DepthMap::cm);
+std::optional<DepthMap> read_depth(const fs::path& root, Side side, const std::string& frame_id,
+                                   SourceSize expected) {
+  return read_map(root, "depth", side, frame_id, CV_16UC1, expected, &DepthMap::cm);
 }
 
 std::optional<SemanticMap> read_semantic(const fs::path& root, Side side,
-                                         const std::string& frame_id) {
-  return read_map(root, "semantic", side, frame_id, CV_8UC1, "an 8-bit single-channel PNG",
-                  &SemanticMap::ids);
+                                         const std::string& frame_id, SourceSize expected) {
+  return read_map(root, "semantic", side, frame_id, CV_8UC1, expected, &SemanticMap::ids);
 }
 
 std::string describe(const ContradictedPair& p, double tolerance_ms) {
@@ -904,66 +977,97 @@ void check_timing(const fs::path& root, const SpdReader& reader, const ReaderOpt
 
 }  // namespace
 
+namespace {
+
+// check_dataset: one frame's calibrations, labels and image header (size against the
+// intrinsic and the caps, principal point inside the image).
+void check_frame(const fs::path& root, const SpdReader& reader, Side side,
+                 const std::string& frame_id) {
+  const SpdFrame f = reader.read_frame(side, frame_id, false);
+  const fs::path img = root / side_folder(side) / f.image_path;
+  const FileBytes file = read_image_file(img);
+  if (!file.ok()) throw SpdError(img, "image_path", file.error);
+  const auto h = probe_image(file.bytes);
+  if (!h) throw SpdError(img, "image", "not a JPEG/PNG or corrupt header");
+  if (const auto why = dimensions_problem(h->width, h->height); !why.empty())
+    throw SpdError(img, "image", why);
+  if ((f.intrinsic.width > 0 && f.intrinsic.width != h->width) ||
+      (f.intrinsic.height > 0 && f.intrinsic.height != h->height)) {
+    throw SpdError(img, "calib_camera_intrinsic.width/height",
+                   "image is " + std::to_string(h->width) + "x" + std::to_string(h->height) +
+                       " but the intrinsic says " + std::to_string(f.intrinsic.width) + "x" +
+                       std::to_string(f.intrinsic.height));
+  }
+  const double cx = f.intrinsic.cam_K[2], cy = f.intrinsic.cam_K[5];
+  if (cx <= 0 || cy <= 0 || cx >= h->width || cy >= h->height) {
+    throw SpdError(
+        root / side_folder(side) / detail::calib_path(side, "camera_intrinsic", frame_id), "cam_K",
+        "principal point outside the image");
+  }
+}
+
+// check_dataset: every seal/infra_frames/*.json parses and names an infrastructure frame.
+void check_infra_descriptions(const fs::path& root, const SpdReader& reader, CheckReport& rep) {
+  const fs::path dir = root / "seal" / "infra_frames";
+  std::error_code ec;
+  if (!fs::is_directory(dir, ec)) return;
+  std::set<std::string> known;
+  for (const auto& f : reader.index(Side::kInfrastructure)) known.insert(f.frame_id);
+  std::vector<fs::path> files;
+  for (const auto& e : fs::directory_iterator(dir, ec)) files.push_back(e.path());
+  std::sort(files.begin(), files.end());
+  for (const auto& p : files) {
+    try {
+      if (p.extension() != ".json" || !known.count(p.stem().string()))
+        throw SpdError(p, "",
+                       "names no infrastructure frame of infrastructure-side/data_info.json");
+      (void)detail::parse_infra_description(detail::read_json_file(p), p);
+    } catch (const SpdError& e) {
+      rep.errors.push_back(e.what());
+    }
+  }
+}
+
+// Runs one check step; its error (an SpdError, or anything else, named by `what`) is recorded
+// and the check goes on.
+template <class Step>
+void checked(CheckReport& rep, const std::string& what, Step&& step) {
+  try {
+    step();
+  } catch (const SpdError& e) {
+    rep.errors.push_back(e.what());
+  } catch (const std::exception& e) {
+    rep.errors.push_back(what + ": " + e.what());
+  }
+}
+
+}  // namespace
+
 CheckReport check_dataset(const fs::path& root, const ReaderOptions& options) {
   CheckReport rep;
   std::unique_ptr<SpdReader> reader;
-  try {
-    reader = std::make_unique<SpdReader>(root, options);
-  } catch (const SpdError& e) {
-    rep.errors.push_back(e.what());
-    return rep;
-  }
+  checked(rep, root.string(), [&] { reader = std::make_unique<SpdReader>(root, options); });
+  if (!reader) return rep;
   rep.vehicle_frames = reader->index(Side::kVehicle).size();
   rep.infra_frames = reader->index(Side::kInfrastructure).size();
   rep.coop_pairs = reader->cooperative().size();
   check_timing(root, *reader, options, rep);
-  for (Side side : {Side::kVehicle, Side::kInfrastructure}) {
-    for (const auto& entry : reader->index(side)) {
-      try {
-        const SpdFrame f = reader->read_frame(side, entry.frame_id, false);
-        const fs::path img = root / side_folder(side) / f.image_path;
-        std::vector<std::uint8_t> head(65536);
-        std::ifstream in(img, std::ios::binary);
-        if (!in) throw SpdError(img, "image_path", "image missing");
-        in.read(reinterpret_cast<char*>(head.data()), static_cast<std::streamsize>(head.size()));
-        head.resize(static_cast<std::size_t>(in.gcount()));
-        const auto h = probe_image(head);
-        if (!h) throw SpdError(img, "image", "not a JPEG/PNG or corrupt header");
-        if ((f.intrinsic.width > 0 && f.intrinsic.width != h->width) ||
-            (f.intrinsic.height > 0 && f.intrinsic.height != h->height)) {
-          throw SpdError(img, "calib_camera_intrinsic.width/height",
-                         "image is " + std::to_string(h->width) + "x" + std::to_string(h->height) +
-                             " but the intrinsic says " + std::to_string(f.intrinsic.width) + "x" +
-                             std::to_string(f.intrinsic.height));
-        }
-        const double cx = f.intrinsic.cam_K[2], cy = f.intrinsic.cam_K[5];
-        if (cx <= 0 || cy <= 0 || cx >= h->width || cy >= h->height) {
-          throw SpdError(
-              root / side_folder(side) / detail::calib_path(side, "camera_intrinsic", f.frame_id),
-              "cam_K", "principal point outside the image");
-        }
-      } catch (const SpdError& e) {
-        rep.errors.push_back(e.what());
-      }
-    }
-  }
-  for (const auto& entry : reader->index(Side::kVehicle)) {
-    try {
+  for (Side side : {Side::kVehicle, Side::kInfrastructure})
+    for (const auto& entry : reader->index(side))
+      checked(rep, std::string(side_short(side)) + " frame " + entry.frame_id,
+              [&] { check_frame(root, *reader, side, entry.frame_id); });
+  for (const auto& entry : reader->index(Side::kVehicle))
+    checked(rep, "seal/frames/" + entry.frame_id + ".json", [&] {
       if (reader->read_sidecar_frame(entry.frame_id)) ++rep.sidecar_frames;
-    } catch (const SpdError& e) {
-      rep.errors.push_back(e.what());
-    }
-  }
-  if (rep.errors.empty()) {
-    try {
+    });
+  if (options.use_sidecar) check_infra_descriptions(root, *reader, rep);
+  if (rep.errors.empty())
+    checked(rep, root.string(), [&] {
       LoadReport lr;
       const auto samples = reader->load_samples(&lr);
       rep.samples = samples.size();
       rep.unmatched = lr.unmatched.size();
-    } catch (const SpdError& e) {
-      rep.errors.push_back(e.what());
-    }
-  }
+    });
   return rep;
 }
 

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <limits>
 #include <sstream>
 
 #include "seal/common/files.hpp"
@@ -11,14 +12,126 @@
 namespace seal::scenarios::detail {
 namespace fs = std::filesystem;
 
-json read_json_file(const fs::path& file) {
-  std::ifstream in(file);
-  if (!in) throw SpdError(file, "", "file missing or unreadable");
-  try {
-    return json::parse(in);
-  } catch (const json::parse_error& e) {
-    throw SpdError(file, "", std::string("malformed JSON: ") + e.what());
+namespace {
+
+// A DOM builder (nlohmann's own) that also tracks where in the document the parser is, so a
+// parse error names the JSON pointer of the value it stopped in, and the byte where it stopped.
+class PointerSax : public nlohmann::detail::json_sax_dom_parser<json> {
+  using Base = nlohmann::detail::json_sax_dom_parser<json>;
+  struct Level {
+    bool array = false;
+    std::size_t next = 0;  // array: index of the next element
+    std::string key;       // object: the last key read
+  };
+
+ public:
+  explicit PointerSax(json& out) : Base(out, /*allow_exceptions=*/false) {}
+
+  bool null() { return element() && Base::null(); }
+  bool boolean(bool v) { return element() && Base::boolean(v); }
+  bool number_integer(json::number_integer_t v) { return element() && Base::number_integer(v); }
+  bool number_unsigned(json::number_unsigned_t v) { return element() && Base::number_unsigned(v); }
+  bool number_float(json::number_float_t v, const std::string& s) {
+    return element() && Base::number_float(v, s);
   }
+  bool string(std::string& v) { return element() && Base::string(v); }
+  bool binary(json::binary_t& v) { return element() && Base::binary(v); }
+  bool start_object(std::size_t n) {
+    element();
+    levels_.push_back({});
+    return Base::start_object(n);
+  }
+  bool key(std::string& k) {
+    levels_.back().key = k;
+    return Base::key(k);
+  }
+  bool end_object() {
+    levels_.pop_back();
+    return Base::end_object();
+  }
+  bool start_array(std::size_t n) {
+    element();
+    levels_.push_back({true, 0, {}});
+    return Base::start_array(n);
+  }
+  bool end_array() {
+    levels_.pop_back();
+    return Base::end_array();
+  }
+  template <class Exception>
+  bool parse_error(std::size_t position, const std::string& /*token*/, const Exception& ex) {
+    position_ = position;
+    message_ = ex.what();
+    // An enclosing array is inside its element next - 1; the innermost one failed at element
+    // `next` (the failing value had no event yet).
+    pointer_.clear();
+    for (std::size_t i = 0; i < levels_.size(); ++i) {
+      const Level& l = levels_[i];
+      const bool last = i + 1 == levels_.size();
+      pointer_ += '/';
+      pointer_ += escape(l.array ? std::to_string(last ? l.next : l.next - 1) : l.key);
+    }
+    return false;
+  }
+
+  [[nodiscard]] std::size_t position() const { return position_; }
+  [[nodiscard]] const std::string& pointer() const { return pointer_; }
+  [[nodiscard]] const std::string& message() const { return message_; }
+
+ private:
+  // A value starts: in an array it is the next element.
+  bool element() {
+    if (!levels_.empty() && levels_.back().array)
+      levels_.back().key = std::to_string(levels_.back().next++);
+    return true;
+  }
+  static std::string escape(const std::string& k) {  // RFC 6901: ~ -> ~0, / -> ~1
+    std::string out;
+    for (const char c : k) out += c == '~' ? "~0" : c == '/' ? "~1" : std::string(1, c);
+    return out;
+  }
+
+  std::vector<Level> levels_;
+  std::size_t position_ = 0;
+  std::string pointer_, message_;
+};
+
+// "line L, column C" of byte `position` (1-based, as the parser counts it) of `text`.
+std::string line_column(const std::string& text, std::size_t position) {
+  std::size_t line = 1, column = 0;
+  for (std::size_t i = 0; i < text.size() && i < position; ++i) {
+    column = text[i] == '\n' ? 0 : column + 1;
+    if (text[i] == '\n') ++line;
+  }
+  return "line " + std::to_string(line) + ", column " + std::to_string(column);
+}
+
+}  // namespace
+
+json parse_json_text(const std::string& text, const fs::path& file) {
+  json out;
+  PointerSax sax(out);
+  if (json::sax_parse(text, &sax, json::input_format_t::json, /*strict=*/true)) return out;
+  // nlohmann's messages are "[json.exception.<kind>] <reason>", a parse error's reason starting
+  // "parse error at line L, column C: " (said once, below).
+  std::string why = sax.message();
+  if (const auto p = why.find("] "); p != std::string::npos) why = why.substr(p + 2);
+  if (why.rfind("parse error", 0) == 0)
+    if (const auto p = why.find(": "); p != std::string::npos) why = why.substr(p + 2);
+  throw SpdError(file, sax.pointer(),
+                 "malformed JSON at " + line_column(text, sax.position()) + ": " + why);
+}
+
+json read_json_file(const fs::path& file) {
+  std::error_code ec;
+  const auto st = fs::status(file, ec);
+  if (ec || !fs::exists(st)) throw SpdError(file, "", "file missing or unreadable");
+  if (!fs::is_regular_file(st)) throw SpdError(file, "", "not a regular file");
+  std::ifstream in(file, std::ios::binary);
+  if (!in) throw SpdError(file, "", "file missing or unreadable");
+  std::ostringstream text;
+  text << in.rdbuf();
+  return parse_json_text(text.str(), file);
 }
 
 void write_bytes_file(const fs::path& file, const void* data, std::size_t size) {
@@ -48,7 +161,8 @@ double as_number(const json& v, const fs::path& file, const std::string& field) 
     if (!s.empty() && end == s.c_str() + s.size() && std::isfinite(d)) return d;
     throw SpdError(file, field, "not a number: \"" + s + "\"");
   }
-  throw SpdError(file, field, "expected a number, got " + std::string(v.type_name()));
+  throw SpdError(file, field,
+                 "expected a number, got " + std::string(v.type_name()) + " " + v.dump());
 }
 
 const json& member(const json& j, const char* key, const fs::path& file, const std::string& ctx) {
@@ -92,9 +206,11 @@ std::array<double, 3> parse_vector3(const json& v, const fs::path& file, const s
   return t;
 }
 
+// An integer within int range (a double outside it would not convert).
 int as_int(const json& v, const fs::path& file, const std::string& field) {
   const double d = as_number(v, file, field);
-  if (std::floor(d) != d) throw SpdError(file, field, "expected an integer");
+  if (std::floor(d) != d || std::abs(d) > std::numeric_limits<int>::max())
+    throw SpdError(file, field, "expected an integer, got " + v.dump());
   return static_cast<int>(d);
 }
 
@@ -229,6 +345,8 @@ std::vector<SpdLabel> parse_labels(const json& j, const fs::path& file) {
       l.ymin = get_number(b, "ymin", file, bc);
       l.xmax = get_number(b, "xmax", file, bc);
       l.ymax = get_number(b, "ymax", file, bc);
+    } else {
+      l.box_2d_missing = true;  // refused where a box is needed (the RSU hazard boxes)
     }
     const json& d = member(e, "3d_dimensions", file, c);
     const std::string dc = c + ".3d_dimensions";
@@ -250,16 +368,17 @@ std::vector<SpdLabel> parse_labels(const json& j, const fs::path& file) {
 json labels_json(const std::vector<SpdLabel>& labels) {
   json a = json::array();
   for (const auto& l : labels) {
-    a.push_back(
-        json{{"type", l.type},
-             {"track_id", l.track_id},
-             {"truncated_state", l.truncated_state},
-             {"occluded_state", l.occluded_state},
-             {"alpha", l.alpha},
-             {"2d_box", {{"xmin", l.xmin}, {"ymin", l.ymin}, {"xmax", l.xmax}, {"ymax", l.ymax}}},
-             {"3d_dimensions", {{"h", l.h}, {"w", l.w}, {"l", l.l}}},
-             {"3d_location", {{"x", l.x}, {"y", l.y}, {"z", l.z}}},
-             {"rotation", l.rotation}});
+    json e{{"type", l.type},
+           {"track_id", l.track_id},
+           {"truncated_state", l.truncated_state},
+           {"occluded_state", l.occluded_state},
+           {"alpha", l.alpha},
+           {"3d_dimensions", {{"h", l.h}, {"w", l.w}, {"l", l.l}}},
+           {"3d_location", {{"x", l.x}, {"y", l.y}, {"z", l.z}}},
+           {"rotation", l.rotation}};
+    if (!l.box_2d_missing)
+      e["2d_box"] = {{"xmin", l.xmin}, {"ymin", l.ymin}, {"xmax", l.xmax}, {"ymax", l.ymax}};
+    a.push_back(std::move(e));
   }
   return a;
 }
@@ -391,8 +510,8 @@ SidecarFrame parse_sidecar_frame(const json& j, const fs::path& file) {
   f.description = get_string_or(j, "description", file, "");
   f.infra_description = get_string_or(j, "infra_description", file, "");
   f.intention = get_string_or(j, "intention", file, "");
-  if (j.contains("ego")) {
-    const json& e = j["ego"];
+  {  // required: the sample's ego state comes from here, 0 would be a silent stand-still
+    const json& e = member(j, "ego", file, "");
     f.ego_speed = get_number(e, "speed", file, "ego");
     f.ego_accel = get_number(e, "accel", file, "ego");
     f.ego_yaw_rate = get_number(e, "yaw_rate", file, "ego");
@@ -428,7 +547,7 @@ SidecarFrame parse_sidecar_frame(const json& j, const fs::path& file) {
         t.box.length = get_number(b, "l", file, c);
         t.box.width = get_number(b, "w", file, c);
         t.box.yaw = get_number(b, "yaw", file, c);
-        const int cls = static_cast<int>(get_number(b, "cls", file, c));
+        const int cls = as_int(member(b, "cls", file, c), file, c + ".cls");
         if (cls < 0 || cls > 5) throw SpdError(file, c + ".cls", "class out of range 0..5");
         t.box.cls = static_cast<seal::geometry::ObstacleClass>(cls);
         t.track_id = get_string_or(b, "track_id", file, c);
@@ -438,10 +557,13 @@ SidecarFrame parse_sidecar_frame(const json& j, const fs::path& file) {
     f.future_obstacles = std::move(a);
   }
   if (j.contains("infra_only_agents")) {
-    f.infra_only_agents = static_cast<int>(get_number(j, "infra_only_agents", file, ""));
+    f.infra_only_agents = as_int(j["infra_only_agents"], file, "infra_only_agents");
+    if (f.infra_only_agents < 0)
+      throw SpdError(file, "infra_only_agents",
+                     "must be a count >= 0, got " + std::to_string(f.infra_only_agents));
   }
   if (j.contains("future_yield_hidden")) {
-    f.future_yield_hidden = static_cast<int>(get_number(j, "future_yield_hidden", file, ""));
+    f.future_yield_hidden = as_int(j["future_yield_hidden"], file, "future_yield_hidden");
     if (f.future_yield_hidden < 0 || f.future_yield_hidden > 2)
       throw SpdError(file, "future_yield_hidden",
                      "must be 0, 1 or 2, got " + std::to_string(f.future_yield_hidden));
@@ -495,6 +617,18 @@ json sidecar_frame_json(const SidecarFrame& f) {
   if (f.future_yield_hidden >= 0) j["future_yield_hidden"] = f.future_yield_hidden;
   if (f.future_yield_hidden_ids_known) j["future_yield_hidden_ids"] = f.future_yield_hidden_ids;
   return j;
+}
+
+std::string parse_infra_description(const json& j, const fs::path& file) {
+  if (!j.is_object())
+    throw SpdError(
+        file, "",
+        "expected an object {\"description\": \"...\"}, got " + std::string(j.type_name()));
+  const json& d = member(j, "description", file, "");
+  if (!d.is_string())
+    throw SpdError(file, "description",
+                   "expected a string, got " + std::string(d.type_name()) + " " + d.dump());
+  return d.get<std::string>();
 }
 
 std::map<std::string, SidecarSequence> parse_sequences(const json& j, const fs::path& file) {

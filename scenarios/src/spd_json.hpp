@@ -12,8 +12,13 @@ namespace seal::scenarios::detail {
 
 using nlohmann::json;
 
-// Parses a whole JSON file; SpdError("", ...) for missing file or malformed JSON.
+// Parses a whole JSON file. SpdError(file, "", ...) when it is missing or not a regular file (a
+// FIFO or device would block or never end); malformed JSON (syntax, a number out of double
+// range such as 1e999) is SpdError(file, <JSON pointer of the value the parser stopped in>,
+// "malformed JSON at line L, column C: <reason>").
 json read_json_file(const std::filesystem::path& file);
+// The same for JSON text read from `file` (named in the errors).
+json parse_json_text(const std::string& text, const std::filesystem::path& file);
 // Writes JSON atomically (temp + rename); throws SpdError on I/O failure.
 void write_json_file(const std::filesystem::path& file, const json& j, int indent = -1);
 void write_bytes_file(const std::filesystem::path& file, const void* data, std::size_t size);
@@ -48,6 +53,8 @@ json coop_json(const SpdCoopInfo& c);
 
 SidecarFrame parse_sidecar_frame(const json& j, const std::filesystem::path& file);
 json sidecar_frame_json(const SidecarFrame& f);
+// seal/infra_frames/<id>.json: {"description": "<text>"}, the text a string (may be empty).
+std::string parse_infra_description(const json& j, const std::filesystem::path& file);
 std::map<std::string, SidecarSequence> parse_sequences(const json& j,
                                                        const std::filesystem::path& file);
 json sequences_json(const std::map<std::string, SidecarSequence>& seqs);

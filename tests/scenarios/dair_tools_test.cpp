@@ -1,7 +1,8 @@
 // The tools on real-data conventions: seal-gen --check naming the frames a folder's timestamps
 // contradict or that go backwards, seal-eval and seal-train on an official split
 // (--split FILE:NAME), and seal-eval scoring the constant-velocity baseline on exactly the
-// frames the model planned.
+// frames the model planned, and seal-gen --check on a number out of double range (named, the
+// summary still printed).
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -120,6 +121,28 @@ TEST_F(DairTools, SealEvalScoresTheBaselineOnTheFramesTheModelPlanned) {
   EXPECT_EQ(r["overall"]["frames"], r["baselines"]["constant_velocity"]["overall"]["frames"]);
   EXPECT_EQ(r["overall"]["frames"].get<int>() + r["model"]["plan_failures"].get<int>(), 24);
   fs::remove_all(jumpy);
+}
+
+// Defect: a number out of double range (1e999) stopped seal-gen --check with a bare
+// nlohmann exception naming no file, and without its summary. Now the file, the JSON pointer
+// and the line are named, and the summary counts it.
+TEST_F(DairTools, CheckNamesANumberOutOfRangeAndPrintsItsSummary) {
+  const fs::path bad = dir_ / "dair_overflow";
+  dair::write_folder(bad);
+  const fs::path label =
+      bad / "vehicle-side" / "label" / "camera" / (dair::vehicle_id(0, 2) + ".json");
+  std::ofstream(label, std::ios::trunc)
+      << "[{\"type\": \"Car\", \"3d_dimensions\": {\"h\": 1, \"w\": 1, \"l\": 1},\n"
+         " \"3d_location\": {\"x\": 1e999, \"y\": 0, \"z\": 0}, \"rotation\": 0}]";
+  std::string out;
+  EXPECT_EQ(run_tool("seal-gen", {"--check", bad.string()}, &out), 1) << out;
+  EXPECT_NE(out.find("ERROR " + label.string() + ": /0/3d_location/x: malformed JSON at line 2"),
+            std::string::npos)
+      << out;
+  EXPECT_NE(out.find("number overflow parsing '1e999'"), std::string::npos) << out;
+  EXPECT_NE(out.find("vehicle frames 124, infrastructure frames 124"), std::string::npos) << out;
+  EXPECT_NE(out.find("FAILED: 1 errors"), std::string::npos) << out;
+  fs::remove_all(bad);
 }
 
 }  // namespace

@@ -1,10 +1,14 @@
-// SPD writer/reader: field-for-field round trip, append mode, errors naming file and field.
+// SPD writer/reader: field-for-field round trip, append mode, errors naming file and field
+// (JSON syntax and numbers out of range with the pointer and line, sidecar fields, RSU
+// descriptions, depth / semantic maps, an empty cooperative list).
 #include "seal/scenarios/spd.hpp"
 
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <fstream>
 #include <iterator>
+#include <opencv2/imgcodecs.hpp>
 #include <random>
 #include <string>
 
@@ -309,14 +313,23 @@ TEST(Spd, PairAndMatchTolerancesAndUnmatchedReport) {
   o.sequences = {"0042"};
   EXPECT_TRUE(load_samples(root, o).empty());
   std::ofstream(root / "cooperative" / "data_info.json", std::ios::trunc) << "[]";
+  // No pairs at all while there are infrastructure frames: refused unless asked for.
+  try {
+    (void)load_samples(root);
+    FAIL() << "an empty cooperative list was accepted";
+  } catch (const SpdError& e) {
+    EXPECT_EQ(e.file(), root / "cooperative" / "data_info.json");
+    EXPECT_NE(std::string(e.what()).find("lists no frame pairs"), std::string::npos) << e.what();
+  }
   o = {};
+  o.pair_by_timestamp = true;
   o.match_tolerance_ms = 10;
   samples = load_samples(root, o, &rep);
   ASSERT_FALSE(samples.empty());
   EXPECT_TRUE(samples[0].infra_frame_id.empty());
   EXPECT_TRUE(rep.contradicted_pairs.empty());
   o.match_tolerance_ms = 60;
-  samples = load_samples(root, o, &rep);
+  samples = load_samples(root, o, &rep);  // still pair_by_timestamp
   ASSERT_FALSE(samples.empty());
   EXPECT_EQ(samples[0].infra_frame_id, "000000");
   EXPECT_TRUE(rep.unmatched.empty());
@@ -334,7 +347,7 @@ TEST(Spd, MalformedInputNamesFileAndField) {
     bool at_open;  // detected by the constructor (indexes) or by read_frame
   };
   const std::vector<Case> cases = {
-      {"vehicle-side/data_info.json", "[{\"frame_id\": \"000000\"", "", true},
+      {"vehicle-side/data_info.json", "[{\"frame_id\": \"000000\"", "/0/frame_id", true},
       {"vehicle-side/data_info.json",
        "[{\"frame_id\": \"000000\", \"image_path\": \"image/000000.jpg\"}]", "[0].image_timestamp",
        true},
@@ -404,6 +417,166 @@ TEST(Spd, NumericStringsAreAccepted) {
   EXPECT_DOUBLE_EQ(f.camera_labels[0].l, 4.2);
   EXPECT_DOUBLE_EQ(f.camera_labels[0].x, 10.5);
   EXPECT_DOUBLE_EQ(f.camera_labels[0].rotation, 0.25);
+  fs::remove_all(root);
+}
+
+// The SpdError of `f()`; fails the test when it throws none.
+template <class F>
+SpdError error_of(F&& f) {
+  try {
+    f();
+  } catch (const SpdError& e) {
+    return e;
+  }
+  ADD_FAILURE() << "no SpdError";
+  return SpdError("", "", "none");
+}
+
+// A number out of double range (1e999) is malformed JSON: the error names the file, the JSON
+// pointer of the value and its line, not a bare nlohmann exception; check_dataset counts it and
+// goes on.
+TEST(Spd, JsonErrorsNameTheFilePointerAndLine) {
+  const fs::path root = write_dataset("overflow", 2);
+  const fs::path label = root / "vehicle-side/label/camera/000000.json";
+  overwrite(label,
+            "[{\"type\": \"Car\", \"3d_dimensions\": {\"h\": 1, \"w\": 1, \"l\": 1},\n"
+            "  \"3d_location\": {\"y\": 0,\n"
+            "                  \"x\": 1e999, \"z\": 0}, \"rotation\": 0}]");
+  const SpdReader r(root);
+  const auto e = error_of([&] { (void)r.read_frame(Side::kVehicle, "000000", false); });
+  EXPECT_EQ(e.file(), label);
+  EXPECT_EQ(e.field(), "/0/3d_location/x");
+  EXPECT_NE(std::string(e.what()).find("line 3"), std::string::npos) << e.what();
+  EXPECT_NE(std::string(e.what()).find("number overflow parsing '1e999'"), std::string::npos)
+      << e.what();
+  const auto rep = check_dataset(root);
+  ASSERT_EQ(rep.errors.size(), 1u);
+  EXPECT_NE(rep.errors[0].find(label.string() + ": /0/3d_location/x"), std::string::npos)
+      << rep.errors[0];
+  EXPECT_EQ(rep.vehicle_frames, 2u);
+  EXPECT_EQ(rep.infra_frames, 2u);
+  // In an index file the constructor says the same.
+  overwrite(root / "infrastructure-side/data_info.json", "[{\"frame_id\": -1e999}]");
+  const auto ei = error_of([&] { SpdReader{root}; });
+  EXPECT_EQ(ei.file(), root / "infrastructure-side/data_info.json");
+  EXPECT_EQ(ei.field(), "/0/frame_id");
+  fs::remove_all(root);
+}
+
+// The frame sidecar's ego state is required (0 would be a silent stand-still) and its integer
+// fields must be integers (2.5 was truncated to a class).
+TEST(Spd, SidecarFrameFieldsAreRequiredAndIntegersChecked) {
+  const fs::path root = write_dataset("sidecar_fields", 1);
+  const fs::path f = root / "seal" / "frames" / "000000.json";
+  fs::create_directories(f.parent_path());
+  const std::string ego = "\"ego\": {\"speed\": 1, \"accel\": 0, \"yaw_rate\": 0}";
+  const std::string steps = "[], [], [], [], [], [], [], [], []";
+  struct Case {
+    std::string body, field;
+  };
+  for (const auto& c : {
+           Case{"", "ego"},
+           Case{", \"ego\": {\"speed\": 1}", "ego.accel"},
+           Case{", " + ego + ", \"infra_only_agents\": 1.5", "infra_only_agents"},
+           Case{", " + ego + ", \"infra_only_agents\": 1e10", "infra_only_agents"},
+           Case{", " + ego + ", \"future_yield_hidden\": \"two\"", "future_yield_hidden"},
+           Case{", " + ego +
+                    ", \"future_obstacles\": [[{\"x\": 1, \"y\": 0, \"l\": 4, \"w\": 2, "
+                    "\"yaw\": 0, \"cls\": 2.5}], " +
+                    steps + "]",
+                "future_obstacles[0][0].cls"},
+       }) {
+    overwrite(f, "{\"vehicle_frame_id\": \"000000\"" + c.body + "}");
+    const auto e = error_of([&] { (void)SpdReader(root).read_sidecar_frame("000000"); });
+    EXPECT_EQ(e.file(), f) << c.body;
+    EXPECT_EQ(e.field(), c.field) << e.what();
+  }
+  overwrite(f, "{\"vehicle_frame_id\": \"000000\", " + ego + "}");
+  EXPECT_DOUBLE_EQ(SpdReader(root).read_sidecar_frame("000000")->ego_speed, 1.0);
+  fs::remove_all(root);
+}
+
+// seal/infra_frames/<id>.json: bad JSON, wrong types and missing fields are refused naming the
+// file and the field, by the reader (which reads every one there is) and by check_dataset
+// (which also names a file of no infrastructure frame).
+TEST(Spd, MalformedInfraDescriptionsAreRefused) {
+  const fs::path root = write_dataset("infra_desc", 60);
+  const fs::path f = root / "seal" / "infra_frames" / "000000.json";
+  fs::create_directories(f.parent_path());
+  overwrite(f, "{\"description\": \"roadside text\"}");
+  const auto samples = load_samples(root);
+  ASSERT_FALSE(samples.empty());
+  EXPECT_EQ(samples[0].infra_description, "roadside text");
+  EXPECT_TRUE(check_dataset(root).errors.empty());
+  struct Case {
+    std::string text, field, says;
+  };
+  for (const auto& c : {Case{"{\"description\": 5}", "description", "got number 5"},
+                        Case{"{\"text\": \"x\"}", "description", "missing"},
+                        Case{"[\"x\"]", "", "expected an object"},
+                        Case{"{\"description\": \"cut", "/description", "malformed JSON"},
+                        Case{"", "", "malformed JSON at line 1"}}) {
+    overwrite(f, c.text);
+    const auto e = error_of([&] { (void)load_samples(root); });
+    EXPECT_EQ(e.file(), f) << c.text;
+    EXPECT_EQ(e.field(), c.field) << e.what();
+    EXPECT_NE(std::string(e.what()).find(c.says), std::string::npos) << e.what();
+    const auto rep = check_dataset(root);
+    ASSERT_EQ(rep.errors.size(), 1u) << c.text;
+    EXPECT_NE(rep.errors[0].find(f.string()), std::string::npos) << rep.errors[0];
+  }
+  overwrite(f, "{\"description\": \"roadside text\"}");
+  overwrite(f.parent_path() / "777777.json", "{\"description\": \"of no frame\"}");
+  const auto rep = check_dataset(root);
+  ASSERT_EQ(rep.errors.size(), 1u);
+  EXPECT_NE(rep.errors[0].find("777777.json: names no infrastructure frame"), std::string::npos)
+      << rep.errors[0];
+  fs::remove_all(root);
+}
+
+// Depth / semantic maps that are not a PNG of the pixel type and the image's size are refused
+// naming the file and what it is; /dev/zero behind the name is refused without reading it.
+TEST(Spd, BadDepthAndSemanticMapsNameTheFileAndWhatIsWrong) {
+  const fs::path root = write_dataset("maps", 1);
+  const fs::path d = root / "seal" / "depth" / "vehicle" / "000000.png";
+  fs::create_directories(d.parent_path());
+  auto png_of = [](const cv::Mat& m) {
+    std::vector<std::uint8_t> b;
+    cv::imencode(".png", m, b);
+    return std::string(b.begin(), b.end());
+  };
+  const std::string depth16 = png_of(cv::Mat(36, 64, CV_16UC1, cv::Scalar(500)));
+  const SourceSize image{64, 36};
+  overwrite(d, depth16);
+  ASSERT_TRUE(read_depth(root, Side::kVehicle, "000000", image));
+  struct Case {
+    std::string bytes, field, says;
+  };
+  for (const auto& c : {Case{png_of(cv::Mat(36, 64, CV_8UC3, cv::Scalar(1, 2, 3))), "",
+                             "expected a PNG of 16-bit 1-channel pixels, got 8-bit 3-channel"},
+                        Case{png_of(cv::Mat(18, 32, CV_16UC1, cv::Scalar(500))), "size",
+                             "32x18, the image is 64x36"},
+                        Case{"not a png at all", "", "not a PNG"},
+                        Case{depth16.substr(0, depth16.size() / 2), "", "cannot decode the PNG"},
+                        Case{"", "", "empty file"}}) {
+    overwrite(d, c.bytes);
+    const auto e = error_of([&] { (void)read_depth(root, Side::kVehicle, "000000", image); });
+    EXPECT_EQ(e.file(), d);
+    EXPECT_EQ(e.field(), c.field) << e.what();
+    EXPECT_NE(std::string(e.what()).find(c.says), std::string::npos) << e.what();
+  }
+  fs::remove(d);
+  fs::create_symlink("/dev/zero", d);
+  const auto e = error_of([&] { (void)read_depth(root, Side::kVehicle, "000000", image); });
+  EXPECT_NE(std::string(e.what()).find("not a regular file"), std::string::npos) << e.what();
+  const fs::path sem = root / "seal" / "semantic" / "vehicle" / "000000.png";
+  fs::create_directories(sem.parent_path());
+  overwrite(sem, depth16);
+  const auto es = error_of([&] { (void)read_semantic(root, Side::kVehicle, "000000", image); });
+  EXPECT_NE(
+      std::string(es.what()).find("expected a PNG of 8-bit 1-channel pixels, got 16-bit 1-channel"),
+      std::string::npos)
+      << es.what();
   fs::remove_all(root);
 }
 

@@ -99,9 +99,14 @@ cv::Vec3d rotate_up(const RigidTransform& t) {
 WeatherView make_view(const fs::path& root, const SpdFrame& frame, std::optional<double>& ground_z,
                       double background_depth_m) {
   WeatherView v;
+  const fs::path image_file = root / side_folder(frame.side) / frame.image_path;
+  const auto header = probe_image(frame.image_bytes);
+  if (!header) throw SpdError(image_file, "image", "not a JPEG/PNG or header truncated");
+  if (const auto why = dimensions_problem(header->width, header->height); !why.empty())
+    throw SpdError(image_file, "image", why);  // refused before decoding (image_io.hpp caps)
   v.bgr = cv::imdecode(frame.image_bytes, cv::IMREAD_COLOR);
   if (v.bgr.empty()) {
-    throw SpdError(root / side_folder(frame.side) / frame.image_path, "image", "cannot decode");
+    throw SpdError(image_file, "image", "cannot decode");
   }
   const auto& k = frame.intrinsic.cam_K;
   if (!(k[0] > 0.0) || !(k[4] > 0.0)) {
@@ -113,7 +118,9 @@ WeatherView make_view(const fs::path& root, const SpdFrame& frame, std::optional
   const std::optional<GroundCamera> gc = ground_camera_from_spd(frame, ground_z);
   v.up_cam = gc ? gc->up_cam : rotate_up(frame.sensor_to_camera);
   v.camera_height_m = gc ? gc->height_m : 0.0;
-  if (const auto depth = read_depth(root, frame.side, frame.frame_id)) {
+  // Maps of another size than the image are refused (SpdError naming the file and both sizes).
+  const SourceSize image_size{v.bgr.cols, v.bgr.rows};
+  if (const auto depth = read_depth(root, frame.side, frame.frame_id, image_size)) {
     v.depth_m = depth_from_map(*depth);
   } else {
     if (!gc) {
@@ -128,12 +135,10 @@ WeatherView make_view(const fs::path& root, const SpdFrame& frame, std::optional
     throw SpdError(root / "seal" / "depth", "size",
                    "frame " + frame.frame_id + " depth size differs from the image");
   }
-  if (const auto sem = read_semantic(root, frame.side, frame.frame_id)) {
-    if (sem->width == v.bgr.cols && sem->height == v.bgr.rows) {
-      v.semantic =
-          cv::Mat(sem->height, sem->width, CV_8UC1, const_cast<std::uint8_t*>(sem->ids.data()))
-              .clone();
-    }
+  if (const auto sem = read_semantic(root, frame.side, frame.frame_id, image_size)) {
+    v.semantic =
+        cv::Mat(sem->height, sem->width, CV_8UC1, const_cast<std::uint8_t*>(sem->ids.data()))
+            .clone();
   }
   return v;
 }

@@ -39,6 +39,10 @@ struct Sample {
   double ego_speed = 0.0;               // [m/s] at planning time
   double ego_accel = 0.0;               // [m/s^2] longitudinal
   double ego_yaw_rate = 0.0;            // [rad/s]
+  // Image sizes the calibration gives (camera_intrinsic width / height); 0 when it does not
+  // say. The decoders refuse an image whose header differs (image_io.hpp SourceSize).
+  int vehicle_image_width = 0, vehicle_image_height = 0;
+  int infra_image_width = 0, infra_image_height = 0;
   // Past poses at 0.5 s steps, oldest first, ending with the pose 0.5 s ago (the current pose
   // (0,0,0) is not included). Up to ReaderOptions::history_steps entries; fewer near the start
   // of a sequence that has no sidecar history.

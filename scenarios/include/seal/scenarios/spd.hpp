@@ -45,7 +45,8 @@
 //        ids of the road users behind class 2; the RSU camera labels' track_id).
 //        seal-gen writes one for EVERY vehicle frame, so every rendered frame yields a sample
 //        (the world is simulated 5 s beyond the last recorded frame).
-//   <root>/seal/infra_frames/<infra_frame_id>.json  {"description": "..."} (RSU descriptor text)
+//   <root>/seal/infra_frames/<infra_frame_id>.json  {"description": "..."} (RSU descriptor text;
+//        read for every paired frame when present, a malformed one is an SpdError)
 //   <root>/seal/depth/{vehicle,infrastructure}/<frame_id>.png   uint16 PNG, depth along the
 //        optical axis in centimetres, 65535 = sky / beyond 655.34 m. Same size as the image.
 //   <root>/seal/semantic/{vehicle,infrastructure}/<frame_id>.png uint8 PNG of SemanticClass ids.
@@ -70,6 +71,7 @@
 #include <vector>
 
 #include "seal/geometry/trajectory.hpp"
+#include "seal/scenarios/image_io.hpp"
 #include "seal/scenarios/sample.hpp"
 
 namespace seal::scenarios {
@@ -119,6 +121,7 @@ struct SpdLabel {
   int occluded_state = 0;                         // 0 none, 1 0-50 %, 2 50-100 %, 3 unknown
   double alpha = 0.0;                             // [rad] observation angle
   double xmin = 0, ymin = 0, xmax = 0, ymax = 0;  // [px] 2d_box
+  bool box_2d_missing = false;                    // the file has no 2d_box (the four are 0)
   double h = 0, w = 0, l = 0;                     // [m] 3d_dimensions
   double x = 0, y = 0, z = 0;                     // [m] 3d_location (box centre)
   double rotation = 0.0;                          // [rad] yaw about z
@@ -248,6 +251,10 @@ struct ReaderOptions {
   std::vector<std::string> sequences;  // vehicle_sequence filter; empty = all
   bool use_sidecar = true;             // read seal/ when present
   bool drop_unmatched = false;         // drop samples without an infrastructure frame
+  // An empty cooperative/data_info.json with infrastructure frames present is refused (a
+  // broken download would otherwise be paired silently by timestamp); true pairs every vehicle
+  // frame by nearest timestamp (match_tolerance_ms) instead.
+  bool pair_by_timestamp = false;
 };
 
 struct UnmatchedFrame {
@@ -335,11 +342,17 @@ class SpdReader {
                                                const ReaderOptions& options = {},
                                                LoadReport* report = nullptr);
 
-// Sidecar maps; nullopt when the file does not exist; SpdError when it is malformed.
+// Sidecar maps; nullopt when the file does not exist. SpdError naming the file, what it is and
+// what was expected when it is not a regular file (or over kMaxImageFileBytes), not a PNG,
+// over the image caps (image_io.hpp), not of the pixel type (depth: 16-bit single-channel;
+// semantic: 8-bit single-channel), undecodable, or not `expected` in size (the frame's image
+// size; 0 = not checked).
 [[nodiscard]] std::optional<DepthMap> read_depth(const std::filesystem::path& root, Side side,
-                                                 const std::string& frame_id);
+                                                 const std::string& frame_id,
+                                                 SourceSize expected = {});
 [[nodiscard]] std::optional<SemanticMap> read_semantic(const std::filesystem::path& root, Side side,
-                                                       const std::string& frame_id);
+                                                       const std::string& frame_id,
+                                                       SourceSize expected = {});
 
 // Writes SPD folders. kCreate: root must not exist or be empty. kAppend: root must hold an SPD
 // dataset; its indexes are loaded and new entries appended. Files are written immediately by
