@@ -1,8 +1,8 @@
 // The tools on real-data conventions: seal-gen --check naming the frames a folder's timestamps
 // contradict or that go backwards, seal-eval and seal-train on an official split
 // (--split FILE:NAME), and seal-eval scoring the constant-velocity baseline on exactly the
-// frames the model planned, and seal-gen --check on a number out of double range (named, the
-// summary still printed).
+// frames the model planned, and seal-eval / seal-gen --check on broken files (images that do
+// not decode, a number out of double range): counted by reason, the summary still printed.
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -143,6 +143,69 @@ TEST_F(DairTools, CheckNamesANumberOutOfRangeAndPrintsItsSummary) {
   EXPECT_NE(out.find("vehicle frames 124, infrastructure frames 124"), std::string::npos) << out;
   EXPECT_NE(out.find("FAILED: 1 errors"), std::string::npos) << out;
   fs::remove_all(bad);
+}
+
+// Defect: frames whose image did not decode were dropped without a word or a count. Seven
+// frames, one per way an image path can fail: each is counted under its reason in the JSON
+// (dropped_frames), named in the warning, and none hangs (/dev/zero, a symlink loop).
+TEST_F(DairTools, SealEvalCountsFramesWhoseImageFailsByReason) {
+  const fs::path broken = dir_ / "dair_broken";
+  dair::write_folder(broken);
+  const fs::path images = broken / "vehicle-side" / "image";
+  auto image = [&](int i) { return images / (dair::vehicle_id(0, i) + ".jpg"); };
+  auto write = [](const fs::path& p, const std::vector<std::uint8_t>& b) {
+    std::ofstream(p, std::ios::binary | std::ios::trunc)
+        .write(reinterpret_cast<const char*>(b.data()), static_cast<std::streamsize>(b.size()));
+  };
+  auto jpeg = [](int w, int h) {
+    seal::scenarios::RgbImage im{
+        w, h, std::vector<std::uint8_t>(static_cast<std::size_t>(w) * h * 3, 90)};
+    return seal::scenarios::encode_jpeg(im, 90);
+  };
+  write(image(0), {});  // empty_file
+  auto cut = jpeg(64, 36);
+  cut.resize(cut.size() / 2);
+  write(image(1), cut);  // truncated
+  fs::remove(image(2));  // missing
+  fs::remove(image(3));
+  fs::create_symlink(image(3), image(3));  // unreadable (symlink loop)
+  {                                        // not_a_regular_file
+    const fs::path p = broken / "vehicle-side" / "data_info.json";
+    nlohmann::json j = nlohmann::json::parse(std::ifstream(p));
+    for (auto& e : j)
+      if (e["frame_id"] == dair::vehicle_id(0, 4)) e["image_path"] = "/dev/zero";
+    std::ofstream(p, std::ios::trunc) << j.dump();
+  }
+  auto huge = jpeg(64, 36);  // dimensions_over_cap
+  std::size_t sof = 2;
+  while (!(huge[sof] == 0xFF && huge[sof + 1] == 0xC0))
+    sof += 2 + ((huge[sof + 2] << 8) | huge[sof + 3]);
+  for (std::size_t k : {sof + 5, sof + 7}) {
+    huge[k] = 0xFF;  // 65500 = 0xFFDC
+    huge[k + 1] = 0xDC;
+  }
+  write(image(5), huge);
+  write(image(6), jpeg(128, 72));  // size_mismatch (intrinsic 64x36)
+  std::string out;
+  ASSERT_EQ(
+      run_tool("seal-eval",
+               words("--checkpoint run/student.pt --json broken.json --data " + broken.string()),
+               &out),
+      0)
+      << out;
+  const auto r = nlohmann::json::parse(std::ifstream("broken.json"));
+  const auto& d = r["dropped_frames"];
+  EXPECT_EQ(d["total"], 7) << d.dump();
+  for (const char* reason : {"empty_file", "truncated", "missing", "unreadable",
+                             "not_a_regular_file", "dimensions_over_cap", "size_mismatch"})
+    EXPECT_EQ(d["by_reason"].value(reason, 0), 1) << reason << ": " << d.dump();
+  EXPECT_EQ(d["examples"].size(), 5u);
+  EXPECT_EQ(r["overall"]["frames"], 24 - 7);
+  EXPECT_NE(out.find("warning: 7 of 24 frames dropped"), std::string::npos) << out;
+  EXPECT_NE(out.find(image(0).string()), std::string::npos) << out;
+  EXPECT_NE(out.find("7 frames dropped before planning"), std::string::npos) << out;
+  EXPECT_EQ(eval("--data dair", "clean.json")["dropped_frames"]["total"], 0);
+  fs::remove_all(broken);
 }
 
 }  // namespace

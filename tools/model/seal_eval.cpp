@@ -7,7 +7,9 @@
 // scores the RSU hazard map the token read (the model's own head, --oracle-hazard-map or
 // --hazard-maps) as a frame detector of the hidden hazard: ROC AUC of the map's largest cell
 // against "the expert yields within 5 s to a road user only the RSU camera sees now" (sidecar
-// future_yield_hidden == 2), over the frames whose sidecar says either way.
+// future_yield_hidden == 2), over the frames whose sidecar says either way. Frames whose image
+// (or semantic map) cannot be read or decoded are dropped before planning and counted by reason
+// in the JSON (dropped_frames) and on stderr, with the first few file names.
 #include <CLI/CLI.hpp>
 #include <algorithm>
 #include <atomic>
@@ -222,6 +224,10 @@ struct Results {
   mt::Summary model_summary, cv_summary;
   std::ostringstream csv, maps_csv;
   std::size_t failures = 0, label_correct = 0, evaluated = 0, cut = 0;
+  // Frames dropped before planning (an image or map failed; tools::LoadedSet), by reason.
+  std::size_t dropped = 0;
+  std::map<std::string, std::size_t> dropped_by_reason;
+  std::vector<std::string> dropped_examples;
   // The hazard map the token read, as a frame detector (see the file comment).
   std::vector<double> map_scores;
   std::vector<bool> map_marked;
@@ -344,6 +350,9 @@ nlohmann::json results_json(const Options& o, const sm::PlannerInfo& info, const
   }
   if (o.world_folds > 0)
     out["data"] = {{"folders", o.data}, {"world_folds", o.world_folds}, {"fold", o.fold}};
+  out["dropped_frames"] = {{"total", res.dropped},
+                           {"by_reason", res.dropped_by_reason},
+                           {"examples", res.dropped_examples}};
   out["overall"] = m["overall"];
   if (m.contains("by_weather")) out["by_weather"] = m["by_weather"];
   out["baselines"]["constant_velocity"] = res.cv_summary.to_json();
@@ -376,6 +385,13 @@ void finish(const Options& o, const sm::PlannerInfo& info, const Results& res) {
   if (res.failures)
     std::printf("\n%zu frames had no plan (errors counted, not scored by either table)\n",
                 res.failures);
+  if (res.dropped) {
+    std::string reasons;
+    for (const auto& [reason, n] : res.dropped_by_reason)
+      reasons += (reasons.empty() ? "" : ", ") + std::to_string(n) + " " + reason;
+    std::printf("\n%zu frames dropped before planning (%s; not scored by either table)\n",
+                res.dropped, reasons.c_str());
+  }
   if (res.cut)
     std::printf(
         "\n%zu of %zu descriptions were longer than the model reads (%d tokens with [CLS]) and "
@@ -418,6 +434,9 @@ int evaluate(const Options& o) {
   }
   auto set = tools::load_spd(o.data, info.view_height, info.view_width, o.threads, o.max_samples,
                              !o.quiet, grid, reader);
+  res.dropped = set.decode_errors;
+  res.dropped_by_reason = set.dropped_by_reason;
+  res.dropped_examples = set.dropped_examples;
   if (o.world_folds > 0) {
     const auto folds_of = tools::world_folds(o.data, set, o.world_folds);
     tools::select_fold(set, folds_of, o.fold, true);
@@ -427,7 +446,9 @@ int evaluate(const Options& o) {
   }
   const std::vector<float> no_hazard(static_cast<std::size_t>(info.tokens_per_view), 0.0f);
   if (set.samples.empty()) {
-    std::cerr << "seal-eval: no samples in the given folders\n";
+    std::cerr << "seal-eval: no samples in the given folders";
+    if (res.dropped) std::cerr << " (" << res.dropped << " frames dropped, see the warning above)";
+    std::cerr << "\n";
     return 1;
   }
   std::vector<const std::vector<float>*> frame_maps;

@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <map>
+#include <optional>
 #include <stdexcept>
 #include <thread>
 
@@ -134,6 +135,85 @@ void print_reader_problems(const std::string& root, const seal::scenarios::LoadR
 
 }  // namespace
 
+namespace {
+
+namespace sc = seal::scenarios;
+
+// Why a frame was dropped: the key it is counted under (LoadedSet::dropped_by_reason) and the
+// message naming the file.
+struct Drop {
+  std::string reason, message;
+};
+
+// Both views of `s` decoded to the model's input size into `t`, each refused when its header
+// differs from the size the calibration gives; the views' source sizes in `vehicle_size` /
+// `infra_size`. The first failure, if any.
+std::optional<Drop> decode_views(const sc::Sample& s, int view_width, int view_height,
+                                 TrainSample& t, sc::SourceSize& vehicle_size,
+                                 sc::SourceSize& infra_size) {
+  auto v = sc::decode_rgb_file(s.vehicle_image, view_width, view_height,
+                               {s.vehicle_image_width, s.vehicle_image_height});
+  if (!v.ok()) return Drop{sc::failure_name(v.failure), v.error};
+  vehicle_size = {v.source_width, v.source_height};
+  t.vehicle = {view_height, view_width, std::move(v.image.data)};
+  if (s.infra_image.empty()) return std::nullopt;
+  auto in = sc::decode_rgb_file(s.infra_image, view_width, view_height,
+                                {s.infra_image_width, s.infra_image_height});
+  if (!in.ok()) return Drop{sc::failure_name(in.failure), in.error};
+  infra_size = {in.source_width, in.source_height};
+  t.infra = {view_height, view_width, std::move(in.image.data)};
+  return std::nullopt;
+}
+
+// The sample's fields other than the images.
+void copy_fields(const sc::Sample& s, std::size_t i, TrainSample& t) {
+  t.sequence_id = s.sequence_id;
+  t.frame_index = static_cast<std::uint32_t>(i);
+  t.description = s.description;
+  t.scenario_label = s.scenario_label;
+  t.ego_speed = s.ego_speed;
+  t.ego_accel = s.ego_accel;
+  t.ego_yaw_rate = s.ego_yaw_rate;
+  t.future = to_trajectory(s);
+  t.rsu_hazard = s.future_yield_hidden < 0 ? -1 : (s.future_yield_hidden == 2 ? 1 : 0);
+}
+
+// The hazard-cell and semantic targets of a decoded frame (maps of their image's size); the
+// failure (a broken map or box drops the frame like a broken image), if any.
+std::optional<Drop> add_targets(const std::filesystem::path& root, const sc::Sample& s,
+                                SemanticGrid semantic, sc::SourceSize vehicle_size,
+                                sc::SourceSize infra_size, TrainSample& t) {
+  try {
+    if (s.infra_hazard_known && !t.infra.empty())
+      t.infra_hazard_cells = hazard_cell_targets(s.infra_hazard_boxes, semantic);
+  } catch (const std::exception& e) {
+    return Drop{"hazard_boxes", root.string() + " frame " + s.vehicle_frame_id + ": " + e.what()};
+  }
+  try {
+    if (auto m = sc::read_semantic(root, sc::Side::kVehicle, s.vehicle_frame_id, vehicle_size))
+      t.vehicle_semantic = semantic_token_targets(m->ids, m->width, m->height, semantic);
+    if (!s.infra_frame_id.empty())
+      if (auto m = sc::read_semantic(root, sc::Side::kInfrastructure, s.infra_frame_id, infra_size))
+        t.infra_semantic = semantic_token_targets(m->ids, m->width, m->height, semantic);
+  } catch (const std::exception& e) {
+    return Drop{"semantic_map", e.what()};
+  }
+  return std::nullopt;
+}
+
+// The dropped frames by reason and the first few messages, on stderr.
+void print_drops(const LoadedSet& r, std::size_t frames) {
+  if (r.decode_errors == 0) return;
+  std::string reasons;
+  for (const auto& [reason, n] : r.dropped_by_reason)
+    reasons += (reasons.empty() ? "" : ", ") + std::to_string(n) + " " + reason;
+  std::fprintf(stderr, "warning: %zu of %zu frames dropped (%s); the first:\n", r.decode_errors,
+               frames, reasons.c_str());
+  for (const auto& m : r.dropped_examples) std::fprintf(stderr, "  %s\n", m.c_str());
+}
+
+}  // namespace
+
 LoadedSet load_spd(const std::vector<std::string>& roots, int view_height, int view_width,
                    int threads, std::size_t max_samples, bool progress, SemanticGrid semantic,
                    const seal::scenarios::ReaderOptions& reader) {
@@ -160,48 +240,18 @@ LoadedSet load_spd(const std::vector<std::string>& roots, int view_height, int v
   }
   const bool with_semantic = semantic.rows > 0 && semantic.cols > 0;
   std::vector<TrainSample> out(all.size());
-  std::vector<char> ok(all.size(), 0);
+  std::vector<std::optional<Drop>> drops(all.size());  // per frame; each written by one worker
   std::atomic<std::size_t> next{0}, done{0};
   auto work = [&] {
     for (std::size_t i = next++; i < all.size(); i = next++) {
-      const auto& s = all[i];
-      auto& t = out[i];
-      auto v = seal::scenarios::decode_rgb_file(s.vehicle_image, view_width, view_height);
-      if (!v.ok()) continue;
-      t.vehicle = {view_height, view_width, std::move(v.image.data)};
-      if (!s.infra_image.empty()) {
-        auto in = seal::scenarios::decode_rgb_file(s.infra_image, view_width, view_height);
-        if (!in.ok()) continue;
-        t.infra = {view_height, view_width, std::move(in.image.data)};
-      }
-      t.sequence_id = s.sequence_id;
-      t.frame_index = static_cast<std::uint32_t>(i);
-      t.description = s.description;
-      t.scenario_label = s.scenario_label;
-      t.ego_speed = s.ego_speed;
-      t.ego_accel = s.ego_accel;
-      t.ego_yaw_rate = s.ego_yaw_rate;
-      t.future = to_trajectory(s);
-      t.rsu_hazard = s.future_yield_hidden < 0 ? -1 : (s.future_yield_hidden == 2 ? 1 : 0);
-      if (with_semantic) {
-        namespace sc = seal::scenarios;
-        const std::filesystem::path root = roots[root_of[i]];
-        try {
-          if (s.infra_hazard_known && !t.infra.empty())
-            t.infra_hazard_cells = hazard_cell_targets(s.infra_hazard_boxes, semantic);
-          if (auto m = sc::read_semantic(root, sc::Side::kVehicle, s.vehicle_frame_id))
-            t.vehicle_semantic = semantic_token_targets(m->ids, m->width, m->height, semantic);
-          if (!s.infra_frame_id.empty())
-            if (auto m = sc::read_semantic(root, sc::Side::kInfrastructure, s.infra_frame_id))
-              t.infra_semantic = semantic_token_targets(m->ids, m->width, m->height, semantic);
-        } catch (
-            const std::exception& e) {  // a broken map or box drops the frame like a broken image
-          std::fprintf(stderr, "\nskipping %s frame %s: %s\n", root.string().c_str(),
-                       s.vehicle_frame_id.c_str(), e.what());
-          continue;
-        }
-      }
-      ok[i] = 1;
+      sc::SourceSize vehicle_size, infra_size;
+      drops[i] = decode_views(all[i], view_width, view_height, out[i], vehicle_size, infra_size);
+      if (drops[i]) continue;
+      copy_fields(all[i], i, out[i]);
+      if (with_semantic)
+        drops[i] =
+            add_targets(roots[root_of[i]], all[i], semantic, vehicle_size, infra_size, out[i]);
+      if (drops[i]) continue;
       const auto d = ++done;
       if (progress && (d % 500 == 0 || d == all.size()))
         std::fprintf(stderr, "\rdecoded %zu/%zu frames", d, all.size());
@@ -213,13 +263,17 @@ LoadedSet load_spd(const std::vector<std::string>& roots, int view_height, int v
   if (progress && !all.empty()) std::fprintf(stderr, "\n");
   LoadedSet r;
   for (std::size_t i = 0; i < all.size(); ++i) {
-    if (!ok[i]) {
+    if (drops[i]) {
       ++r.decode_errors;
+      ++r.dropped_by_reason[drops[i]->reason];
+      if (r.dropped_examples.size() < kDroppedExamples)
+        r.dropped_examples.push_back(drops[i]->message);
       continue;
     }
     r.samples.push_back(std::move(out[i]));
     r.meta.push_back(std::move(all[i]));
   }
+  print_drops(r, all.size());
   return r;
 }
 
@@ -260,6 +314,8 @@ void select_fold(LoadedSet& set, const std::vector<int>& folds_of, int fold, boo
     throw std::invalid_argument("select_fold: one fold per sample expected");
   LoadedSet kept;
   kept.decode_errors = set.decode_errors;
+  kept.dropped_by_reason = set.dropped_by_reason;
+  kept.dropped_examples = set.dropped_examples;
   for (std::size_t i = 0; i < set.samples.size(); ++i) {
     if ((folds_of[i] == fold) != keep) continue;
     kept.samples.push_back(std::move(set.samples[i]));

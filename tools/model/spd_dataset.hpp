@@ -4,6 +4,7 @@
 #pragma once
 
 #include <cstdint>
+#include <map>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -41,16 +42,27 @@ std::vector<float> semantic_token_targets(const std::vector<std::uint8_t>& ids, 
 std::vector<float> hazard_cell_targets(const std::vector<seal::scenarios::Sample::ImageBox>& boxes,
                                        SemanticGrid grid);
 
+// How many messages of dropped frames LoadedSet keeps (and load_spd prints).
+inline constexpr std::size_t kDroppedExamples = 5;
+
 struct LoadedSet {
   std::vector<TrainSample> samples;           // images at the model input size
   std::vector<seal::scenarios::Sample> meta;  // same order: obstacles, labels, paths
-  std::size_t decode_errors = 0;              // frames dropped because an image failed
+  // Frames dropped because an image, semantic map or hazard box failed, and by reason: an
+  // image's seal::scenarios::failure_name ("missing", "empty_file", "truncated",
+  // "dimensions_over_cap", "size_mismatch", ...), "semantic_map" or "hazard_boxes".
+  std::size_t decode_errors = 0;
+  std::map<std::string, std::size_t> dropped_by_reason;
+  std::vector<std::string> dropped_examples;  // the first kDroppedExamples messages, frame order
 };
 
 // Reads every sample of the SPD `roots` (all sequences, normal / snow / fog), decodes both
 // views to view_width x view_height with `threads` workers. `max_samples` > 0 keeps every
 // k-th sample so that at most that many remain (deterministic). Throws SpdError (bad folder).
-// A frame whose image fails to decode is dropped and counted.
+// A frame whose image fails to read or decode (see image_io.hpp: non-regular files, the file and
+// dimension caps, and a header size other than the calibration's are refused) is dropped and
+// counted by reason; a warning with the counts and the first kDroppedExamples messages goes to
+// stderr (also without `progress`).
 // With a non-empty `semantic` grid, each view's seal/semantic map becomes its pre-training
 // target (semantic_token_targets); a view without a map gets none. The same grid places the
 // infrastructure view's hazard-cell target (hazard_cell_targets of Sample::infra_hazard_boxes)
