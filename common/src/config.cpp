@@ -1,5 +1,8 @@
 #include "seal/common/config.hpp"
 
+#include <cerrno>
+#include <cstring>
+#include <fstream>
 #include <functional>
 #include <sstream>
 
@@ -111,8 +114,8 @@ LocatedError::LocatedError(std::string file, int line, int column, std::string f
       field_(std::move(field)),
       message_(message) {}
 
-void fail_at(const YAML::Node& node, const std::string& file, const std::string& field,
-             const std::string& message, const std::set<std::string>& from_set) {
+Location locate(const YAML::Node& node, const std::string& file, const std::string& field,
+                const std::set<std::string>& from_set) {
   // Fields name list items as a[0]; --set keys as a.0. Compare in the --set form.
   auto dotted = [](std::string f) {
     std::string out;
@@ -132,8 +135,14 @@ void fail_at(const YAML::Node& node, const std::string& file, const std::string&
   }
   const std::string where = overridden ? std::string("--set") : file;
   const YAML::Mark m = node.IsDefined() ? node.Mark() : YAML::Mark::null_mark();
-  if (overridden || m.is_null()) throw LocatedError(where, 0, 0, field, message);
-  throw LocatedError(where, m.line + 1, m.column + 1, field, message);
+  if (overridden || m.is_null()) return {where, 0, 0};
+  return {where, m.line + 1, m.column + 1};
+}
+
+void fail_at(const YAML::Node& node, const std::string& file, const std::string& field,
+             const std::string& message, const std::set<std::string>& from_set) {
+  const Location l = locate(node, file, field, from_set);
+  throw LocatedError(l.file, l.line, l.column, field, message);
 }
 
 YAML::Node parse_yaml(const std::string& text, const std::string& file) {
@@ -148,14 +157,44 @@ YAML::Node parse_yaml(const std::string& text, const std::string& file) {
   return root;
 }
 
-YAML::Node load_yaml_file(const std::filesystem::path& path) {
-  std::string text;
-  try {
-    text = read_file(path);
-  } catch (const std::runtime_error&) {
-    throw LocatedError(path.string(), 0, 0, "", "cannot read the file");
+std::string read_config_file(const std::filesystem::path& path) {
+  const auto fail = [&](const std::string& why) {
+    throw LocatedError(path.string(), 0, 0, "", why);
+  };
+  std::error_code ec;
+  const auto st = std::filesystem::status(path, ec);
+  if (!std::filesystem::exists(st)) fail("cannot read the file: no such file");
+  if (ec) fail("cannot read the file: " + ec.message());
+  if (!std::filesystem::is_regular_file(st)) {
+    fail(std::string("not a regular file (") +
+         (std::filesystem::is_directory(st) ? "a folder" : "a device, FIFO or socket") +
+         "): a configuration file is a YAML text file");
   }
-  return parse_yaml(text, path.string());
+  const std::uintmax_t size = std::filesystem::file_size(path, ec);
+  if (ec) fail("cannot read the file: " + ec.message());
+  if (size > kMaxConfigFileBytes) {
+    fail("the file is " + std::to_string(size) + " bytes; configuration files are limited to " +
+         std::to_string(kMaxConfigFileBytes) + " bytes (16 MiB)");
+  }
+  std::ifstream in(path, std::ios::binary);
+  if (!in) fail(std::string("cannot read the file: ") + std::strerror(errno));
+  // Read in chunks up to one byte past the cap: a file that grew since the size check (or a
+  // file system that reports no size) is refused too, without reading it all.
+  std::string text;
+  text.reserve(static_cast<std::size_t>(size));
+  char chunk[65536];
+  while (in && text.size() <= kMaxConfigFileBytes) {
+    in.read(chunk, sizeof chunk);
+    text.append(chunk, static_cast<std::size_t>(in.gcount()));
+  }
+  if (in.bad()) fail("cannot read the file: read error");
+  if (text.size() > kMaxConfigFileBytes)
+    fail("the file is larger than the 16 MiB limit of configuration files");
+  return text;
+}
+
+YAML::Node load_yaml_file(const std::filesystem::path& path) {
+  return parse_yaml(read_config_file(path), path.string());
 }
 
 std::set<std::string> apply_overrides(YAML::Node& root, const std::vector<std::string>& specs) {

@@ -3,8 +3,11 @@
 #include "seal/common/config.hpp"
 
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <cstdlib>
+#include <filesystem>
+#include <fstream>
 
 #include "seal/common/files.hpp"
 #include "seal_embedded/sample_schema.hpp"
@@ -49,6 +52,47 @@ TEST(YamlTest, DuplicateKeysAreRefusedWhereTheSecondOneIs) {
   }
   EXPECT_THROW((void)seal::common::parse_yaml("l: [{a: 1, a: 2}]\n", "x.yaml"), LocatedError);
   EXPECT_NO_THROW((void)seal::common::parse_yaml("a: {x: 1}\nb: {x: 1}\n", "x.yaml"));
+}
+
+// read_config_file's error for `path` (empty when it read the file).
+std::string config_file_error(const std::filesystem::path& path) {
+  try {
+    (void)seal::common::read_config_file(path);
+  } catch (const LocatedError& e) {
+    EXPECT_EQ(e.file(), path.string());
+    EXPECT_EQ(e.line(), 0);
+    return e.what();
+  }
+  return "";
+}
+
+TEST(ConfigFileTest, OnlyRegularFilesUpTo16MiBAreRead) {
+  namespace fs = std::filesystem;
+  const fs::path dir = fs::temp_directory_path() / ("seal-config-file-" + std::to_string(getpid()));
+  fs::create_directories(dir);
+  // A device would be read forever (this test hangs without the check), a folder is no file.
+  EXPECT_NE(config_file_error("/dev/zero").find("/dev/zero:0:0: not a regular file"),
+            std::string::npos)
+      << config_file_error("/dev/zero");
+  EXPECT_NE(config_file_error(dir).find("not a regular file (a folder)"), std::string::npos);
+  EXPECT_NE(config_file_error(dir / "missing.yaml").find("no such file"), std::string::npos);
+  // Exactly the cap is read; one byte more is refused with the size (sparse files: no disk used).
+  const fs::path at_cap = dir / "at-cap.yaml";
+  std::ofstream(at_cap).close();
+  fs::resize_file(at_cap, seal::common::kMaxConfigFileBytes);
+  EXPECT_EQ(config_file_error(at_cap), "");
+  const fs::path above = dir / "above.yaml";
+  std::ofstream(above).close();
+  fs::resize_file(above, seal::common::kMaxConfigFileBytes + 1);
+  EXPECT_NE(config_file_error(above).find("the file is 16777217 bytes; configuration files are "
+                                          "limited to 16777216 bytes (16 MiB)"),
+            std::string::npos)
+      << config_file_error(above);
+  // load_yaml_file (link profiles, weather presets, train configs) goes through it.
+  EXPECT_THROW((void)seal::common::load_yaml_file("/dev/zero"), LocatedError);
+  std::ofstream(dir / "ok.yaml") << "a: 1\n";
+  EXPECT_EQ(seal::common::load_yaml_file(dir / "ok.yaml")["a"].as<int>(), 1);
+  fs::remove_all(dir);
 }
 
 TEST(OverridesTest, SetsNestedFieldsAndReportsBadSpecs) {

@@ -90,4 +90,49 @@ TEST(FilesTest, AtomicWriteReplacesAndReadFileReportsMissing) {
   EXPECT_THROW(write_file_atomic("/nonexistent-dir/x.txt", "a"), std::runtime_error);
 }
 
+// create_folder's error for `dir`: its message (empty when it did not throw).
+std::string create_folder_error(const fs::path& dir) {
+  try {
+    create_folder(dir, "the run folder");
+  } catch (const FolderError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(FilesTest, FoldersThatCannotBeCreatedAreReportedWithPathAndReason) {
+  const fs::path file = temp("a-file");
+  write_file_atomic(file, "x");
+  // Under a regular file.
+  const std::string under = create_folder_error(file / "run" / "x");
+  EXPECT_NE(under.find("cannot create the run folder " + (file / "run" / "x").string()),
+            std::string::npos)
+      << under;
+  EXPECT_NE(under.find("Not a directory"), std::string::npos) << under;
+  EXPECT_NE(under.find(file.string() + " exists and is not a folder"), std::string::npos) << under;
+  ASSERT_TRUE(folder_problem(file / "run").has_value());
+  EXPECT_EQ(*folder_problem(file / "run"), file.string() + " exists and is not a folder");
+  // The path is a regular file itself.
+  EXPECT_NE(create_folder_error(file).find("exists and is not a folder"), std::string::npos);
+  // A name longer than the file system allows (255 bytes).
+  const fs::path long_name = temp(std::string(256, 'n'));
+  const std::string too_long = create_folder_error(long_name);
+  EXPECT_NE(too_long.find("File name too long"), std::string::npos) << too_long;
+  ASSERT_TRUE(folder_problem(long_name).has_value());
+  EXPECT_NE(folder_problem(long_name)->find("is 274 characters"), std::string::npos)
+      << *folder_problem(long_name);
+  // Under /proc (no folders can be made there, whoever runs this).
+  EXPECT_NE(
+      create_folder_error("/proc/seal-no-such-folder/run").find("/proc/seal-no-such-folder/run"),
+      std::string::npos);
+  // A folder that exists, or can be made, is fine.
+  const fs::path ok = temp("folder") / "a" / "b";
+  EXPECT_FALSE(folder_problem(ok).has_value());
+  EXPECT_EQ(create_folder_error(ok), "");
+  EXPECT_EQ(create_folder_error(ok), "");
+  EXPECT_TRUE(fs::is_directory(ok));
+  fs::remove_all(temp("folder"));
+  fs::remove(file);
+}
+
 }  // namespace

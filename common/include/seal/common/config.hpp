@@ -10,6 +10,7 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <cstdint>
 #include <filesystem>
 #include <memory>
 #include <nlohmann/json.hpp>
@@ -41,15 +42,36 @@ class LocatedError : public std::runtime_error {
   std::string message_;
 };
 
-// Throws LocatedError at `node` (its mark; 0:0 when it has none). Values overridden by --set
-// (their dotted fields in `from_set`) are reported against the file "--set".
+// Where a value was given: the file ("--set" for a value overridden by --set) and the 1-based
+// line and column (0 when unknown), for checks made after parsing (files that must exist).
+struct Location {
+  std::string file;
+  int line = 0;
+  int column = 0;
+};
+
+// The location of `node` (its mark; 0:0 when it has none); a value overridden by --set (its
+// dotted field in `from_set`) is located in the file "--set".
+[[nodiscard]] Location locate(const YAML::Node& node, const std::string& file,
+                              const std::string& field, const std::set<std::string>& from_set = {});
+
+// Throws LocatedError at locate(node, file, field, from_set).
 [[noreturn]] void fail_at(const YAML::Node& node, const std::string& file, const std::string& field,
                           const std::string& message, const std::set<std::string>& from_set = {});
 
 // Parses YAML text; a syntax error is a LocatedError "YAML syntax: ...", a key given twice in
 // one mapping is one too ("duplicate key").
 [[nodiscard]] YAML::Node parse_yaml(const std::string& text, const std::string& file);
-// Reads and parses a file; an unreadable file is a LocatedError at 0:0.
+// The largest configuration file read_config_file accepts: 16 MiB, far above any scenario,
+// sweep, link profile, weather preset or evaluation file, so that a wrong path (/dev/zero, a
+// dataset archive) fails at once instead of filling memory.
+inline constexpr std::uintmax_t kMaxConfigFileBytes = std::uintmax_t{16} << 20;
+
+// A configuration file's text. Throws LocatedError (file:0:0) when `path` does not exist, is not
+// a regular file (a folder, a device such as /dev/zero, a FIFO), is larger than
+// kMaxConfigFileBytes or cannot be read.
+[[nodiscard]] std::string read_config_file(const std::filesystem::path& path);
+// read_config_file, then parse_yaml.
 [[nodiscard]] YAML::Node load_yaml_file(const std::filesystem::path& path);
 
 // Applies `key.path=value` overrides (value parsed as YAML; missing mappings on the path are
