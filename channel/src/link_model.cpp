@@ -155,7 +155,8 @@ Nanos DelaySampler::sample(UniformSource& source, double speed_mps) {
     const double v = speed_mps * 3.6;
     ms *= std::max(1.0, config_.speed_a + config_.speed_b * v + config_.speed_c * v * v);
   }
-  return static_cast<Nanos>(std::llround(ms * 1e6));
+  // fmin also maps a NaN (from absurd speed terms) to the bound rather than to an undefined cast.
+  return static_cast<Nanos>(std::llround(std::fmin(ms, kMaxDrawnDelayMs) * 1e6));
 }
 
 // ---------------------------------------------------------------------------------------------

@@ -41,6 +41,11 @@ struct Checker {
   void non_negative(const std::string& field, double v) const {
     if (!(v >= 0.0) || !std::isfinite(v)) fail(field, num(v), "must be a finite value >= 0");
   }
+  // A delay setting [ms]: in [0, kMaxDelayMs].
+  void delay(const std::string& field, double v) const {
+    non_negative(field, v);
+    if (v > kMaxDelayMs) fail(field, num(v), "must be at most 3600000 ms (1 hour)");
+  }
   void chance(const std::string& part, double probability, double correlation) const {
     this->probability(part + ".probability", probability);
     this->probability(part + ".correlation", correlation);
@@ -72,11 +77,11 @@ void check_profile(const LinkProfile& p, const Checker& c) {
   if (p.rate.mtu_bytes != 0 && p.rate.mtu_bytes < 64) {
     c.fail("rate.mtu_bytes", num(p.rate.mtu_bytes), "must be 0 (off) or >= 64");
   }
-  c.non_negative("delay.delay_ms", p.delay.delay_ms);
-  c.non_negative("delay.jitter_ms", p.delay.jitter_ms);
+  c.delay("delay.delay_ms", p.delay.delay_ms);
+  c.delay("delay.jitter_ms", p.delay.jitter_ms);
   c.probability("delay.correlation", p.delay.correlation);
   if (p.delay.distribution == DelayDistribution::kGamma) {
-    c.non_negative("delay.expected_ms", p.delay.expected_ms);
+    c.delay("delay.expected_ms", p.delay.expected_ms);
     if (p.delay.expected_ms < p.delay.delay_ms) {
       c.fail("delay.expected_ms", num(p.delay.expected_ms),
              "gamma delay needs expected_ms >= delay_ms (the minimum)");

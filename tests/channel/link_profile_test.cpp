@@ -9,6 +9,9 @@
 #include <filesystem>
 #include <fstream>
 
+#include "seal/channel/link_model.hpp"
+#include "seal/channel/random.hpp"
+
 namespace sc = seal::channel;
 
 namespace {
@@ -98,6 +101,51 @@ TEST(LinkProfileYaml, ErrorsNameFileLineAndField) {
     EXPECT_EQ(e.line(), 3);
     EXPECT_EQ(e.column(), 13);
     EXPECT_EQ(e.message(), "expected a number, got 'fast'");
+  }
+}
+
+TEST(LinkProfileYaml, DelaysUpToOneHourAreExactNanosecondsAndLongerAreRefused) {
+  // The maximum: 3.6e6 ms = 1 h is exactly 3.6e12 ns on the shim's clock.
+  const auto p = sc::parse_profile("name: x\ndelay: {delay_ms: 3600000}\n", "t.yaml");
+  EXPECT_EQ(p.delay.delay_ms, 3.6e6);
+  sc::SeededUniform u(1);
+  EXPECT_EQ(sc::DelaySampler(p.delay).sample(u), 3'600'000'000'000);
+  // 1e300 and 1e13 ms overflowed the conversion to integer nanoseconds (the shim then delivered
+  // after ~0.07 ms); one millisecond above the maximum is refused too, at the value's line.
+  for (const char* v : {"3600001", "1e13", "1e300"}) {
+    expect_error(std::string("name: x\ndelay:\n  delay_ms: ") + v + "\n", "delay.delay_ms", 3);
+    expect_error(std::string("name: x\ndelay:\n  jitter_ms: ") + v + "\n", "delay.jitter_ms", 3);
+    expect_error(std::string("name: x\ndelay:\n  distribution: gamma\n  expected_ms: ") + v + "\n",
+                 "delay.expected_ms", 4);
+  }
+  try {
+    (void)sc::parse_profile("name: x\ndelay:\n  delay_ms: 3600001\n", "t.yaml");
+  } catch (const sc::ProfileError& e) {
+    EXPECT_EQ(std::string(e.what()),
+              "t.yaml:3:13: delay.delay_ms: value 3600001 out of range [0, 3600000]");
+  }
+  // Profiles built in code are held to the same maximum.
+  sc::LinkProfile code;
+  code.delay.delay_ms = 3.6e6;
+  EXPECT_NO_THROW(sc::validate(code));
+  code.delay.delay_ms = 3.6e6 + 1;
+  try {
+    sc::validate(code);
+    ADD_FAILURE();
+  } catch (const sc::ProfileError& e) {
+    EXPECT_EQ(e.field(), "delay.delay_ms");
+    EXPECT_NE(std::string(e.what()).find("must be at most 3600000 ms (1 hour)"), std::string::npos)
+        << e.what();
+  }
+}
+
+TEST(LinkProfileYaml, ADeviceIsNoProfileFile) {
+  try {
+    (void)sc::load_profile_file("/dev/zero");  // read forever before the check
+    ADD_FAILURE();
+  } catch (const sc::ProfileError& e) {
+    EXPECT_EQ(e.file(), "/dev/zero");
+    EXPECT_NE(std::string(e.what()).find("not a regular file"), std::string::npos) << e.what();
   }
 }
 

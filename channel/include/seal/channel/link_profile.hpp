@@ -43,6 +43,11 @@ enum class DelayDistribution { kUniform, kNormal, kPareto, kParetoNormal, kGamma
 //          G ~ Gamma(shape 2, scale 1), so delay_ms is the minimum and expected_ms the mean
 //          (jitter_ms unused).
 // u is netem-correlated with the previous draw by `correlation`. Negative results clamp to 0.
+// delay_ms, jitter_ms and expected_ms are at most kMaxDelayMs (validation refuses more); a drawn
+// delay (heavy-tailed jitter and speed penalty included) is clamped to kMaxDrawnDelayMs, so that
+// every delay fits the shim's int64 nanosecond clock.
+inline constexpr double kMaxDelayMs = 3.6e6;        // 1 hour
+inline constexpr double kMaxDrawnDelayMs = 8.64e7;  // 24 hours (8.64e13 ns)
 struct DelayConfig {
   double delay_ms = 0.0;
   double jitter_ms = 0.0;
