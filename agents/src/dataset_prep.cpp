@@ -13,6 +13,7 @@
 #include <system_error>
 #include <thread>
 
+#include "seal/common/files.hpp"
 #include "seal/common/process.hpp"
 
 namespace seal::agents {
@@ -142,7 +143,12 @@ int ensure_dataset(const DatasetConfig& d, const std::vector<Weather>& weathers,
     return 3;
   }
   if (const int rc = check_target(d.path, prep.tool); rc != 0) return rc;
-  fs::create_directories(d.path.parent_path());
+  try {
+    seal::common::create_folder(d.path.parent_path(), "the dataset's parent folder");
+  } catch (const seal::common::FolderError& e) {
+    std::fprintf(stderr, "%s: %s\n", prep.tool.c_str(), e.what());
+    return 3;
+  }
   PathLock lock(d.path);
   if (!lock.acquire(stop, prep.tool)) {
     if (stop) return 130;

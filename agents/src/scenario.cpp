@@ -12,7 +12,6 @@
 #include <utility>
 
 #include "seal/agents/deployment.hpp"
-#include "seal/common/files.hpp"
 #include "seal_embedded/scenario_schema.hpp"
 
 namespace seal::agents {
@@ -148,11 +147,14 @@ class Reader {
     }
   }
 
-  void path(const YAML::Node& map, const std::string& key, std::filesystem::path& out) const {
+  // A path relative to the base folder; `given` (when not null) receives where it was given.
+  void path(const YAML::Node& map, const std::string& key, std::filesystem::path& out,
+            const std::string& field = "", seal::common::Location* given = nullptr) const {
     if (const auto n = child(map, key)) {
       std::filesystem::path p(n->Scalar());
       if (p.is_relative()) p = base_ / p;
       out = p.lexically_normal();
+      if (given) *given = seal::common::locate(*n, file_, field, from_set_);
     }
   }
 
@@ -283,7 +285,7 @@ void read_dataset(const Reader& r, const YAML::Node& root, ScenarioConfig& c) {
   const YAML::Node ds = root["dataset"];
   if (!ds && !root["closed_loop"])
     r.fail(root, "dataset", "missing: a replay plays a dataset (only closed_loop runs need none)");
-  r.path(ds, "path", c.dataset.path);
+  r.path(ds, "path", c.dataset.path, "dataset.path", &c.dataset.path_given);
   Reader::get(ds, "generate", c.dataset.generate);
   Reader::get(ds, "sequences", c.dataset.sequences);
   Reader::get(ds, "frames_per_sequence", c.dataset.frames_per_sequence);
@@ -333,7 +335,7 @@ void read_agents(const Reader& r, const YAML::Node& root, ScenarioConfig& c) {
            "jpeg-stored sends the stored bytes unchanged; use encoding: jpeg to rescale");
   }
   const YAML::Node v = root["vehicle"];
-  r.path(v, "model", c.vehicle.model);
+  r.path(v, "model", c.vehicle.model, "vehicle.model", &c.vehicle.model_given);
   Reader::get(v, "device", c.vehicle.device);
   Reader::get(v, "threads", c.vehicle.threads);
   Reader::get(v, "label_source", c.vehicle.label_source, kLabelSources);
@@ -406,6 +408,51 @@ std::string resolved_yaml(const YAML::Node& root, const ScenarioConfig& c) {
 
 std::string_view scenario_schema_text() { return seal::embedded::scenario_schema; }
 
+namespace {
+
+[[noreturn]] void fail_input(const seal::common::Location& at, const std::string& field,
+                             const std::string& message) {
+  throw ScenarioError(at.file, at.line, at.column, field, message);
+}
+
+// vehicle.model: a regular file this process can read whose first bytes are a zip archive's,
+// as every LibTorch archive (seal-train's checkpoints) is; no LibTorch needed to tell.
+void check_model_file(const VehicleConfig& v) {
+  const std::string what = v.model.string();
+  std::error_code ec;
+  const auto st = std::filesystem::status(v.model, ec);
+  if (!std::filesystem::exists(st))
+    fail_input(v.model_given, "vehicle.model",
+               "no such checkpoint: " + what + " (train one with seal-train or point at one)");
+  if (!std::filesystem::is_regular_file(st))
+    fail_input(v.model_given, "vehicle.model", "not a regular file: " + what);
+  std::ifstream in(v.model, std::ios::binary);
+  if (!in) fail_input(v.model_given, "vehicle.model", "cannot read " + what);
+  char magic[4] = {};
+  in.read(magic, 4);
+  if (!in || magic[0] != 'P' || magic[1] != 'K' || magic[2] != 3 || magic[3] != 4) {
+    fail_input(v.model_given, "vehicle.model",
+               what +
+                   " is not a LibTorch checkpoint (those are zip archives starting with "
+                   "PK\\x03\\x04; e.g. models/seal-base.pt)");
+  }
+}
+
+}  // namespace
+
+void check_run_inputs(const ScenarioConfig& c) {
+  check_model_file(c.vehicle);
+  if (c.closed_loop) return;  // closed loop renders its worlds: no dataset
+  std::error_code ec;
+  const auto st = std::filesystem::status(c.dataset.path, ec);
+  if (std::filesystem::exists(st) && !std::filesystem::is_directory(st)) {
+    fail_input(c.dataset.path_given, "dataset.path",
+               c.dataset.path.string() +
+                   " exists and is not a folder (expected an SPD dataset folder, or a path that "
+                   "does not exist yet, where the dataset is generated)");
+  }
+}
+
 ScenarioConfig parse_scenario(const std::string& yaml_text, const std::string& file,
                               const std::vector<std::string>& overrides,
                               const std::filesystem::path& base_dir) {
@@ -433,7 +480,7 @@ ScenarioConfig load_scenario(const std::filesystem::path& file,
                              const std::filesystem::path& base_dir) {
   std::ifstream in(file);
   if (!in) throw ScenarioError(file.string(), 0, 0, "", "cannot open scenario file");
-  return parse_scenario(seal::common::read_file(file), file.string(), overrides, base_dir);
+  return parse_scenario(seal::common::read_config_file(file), file.string(), overrides, base_dir);
 }
 
 }  // namespace seal::agents

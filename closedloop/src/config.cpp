@@ -7,7 +7,6 @@
 #include <cstdio>
 
 #include "seal/common/config.hpp"
-#include "seal/common/files.hpp"
 #include "seal_embedded/closed_loop_schema.hpp"
 
 namespace seal::closedloop {
@@ -126,13 +125,7 @@ ClosedLoopConfig scenario_closed_loop(const YAML::Node& block, const std::string
 
 ClosedLoopConfig load_closed_loop_config(const std::filesystem::path& file,
                                          const std::vector<std::string>& overrides) {
-  std::string text;
-  try {
-    text = seal::common::read_file(file);
-  } catch (const std::exception& e) {
-    throw seal::common::LocatedError(file.string(), 0, 0, "", e.what());
-  }
-  return parse_closed_loop_config(text, file.string(), overrides);
+  return parse_closed_loop_config(seal::common::read_config_file(file), file.string(), overrides);
 }
 
 }  // namespace seal::closedloop

@@ -224,6 +224,77 @@ TEST_F(EndToEnd, KillingTheRsuLeavesTheVehiclePlanningAndResultsComplete) {
   EXPECT_EQ(lines, r["run"]["ticks_expected"].get<int>() + 1);
 }
 
+TEST_F(EndToEnd, UnusableRunFolderIsABadInputNotACrash) {
+  const auto s = scenario("folder", 47, vehicle("descriptor", "wait"));
+  const fs::path file = root_ / "a-file";
+  std::ofstream(file) << "x";
+  const std::string launcher = (kBin / "seal-launch").string();
+  // --runs-dir under a regular file: refused by --dry-run and by the run (it aborted, exit 134).
+  for (const bool dry : {true, false}) {
+    std::vector<std::string> args = {launcher, s.string(), "--runs-dir", (file / "runs").string()};
+    if (dry) args.push_back("--dry-run");
+    std::string out;
+    EXPECT_EQ(run(args, &out), 2) << out;
+    EXPECT_NE(out.find("cannot create the run folder " + (file / "runs").string()),
+              std::string::npos)
+        << out;
+    EXPECT_NE(out.find(file.string() + " exists and is not a folder"), std::string::npos) << out;
+  }
+  // --out under /proc: no folder can be made there.
+  std::string out;
+  EXPECT_EQ(run({launcher, s.string(), "--out", "/proc/seal-e2e-run"}, &out), 2) << out;
+  EXPECT_NE(out.find("cannot create the run folder /proc/seal-e2e-run: "), std::string::npos)
+      << out;
+  // A 240-character name: <name>-<timestamp> is longer than a file name may be.
+  const std::string name(240, 'n');
+  const auto long_name = scenario(name, 47, vehicle("descriptor", "wait"));
+  for (const bool dry : {true, false}) {
+    std::vector<std::string> args = {launcher, long_name.string(), "--runs-dir",
+                                     (root_ / "runs").string()};
+    if (dry) args.push_back("--dry-run");
+    EXPECT_EQ(run(args, &out), 2) << out;
+    EXPECT_NE(out.find("cannot create the run folder " + (root_ / "runs" / name).string()),
+              std::string::npos)
+        << out;
+    EXPECT_NE(out.find("above the file system's limit of 255"), std::string::npos) << out;
+  }
+}
+
+TEST_F(EndToEnd, DryRunChecksTheCheckpointTheDatasetPathAndTheFileItself) {
+  const std::string launcher = (kBin / "seal-launch").string();
+  std::ofstream(root_ / "notes.txt") << "not a checkpoint\n";
+  const std::string data = "dataset: {path: " + data_.string() + ", generate: false}\n";
+  struct Case {
+    std::string yaml;
+    std::string expect;
+  } cases[] = {
+      {"name: bad\n" + data + "vehicle: {model: " + (root_ / "missing.pt").string() + "}\n",
+       "bad.yaml:3:18: vehicle.model: no such checkpoint"},
+      {"name: bad\n" + data + "vehicle: {model: " + (root_ / "notes.txt").string() + "}\n",
+       "bad.yaml:3:18: vehicle.model: " + (root_ / "notes.txt").string() +
+           " is not a LibTorch checkpoint"},
+      {"name: bad\ndataset: {path: " + (root_ / "notes.txt").string() + "}\n" +
+           vehicle("descriptor", "wait"),
+       "bad.yaml:2:17: dataset.path: " + (root_ / "notes.txt").string() +
+           " exists and is not a folder"},
+  };
+  for (const auto& c : cases) {
+    const fs::path p = root_ / "bad.yaml";
+    std::ofstream(p) << c.yaml;
+    for (const bool dry : {true, false}) {
+      std::vector<std::string> args = {launcher, p.string(), "--out", (root_ / "bad-run").string()};
+      if (dry) args.push_back("--dry-run");
+      std::string out;
+      EXPECT_EQ(run(args, &out), 2) << c.yaml;
+      EXPECT_NE(out.find(c.expect), std::string::npos) << out;
+    }
+  }
+  // A device is no scenario file: refused at once (it was read forever).
+  std::string out;
+  EXPECT_EQ(run({launcher, "/dev/zero", "--dry-run"}, &out), 2);
+  EXPECT_NE(out.find("/dev/zero:0:0: not a regular file"), std::string::npos) << out;
+}
+
 TEST_F(EndToEnd, MalformedScenarioFilesAreRejectedWithFileLineAndField) {
   struct Case {
     std::string yaml;

@@ -469,6 +469,67 @@ TEST(ScenarioErrors, YamlSyntaxAndMissingFile) {
     EXPECT_NE(std::string(e.what()).find("YAML syntax"), std::string::npos);
   }
   EXPECT_THROW((void)seal::agents::load_scenario("/no/such/scenario.yaml"), ScenarioError);
+  // A device is not read (it never ends), nor a folder.
+  try {
+    (void)seal::agents::load_scenario("/dev/zero");
+    FAIL();
+  } catch (const ScenarioError& e) {
+    EXPECT_EQ(e.file(), "/dev/zero");
+    EXPECT_NE(std::string(e.what()).find("not a regular file"), std::string::npos) << e.what();
+  }
+}
+
+// check_run_inputs' error for a scenario with `model` and `dataset` paths (relative to `dir`).
+std::string run_input_error(const std::filesystem::path& dir, const std::string& model,
+                            const std::string& dataset, const std::vector<std::string>& sets = {}) {
+  const std::string yaml =
+      "name: t\ndataset:\n  path: " + dataset + "\nvehicle:\n  model: " + model + "\n";
+  try {
+    seal::agents::check_run_inputs(parse_scenario(yaml, "s.yaml", sets, dir));
+  } catch (const ScenarioError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(ScenarioInputs, CheckpointAndDatasetPathAreCheckedAtTheirLine) {
+  namespace fs = std::filesystem;
+  const fs::path dir = fs::temp_directory_path() / ("seal-run-inputs-" + std::to_string(getpid()));
+  fs::create_directories(dir / "data");
+  std::ofstream(dir / "notes.txt") << "not a checkpoint\n";
+  std::ofstream(dir / "m.pt") << "PK\x03\x04rest of a zip archive";
+  // A checkpoint that starts like one and a dataset folder (or one still to generate) pass.
+  EXPECT_EQ(run_input_error(dir, "m.pt", "data"), "");
+  EXPECT_EQ(run_input_error(dir, "m.pt", "to-generate"), "");
+  EXPECT_EQ(run_input_error(dir, "missing.pt", "data"),
+            "s.yaml:5:10: vehicle.model: no such checkpoint: " + (dir / "missing.pt").string() +
+                " (train one with seal-train or point at one)");
+  EXPECT_NE(run_input_error(dir, "notes.txt", "data")
+                .find("s.yaml:5:10: vehicle.model: " + (dir / "notes.txt").string() +
+                      " is not a LibTorch checkpoint"),
+            std::string::npos);
+  EXPECT_NE(run_input_error(dir, "data", "data").find("vehicle.model: not a regular file"),
+            std::string::npos);
+  EXPECT_NE(run_input_error(dir, "m.pt", "notes.txt")
+                .find("s.yaml:3:9: dataset.path: " + (dir / "notes.txt").string() +
+                      " exists and is not a folder"),
+            std::string::npos);
+  // A value given with --set is reported against --set.
+  EXPECT_NE(run_input_error(dir, "m.pt", "data", {"vehicle.model=notes.txt"})
+                .find("--set:0:0: vehicle.model:"),
+            std::string::npos);
+  fs::remove_all(dir);
+}
+
+TEST(ScenarioErrors, LinkDelaysAboveAnHourAreRefused) {
+  // 1e300 ms overflowed the shim's nanosecond clock into a ~0 ms delay.
+  for (const char* v : {"1e300", "1e13", "3600001"}) {
+    expect_error(kMinimal, 0, "links.rsu_to_vehicle", "delay.delay_ms",
+                 {std::string("links.rsu_to_vehicle={name: x, delay: {delay_ms: ") + v + "}}"});
+  }
+  const auto c = parse_scenario(kMinimal, "s.yaml",
+                                {"links.rsu_to_vehicle={name: x, delay: {delay_ms: 3600000}}"});
+  EXPECT_EQ(c.rsu_to_vehicle.profile.delay.delay_ms, 3.6e6);
 }
 
 }  // namespace

@@ -96,6 +96,17 @@ TEST_F(ClosedLoopTool, BadInputExitsTwoAndStartsNothing) {
   EXPECT_EQ(run_tool("seal-closedloop", {(dir_ / "nomodel.yaml").string()}, &out), 2);
   EXPECT_NE(out.find("model"), std::string::npos) << out;
   EXPECT_FALSE(fs::exists(out_dir));
+  // --out under a regular file: bad input naming the folder (it was exit 1, a filesystem_error).
+  std::ofstream(dir_ / "a-file") << "x";
+  const fs::path under_file = dir_ / "a-file" / "results";
+  EXPECT_EQ(run("--out " + under_file.string(), &out), 2) << out;
+  EXPECT_NE(out.find("cannot create the results folder (out_dir / --out) " + under_file.string() +
+                     ": Not a directory"),
+            std::string::npos)
+      << out;
+  // A device is no evaluation file (it was read forever).
+  EXPECT_EQ(run_tool("seal-closedloop", {"/dev/zero"}, &out), 2);
+  EXPECT_NE(out.find("/dev/zero:0:0: not a regular file"), std::string::npos) << out;
 }
 
 }  // namespace

@@ -240,6 +240,25 @@ TEST_F(TrainCli, HelpDescribesSet) {
   EXPECT_NE(out.find("key.path=value"), std::string::npos) << out;
 }
 
+TEST_F(TrainCli, SealEvalRefusesAnOutputFolderItCannotCreateBeforeEvaluating) {
+  // --json under a regular file: bad input (exit 2) naming the path, before any frame is
+  // planned (the folder was created only when the results were written, and that threw).
+  std::ofstream(dir_ / "a-file") << "x";
+  const char* src = std::getenv("SEAL_SOURCE_DIR");
+  ASSERT_NE(src, nullptr);
+  const fs::path json_path = dir_ / "a-file" / "out" / "r.json";
+  std::string out;
+  EXPECT_EQ(eval_rc("--checkpoint " + (fs::path(src) / "models/seal-base.pt").string() +
+                        " --data spd --json " + json_path.string(),
+                    out),
+            2)
+      << out;
+  EXPECT_NE(out.find("cannot create the folder of --json " + json_path.parent_path().string() +
+                     ": Not a directory"),
+            std::string::npos)
+      << out;
+}
+
 TEST_F(TrainCli, BadTextMaxTokensNamesFileLineFieldAndValue) {
   std::string out;
   EXPECT_EQ(run("bad_text", config("    text_max_tokens: 1\n"), out), 2) << out;

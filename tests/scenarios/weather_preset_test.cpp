@@ -146,6 +146,16 @@ TEST(WeatherPreset, UnknownPresetNameIsAnError) {
   EXPECT_THROW((void)find_weather_preset("hail-storm"), WeatherConfigError);
 }
 
+TEST(WeatherPreset, ADeviceIsNoPresetFile) {
+  try {
+    (void)load_weather_preset("/dev/zero");  // read forever before the check
+    FAIL();
+  } catch (const WeatherConfigError& e) {
+    EXPECT_EQ(e.file(), "/dev/zero");
+    EXPECT_NE(std::string(e.what()).find("not a regular file"), std::string::npos) << e.what();
+  }
+}
+
 TEST(WeatherPreset, ParamNamesCoverEveryYamlField) {
   EXPECT_EQ(weather_param_names(WeatherKind::kFog).size(), 14u);
   EXPECT_EQ(weather_param_names(WeatherKind::kSnow).size(), 43u);

@@ -12,8 +12,9 @@
 // (`fastdds discovery -i ID -l ADDR -p PORT`, i.e. fast-discovery-server) on `server.host` for the
 // run's lifetime.
 //
-// Exit codes: 0 ok, 2 bad command line or scenario, 3 dataset missing / generation failed,
-// 4 an agent failed, 5 timeout, 7 the discovery server did not start, 130 interrupted.
+// Exit codes: 0 ok, 2 bad command line or scenario (a checkpoint, dataset path or run folder
+// that cannot be used included), 3 dataset missing / generation failed, 4 an agent failed,
+// 5 timeout, 7 the discovery server did not start, 130 interrupted.
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -240,6 +241,10 @@ std::optional<int> parse_args(int argc, char** argv, LaunchArgs& a) {
       "separate processes over DDS through the channel shim (closed loop: seal-world too) — and "
       "collect results into runs/<scenario>-<timestamp>/ (results.json, frames.csv or "
       "episodes.csv, channel counters, logs, resolved.yaml)."};
+  app.footer(
+      "Exit codes: 0 ok; 2 bad command line or scenario, a checkpoint, dataset path or run folder "
+      "that cannot be used included; 3 dataset missing or generation failed; 4 an agent failed; "
+      "5 timeout; 7 the discovery server did not start; 130 interrupted.");
   app.add_option("scenario", a.scenario_file, "scenario YAML (e.g. scenarios/default.yaml)")
       ->required();
   app.add_option("--set", a.sets,
@@ -343,6 +348,23 @@ int check_security(const ScenarioConfig& c) {
                    role == seal::agents::Role::kRsu ? "rsu" : "vehicle", e.what());
       return 2;
     }
+  }
+  return 0;
+}
+
+// Before anything starts (also with --dry-run): the checkpoint and dataset path are usable and
+// the run folder can be created; 0, or 2 after saying what is wrong.
+int check_inputs(const LaunchPlan& p) {
+  try {
+    seal::agents::check_run_inputs(p.c);
+  } catch (const seal::agents::ScenarioError& e) {
+    std::fprintf(stderr, "seal-launch: %s\n", e.what());
+    return 2;
+  }
+  if (const auto problem = seal::common::folder_problem(p.run_dir)) {
+    std::fprintf(stderr, "seal-launch: cannot create the run folder %s: %s\n", p.run_dir.c_str(),
+                 problem->c_str());
+    return 2;
   }
   return 0;
 }
@@ -658,7 +680,12 @@ int launch_exit_code(const LaunchPlan& p, const AgentsOutcome& o) {
 
 // Everything after the dry-run point: dataset, resolved config, hosts, server, agents, results.
 int launch(const LaunchPlan& p, const std::vector<std::string>& sets) {
-  fs::create_directories(p.run_dir);
+  try {
+    seal::common::create_folder(p.run_dir, "the run folder");
+  } catch (const seal::common::FolderError& e) {
+    std::fprintf(stderr, "seal-launch: %s\n", e.what());
+    return 2;
+  }
   const seal::agents::DatasetPrep prep{p.bin, p.run_dir / "dataset.log", "seal-launch"};
   if (!p.c.closed_loop) {  // closed loop renders its worlds; no dataset
     if (const int rc =
@@ -699,6 +726,7 @@ int main(int argc, char** argv) {
   }
   const LaunchPlan plan = make_plan(args, std::move(c));
   if (const int rc = check_security(plan.c); rc != 0) return rc;
+  if (const int rc = check_inputs(plan); rc != 0) return rc;
   if (args.dry_run) {
     print_dry_run(plan, args.scenario_file);
     return 0;

@@ -69,7 +69,7 @@ class Evaluation {
       model_ = std::make_unique<seal::model::Planner>(seal::model::PlannerOptions{
           .model_path = c_.model, .device = seal::model::Device::kCpu, .threads = c_.threads});
     }
-    fs::create_directories(c_.out_dir);
+    seal::common::create_folder(c_.out_dir, "the results folder (out_dir / --out)");
     episodes_csv_.open(fs::path(c_.out_dir) / "episodes.csv");
     episodes_csv_ << episode_csv_header();
     if (a_.ticks) {

@@ -42,10 +42,16 @@ namespace mt = seal::metrics;
 std::atomic<bool> g_stop{false};
 extern "C" void on_signal(int) { g_stop = true; }
 
-// Writes atomically (also on SIGINT / SIGTERM), creating the folder.
-void write_atomic(const std::string& path, const std::string& text) {
+// The folder of an output file, created before any frame is evaluated: a path that cannot be
+// written fails at once, not after the evaluation.
+void create_output_folder(const std::string& path, const char* option) {
+  if (path.empty()) return;
   if (const auto parent = fs::path(path).parent_path(); !parent.empty())
-    fs::create_directories(parent);
+    seal::common::create_folder(parent, std::string("the folder of ") + option);
+}
+
+// Writes atomically (also on SIGINT / SIGTERM) into a folder create_output_folder made.
+void write_atomic(const std::string& path, const std::string& text) {
   seal::common::write_file_atomic(path, text);
 }
 
@@ -385,6 +391,9 @@ void finish(const Options& o, const sm::PlannerInfo& info, const Results& res) {
 
 // Loads the model and the frames, plans every frame (until SIGINT / SIGTERM), writes the results.
 int evaluate(const Options& o) {
+  create_output_folder(o.json_path, "--json");
+  create_output_folder(o.csv_path, "--csv");
+  create_output_folder(o.maps_out, "--hazard-maps-out");
   sm::Planner planner(
       {.model_path = o.checkpoint, .device = sm::parse_device(o.device), .threads = o.threads});
   planner.warm_up();

@@ -62,11 +62,12 @@ enum class Weather { kNormal = 0, kSnow = 1, kFog = 2 };
 [[nodiscard]] const char* weather_name(Weather w);
 
 struct DatasetConfig {
-  std::filesystem::path path;    // SPD root (absolute after load)
-  bool generate = true;          // generate with seal-gen (+ seal-weather) when missing
-  int sequences = 6;             // seal-gen --sequences (normal sequences)
-  int frames_per_sequence = 20;  // seal-gen --frames-per-sequence
-  int width = 1920;              // [px] seal-gen --resolution
+  std::filesystem::path path;         // SPD root (absolute after load)
+  seal::common::Location path_given;  // where dataset.path was given (check_run_inputs' errors)
+  bool generate = true;               // generate with seal-gen (+ seal-weather) when missing
+  int sequences = 6;                  // seal-gen --sequences (normal sequences)
+  int frames_per_sequence = 20;       // seal-gen --frames-per-sequence
+  int width = 1920;                   // [px] seal-gen --resolution
   int height = 1080;
   std::uint64_t seed = 7;       // seal-gen --seed
   double hidden_hazards = 0.0;  // seal-gen --hidden-hazards (share of four-way worlds)
@@ -107,9 +108,10 @@ struct RsuConfig {
 };
 
 struct VehicleConfig {
-  std::filesystem::path model;  // checkpoint (absolute after load)
-  std::string device = "auto";  // auto | cpu | cuda
-  int threads = 1;              // LibTorch intra-op threads
+  std::filesystem::path model;         // checkpoint (absolute after load)
+  seal::common::Location model_given;  // where vehicle.model was given (check_run_inputs' errors)
+  std::string device = "auto";         // auto | cpu | cuda
+  int threads = 1;                     // LibTorch intra-op threads
   LabelSourceSetting label_source = LabelSourceSetting::kDescriptor;
   StalenessPolicy policy = StalenessPolicy::kWait;
   double staleness_ms = 500.0;  // [ms] oldest infrastructure data counted as fresh
@@ -190,6 +192,13 @@ struct ScenarioConfig {
 [[nodiscard]] ScenarioConfig load_scenario(const std::filesystem::path& file,
                                            const std::vector<std::string>& overrides = {},
                                            const std::filesystem::path& base_dir = {});
+
+// The files a run reads, checked before anything starts (seal-launch, also with --dry-run):
+// vehicle.model is a readable regular file that starts like a LibTorch checkpoint (a zip
+// archive, "PK\x03\x04"; the planner checks the rest when it loads it), and dataset.path (replay
+// runs) is a folder or does not exist yet (then it is generated). Throws ScenarioError at the
+// field's location.
+void check_run_inputs(const ScenarioConfig& c);
 
 // The scenario schema (JSON Schema draft 7 text).
 [[nodiscard]] std::string_view scenario_schema_text();
