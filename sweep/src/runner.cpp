@@ -93,18 +93,15 @@ nlohmann::json load_manifest(const SweepSpec& spec, const fs::path& path) {
   return manifest;
 }
 
-// Before any point runs: the checkpoints and seal-launch exist, the datasets are present or
-// generated.
+// Before any point runs: every point's checkpoint and dataset path pass check_run_inputs,
+// seal-launch exists, the datasets are present or generated.
 int preflight(const std::vector<seal::agents::ScenarioConfig>& configs,
               const std::vector<std::size_t>& todo, const RunOptions& o) {
-  std::set<std::string> models;
-  for (std::size_t i : todo) models.insert(configs[i].vehicle.model.string());
-  for (const auto& m : models) {
-    if (!fs::exists(m)) {
-      std::fprintf(
-          stderr,
-          "seal-sweep: vehicle.model %s not found (train it or pass --set vehicle.model=PATH)\n",
-          m.c_str());
+  for (std::size_t i : todo) {
+    try {
+      seal::agents::check_run_inputs(configs[i]);
+    } catch (const seal::agents::ScenarioError& e) {
+      std::fprintf(stderr, "seal-sweep: %s\n", e.what());
       return 3;
     }
   }
@@ -239,7 +236,12 @@ class PointRunner {
         keep = dir.string() + ".attempt-" + std::to_string(n + 1);
       fs::rename(dir, keep);
     }
-    fs::create_directories(dir);
+    try {
+      seal::common::create_folder(dir, "the point's run folder");
+    } catch (const seal::common::FolderError& err) {
+      fail_unstarted(p, rel, attempts, err.what());
+      return;
+    }
     int slot = 0;
     while (slots_[static_cast<std::size_t>(slot)]) ++slot;
     slots_[static_cast<std::size_t>(slot)] = true;
@@ -261,6 +263,18 @@ class PointRunner {
     if (!tty_)
       std::fprintf(stderr, "seal-sweep: [%zu/%zu] %s started\n", already_ + finished_ + 1,
                    spec_.points.size(), p.id.c_str());
+  }
+
+  // A point whose run could not even be set up: failed, the others go on.
+  void fail_unstarted(const Point& p, const fs::path& rel, int attempts, const std::string& why) {
+    manifest_["points"][p.id] = {{"status", "failed"},       {"exit_code", -1},
+                                 {"run_dir", rel.string()},  {"config_sha256", sha_[p.index]},
+                                 {"attempts", attempts + 1}, {"error", why}};
+    rc_ = 4;
+    ++finished_;
+    save_manifest();
+    std::fprintf(stderr, "seal-sweep: [%zu/%zu] %s failed: %s\n", already_ + finished_,
+                 spec_.points.size(), p.id.c_str(), why.c_str());
   }
 
   void finish(pid_t pid, int status) {
@@ -405,7 +419,7 @@ void write_outputs(const SweepSpec& spec, const RunOptions& o, const ReportInput
 }  // namespace
 
 int run_sweep(const SweepSpec& spec, const RunOptions& o) {
-  fs::create_directories(o.out_dir / "runs");
+  seal::common::create_folder(o.out_dir / "runs", "the sweep's output folder");
   const fs::path manifest_path = o.out_dir / "manifest.json";
   nlohmann::json manifest = load_manifest(spec, manifest_path);
 

@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
+#include <limits>
 #include <set>
 #include <sstream>
 
@@ -201,6 +202,14 @@ class Parser {
     if (!link_template_.IsDefined() || link_template_.IsNull()) return;
     if (link_template_["from"].IsDefined())
       link_from_ = profile_yaml(link_template_["from"], "link.from");
+    for (const char* part : {"rate", "medium"}) {
+      const YAML::Node& tmpl = link_template_;
+      const YAML::Node r = tmpl.IsMap() ? tmpl[part] : YAML::Node();
+      const YAML::Node n = r && r.IsMap() ? r["rate_bps"] : YAML::Node();
+      double bps = 0.0;  // not a number: the profile check below says so
+      if (n && n.IsScalar() && YAML::convert<double>::decode(n, bps))
+        check_wall_rate(n, std::string("link.") + part + ".rate_bps", bps, 1.0, "bit/s");
+    }
     YAML::Node t = build_link(nullptr, nullptr, nullptr, nullptr, "template");
     check_profile(t, link_template_, "link");
   }
@@ -213,6 +222,7 @@ class Parser {
       fail(points, "points", "give either axes (a full grid) or points (a list), not both");
     if (axes.IsDefined()) {
       if (axes.size() == 0) fail(axes, "axes", "expected a mapping of axis name -> list of values");
+      check_grid_size(axes);
       std::vector<std::vector<AxisValue>> lists;
       for (const auto& kv : axes) {
         const std::string name = kv.first.as<std::string>();
@@ -229,6 +239,11 @@ class Parser {
     }
     if (!points.IsDefined())
       fail(root, "axes", "missing: give axes (a full grid) or points (a list)");
+    if (points.size() > kMaxSweepPoints) {
+      fail(points, "points",
+           std::to_string(points.size()) + " points, above the limit of " +
+               std::to_string(kMaxSweepPoints) + " points per sweep");
+    }
     std::vector<std::vector<AxisValue>> rows;
     for (std::size_t i = 0; i < points.size(); ++i) {
       const YAML::Node p = points[i];
@@ -247,6 +262,25 @@ class Parser {
     return rows;
   }
 
+  // The grid's number of points (the product of the axis sizes, overflow-checked) is at most
+  // kMaxSweepPoints; checked before any value is read or any point built.
+  void check_grid_size(const YAML::Node& axes) const {
+    std::uint64_t count = 1;
+    bool overflow = false;
+    std::string sizes;
+    for (const auto& kv : axes) {
+      const std::uint64_t n = kv.second.IsSequence() ? kv.second.size() : 1;
+      sizes += (sizes.empty() ? "" : " x ") + std::to_string(n);
+      overflow = overflow || __builtin_mul_overflow(count, n, &count);
+    }
+    if (!overflow && count <= kMaxSweepPoints) return;
+    const std::string total = overflow ? "more than 2^64" : std::to_string(count);
+    fail(axes, "axes",
+         "the grid has " + sizes + " = " + total + " points, above the limit of " +
+             std::to_string(kMaxSweepPoints) +
+             " points per sweep (split the sweep, or list the combinations needed under `points`)");
+  }
+
   // Points in order, their values in axis order, ids unique.
   void make_points(const std::vector<std::vector<AxisValue>>& rows, SweepSpec& spec) const {
     std::set<std::string> ids;
@@ -259,6 +293,15 @@ class Parser {
         }
       }
       for (const auto& v : p.values) p.id += (p.id.empty() ? "" : "_") + v.slug;
+      // The id names the point's run folder (runs/<id>, runs/<id>.attempt-N): keep it well
+      // inside the file system's 255-byte limit on a name.
+      constexpr std::size_t kMaxIdChars = 200;
+      if (p.id.size() > kMaxIdChars) {
+        fail_at(p.values.back(), "point id '" + p.id.substr(0, 40) + "...' is " +
+                                     std::to_string(p.id.size()) +
+                                     " characters; ids name run folders and are limited to " +
+                                     std::to_string(kMaxIdChars) + " (use shorter labels)");
+      }
       if (!ids.insert(p.id).second) {
         fail_at(p.values.front(),
                 "duplicate point '" + p.id + "' (two points with the same axis values)");
@@ -369,8 +412,25 @@ class Parser {
       v.yaml = "unlimited";
       return;
     }
-    numbered(v, finite(n, v.field), "bw");
+    const double mbps = finite(n, v.field);
+    check_wall_rate(n, v.field, mbps, 1e6, "Mbit/s");
+    numbered(v, mbps, "bw");
     v.yaml = v.label;
+  }
+
+  // A rate `value` in `unit` (`to_bps` bit/s each) becomes value * to_bps * time_scale bit/s on
+  // the wall clock; that product must be a finite double (it overflowed to inf, which the link
+  // profile then refused as "not finite" without saying why).
+  void check_wall_rate(const YAML::Node& n, const std::string& field, double value, double to_bps,
+                       const char* unit) const {
+    if (std::isfinite(value * to_bps * time_scale_)) return;
+    char buf[160];
+    std::snprintf(buf, sizeof buf,
+                  "%g %s is too large: times %g bit/s per %s and time_scale %g it is past the "
+                  "largest number a double holds; at most %.6g %s here",
+                  value, unit, to_bps, unit, time_scale_,
+                  std::numeric_limits<double>::max() / to_bps / time_scale_, unit);
+    fail(n, field, buf);
   }
 
   // A probability (Bernoulli loss) or a profile `loss` mapping.
@@ -642,9 +702,7 @@ SweepSpec parse_sweep(const std::string& yaml_text, const fs::path& file,
 SweepSpec load_sweep(const fs::path& file, const LoadOptions& options) {
   std::ifstream in(file);
   if (!in) throw SweepError(file.string(), 0, 0, "", "cannot open sweep file");
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return parse_sweep(ss.str(), file, options);
+  return parse_sweep(seal::common::read_config_file(file), file, options);
 }
 
 std::vector<std::string> point_overrides(const SweepSpec& spec, const Point& point) {

@@ -172,6 +172,58 @@ TEST_F(SweepSpecTest, DuplicatePointsAreRejected) {
   expect_error("points:\n  - {seed: 1}\n  - {seed: 1}\n", 5, "points[1].seed", "duplicate point");
 }
 
+TEST_F(SweepSpecTest, GridAboveThePointCapIsRefusedWithItsCountBeforeItIsBuilt) {
+  // 4 axes of 1000 seeds: 10^12 points. Building them would take terabytes; the count is
+  // refused first (this test would run out of memory otherwise).
+  std::string body = "axes:\n";
+  for (const char* axis : {"seed", "vehicle.staleness_ms", "vehicle.wait_ms", "rsu.quality"}) {
+    body += std::string("  ") + axis + ": [";
+    for (int i = 0; i < 1000; ++i) body += (i ? ", " : "") + std::to_string(i % 100 + 1);
+    body += "]\n";
+  }
+  expect_error(body, 4, "axes",
+               "the grid has 1000 x 1000 x 1000 x 1000 = 1000000000000 points, above the limit "
+               "of 100000 points per sweep");
+  // Products past 2^64 are refused as such, not wrapped around to a small count.
+  std::string huge = "axes:\n";
+  for (int a = 0; a < 7; ++a) {
+    huge += "  vehicle.threads" + std::string(a, 'x') + ": [";
+    for (int i = 0; i < 1000; ++i) huge += i ? ", 1" : "1";
+    huge += "]\n";
+  }
+  expect_error(huge, 4, "axes", "= more than 2^64 points");
+}
+
+TEST_F(SweepSpecTest, RatesPastTheLargestDoubleOnTheWallClockAreRefusedSayingWhy) {
+  // 1e308 Mbit/s x 1e6 overflowed to inf, refused as "must be a finite value" although finite.
+  expect_error("points:\n  - {bandwidth_mbps: 1e308}\n", 4, "points[0].bandwidth_mbps",
+               "1e+308 Mbit/s is too large: times 1e+06 bit/s per Mbit/s and time_scale 1 it is "
+               "past the largest number a double holds; at most 1.79769e+302 Mbit/s here");
+  // The maximum as printed (DBL_MAX / 1e6 to 6 digits) is accepted.
+  EXPECT_EQ(parse("points:\n  - {bandwidth_mbps: 1.79769e302}\n").points.size(), 1u);
+  // A link template's rate_bps is scaled by time_scale (2 here).
+  expect_error("set: {time_scale: 2}\nlink: {rate: {rate_bps: 1e308}}\naxes: {seed: [1]}\n", 4,
+               "link.rate.rate_bps", "at most 8.98847e+307 bit/s here");
+}
+
+TEST_F(SweepSpecTest, PointIdsThatCannotNameARunFolderAreRefused) {
+  const std::string label(230, 'a');
+  expect_error("axes:\n  encoding: [{encoding: jpeg, label: " + label + "}]\n", 4,
+               "axes.encoding[0]", "ids name run folders and are limited to 200");
+}
+
+TEST_F(SweepSpecTest, SweepFilesThatAreNotRegularFilesAreRefused) {
+  seal::sweep::LoadOptions o;
+  o.base_dir = dir_;
+  try {
+    (void)seal::sweep::load_sweep("/dev/zero", o);
+    FAIL() << "/dev/zero was read as a sweep";
+  } catch (const SweepError& e) {
+    EXPECT_EQ(e.file(), "/dev/zero");
+    EXPECT_NE(std::string(e.what()).find("not a regular file"), std::string::npos) << e.what();
+  }
+}
+
 TEST_F(SweepSpecTest, ConfigHashChangesWithOverrides) {
   const auto a = parse("axes: {seed: [1, 2]}\n");
   EXPECT_NE(seal::sweep::point_config_sha256(a, a.points[0]),

@@ -3,8 +3,9 @@
 // point, resumably, and writes points.csv, points.json, gnuplot plots and a report
 // (Markdown + self-contained HTML) into sweeps/<name>/.
 //
-// Exit codes: 0 every point ok, 2 bad command line or sweep file (nothing ran), 3 dataset or
-// checkpoint missing, 4 some point failed, 130 interrupted (re-run to resume).
+// Exit codes: 0 every point ok, 2 bad command line or sweep file, or an output folder that
+// cannot be created (nothing ran), 3 dataset or checkpoint missing, 4 some point failed, 130
+// interrupted (re-run to resume), 1 any other error.
 #include <CLI/CLI.hpp>
 #include <atomic>
 #include <csignal>
@@ -103,10 +104,7 @@ int main(int argc, char** argv) {
   ro.report_only = report_only;
   ro.base_dir = fs::current_path();
   ro.stop = &g_stop;
-  try {
-    return seal::sweep::run_sweep(spec, ro);
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "seal-sweep: %s\n", e.what());
-    return 1;
-  }
+  // An output folder that cannot be made is bad input (2), like a bad sweep file.
+  return seal::common::run_reporting("seal-sweep",
+                                     [&] { return seal::sweep::run_sweep(spec, ro); });
 }

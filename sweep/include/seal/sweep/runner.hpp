@@ -36,7 +36,8 @@ struct RunOptions {
 };
 
 // Exit codes: 0 every point ok, 3 dataset missing / generation failed or a model file is
-// missing, 4 some point failed (the others still ran), 130 interrupted.
+// missing, 4 some point failed (the others still ran, a point whose run folder cannot be made
+// among them), 130 interrupted. Throws seal::common::FolderError when out_dir cannot be created.
 [[nodiscard]] int run_sweep(const SweepSpec& spec, const RunOptions& options);
 
 }  // namespace seal::sweep

@@ -29,6 +29,11 @@ namespace seal::sweep {
 // A sweep-file error: "file:line:col: field: message" (line and column 1-based, 0 = unknown).
 using SweepError = seal::common::LocatedError;
 
+// The most points a sweep may have (the product of the axis sizes, or the length of `points`):
+// each point is one seal-launch run of seconds to minutes, so more is a mistake in the file; it
+// is refused with the count before any point is built.
+inline constexpr std::uint64_t kMaxSweepPoints = 100000;
+
 // The axes a sweep knows. Any other axis name containing a '.' is a raw scenario field
 // (kScenarioField: the value is set as is, e.g. `vehicle.staleness_ms: [100, 500]`).
 enum class AxisKind {
