@@ -171,12 +171,15 @@ TEST_F(EndToEnd, TotalLossOnRsuLinkPlansEveryTickLikeNoInfrastructure) {
                               "links:\n  rsu_to_vehicle:\n    name: blackout\n    loss: {model: "
                               "bernoulli, probability: 1.0}\n");
   // The RSU never discovers the vehicle through a dead link: it gives up at its barrier or is
-  // stopped by seal-launch, which then reports the failed agent (exit 4).
+  // stopped by seal-launch. The vehicle planned every tick alone: a complete run (exit 0) whose
+  // record says the RSU never started it.
   int rc = 0;
   const json r = launch(s, "total-loss", &rc);
-  EXPECT_EQ(rc, 4);
+  EXPECT_EQ(rc, 0);
   ASSERT_TRUE(r.contains("overall"));
   EXPECT_EQ(r["launch"]["exit_codes"]["vehicle"], 0);
+  EXPECT_EQ(r["launch"]["rsu_started"], false);
+  EXPECT_EQ(r["launch"]["warnings"].size(), 1u);
   EXPECT_EQ(r["run"]["start_barrier"], "timeout");
   EXPECT_EQ(r["run"]["ticks_planned"], r["run"]["ticks_expected"]);
   EXPECT_EQ(r["overall"]["frames"], r["run"]["ticks_expected"]);
@@ -210,6 +213,7 @@ TEST_F(EndToEnd, KillingTheRsuLeavesTheVehiclePlanningAndResultsComplete) {
   const int rc = wait_exit(launch_pid);
   EXPECT_EQ(rc, 4) << "seal-launch should report the failed RSU";
   const json r = read_json(dir / "results.json");
+  EXPECT_EQ(r["launch"]["rsu_started"], true);
   EXPECT_EQ(r["run"]["ticks_planned"], r["run"]["ticks_expected"]);
   EXPECT_TRUE(r["run"]["complete"].get<bool>());
   EXPECT_EQ(r["launch"]["exit_codes"]["rsu"], 128 + SIGKILL);
@@ -222,6 +226,35 @@ TEST_F(EndToEnd, KillingTheRsuLeavesTheVehiclePlanningAndResultsComplete) {
   int lines = 0;
   for (std::string l; std::getline(csv, l);) ++lines;
   EXPECT_EQ(lines, r["run"]["ticks_expected"].get<int>() + 1);
+}
+
+TEST_F(EndToEnd, RsuThatNeverStartsLeavesACompleteRunWithAWarning) {
+  // seal-rsu is a stand-in that fails at once; seal-vehicle is the real one.
+  const fs::path bin = root_ / "rsu-fails-bin";
+  fs::create_directories(bin);
+  fs::create_symlink(kBin / "seal-vehicle", bin / "seal-vehicle");
+  std::ofstream(bin / "seal-rsu") << "#!/bin/sh\necho 'seal-rsu: stand-in that cannot start' >&2\n"
+                                     "exit 1\n";
+  fs::permissions(bin / "seal-rsu", fs::perms::owner_all);
+  const auto s = scenario("rsu-fails", 46, vehicle("descriptor", "wait", 100));
+  const fs::path dir = root_ / "rsu-fails";
+  std::string out;
+  const int rc = run({(kBin / "seal-launch").string(), s.string(), "--out", dir.string(),
+                      "--bin-dir", bin.string()},
+                     &out);
+  EXPECT_EQ(rc, 0) << out;
+  EXPECT_NE(out.find("warning: seal-rsu never started the run"), std::string::npos) << out;
+  EXPECT_NE(out.find("seal-rsu never started the run (exit 1, see " + (dir / "rsu.log").string()),
+            std::string::npos)
+      << out;
+  const json r = read_json(dir / "results.json");
+  EXPECT_TRUE(r["run"]["complete"].get<bool>());
+  EXPECT_EQ(r["run"]["start_barrier"], "timeout");
+  EXPECT_EQ(r["launch"]["exit_codes"]["rsu"], 1);
+  EXPECT_EQ(r["launch"]["rsu_started"], false);
+  ASSERT_EQ(r["launch"]["warnings"].size(), 1u);
+  EXPECT_NE(r["launch"]["warnings"][0].get<std::string>().find("without infrastructure data"),
+            std::string::npos);
 }
 
 TEST_F(EndToEnd, UnusableRunFolderIsABadInputNotACrash) {

@@ -12,9 +12,11 @@
 // (`fastdds discovery -i ID -l ADDR -p PORT`, i.e. fast-discovery-server) on `server.host` for the
 // run's lifetime.
 //
-// Exit codes: 0 ok, 2 bad command line or scenario (a checkpoint, dataset path or run folder
-// that cannot be used included), 3 dataset missing / generation failed, 4 an agent failed,
-// 5 timeout, 7 the discovery server did not start, 130 interrupted.
+// Exit codes: 0 ok (also when the RSU never started the run but the vehicle planned every tick
+// without it: a warning says so, results.json has launch.rsu_started false), 2 bad command line
+// or scenario (a checkpoint, dataset path or run folder that cannot be used included), 3 dataset
+// missing / generation failed, 4 an agent failed, 5 timeout, 7 the discovery server did not
+// start, 130 interrupted.
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -242,9 +244,11 @@ std::optional<int> parse_args(int argc, char** argv, LaunchArgs& a) {
       "collect results into runs/<scenario>-<timestamp>/ (results.json, frames.csv or "
       "episodes.csv, channel counters, logs, resolved.yaml)."};
   app.footer(
-      "Exit codes: 0 ok; 2 bad command line or scenario, a checkpoint, dataset path or run folder "
-      "that cannot be used included; 3 dataset missing or generation failed; 4 an agent failed; "
-      "5 timeout; 7 the discovery server did not start; 130 interrupted.");
+      "Exit codes: 0 ok (also when seal-rsu never started the run and the vehicle planned every "
+      "tick without it: a warning says so, results.json has launch.rsu_started false); 2 bad "
+      "command line or scenario, a checkpoint, dataset path or run folder that cannot be used "
+      "included; 3 dataset missing or generation failed; 4 an agent failed; 5 timeout; 7 the "
+      "discovery server did not start; 130 interrupted.");
   app.add_option("scenario", a.scenario_file, "scenario YAML (e.g. scenarios/default.yaml)")
       ->required();
   app.add_option("--set", a.sets,
@@ -636,8 +640,36 @@ nlohmann::json collect_results(const LaunchPlan& p, const AgentsOutcome& o,
   return results;
 }
 
-// The launch's exit code from how the agents ended (the codes at the top of this file).
-int launch_exit_code(const LaunchPlan& p, const AgentsOutcome& o) {
+// Replay runs with an RSU: records in results.json whether the vehicle got the RSU's START
+// (launch.rsu_started) and, when it planned every tick without it, says so on stderr and in
+// launch.warnings. True in that last case: the run is complete whatever ended the RSU.
+bool note_rsu_start(const LaunchPlan& p, const AgentsOutcome& o, nlohmann::json& results) {
+  results["launch"]["warnings"] = nlohmann::json::array();
+  if (!p.c.rsu.enabled || p.c.closed_loop || !results.contains("run")) return false;
+  const nlohmann::json& run = results["run"];
+  const bool started = run.value("start_barrier", "") == "rsu";
+  results["launch"]["rsu_started"] = started;
+  if (started || !run.value("complete", false)) return false;
+  const auto rsu = o.exit_codes.find("rsu");
+  const int rrc = rsu == o.exit_codes.end() ? -1 : rsu->second;
+  char barrier[32];
+  std::snprintf(barrier, sizeof barrier, "%g", p.c.vehicle.barrier_timeout_s);
+  // A failed RSU never started the run; one that ended well sent a START the link lost.
+  const std::string who = rrc != 0 ? "seal-rsu never started the run (exit " + std::to_string(rrc) +
+                                         ", see " + (p.run_dir / "rsu.log").string() + "): "
+                                   : "";
+  const std::string warning = who + "no START from seal-rsu reached the vehicle within " +
+                              "vehicle.barrier_timeout_s = " + barrier + " s, so it planned all " +
+                              run.value("ticks_planned", nlohmann::json(0)).dump() +
+                              " ticks without infrastructure data";
+  results["launch"]["warnings"].push_back(warning);
+  std::fprintf(stderr, "seal-launch: warning: %s\n", warning.c_str());
+  return true;
+}
+
+// The launch's exit code from how the agents ended (the codes at the top of this file);
+// `rsu_never_started`: note_rsu_start's verdict (a failed RSU then fails nothing).
+int launch_exit_code(const LaunchPlan& p, const AgentsOutcome& o, bool rsu_never_started) {
   if (o.interrupted) return 130;
   if (o.timed_out) {
     std::fprintf(stderr, "seal-launch: timeout after %.0f s\n", p.c.timeout_s);
@@ -670,7 +702,8 @@ int launch_exit_code(const LaunchPlan& p, const AgentsOutcome& o) {
                    rrc);
     return 0;
   }
-  if (p.c.rsu.enabled && o.exit_codes.count("rsu") && rrc != 0 && rrc != 143) {
+  if (p.c.rsu.enabled && o.exit_codes.count("rsu") && rrc != 0 && rrc != 143 &&
+      !rsu_never_started) {
     std::fprintf(stderr, "seal-launch: seal-rsu failed (exit %d), see %s\n", rrc,
                  (p.run_dir / "rsu.log").c_str());
     return 4;
@@ -703,11 +736,12 @@ int launch(const LaunchPlan& p, const std::vector<std::string>& sets) {
   const AgentsOutcome outcome = run_agents(p, server.pid());
   server.stop();
   fetch_ssh_outputs(p);
-  const nlohmann::json results = collect_results(p, outcome, sets);
+  nlohmann::json results = collect_results(p, outcome, sets);
+  const bool rsu_never_started = note_rsu_start(p, outcome, results);
   seal::common::write_file_atomic(p.run_dir / "results.json", results.dump(2) + "\n");
   if (results.contains("overall")) print_summary(results, p.run_dir);
   if (results.contains("closed_loop")) print_closed_loop(results["closed_loop"], p.run_dir);
-  return launch_exit_code(p, outcome);
+  return launch_exit_code(p, outcome, rsu_never_started);
 }
 
 }  // namespace
