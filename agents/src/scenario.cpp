@@ -441,7 +441,8 @@ void check_model_file(const VehicleConfig& v) {
 }  // namespace
 
 void check_run_inputs(const ScenarioConfig& c) {
-  check_model_file(c.vehicle);
+  // A vehicle on an ssh host reads its checkpoint there: not checkable from here.
+  if (c.vehicle.placement.host.kind != HostSpec::Kind::kSsh) check_model_file(c.vehicle);
   if (c.closed_loop) return;  // closed loop renders its worlds: no dataset
   std::error_code ec;
   const auto st = std::filesystem::status(c.dataset.path, ec);

@@ -514,6 +514,8 @@ TEST(ScenarioInputs, CheckpointAndDatasetPathAreCheckedAtTheirLine) {
                 .find("s.yaml:3:9: dataset.path: " + (dir / "notes.txt").string() +
                       " exists and is not a folder"),
             std::string::npos);
+  // A vehicle on an ssh host reads its checkpoint there: not checked here.
+  EXPECT_EQ(run_input_error(dir, "missing.pt", "data", {"vehicle.host=ssh:car"}), "");
   // A value given with --set is reported against --set.
   EXPECT_NE(run_input_error(dir, "m.pt", "data", {"vehicle.model=notes.txt"})
                 .find("--set:0:0: vehicle.model:"),

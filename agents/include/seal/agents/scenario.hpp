@@ -195,9 +195,9 @@ struct ScenarioConfig {
 
 // The files a run reads, checked before anything starts (seal-launch, also with --dry-run):
 // vehicle.model is a readable regular file that starts like a LibTorch checkpoint (a zip
-// archive, "PK\x03\x04"; the planner checks the rest when it loads it), and dataset.path (replay
-// runs) is a folder or does not exist yet (then it is generated). Throws ScenarioError at the
-// field's location.
+// archive, "PK\x03\x04"; the planner checks the rest when it loads it; not checked for a vehicle
+// on an ssh host, which reads it there), and dataset.path (replay runs) is a folder or does not
+// exist yet (then it is generated). Throws ScenarioError at the field's location.
 void check_run_inputs(const ScenarioConfig& c);
 
 // The scenario schema (JSON Schema draft 7 text).
