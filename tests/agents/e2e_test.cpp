@@ -171,12 +171,15 @@ TEST_F(EndToEnd, TotalLossOnRsuLinkPlansEveryTickLikeNoInfrastructure) {
                               "links:\n  rsu_to_vehicle:\n    name: blackout\n    loss: {model: "
                               "bernoulli, probability: 1.0}\n");
   // The RSU never discovers the vehicle through a dead link: it gives up at its barrier or is
-  // stopped by seal-launch, which then reports the failed agent (exit 4).
+  // stopped by seal-launch. The vehicle planned every tick alone: a complete run (exit 0) whose
+  // record says the RSU never started it.
   int rc = 0;
   const json r = launch(s, "total-loss", &rc);
-  EXPECT_EQ(rc, 4);
+  EXPECT_EQ(rc, 0);
   ASSERT_TRUE(r.contains("overall"));
   EXPECT_EQ(r["launch"]["exit_codes"]["vehicle"], 0);
+  EXPECT_EQ(r["launch"]["rsu_started"], false);
+  EXPECT_EQ(r["launch"]["warnings"].size(), 1u);
   EXPECT_EQ(r["run"]["start_barrier"], "timeout");
   EXPECT_EQ(r["run"]["ticks_planned"], r["run"]["ticks_expected"]);
   EXPECT_EQ(r["overall"]["frames"], r["run"]["ticks_expected"]);
@@ -210,6 +213,7 @@ TEST_F(EndToEnd, KillingTheRsuLeavesTheVehiclePlanningAndResultsComplete) {
   const int rc = wait_exit(launch_pid);
   EXPECT_EQ(rc, 4) << "seal-launch should report the failed RSU";
   const json r = read_json(dir / "results.json");
+  EXPECT_EQ(r["launch"]["rsu_started"], true);
   EXPECT_EQ(r["run"]["ticks_planned"], r["run"]["ticks_expected"]);
   EXPECT_TRUE(r["run"]["complete"].get<bool>());
   EXPECT_EQ(r["launch"]["exit_codes"]["rsu"], 128 + SIGKILL);
@@ -222,6 +226,106 @@ TEST_F(EndToEnd, KillingTheRsuLeavesTheVehiclePlanningAndResultsComplete) {
   int lines = 0;
   for (std::string l; std::getline(csv, l);) ++lines;
   EXPECT_EQ(lines, r["run"]["ticks_expected"].get<int>() + 1);
+}
+
+TEST_F(EndToEnd, RsuThatNeverStartsLeavesACompleteRunWithAWarning) {
+  // seal-rsu is a stand-in that fails at once; seal-vehicle is the real one.
+  const fs::path bin = root_ / "rsu-fails-bin";
+  fs::create_directories(bin);
+  fs::create_symlink(kBin / "seal-vehicle", bin / "seal-vehicle");
+  std::ofstream(bin / "seal-rsu") << "#!/bin/sh\necho 'seal-rsu: stand-in that cannot start' >&2\n"
+                                     "exit 1\n";
+  fs::permissions(bin / "seal-rsu", fs::perms::owner_all);
+  const auto s = scenario("rsu-fails", 46, vehicle("descriptor", "wait", 100));
+  const fs::path dir = root_ / "rsu-fails";
+  std::string out;
+  const int rc = run({(kBin / "seal-launch").string(), s.string(), "--out", dir.string(),
+                      "--bin-dir", bin.string()},
+                     &out);
+  EXPECT_EQ(rc, 0) << out;
+  EXPECT_NE(out.find("warning: seal-rsu never started the run"), std::string::npos) << out;
+  EXPECT_NE(out.find("seal-rsu never started the run (exit 1, see " + (dir / "rsu.log").string()),
+            std::string::npos)
+      << out;
+  const json r = read_json(dir / "results.json");
+  EXPECT_TRUE(r["run"]["complete"].get<bool>());
+  EXPECT_EQ(r["run"]["start_barrier"], "timeout");
+  EXPECT_EQ(r["launch"]["exit_codes"]["rsu"], 1);
+  EXPECT_EQ(r["launch"]["rsu_started"], false);
+  ASSERT_EQ(r["launch"]["warnings"].size(), 1u);
+  EXPECT_NE(r["launch"]["warnings"][0].get<std::string>().find("without infrastructure data"),
+            std::string::npos);
+}
+
+TEST_F(EndToEnd, UnusableRunFolderIsABadInputNotACrash) {
+  const auto s = scenario("folder", 47, vehicle("descriptor", "wait"));
+  const fs::path file = root_ / "a-file";
+  std::ofstream(file) << "x";
+  const std::string launcher = (kBin / "seal-launch").string();
+  // --runs-dir under a regular file: refused by --dry-run and by the run (it aborted, exit 134).
+  for (const bool dry : {true, false}) {
+    std::vector<std::string> args = {launcher, s.string(), "--runs-dir", (file / "runs").string()};
+    if (dry) args.push_back("--dry-run");
+    std::string out;
+    EXPECT_EQ(run(args, &out), 2) << out;
+    EXPECT_NE(out.find("cannot create the run folder " + (file / "runs").string()),
+              std::string::npos)
+        << out;
+    EXPECT_NE(out.find(file.string() + " exists and is not a folder"), std::string::npos) << out;
+  }
+  // --out under /proc: no folder can be made there.
+  std::string out;
+  EXPECT_EQ(run({launcher, s.string(), "--out", "/proc/seal-e2e-run"}, &out), 2) << out;
+  EXPECT_NE(out.find("cannot create the run folder /proc/seal-e2e-run: "), std::string::npos)
+      << out;
+  // A 240-character name: <name>-<timestamp> is longer than a file name may be.
+  const std::string name(240, 'n');
+  const auto long_name = scenario(name, 47, vehicle("descriptor", "wait"));
+  for (const bool dry : {true, false}) {
+    std::vector<std::string> args = {launcher, long_name.string(), "--runs-dir",
+                                     (root_ / "runs").string()};
+    if (dry) args.push_back("--dry-run");
+    EXPECT_EQ(run(args, &out), 2) << out;
+    EXPECT_NE(out.find("cannot create the run folder " + (root_ / "runs" / name).string()),
+              std::string::npos)
+        << out;
+    EXPECT_NE(out.find("above the file system's limit of 255"), std::string::npos) << out;
+  }
+}
+
+TEST_F(EndToEnd, DryRunChecksTheCheckpointTheDatasetPathAndTheFileItself) {
+  const std::string launcher = (kBin / "seal-launch").string();
+  std::ofstream(root_ / "notes.txt") << "not a checkpoint\n";
+  const std::string data = "dataset: {path: " + data_.string() + ", generate: false}\n";
+  struct Case {
+    std::string yaml;
+    std::string expect;
+  } cases[] = {
+      {"name: bad\n" + data + "vehicle: {model: " + (root_ / "missing.pt").string() + "}\n",
+       "bad.yaml:3:18: vehicle.model: no such checkpoint"},
+      {"name: bad\n" + data + "vehicle: {model: " + (root_ / "notes.txt").string() + "}\n",
+       "bad.yaml:3:18: vehicle.model: " + (root_ / "notes.txt").string() +
+           " is not a LibTorch checkpoint"},
+      {"name: bad\ndataset: {path: " + (root_ / "notes.txt").string() + "}\n" +
+           vehicle("descriptor", "wait"),
+       "bad.yaml:2:17: dataset.path: " + (root_ / "notes.txt").string() +
+           " exists and is not a folder"},
+  };
+  for (const auto& c : cases) {
+    const fs::path p = root_ / "bad.yaml";
+    std::ofstream(p) << c.yaml;
+    for (const bool dry : {true, false}) {
+      std::vector<std::string> args = {launcher, p.string(), "--out", (root_ / "bad-run").string()};
+      if (dry) args.push_back("--dry-run");
+      std::string out;
+      EXPECT_EQ(run(args, &out), 2) << c.yaml;
+      EXPECT_NE(out.find(c.expect), std::string::npos) << out;
+    }
+  }
+  // A device is no scenario file: refused at once (it was read forever).
+  std::string out;
+  EXPECT_EQ(run({launcher, "/dev/zero", "--dry-run"}, &out), 2);
+  EXPECT_NE(out.find("/dev/zero:0:0: not a regular file"), std::string::npos) << out;
 }
 
 TEST_F(EndToEnd, MalformedScenarioFilesAreRejectedWithFileLineAndField) {
