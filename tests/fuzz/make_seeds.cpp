@@ -1,12 +1,14 @@
 // Writes the binary seeds of the image and wire targets (tests/fuzz/corpus/{image,wire}): a
-// tiny JPEG and PNG, and one serialized sample per topic type, each prefixed with the wire
-// target's type byte. Run: build-fuzz/bin/fuzz_make_seeds tests/fuzz/corpus
+// tiny JPEG and PNG, and one serialized sample per topic type (checksums sealed where the type
+// has one), each prefixed with the wire target's type byte. Run: build-fuzz/bin/fuzz_make_seeds
+// tests/fuzz/corpus
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <string>
 #include <vector>
 
+#include "seal/idl/integrity.hpp"
 #include "seal/idl/topics.hpp"
 #include "seal/scenarios/image_io.hpp"
 
@@ -58,6 +60,7 @@ idl::CameraFrame camera(const std::string& encoding, const std::vector<std::uint
   f.scale(1.0f);
   f.quality(encoding == "jpeg" ? 90 : 0);
   f.data(data);
+  idl::seal(f);
   return f;
 }
 
@@ -75,6 +78,7 @@ void wire_seeds(const fs::path& dir, const std::vector<std::uint8_t>& jpeg,
   d.description("a car 18 m ahead, moving the same way");
   d.objects().resize(2);
   d.objects()[1].object_class(5);
+  idl::seal(d);
   write(dir / "descriptor.bin", '1', serialize<idl::SceneDescriptorPubSubType>(d));
   idl::VisualTokens t;
   t.encoder_id("seal-base");
@@ -83,6 +87,7 @@ void wire_seeds(const fs::path& dir, const std::vector<std::uint8_t>& jpeg,
   t.dtype(1);
   t.scale(0.5f);
   t.data(std::vector<std::uint8_t>(8, 3));
+  idl::seal(t);
   write(dir / "tokens.bin", '2', serialize<idl::VisualTokensPubSubType>(t));
   idl::EgoState e;
   e.speed(7.5f);
@@ -95,6 +100,7 @@ void wire_seeds(const fs::path& dir, const std::vector<std::uint8_t>& jpeg,
   write(dir / "trajectory.bin", '4', serialize<idl::PlannedTrajectoryPubSubType>(p));
   idl::CooperativePerception c;
   c.objects().resize(1);
+  idl::seal(c);
   write(dir / "perception.bin", '5', serialize<idl::CooperativePerceptionPubSubType>(c));
   idl::VehicleObservation o;
   o.intention("left");
@@ -104,6 +110,7 @@ void wire_seeds(const fs::path& dir, const std::vector<std::uint8_t>& jpeg,
   r.run_id("run");
   r.agent_id("rsu");
   r.command(1);
+  idl::seal(r);
   write(dir / "control.bin", '7', serialize<idl::RunControlPubSubType>(r));
 }
 

@@ -1,13 +1,14 @@
-// Wire samples as a DataReader hands them to the fastddsgen type supports: the first byte picks
-// the topic type, the rest is the serialized payload (encapsulation + CDR). A CameraFrame that
-// deserializes is then decoded as the vehicle does (decode_infra_frame, 64 x 36 target).
-#include <fastcdr/exceptions/Exception.h>
+// Wire samples as a DataReader hands them to the type supports (seal::idl::Checked over the
+// fastddsgen ones): the first byte picks the topic type, the rest is the serialized payload
+// (encapsulation + CDR). A CameraFrame that deserializes has its CRC checked and is decoded as
+// the vehicle does (decode_infra_frame, 64 x 36 target).
 #include <fastdds/rtps/common/SerializedPayload.h>
 
 #include <cstring>
 
 #include "fuzz_util.hpp"
 #include "seal/agents/infra_inbox.hpp"
+#include "seal/idl/integrity.hpp"
 #include "seal/idl/topics.hpp"
 
 namespace {
@@ -20,13 +21,7 @@ using eprosima::fastrtps::rtps::SerializedPayload_t;
 template <class PubSub>
 bool round_trip(SerializedPayload_t& payload, typename PubSub::type& sample) {
   PubSub type;
-  try {
-    if (!type.deserialize(&payload, &sample)) return false;
-  } catch (const eprosima::fastcdr::exception::Exception&) {
-    // Known: the generated deserialize() catches only NotEnoughMemoryException, so a bad
-    // encapsulation (BadParamException) escapes it (docs/reliability.md).
-    return false;
-  }
+  if (!type.deserialize(&payload, &sample)) return false;  // seal::idl::Checked: never throws
   SerializedPayload_t out(type.getSerializedSizeProvider(&sample)());
   if (!type.serialize(&sample, &out)) __builtin_trap();
   return true;
@@ -41,6 +36,9 @@ void sample_of(SerializedPayload_t& payload) {
 void camera_frame(SerializedPayload_t& payload) {
   idl::CameraFrame frame;
   if (!round_trip<idl::CameraFramePubSubType>(payload, frame)) return;
+  // The inbox drops a frame whose CRC does not match; the decode runs on every frame that
+  // deserializes, since a sender can seal any content.
+  (void)idl::intact(frame);
   seal::scenarios::RgbImage image;
   if (seal::agents::decode_infra_frame(frame, 64, 36, image).empty() &&
       image.data.size() != 64u * 36u * 3u)
