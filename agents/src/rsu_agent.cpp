@@ -198,6 +198,7 @@ int RsuAgent::Impl::wait_for_vehicle() {
   tl.rate_hz = c.rate_hz;
   tl.time_scale = c.time_scale;
   tl.t0_wall_ns = clock.now_ns() + 1'000'000'000;  // 1 s for START to arrive
+  if (ap.shim) ap.shim->set_scenario_clock(tl.t0_wall_ns, tl.time_scale);  // link outages
   idl::RunControl start =
       run_control(tl.t0_wall_ns, c.name, "rsu", idl::RunCommand::kStart, samples.size());
   start.header().frame_id("rsu0");

@@ -390,6 +390,13 @@ void read_closed_loop(const Reader& r, const YAML::Node& root, ScenarioConfig& c
            "closed loop sends the rendered RSU camera: jpeg, png, raw or none (not " +
                std::string(encoding_name(c.rsu.encoding)) + ")");
   }
+  for (const char* key : {"rsu_to_vehicle", "vehicle_to_rsu"}) {
+    const auto& link = key[0] == 'r' ? c.rsu_to_vehicle : c.vehicle_to_rsu;
+    if (!link.profile.outages.empty())
+      r.fail(root["links"][key], std::string("links.") + key + ".outages",
+             "link outages act in replay runs only (the closed-loop agents have no shared "
+             "scenario clock yet)");
+  }
 }
 
 // The validated tree with absolute paths: what the agents read back from the run folder.

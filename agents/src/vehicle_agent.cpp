@@ -255,6 +255,7 @@ void VehicleAgent::Impl::wait_for_start() {
     start_source = "self";
   }
   if (tl.t0_wall_ns == 0) tl.t0_wall_ns = clock.now_ns() + 200'000'000;
+  if (ap.shim) ap.shim->set_scenario_clock(tl.t0_wall_ns, tl.time_scale);  // link outages
   // The measurement window (bps) runs from scenario time 0 to the last tick.
   clock.sleep_until_ns(tl.wall_ns(0));
   inbox.set_counting(true);

@@ -14,6 +14,7 @@ const char* to_string(DropCause cause) {
     case DropCause::kLoss: return "loss";
     case DropCause::kDistance: return "distance";
     case DropCause::kShutdown: return "shutdown";
+    case DropCause::kOutage: return "outage";
   }
   return "unknown";
 }

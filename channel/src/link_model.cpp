@@ -307,6 +307,13 @@ Verdict Link::offer(Nanos now_ns, std::uint64_t bytes, const LinkInputs& inputs)
     return v;
   }
 
+  // 1b. partitions: a link that is down accepts nothing.
+  if (inputs.scenario_s >= 0.0) {
+    for (const auto& o : profile_.outages)
+      if (inputs.scenario_s >= o.start_s && inputs.scenario_s < o.end_s)
+        return drop(DropCause::kOutage);
+  }
+
   // 2-3. rate stage and shared medium.
   const auto slot = rate_.offer(now_ns, ws.wire_bytes, ws.frames);
   if (!slot) return drop(DropCause::kQueueFull);

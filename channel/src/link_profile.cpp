@@ -104,6 +104,14 @@ void check_profile(const LinkProfile& p, const Checker& c) {
   if (!p.medium.name.empty() && !(p.medium.rate_bps > 0.0 && std::isfinite(p.medium.rate_bps))) {
     c.fail("medium.rate_bps", num(p.medium.rate_bps), "a named medium needs rate_bps > 0");
   }
+  for (std::size_t i = 0; i < p.outages.size(); ++i) {
+    const auto& o = p.outages[i];
+    const std::string f = "outages[" + std::to_string(i) + "]";
+    if (!(o.start_s >= 0.0 && o.start_s <= kMaxOutageS))
+      c.fail(f + ".start_s", num(o.start_s), "must be in [0, 8.64e7] s");
+    if (!(o.end_s > o.start_s && o.end_s <= kMaxOutageS))
+      c.fail(f + ".end_s", num(o.end_s), "must be after start_s and at most 8.64e7 s");
+  }
 }
 
 const seal::common::Schema& profile_schema() {
@@ -158,6 +166,7 @@ class Reader {
       read(m, "rate_bps", p.medium.rate_bps);
       read(m, "queue_bytes", p.medium.queue_bytes);
     }
+    outages(root["outages"], p.outages);
     check_profile(p, Checker{file_, root.Mark().line + 1});
     return p;
   }
@@ -245,6 +254,17 @@ class Reader {
     }
   }
 
+  void outages(const YAML::Node& list, std::vector<Outage>& out) const {
+    if (!list) return;
+    for (std::size_t i = 0; i < list.size(); ++i) {
+      const Outage o{list[i]["start_s"].as<double>(), list[i]["end_s"].as<double>()};
+      if (o.end_s <= o.start_s)
+        fail_at(list[i]["end_s"], file_, "outages[" + std::to_string(i) + "].end_s",
+                "must be after start_s");
+      out.push_back(o);
+    }
+  }
+
   static void chance(const YAML::Node& b, double& probability, double& correlation) {
     read(b, "probability", probability);
     read(b, "correlation", correlation);
@@ -261,7 +281,7 @@ bool LinkProfile::is_ideal() const {
          (delay.distribution != DelayDistribution::kGamma || delay.expected_ms == 0.0) &&
          loss.model == LossModel::kNone && prr.points.empty() && duplicate.probability == 0.0 &&
          corrupt.probability == 0.0 && medium.name.empty() && rate.queue_bytes == 0 &&
-         rate.queue_packets == 0;
+         rate.queue_packets == 0 && outages.empty();
 }
 
 void validate(const LinkProfile& profile, const std::string& file) {

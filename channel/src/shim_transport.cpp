@@ -143,6 +143,10 @@ class ShimState final : public ShimHandle {
     distance_m_.store(std::hypot(self.x - peer.x, self.y - peer.y));
   }
   void set_speed_mps(double v) override { speed_mps_.store(v); }
+  void set_scenario_clock(std::int64_t t0_wall_ns, double time_scale) override {
+    time_scale_.store(time_scale);
+    t0_wall_ns_.store(t0_wall_ns);
+  }
   double distance_m() const override { return distance_m_.load(); }
   void set_ingress_tap(DatagramTap tap) override {
     std::lock_guard<std::mutex> lock(tap_mutex_);
@@ -163,7 +167,16 @@ class ShimState final : public ShimHandle {
     return *egress_;
   }
   LinkEntry& ingress() { return *ingress_; }
-  LinkInputs inputs() const { return LinkInputs{distance_m_.load(), speed_mps_.load()}; }
+  LinkInputs inputs() const {
+    LinkInputs in{distance_m_.load(), speed_mps_.load()};
+    if (const std::int64_t t0 = t0_wall_ns_.load(); t0 != 0) {
+      const auto wall = std::chrono::duration_cast<std::chrono::nanoseconds>(
+                            std::chrono::system_clock::now().time_since_epoch())
+                            .count();
+      in.scenario_s = static_cast<double>(wall - t0) * 1e-9 * time_scale_.load();  // < 0: before 0
+    }
+    return in;
+  }
   void tap(Nanos t, const octet* data, std::uint32_t bytes) {
     std::shared_ptr<DatagramTap> t_copy;
     {
@@ -188,6 +201,8 @@ class ShimState final : public ShimHandle {
   std::unique_ptr<LinkEntry> ingress_;
   std::atomic<double> distance_m_{0.0};
   std::atomic<double> speed_mps_{-1.0};
+  std::atomic<std::int64_t> t0_wall_ns_{0};  // 0: scenario clock not known
+  std::atomic<double> time_scale_{1.0};
   std::mutex tap_mutex_;
   std::shared_ptr<DatagramTap> tap_;
   mutable std::mutex lateness_mutex_;

@@ -1,11 +1,14 @@
 // End-to-end runs through seal-launch: real seal-rsu and seal-vehicle processes exchanging DDS
 // traffic through the channel shim, checked against seal-eval on the same frames.
-// Uses the shipped checkpoint models/seal-base.pt (or $SEAL_E2E_MODEL). Domains 40..49.
+// Uses the shipped checkpoint models/seal-base.pt (or $SEAL_E2E_MODEL). Domains 40..49 (48 is
+// vehicle_agent_test's).
 #include <gtest/gtest.h>
 #include <signal.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -255,6 +258,54 @@ TEST_F(EndToEnd, RsuThatNeverStartsLeavesACompleteRunWithAWarning) {
   ASSERT_EQ(r["launch"]["warnings"].size(), 1u);
   EXPECT_NE(r["launch"]["warnings"][0].get<std::string>().find("without infrastructure data"),
             std::string::npos);
+}
+
+// A partition of the RSU's link from 1.5 s to 3 s of scenario time (8 Hz, staleness 500 ms):
+// ticks up to 1.5 s + 500 ms still have a fresh frame, ticks from there to 3 s have none, and
+// the first tick after 3 s has one again.
+TEST_F(EndToEnd, LinkOutageLeavesTheTicksInsideItWithoutRsuData) {
+  const auto s = scenario("partition", 49,
+                          "rsu: {encoding: jpeg-stored}\n" + vehicle("descriptor", "newest") +
+                              "links:\n  rsu_to_vehicle:\n    name: partition\n    outages: "
+                              "[{start_s: 1.5, end_s: 3.0}]\n");
+  const json r = launch(s, "partition");
+  ASSERT_TRUE(r.contains("run"));
+  ASSERT_EQ(r["run"]["start_barrier"], "rsu");
+  std::ifstream csv(root_ / "partition" / "frames.csv");
+  std::string line;
+  std::getline(csv, line);
+  std::vector<std::string> header;
+  for (std::stringstream h(line); std::getline(h, line, ',');) header.push_back(line);
+  const auto col = std::find(header.begin(), header.end(), "infra_fresh") - header.begin();
+  ASSERT_LT(col, static_cast<long>(header.size()));
+  std::vector<int> without;
+  int tick = 0;
+  while (std::getline(csv, line)) {
+    std::vector<std::string> cells;
+    for (std::stringstream c(line); std::getline(c, line, ',');) cells.push_back(line);
+    // Tick 0 may plan before the first frame is in (policy newest: no waiting).
+    if (cells.at(col) == "0" && tick > 0) without.push_back(tick);
+    ++tick;
+  }
+  EXPECT_EQ(tick, 36);
+  // Ticks 16 (2.0 s) .. 23 (2.875 s) lack a fresh frame; one tick of slack at either end for
+  // the camera skew and planning times (measured: 15 .. 24, fresh again at 3.125 s).
+  ASSERT_FALSE(without.empty());
+  EXPECT_GE(without.front(), 15);
+  EXPECT_LE(without.front(), 17);
+  EXPECT_GE(without.back(), 22);
+  EXPECT_LE(without.back(), 24);
+  EXPECT_EQ(without.back() - without.front() + 1, static_cast<int>(without.size()))
+      << "ticks without RSU data outside the partition";
+  std::uint64_t outage_drops = 0;
+  for (const auto& l : r["channel"]["rsu"]["links"])
+    outage_drops += l["dropped"]["outage"]["datagrams"].get<std::uint64_t>();
+  EXPECT_GT(outage_drops, 0u);
+  std::printf(
+      "partition 1.5-3.0 s: ticks %d..%d (%zu) without fresh RSU data, %llu datagrams "
+      "dropped\n",
+      without.front(), without.back(), without.size(),
+      static_cast<unsigned long long>(outage_drops));
 }
 
 TEST_F(EndToEnd, UnusableRunFolderIsABadInputNotACrash) {

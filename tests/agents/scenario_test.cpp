@@ -180,6 +180,9 @@ TEST(ScenarioClosedLoop, BadValuesNameTheirField) {
                "vehicle.safety", "needs rsu.objects: true");
   expect_error(std::string(kMinimal) + "  safety: vehicle\n", 6, "vehicle.safety",
                "closed loop only");
+  expect_error(k + "transport: shim\nlinks:\n  vehicle_to_rsu: {name: p, outages: [{start_s: 1, "
+                   "end_s: 2}]}\n",
+               11, "links.vehicle_to_rsu.outages", "replay runs only");
   const seal::agents::ScenarioConfig c =
       parse_scenario(with("  encoding: jpeg", "  encoding: none\n  objects: true"), "s.yaml",
                      {"vehicle.safety=cooperative"}, "/base");

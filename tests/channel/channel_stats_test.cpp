@@ -54,7 +54,8 @@ TEST(ChannelStats, JsonHasEveryCause) {
   const auto& link = j.at("links").at(0);
   EXPECT_EQ(link.at("profile"), "dsrc-6mbps");
   EXPECT_EQ(link.at("offered").at("datagrams"), 10);
-  for (const char* cause : {"queue_full", "medium_full", "loss", "distance", "shutdown"}) {
+  for (const char* cause :
+       {"queue_full", "medium_full", "loss", "distance", "shutdown", "outage"}) {
     EXPECT_TRUE(link.at("dropped").contains(cause)) << cause;
   }
   EXPECT_EQ(link.at("dropped").at("loss").at("datagrams"), 2);

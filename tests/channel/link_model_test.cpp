@@ -412,3 +412,32 @@ TEST(Link, RejectsInvalidProfile) {
   p.rate.rate_bps = -1;
   EXPECT_THROW(sc::Link(p, std::make_unique<sc::SeededUniform>(1)), sc::ProfileError);
 }
+
+namespace {
+
+// A partition [1 s, 2 s): datagrams inside it are dropped as `outage` before any draw (the
+// scripted source has none to give), outside it (and before the scenario clock is known) they
+// pass.
+TEST(LinkOutage, DropsOnlyInsideTheWindowOnceTheClockIsKnown) {
+  sc::LinkProfile p;
+  p.name = "partition";
+  p.outages = {{1.0, 2.0}};
+  ASSERT_FALSE(p.is_ideal());
+  sc::Link link = scripted_link(p, {});
+  auto at = [](double s) {
+    sc::LinkInputs in;
+    in.scenario_s = s;
+    return in;
+  };
+  EXPECT_TRUE(link.offer(0, 100, sc::LinkInputs{}).delivered);  // clock not known yet
+  EXPECT_TRUE(link.offer(0, 100, at(0.999)).delivered);
+  const auto v = link.offer(0, 100, at(1.0));
+  EXPECT_FALSE(v.delivered);
+  EXPECT_EQ(v.cause, sc::DropCause::kOutage);
+  EXPECT_FALSE(link.offer(0, 100, at(1.999)).delivered);
+  EXPECT_TRUE(link.offer(0, 100, at(2.0)).delivered);
+  EXPECT_EQ(link.counters().dropped_datagrams[static_cast<std::size_t>(sc::DropCause::kOutage)],
+            2u);
+}
+
+}  // namespace

@@ -204,3 +204,24 @@ TEST(LoadProfile, SearchOrderAndErrors) {
   EXPECT_THROW((void)sc::load_profile_file((dir / "missing.yaml").string()), sc::ProfileError);
   fs::remove_all(dir);
 }
+
+namespace {
+
+TEST(LinkProfileYaml, OutagesAreWindowsOfScenarioTimeCheckedAtTheirLine) {
+  const auto p = sc::parse_profile(
+      "name: x\noutages:\n  - {start_s: 5, end_s: 7.5}\n  - {start_s: 1, end_s: 2}\n", "t.yaml");
+  ASSERT_EQ(p.outages.size(), 2u);
+  EXPECT_EQ(p.outages[0].start_s, 5.0);
+  EXPECT_EQ(p.outages[0].end_s, 7.5);
+  EXPECT_EQ(p.outages[1].start_s, 1.0);
+  EXPECT_FALSE(p.is_ideal());
+  expect_error("name: x\noutages:\n  - {start_s: 1, end_s: 2}\n  - {start_s: 3, end_s: 3}\n",
+               "outages[1].end_s", 4);
+  expect_error("name: x\noutages:\n  - {start_s: -1, end_s: 2}\n", "outages[0].start_s", 3);
+  expect_error("name: x\noutages:\n  - {start_s: 1}\n", "outages[0].end_s", 3);
+  sc::LinkProfile code;
+  code.outages = {{2.0, 1.0}};
+  EXPECT_THROW(sc::validate(code), sc::ProfileError);
+}
+
+}  // namespace

@@ -17,8 +17,9 @@ enum class DropCause : std::uint8_t {
   kLoss = 2,        // channel loss model (after retries)
   kDistance = 3,    // distance-PRR curve (after retries)
   kShutdown = 4,    // still scheduled when the transport or its channel closed
+  kOutage = 5,      // offered during one of the profile's outages (link partition)
 };
-inline constexpr std::size_t kDropCauseCount = 5;
+inline constexpr std::size_t kDropCauseCount = 6;
 [[nodiscard]] const char* to_string(DropCause cause);
 
 // Log-linear histogram of durations in nanoseconds: 16 sub-buckets per power of two from

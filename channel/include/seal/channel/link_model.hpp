@@ -3,6 +3,8 @@
 // time is an argument (nanoseconds on any monotonic axis), randomness an injected
 // UniformSource. Stages, in order, each a no-op unless configured:
 //   1. wire size: datagram + overhead per frame (frames = ceil(size / mtu) when mtu is set);
+//      then partitions: inside one of the profile's outages (LinkInputs::scenario_s) the
+//      datagram is dropped, before any draw;
 //   2. own rate stage: token bucket (rate, burst) feeding a drop-tail FIFO (bytes, packets);
 //   3. shared medium (SharedMedium, MOSAIC region capacity), same mechanics;
 //   4. channel loss per frame and attempt: distance-PRR draw, then the loss model's draws;
@@ -131,8 +133,9 @@ class LossProcess {
 
 // Per-datagram inputs that come from the scenario.
 struct LinkInputs {
-  double distance_m = 0.0;  // sender-receiver distance for the PRR curve
-  double speed_mps = -1.0;  // node speed for the delay speed penalty; < 0 = unknown
+  double distance_m = 0.0;   // sender-receiver distance for the PRR curve
+  double speed_mps = -1.0;   // node speed for the delay speed penalty; < 0 = unknown
+  double scenario_s = -1.0;  // the run's scenario time [s] (outages); < 0 = not known yet
 };
 
 struct Delivery {

@@ -114,6 +114,15 @@ struct MediumConfig {
   std::uint64_t queue_bytes = 0;  // [B] 0 = none
 };
 
+// A link partition: from start_s to end_s of scenario time (seconds after the run's scenario
+// time 0, on the agents' shared wall clock) the link delivers nothing; before the run's clock is
+// known (discovery, start barrier) outages do not apply.
+inline constexpr double kMaxOutageS = 8.64e7;  // 1000 days
+struct Outage {
+  double start_s = 0.0;
+  double end_s = 0.0;
+};
+
 struct LinkProfile {
   std::string name = "ideal";
   std::string description;
@@ -126,6 +135,7 @@ struct LinkProfile {
   ReorderConfig reorder;
   CorruptConfig corrupt;
   MediumConfig medium;
+  std::vector<Outage> outages;  // in any order; may overlap
 
   // True when every stage is a no-op (datagrams pass through unchanged and undelayed).
   [[nodiscard]] bool is_ideal() const;

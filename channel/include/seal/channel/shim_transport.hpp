@@ -92,6 +92,9 @@ class ShimHandle {
   virtual void set_positions(Position2d self, Position2d peer) = 0;
   // Node speed [m/s] for the delay speed penalty; < 0 = unknown.
   virtual void set_speed_mps(double speed_mps) = 0;
+  // The run's scenario clock, for link outages: scenario time = (CLOCK_REALTIME - t0_wall_ns)
+  // x time_scale. Until it is set, outages do not apply.
+  virtual void set_scenario_clock(std::int64_t t0_wall_ns, double time_scale) = 0;
   [[nodiscard]] virtual double distance_m() const = 0;
   // Installs (or clears with {}) the ingress tap; it runs on the receive or worker thread and
   // must be cheap.
