@@ -193,21 +193,27 @@ TEST(Checkpoint, FlippedWeightBytesFailTheDigest) {
   }
 }
 
+// An archive laid out by hand: the records a checkpoint has, without a digest.
+void write_archive(const std::string& path, const char* format, const ModelConfig& cfg,
+                   const TextTokenizer& tok, nn::SealNet& net) {
+  torch::serialize::OutputArchive archive, net_archive;
+  archive.write("format", text_to_tensor(format));
+  archive.write("config", text_to_tensor(to_text(cfg)));
+  archive.write("tokenizer", text_to_tensor(tok.to_text()));
+  archive.write("meta", text_to_tensor(""));
+  net->save(net_archive);
+  archive.write("net", net_archive);
+  archive.save_to(path);
+}
+
 // Files of the previous format (no digest record) still load.
 TEST(Checkpoint, VersionOneFilesWithoutDigestStillLoad) {
   torch::manual_seed(4);
   const auto cfg = preset("tiny");
   const TextTokenizer tok;
   nn::SealNet net(cfg, static_cast<std::int64_t>(tok.vocab_size()));
-  torch::serialize::OutputArchive archive, net_archive;
-  archive.write("format", text_to_tensor(kCheckpointFormatV1));
-  archive.write("config", text_to_tensor(to_text(cfg)));
-  archive.write("tokenizer", text_to_tensor(tok.to_text()));
-  archive.write("meta", text_to_tensor(""));
-  net->save(net_archive);
-  archive.write("net", net_archive);
   const auto path = temp_path("v1.pt");
-  archive.save_to(path);
+  write_archive(path, kCheckpointFormatV1, cfg, tok, net);
   const auto m = load_checkpoint(path, torch::kCPU);
   EXPECT_TRUE(
       torch::equal(m.net->named_parameters()[0].value(), net->named_parameters()[0].value()));
@@ -219,17 +225,10 @@ TEST(Checkpoint, MismatchedWeightsAreRejected) {
   auto cfg = preset("tiny");
   const TextTokenizer tok;
   nn::SealNet net(cfg, static_cast<std::int64_t>(tok.vocab_size()));
-  torch::serialize::OutputArchive archive, net_archive;
   auto lie = cfg;
   lie.d_model = 64;
-  archive.write("format", text_to_tensor(kCheckpointFormat));
-  archive.write("config", text_to_tensor(to_text(lie)));
-  archive.write("tokenizer", text_to_tensor(tok.to_text()));
-  archive.write("meta", text_to_tensor(""));
-  net->save(net_archive);
-  archive.write("net", net_archive);
   const auto path = temp_path("lie.pt");
-  archive.save_to(path);
+  write_archive(path, kCheckpointFormat, lie, tok, net);
   try {
     (void)load_checkpoint(path, torch::kCPU);
     FAIL() << "expected CheckpointError";
