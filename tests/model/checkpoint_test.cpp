@@ -167,12 +167,10 @@ TEST(Checkpoint, CorruptTruncatedAndMissingFilesAreClearErrors) {
 // 64 bytes flipped inside a stored weight tensor: the archive still reads (LibTorch does not check
 // its zip CRCs) and every shape matches, so only the digest can tell.
 TEST(Checkpoint, FlippedWeightBytesFailTheDigest) {
-  torch::manual_seed(3);
-  const auto cfg = preset("tiny");
-  const TextTokenizer tok;
-  nn::SealNet net(cfg, static_cast<std::int64_t>(tok.vocab_size()));
+  TinyNet t = tiny_net(3, {"a car ahead"});
+  auto& net = t.net;
   const auto path = temp_path("flipped.pt");
-  save_checkpoint(path, cfg, tok, net, {{"stage", "test"}});
+  save_checkpoint(path, t.cfg, t.tok, net, {{"stage", "test"}});
   EXPECT_NO_THROW((void)load_checkpoint(path, torch::kCPU));
   // The largest parameter's bytes, found in the file by their first 32 bytes.
   torch::Tensor big;
@@ -208,12 +206,10 @@ void write_archive(const std::string& path, const char* format, const ModelConfi
 
 // Files of the previous format (no digest record) still load.
 TEST(Checkpoint, VersionOneFilesWithoutDigestStillLoad) {
-  torch::manual_seed(4);
-  const auto cfg = preset("tiny");
-  const TextTokenizer tok;
-  nn::SealNet net(cfg, static_cast<std::int64_t>(tok.vocab_size()));
+  TinyNet t = tiny_net(4, {"a car ahead"});
+  auto& net = t.net;
   const auto path = temp_path("v1.pt");
-  write_archive(path, kCheckpointFormatV1, cfg, tok, net);
+  write_archive(path, kCheckpointFormatV1, t.cfg, t.tok, net);
   const auto m = load_checkpoint(path, torch::kCPU);
   EXPECT_TRUE(
       torch::equal(m.net->named_parameters()[0].value(), net->named_parameters()[0].value()));
