@@ -3,12 +3,15 @@
 # FUZZ_SECONDS on a scratch copy of its seeds (tests/fuzz/corpus/<target>), then prints one row
 # per target: executions, exec/s, corpus size and crashes (inputs under build-fuzz/artifacts).
 # Usage: tools/fuzz.sh [target...]   (default: every target; names without the fuzz_ prefix)
-# Environment: FUZZ_SECONDS (60), FUZZ_BUILD_DIR (build-fuzz), JOBS (nproc),
-#              FUZZ_ARGS (extra libFuzzer flags). Exits 1 when any target crashed.
+# Environment: FUZZ_SECONDS (60), FUZZ_SEED (1; 0 draws one), FUZZ_BUILD_DIR (build-fuzz),
+#              JOBS (nproc), FUZZ_ARGS (extra libFuzzer flags). Exits 1 when any target crashed.
+# With a fixed seed a run executes a fixed sequence of inputs (the first FUZZ_SECONDS of it), so
+# a CI pass of 15 s covers a prefix of what a longer local run with the same seed covered.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
 seconds=${FUZZ_SECONDS:-60}
+seed=${FUZZ_SEED:-1}
 build=${FUZZ_BUILD_DIR:-build-fuzz}
 jobs=${JOBS:-$(nproc)}
 all=(scenario sweep link_profile weather_preset closed_loop_config spd_json image wire sweep_results)
@@ -41,10 +44,10 @@ for t in "${targets[@]}"; do
   dict=()
   [ -f "tests/fuzz/dict/$t.dict" ] && dict=(-dict="tests/fuzz/dict/$t.dict")
   before=$(find "$artifacts" -type f | wc -l)
-  echo "fuzz: $t for ${seconds}s (log $log)"
+  echo "fuzz: $t for ${seconds}s, seed $seed (log $log)"
   # -timeout: an input slower than 10 s is a hang; -rss_limit_mb: one over 2 GiB an OOM.
   set +e
-  "$build/bin/fuzz_$t" "$corpus" "${dict[@]}" -max_total_time="$seconds" -timeout=10 \
+  "$build/bin/fuzz_$t" "$corpus" "${dict[@]}" -max_total_time="$seconds" -seed="$seed" -timeout=10 \
     -rss_limit_mb=2048 -print_final_stats=1 -artifact_prefix="$artifacts/" ${FUZZ_ARGS:-} \
     > "$log" 2>&1
   rc=$?

@@ -4,13 +4,40 @@
 #include <cstring>
 #include <fstream>
 #include <functional>
+#include <optional>
 #include <sstream>
+#include <vector>
 
 #include "seal/common/files.hpp"
 
 namespace seal::common {
 
 namespace {
+
+// The value past kMaxConfigValues when `root` is walked with its aliases expanded, as every
+// reader walks it; none when it holds fewer. Nested aliases (`b: &b [*a, *a]`, ...) make a few
+// hundred bytes expand exponentially, and every walk of them hang.
+std::optional<YAML::Node> past_value_cap(const YAML::Node& root) {
+  std::size_t values = 0;
+  std::vector<YAML::Node> stack{root};
+  while (!stack.empty()) {
+    const YAML::Node node = stack.back();
+    stack.pop_back();
+    if (++values > kMaxConfigValues) return node;
+    if (node.IsSequence()) {
+      for (const auto& item : node) stack.push_back(item);
+    } else if (node.IsMap()) {
+      for (const auto& kv : node) {
+        stack.push_back(kv.first);
+        stack.push_back(kv.second);
+      }
+    }
+  }
+  return std::nullopt;
+}
+
+const std::string kAliasBombMessage = "expands to more than " + std::to_string(kMaxConfigValues) +
+                                      " values (YAML aliases that repeat other aliases?)";
 
 std::string located_what(const std::string& file, int line, int column, const std::string& field,
                          const std::string& message) {
@@ -46,6 +73,7 @@ void apply_override(YAML::Node& root, const std::string& spec, std::set<std::str
   } catch (const YAML::Exception& e) {
     fail_set(key, std::string("value is not valid YAML: ") + e.what());
   }
+  if (past_value_cap(parsed)) fail_set(key, "the value " + kAliasBombMessage);
   // Walk with node handles so that the assignment lands in the tree. A numeric part indexes
   // an existing list item (stages.0.epochs); any other part names a mapping key.
   std::function<void(YAML::Node, std::size_t)> set = [&](YAML::Node node, std::size_t i) {
@@ -209,6 +237,8 @@ YAML::Node parse_yaml(const std::string& text, const std::string& file) {
     throw LocatedError(file, e.mark.line + 1, e.mark.column + 1, "",
                        std::string("YAML syntax: ") + e.msg);
   }
+  if (const auto past = past_value_cap(root))
+    fail_at(*past, file, "", "the document " + kAliasBombMessage);
   reject_duplicate_keys(root, file, "");
   check_utf8(root, file);
   return root;

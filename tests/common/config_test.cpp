@@ -5,9 +5,11 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <chrono>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 
 #include "seal/common/files.hpp"
 #include "seal_embedded/sample_schema.hpp"
@@ -52,6 +54,67 @@ TEST(YamlTest, DuplicateKeysAreRefusedWhereTheSecondOneIs) {
   }
   EXPECT_THROW((void)seal::common::parse_yaml("l: [{a: 1, a: 2}]\n", "x.yaml"), LocatedError);
   EXPECT_NO_THROW((void)seal::common::parse_yaml("a: {x: 1}\nb: {x: 1}\n", "x.yaml"));
+}
+
+// `levels` nested aliases, each a list repeating the one before `fan` times: fan^(levels+1)
+// values once expanded, from a few hundred bytes.
+std::string alias_bomb(int levels, int fan) {
+  std::ostringstream text;
+  text << "a0: &a0 [x";
+  for (int k = 1; k < fan; ++k) text << ", x";
+  text << "]\n";
+  for (int i = 1; i <= levels; ++i) {
+    text << 'a' << i << ": &a" << i << " [";
+    for (int k = 0; k < fan; ++k) text << (k ? ", *a" : "*a") << i - 1;
+    text << "]\n";
+  }
+  return text.str();
+}
+
+TEST(YamlTest, AliasBombsAreRefusedBeforeAnythingWalksThem) {
+  const auto start = std::chrono::steady_clock::now();
+  try {
+    (void)seal::common::parse_yaml(alias_bomb(8, 8), "bomb.yaml");  // 8^9 = 134 million values
+    FAIL() << "an alias bomb was accepted";
+  } catch (const LocatedError& e) {
+    EXPECT_EQ(e.file(), "bomb.yaml");
+    EXPECT_NE(e.message().find("expands to more than 262144 values"), std::string::npos)
+        << e.what();
+  }
+  EXPECT_LT(std::chrono::steady_clock::now() - start, std::chrono::seconds(5));
+  // Aliases that expand within the cap are ordinary YAML: 8^5 = 32768 values.
+  EXPECT_NO_THROW((void)seal::common::parse_yaml(alias_bomb(4, 8), "ok.yaml"));
+}
+
+TEST(YamlTest, AnAliasBombInASetValueIsRefused) {
+  YAML::Node root = seal::common::parse_yaml("a: 1\n", "x.yaml");
+  // A flow list whose items repeat each other: 8^9 values once expanded.
+  std::string value = "[&a0 [x, x, x, x, x, x, x, x]";
+  for (int i = 1; i <= 8; ++i) {
+    value += ", &a" + std::to_string(i) + " [";
+    for (int k = 0; k < 8; ++k) value += std::string(k ? ", " : "") + "*a" + std::to_string(i - 1);
+    value += "]";
+  }
+  value += "]";
+  try {
+    seal::common::apply_overrides(root, {"b=" + value});
+    FAIL() << "an alias bomb given with --set was accepted";
+  } catch (const LocatedError& e) {
+    EXPECT_EQ(e.file(), "--set");
+    EXPECT_NE(e.message().find("expands to more than"), std::string::npos) << e.what();
+  }
+}
+
+TEST(YamlTest, TheValueCapCountsEveryValueOnce) {
+  // A mapping, its key, a list and n items: n + 3 values.
+  const auto list_of = [](std::size_t n) {
+    std::string text = "l: [";
+    for (std::size_t i = 0; i < n; ++i) text += i ? ",1" : "1";
+    return text + "]\n";
+  };
+  EXPECT_NO_THROW((void)seal::common::parse_yaml(list_of(seal::common::kMaxConfigValues - 3), "x"));
+  EXPECT_THROW((void)seal::common::parse_yaml(list_of(seal::common::kMaxConfigValues - 2), "x"),
+               LocatedError);
 }
 
 // read_config_file's error for `path` (empty when it read the file).

@@ -75,6 +75,10 @@ void check_utf8(const YAML::Node& node, const std::string& file,
 // dataset archive) fails at once instead of filling memory.
 inline constexpr std::uintmax_t kMaxConfigFileBytes = std::uintmax_t{16} << 20;
 
+// The most values (scalars, lists, mappings, keys) a configuration document may hold once its
+// YAML aliases are expanded; parse_yaml refuses more (an alias bomb expands exponentially).
+inline constexpr std::size_t kMaxConfigValues = std::size_t{1} << 18;
+
 // A configuration file's text. Throws LocatedError (file:0:0) when `path` does not exist, is not
 // a regular file (a folder, a device such as /dev/zero, a FIFO), is larger than
 // kMaxConfigFileBytes or cannot be read.
