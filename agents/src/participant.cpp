@@ -91,6 +91,13 @@ dds::DomainParticipantQos participant_qos(const ParticipantOptions& options) {
     }
   } else {
     factory->get_default_participant_qos(qos);
+    // Announce every second (Fast DDS: 3 s) and forget a silent participant after 10 s (20 s):
+    // an RSU that restarts or starts late is matched, and joins the run, about a second after
+    // it is up instead of up to 3 s; a killed one is dropped sooner. An XML profile decides for
+    // itself.
+    auto& dc = qos.wire_protocol().builtin.discovery_config;
+    dc.leaseDuration_announcementperiod = eprosima::fastrtps::Duration_t(1, 0);
+    dc.leaseDuration = eprosima::fastrtps::Duration_t(10, 0);
   }
   qos.name(options.name);
   if (options.transport != TransportKind::kProfile) {

@@ -63,6 +63,12 @@ struct Prepared {
   bool has_infra = false;
 };
 
+// What the vehicle's RunControl samples say.
+struct VehicleState {
+  bool ready = false;                         // READY: waiting for START
+  std::optional<std::int64_t> running_t0_ns;  // RUNNING: its run's t0
+};
+
 }  // namespace
 
 void encode_camera_image(const ScenarioConfig& c, const seal::scenarios::RgbImage& image,
@@ -100,7 +106,8 @@ struct RsuAgent::Impl {
 
   void open_participant();
   void write_stats();
-  [[nodiscard]] bool vehicle_ready() const;
+  [[nodiscard]] VehicleState vehicle_state() const;
+  void join(std::int64_t t0_wall_ns);
   [[nodiscard]] Prepared prepare(const seal::scenarios::Sample& s);
   void encode_tokens(const seal::scenarios::Sample& s, Prepared& p);
   void publish_descriptor(std::size_t k, const seal::scenarios::Sample& s, const idl::Time& stamp);
@@ -120,6 +127,7 @@ struct RsuAgent::Impl {
   dds::DataWriter* control_w = nullptr;
   dds::DataReader* control_r = nullptr;
   Timeline tl;
+  std::size_t first_tick = 0;  // > 0: joined a run under way (late start or restart)
   std::size_t published = 0;
   std::size_t failed = 0;
 };
@@ -163,40 +171,68 @@ void RsuAgent::Impl::write_stats() {
   }
 }
 
-// Takes every pending RunControl sample; true when one is the vehicle's READY.
-bool RsuAgent::Impl::vehicle_ready() const {
-  bool ready = false;
+// Takes every pending RunControl sample of the vehicle: READY, or RUNNING with its t0 (the
+// newest wins; a run under way outranks a READY still in the transient-local history).
+VehicleState RsuAgent::Impl::vehicle_state() const {
+  VehicleState state;
   idl::RunControl msg;
   dds::SampleInfo info;
   while (control_r->take_next_sample(&msg, &info) == ReturnCode_t::RETCODE_OK) {
-    if (info.valid_data && idl::intact(msg) && msg.agent_id() == "vehicle" &&
-        msg.command() == static_cast<unsigned char>(idl::RunCommand::kReady)) {
-      ready = true;
+    if (!info.valid_data || !idl::intact(msg) || msg.agent_id() != "vehicle") continue;
+    if (msg.command() == static_cast<unsigned char>(idl::RunCommand::kRunning)) {
+      state.running_t0_ns = idl::to_ns(msg.header().stamp());
+    } else if (msg.command() == static_cast<unsigned char>(idl::RunCommand::kReady)) {
+      state.ready = true;
     }
   }
-  return ready;
+  return state;
+}
+
+// Joins the vehicle's timeline t0: the first tick published is the first whose capture time
+// is at least 200 ms ahead (time to encode it); the ticks before it are the RSU's gap.
+void RsuAgent::Impl::join(std::int64_t t0_wall_ns) {
+  tl.t0_wall_ns = t0_wall_ns;
+  if (ap.shim) ap.shim->set_scenario_clock(tl.t0_wall_ns, tl.time_scale);
+  const std::int64_t ahead = clock.now_ns() + 200'000'000;
+  first_tick = 0;
+  while (first_tick < samples.size() && tl.wall_ns(tl.tick_ns(first_tick)) < ahead) ++first_tick;
+  std::fprintf(stderr,
+               "seal-rsu: the vehicle's run is under way (%.3f s in); joining it at tick %zu\n",
+               static_cast<double>(tl.scenario_ns(clock.now_ns())) / 1e9, first_tick);
 }
 
 int RsuAgent::Impl::wait_for_vehicle() {
-  bool ready = false;
+  tl.rate_hz = c.rate_hz;
+  tl.time_scale = c.time_scale;
+  VehicleState state;
   const std::int64_t barrier_deadline =
       clock.now_ns() + static_cast<std::int64_t>(options.barrier_timeout_s * 1e9);
-  while (!ready && !stop && clock.now_ns() < barrier_deadline) {
-    ready = vehicle_ready();
-    if (!ready) control_r->wait_for_unread_message(eprosima::fastrtps::Duration_t(0, 100'000'000));
+  while (!state.ready && !state.running_t0_ns && !stop && clock.now_ns() < barrier_deadline) {
+    const VehicleState now = vehicle_state();
+    state.ready = state.ready || now.ready;
+    if (now.running_t0_ns) state.running_t0_ns = now.running_t0_ns;
+    if (!state.ready && !state.running_t0_ns)
+      control_r->wait_for_unread_message(eprosima::fastrtps::Duration_t(0, 100'000'000));
+  }
+  // A READY from the history may arrive just before the RUNNING that followed it.
+  if (state.ready && !state.running_t0_ns && !stop) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(200));
+    state.running_t0_ns = vehicle_state().running_t0_ns;
   }
   if (stop) {
     write_stats();
     return 130;
   }
-  if (!ready) {
+  if (state.running_t0_ns) {
+    join(*state.running_t0_ns);
+    return 0;
+  }
+  if (!state.ready) {
     std::fprintf(stderr, "seal-rsu: no READY from the vehicle within %.0f s\n",
                  options.barrier_timeout_s);
     write_stats();
     return 6;
   }
-  tl.rate_hz = c.rate_hz;
-  tl.time_scale = c.time_scale;
   tl.t0_wall_ns = clock.now_ns() + 1'000'000'000;  // 1 s for START to arrive
   if (ap.shim) ap.shim->set_scenario_clock(tl.t0_wall_ns, tl.time_scale);  // link outages
   idl::RunControl start =
@@ -321,6 +357,7 @@ RsuAgent::RsuAgent(const ScenarioConfig& config, const RsuOptions& options, cons
 RsuAgent::~RsuAgent() = default;
 
 std::size_t RsuAgent::tick_count() const { return impl_->samples.size(); }
+std::size_t RsuAgent::first_tick() const { return impl_->first_tick; }
 int RsuAgent::wait_for_vehicle() { return impl_->wait_for_vehicle(); }
 bool RsuAgent::tick(std::size_t k) { return impl_->tick(k); }
 void RsuAgent::finish() { impl_->finish(); }
@@ -329,7 +366,7 @@ int run_rsu(const ScenarioConfig& config, const RsuOptions& options, const Clock
             const std::atomic<bool>& stop) {
   RsuAgent agent(config, options, clock, stop);
   if (const int rc = agent.wait_for_vehicle(); rc != 0) return rc;
-  for (std::size_t k = 0; k < agent.tick_count() && !stop; ++k) {
+  for (std::size_t k = agent.first_tick(); k < agent.tick_count() && !stop; ++k) {
     if (!agent.tick(k)) break;
   }
   agent.finish();

@@ -3,6 +3,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include <cctype>
+#include <cstdio>
 #include <cstdlib>
 #include <fstream>
 #include <initializer_list>
@@ -399,6 +400,38 @@ void read_closed_loop(const Reader& r, const YAML::Node& root, ScenarioConfig& c
   }
 }
 
+// faults: restarts in time order without overlap, and only where seal-launch can inject them.
+void read_faults(const Reader& r, const YAML::Node& root, ScenarioConfig& c) {
+  const YAML::Node block = root["faults"];
+  if (!block || block.IsNull()) return;
+  Reader::get(block, "rsu_start_delay_s", c.faults.rsu_start_delay_s);
+  if (const auto list = Reader::child(block, "rsu_restarts")) {
+    double free_from = 0.0;  // the end of the previous restart
+    for (std::size_t i = 0; i < list->size(); ++i) {
+      const YAML::Node item = (*list)[i];
+      RsuRestart f;
+      f.at_s = item["at_s"].as<double>();
+      f.down_s = item["down_s"].as<double>();
+      if (i > 0 && f.at_s < free_from) {
+        char back[32];
+        std::snprintf(back, sizeof back, "%g", free_from);
+        r.fail(item["at_s"], "faults.rsu_restarts[" + std::to_string(i) + "].at_s",
+               std::string("restarts are in time order and do not overlap: this one starts "
+                           "before the one before it is back up (at ") +
+                   back + " s)");
+      }
+      free_from = f.at_s + f.down_s;
+      c.faults.rsu_restarts.push_back(f);
+    }
+  }
+  if (!c.faults.any()) return;
+  const auto refuse = [&](const std::string& why) { r.fail(block, "faults", why); };
+  if (c.closed_loop) refuse("faults act in replay runs only (not with a closed_loop block)");
+  if (!c.rsu.enabled) refuse("RSU faults need an RSU (rsu.enabled is false)");
+  if (c.rsu.placement.host.kind == HostSpec::Kind::kSsh)
+    refuse("seal-launch cannot kill or start an RSU on an ssh host (rsu.host)");
+}
+
 // The validated tree with absolute paths: what the agents read back from the run folder.
 std::string resolved_yaml(const YAML::Node& root, const ScenarioConfig& c) {
   YAML::Node resolved = YAML::Clone(root);
@@ -479,6 +512,7 @@ ScenarioConfig parse_scenario(const std::string& yaml_text, const std::string& f
   read_agents(r, root, c);
   read_links(r, root, c);
   read_closed_loop(r, root, c);
+  read_faults(r, root, c);
   c.resolved_yaml = resolved_yaml(root, c);
   return c;
 }

@@ -137,6 +137,7 @@ struct VehicleAgent::Impl {
        const std::atomic<bool>& stop_flag);
 
   void wait_for_start();
+  void announce_running();
   TickRecord tick(std::size_t k);
   void write_results(bool final_write);
   void finish();
@@ -235,6 +236,21 @@ void VehicleAgent::Impl::open_participant() {
                             dds::TypeSupport(new idl::RunControlPubSubType()), control);
 }
 
+// RUNNING (stamp t0) on the transient-local control topic: an RSU that starts or restarts
+// after the barrier joins this timeline instead of starting its own. started.json tells
+// seal-launch when scenario time 0 is (fault injection).
+void VehicleAgent::Impl::announce_running() {
+  idl::RunControl running =
+      run_control(tl.t0_wall_ns, c.name, "vehicle", idl::RunCommand::kRunning, samples.size());
+  idl::seal(running);
+  control_w->write(&running);
+  if (options.run_dir.empty()) return;
+  const nlohmann::json started = {{"t0_wall_ns", tl.t0_wall_ns},
+                                  {"time_scale", tl.time_scale},
+                                  {"start_barrier", start_source}};
+  seal::common::write_file_atomic(options.run_dir / "started.json", started.dump() + "\n");
+}
+
 void VehicleAgent::Impl::wait_for_start() {
   idl::RunControl ready =
       run_control(clock.now_ns(), c.name, "vehicle", idl::RunCommand::kReady, samples.size());
@@ -256,6 +272,7 @@ void VehicleAgent::Impl::wait_for_start() {
   }
   if (tl.t0_wall_ns == 0) tl.t0_wall_ns = clock.now_ns() + 200'000'000;
   if (ap.shim) ap.shim->set_scenario_clock(tl.t0_wall_ns, tl.time_scale);  // link outages
+  announce_running();
   // The measurement window (bps) runs from scenario time 0 to the last tick.
   clock.sleep_until_ns(tl.wall_ns(0));
   inbox.set_counting(true);

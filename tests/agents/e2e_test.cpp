@@ -8,6 +8,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -258,6 +259,111 @@ TEST_F(EndToEnd, RsuThatNeverStartsLeavesACompleteRunWithAWarning) {
   ASSERT_EQ(r["launch"]["warnings"].size(), 1u);
   EXPECT_NE(r["launch"]["warnings"][0].get<std::string>().find("without infrastructure data"),
             std::string::npos);
+}
+
+// frames.csv's infra_fresh column of a run folder, one entry per tick.
+std::vector<bool> fresh_ticks(const fs::path& dir) {
+  std::ifstream csv(dir / "frames.csv");
+  std::string line;
+  std::getline(csv, line);
+  std::vector<std::string> header;
+  for (std::stringstream h(line); std::getline(h, line, ',');) header.push_back(line);
+  const auto col = std::find(header.begin(), header.end(), "infra_fresh") - header.begin();
+  EXPECT_LT(col, static_cast<long>(header.size())) << "frames.csv has no infra_fresh column";
+  std::vector<bool> fresh;
+  while (std::getline(csv, line)) {
+    std::vector<std::string> cells;
+    for (std::stringstream c(line); std::getline(c, line, ',');) cells.push_back(line);
+    fresh.push_back(static_cast<std::size_t>(col) < cells.size() && cells[col] == "1");
+  }
+  return fresh;
+}
+
+// The first tick at or after scenario time `t_s` (8 Hz) with fresh RSU data; -1 when none.
+int first_fresh_from(const std::vector<bool>& fresh, double t_s) {
+  for (std::size_t k = static_cast<std::size_t>(std::ceil(t_s * 8.0)); k < fresh.size(); ++k) {
+    if (fresh[k]) return static_cast<int>(k);
+  }
+  return -1;
+}
+
+// faults.rsu_restarts: seal-launch kills the RSU at 1.0 s and starts it again at 1.5 s; the new
+// RSU reads the vehicle's RUNNING (t0) and publishes on the same timeline, so the vehicle has
+// fresh frames again a bounded time later. Without the rejoin a restarted RSU began its own
+// timeline at tick 0 and every frame it sent was seconds stale.
+TEST_F(EndToEnd, RestartedRsuRejoinsTheRunAndTheVehicleHasFreshDataAgain) {
+  const auto s = scenario("rsu-restart", 41,
+                          "rsu: {encoding: jpeg-stored}\n" + vehicle("descriptor", "newest") +
+                              "faults: {rsu_restarts: [{at_s: 1.0, down_s: 0.5}]}\n");
+  const json r = launch(s, "rsu-restart");
+  ASSERT_TRUE(r.contains("run"));
+  EXPECT_TRUE(r["run"]["complete"].get<bool>());
+  EXPECT_EQ(r["launch"]["exit_codes"]["rsu"], 0) << "the restarted RSU ends the run normally";
+  ASSERT_EQ(r["launch"]["faults"].size(), 1u) << r["launch"].dump();
+  const json f = r["launch"]["faults"][0];
+  EXPECT_EQ(f["kind"], "rsu_restart");
+  EXPECT_EQ(f["killed_exit"], 128 + SIGKILL);
+  EXPECT_NEAR(f["killed_at_s"].get<double>(), 1.0, 0.2);
+  const double restarted = f["restarted_at_s"].get<double>();
+  EXPECT_NEAR(restarted, 1.5, 0.2);
+  const std::string log = seal::common::read_file(f["log"].get<std::string>());
+  EXPECT_NE(log.find("joining it at tick"), std::string::npos) << log;
+
+  const std::vector<bool> fresh = fresh_ticks(root_ / "rsu-restart");
+  ASSERT_EQ(fresh.size(), 36u);
+  // Fresh before the kill (tick 0 may plan before the first frame is in) ...
+  for (int k = 1; k < 8; ++k) EXPECT_TRUE(fresh[k]) << "tick " << k << " before the kill";
+  // ... none from 1.0 s + staleness (500 ms) until the new RSU is up (its start-up alone takes
+  // about 0.8 s) ...
+  for (int k = 13; k <= 14; ++k) EXPECT_FALSE(fresh[k]) << "tick " << k << " while it is down";
+  // ... and fresh again a bounded time after the restart (measured: 1.3 s; SPDP announces every
+  // second), to the end.
+  const int back = first_fresh_from(fresh, restarted);
+  ASSERT_GE(back, 0) << "no fresh RSU data after the restart";
+  const double recovery_s = back / 8.0 - restarted;
+  EXPECT_LT(recovery_s, 2.5);
+  int fresh_after = 0;
+  for (std::size_t k = back; k < fresh.size(); ++k) fresh_after += fresh[k] ? 1 : 0;
+  EXPECT_GE(fresh_after, static_cast<int>(fresh.size()) - back - 2);
+  int without = 0;
+  for (std::size_t k = 1; k < fresh.size(); ++k) without += fresh[k] ? 0 : 1;
+  std::printf(
+      "rsu restart at %.3f s, up at %.3f s: fresh again at tick %d (%.3f s after the "
+      "restart); %d of %zu ticks without fresh RSU data\n",
+      f["killed_at_s"].get<double>(), restarted, back, recovery_s, without, fresh.size());
+}
+
+// faults.rsu_start_delay_s past vehicle.barrier_timeout_s: the vehicle starts alone, the RSU
+// starts 3 s later, finds the vehicle RUNNING and joins its timeline; the run is not reported as
+// one without infrastructure.
+TEST_F(EndToEnd, LateJoiningRsuJoinsTheVehiclesTimeline) {
+  std::string v = vehicle("descriptor", "newest");
+  v.replace(v.find("barrier_timeout_s: 6"), 20, "barrier_timeout_s: 1");
+  const auto s = scenario(
+      "rsu-late", 43, "rsu: {encoding: jpeg-stored}\n" + v + "faults: {rsu_start_delay_s: 3}\n");
+  const json r = launch(s, "rsu-late");
+  ASSERT_TRUE(r.contains("run"));
+  EXPECT_TRUE(r["run"]["complete"].get<bool>());
+  EXPECT_EQ(r["run"]["start_barrier"], "timeout");
+  EXPECT_EQ(r["launch"]["rsu_started"], false);
+  EXPECT_EQ(r["launch"]["rsu_joined_late"], true);
+  EXPECT_TRUE(r["launch"]["warnings"].empty()) << r["launch"]["warnings"].dump();
+  ASSERT_EQ(r["launch"]["faults"].size(), 1u) << r["launch"].dump();
+  const double started = r["launch"]["faults"][0]["started_at_s"].get<double>();
+  // The vehicle's t0 is 0.2 s after its 1 s barrier (and its start-up); the RSU starts 3 s after
+  // the vehicle process.
+  EXPECT_GT(started, 0.0);
+  EXPECT_LT(started, 2.0);
+  const std::vector<bool> fresh = fresh_ticks(root_ / "rsu-late");
+  ASSERT_EQ(fresh.size(), 36u);
+  for (int k = 0; k < static_cast<int>(started * 8.0); ++k)
+    EXPECT_FALSE(fresh[k]) << "tick " << k << " before the RSU started";
+  const int first = first_fresh_from(fresh, started);
+  ASSERT_GE(first, 0) << "the late RSU never delivered fresh data";
+  const double join_s = first / 8.0 - started;
+  EXPECT_LT(join_s, 2.5);
+  std::printf("late RSU started at %.3f s: first fresh tick %d (%.3f s after its start)\n", started,
+              first, join_s);
 }
 
 // A partition of the RSU's link from 1.5 s to 3 s of scenario time (8 Hz, staleness 500 ms):

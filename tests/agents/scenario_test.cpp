@@ -189,6 +189,40 @@ TEST(ScenarioClosedLoop, BadValuesNameTheirField) {
   EXPECT_EQ(c.vehicle.safety, seal::agents::SafetySetting::kCooperative);
 }
 
+TEST(ScenarioFaults, RestartsAndALateStartAreRead) {
+  const auto c = parse_scenario(std::string(kMinimal) +
+                                    "faults:\n  rsu_restarts: [{at_s: 1, down_s: 0.5}, "
+                                    "{at_s: 1.5, down_s: 2}]\n  rsu_start_delay_s: 4\n",
+                                "s.yaml", {}, "/base");
+  ASSERT_EQ(c.faults.rsu_restarts.size(), 2u);
+  EXPECT_DOUBLE_EQ(c.faults.rsu_restarts[1].at_s, 1.5);
+  EXPECT_DOUBLE_EQ(c.faults.rsu_restarts[1].down_s, 2.0);
+  EXPECT_DOUBLE_EQ(c.faults.rsu_start_delay_s, 4.0);
+  EXPECT_TRUE(c.faults.any());
+  EXPECT_FALSE(parse_scenario(kMinimal, "s.yaml", {}, "/base").faults.any());
+  // resolved.yaml (what the agents read) keeps them.
+  const auto back = parse_scenario(c.resolved_yaml, "resolved.yaml", {}, "/base");
+  EXPECT_EQ(back.faults.rsu_restarts.size(), 2u);
+}
+
+TEST(ScenarioFaults, BadFaultsNameTheirField) {
+  const std::string k = kMinimal;
+  // The second restart begins while the first RSU is still down (1 + 0.5 > 1.2).
+  expect_error(k + "faults:\n  rsu_restarts:\n    - {at_s: 1, down_s: 0.5}\n"
+                   "    - {at_s: 1.2, down_s: 1}\n",
+               9, "faults.rsu_restarts[1].at_s", "back up (at 1.5 s)");
+  expect_error(k + "faults: {rsu_restarts: [{at_s: -1, down_s: 1}]}\n", 6,
+               "faults.rsu_restarts[0].at_s", "");
+  expect_error(k + "faults: {rsu_restarts: [{at_s: 1}]}\n", 6, "faults.rsu_restarts[0].down_s",
+               "missing required field");
+  expect_error(k + "faults: {rsu_start_delay_s: 2}\nrsu: {enabled: false}\n", 6, "faults",
+               "need an RSU");
+  expect_error(k + "faults: {rsu_start_delay_s: 2}\nrsu: {host: 'ssh:pole'}\n", 6, "faults",
+               "ssh host");
+  expect_error(k + "faults: {rsu_kills: 2}\n", 6, "faults.rsu_kills", "");
+  expect_error(k, 0, "faults", "need an RSU", {"faults.rsu_start_delay_s=1", "rsu.enabled=false"});
+}
+
 // Every scenario file the repository ships passes the schema and the reader.
 TEST(ScenarioSchema, ShippedScenariosValidate) {
   const seal::common::Schema schema(seal::agents::scenario_schema_text());

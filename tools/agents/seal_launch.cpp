@@ -28,9 +28,11 @@
 #include <ctime>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <map>
 #include <nlohmann/json.hpp>
 #include <optional>
+#include <set>
 #include <sstream>
 #include <string>
 #include <thread>
@@ -519,12 +521,115 @@ class DiscoveryServer {
   pid_t pid_ = 0;
 };
 
+// faults: starts the RSU late and kills / restarts it on the vehicle's timeline (the vehicle's
+// started.json gives t0), recording what it did (results.json: launch.faults). Scenario times
+// become wall times through time_scale.
+class RsuFaults {
+ public:
+  using Start = std::function<void(const std::string& log_name)>;
+  RsuFaults(const LaunchPlan& p, Start start) : p_(p), start_(std::move(start)) {
+    const auto delay = std::chrono::duration<double>(p.c.faults.rsu_start_delay_s);
+    start_at_ = std::chrono::steady_clock::now() +
+                std::chrono::duration_cast<std::chrono::steady_clock::duration>(delay);
+    deferred_ = p.c.faults.rsu_start_delay_s > 0;
+  }
+
+  // Whether the RSU starts with the vehicle (no start delay).
+  [[nodiscard]] bool starts_now() const { return !deferred_; }
+
+  // One look at the clock; `rsu` the live RSU's pid (0: none).
+  void step(pid_t rsu) {
+    const bool t0_known = read_t0();
+    if (deferred_ && std::chrono::steady_clock::now() >= start_at_) {
+      deferred_ = false;
+      start_("rsu");
+      // Scenario time of the start; null when the vehicle had not started yet.
+      record_.push_back({{"kind", "rsu_start_delay"},
+                         {"delay_s", p_.c.faults.rsu_start_delay_s},
+                         {"started_at_s", t0_known ? nlohmann::json(scenario_s_now()) : nullptr}});
+    }
+    if (next_ >= p_.c.faults.rsu_restarts.size() || !t0_known) return;
+    const auto& f = p_.c.faults.rsu_restarts[next_];
+    const double now_s = scenario_s_now();
+    if (killed_ == 0 && now_s >= f.at_s) {
+      if (rsu <= 0) {
+        record_.push_back(
+            {{"kind", "rsu_restart"}, {"at_s", f.at_s}, {"skipped", "no RSU running"}});
+        ++next_;
+        return;
+      }
+      kill(rsu, SIGKILL);
+      killed_ = rsu;
+      killed_pids_.insert(rsu);
+      current_ = {{"kind", "rsu_restart"},
+                  {"at_s", f.at_s},
+                  {"down_s", f.down_s},
+                  {"pid", rsu},
+                  {"killed_at_s", now_s}};
+      std::fprintf(stderr, "seal-launch: fault: killed seal-rsu (pid %d) at %.3f s\n", rsu, now_s);
+    } else if (killed_ != 0 && now_s >= f.at_s + f.down_s) {
+      const std::string log = "rsu-restart-" + std::to_string(next_ + 1);
+      start_(log);
+      current_["restarted_at_s"] = now_s;
+      current_["log"] = (p_.run_dir / (log + ".log")).string();
+      record_.push_back(current_);
+      std::fprintf(stderr, "seal-launch: fault: restarted seal-rsu at %.3f s (log %s.log)\n", now_s,
+                   log.c_str());
+      killed_ = 0;
+      ++next_;
+    }
+  }
+
+  // True when `pid` is an RSU this injector killed: its exit is the fault's, not the run's.
+  bool claim_exit(pid_t pid, int code) {
+    if (pid <= 0 || killed_pids_.count(pid) == 0) return false;
+    if (current_.value("pid", 0) == pid) current_["killed_exit"] = code;
+    for (auto& r : record_) {
+      if (r.value("pid", 0) == pid) r["killed_exit"] = code;
+    }
+    return true;
+  }
+
+  [[nodiscard]] nlohmann::json record() const { return record_; }
+
+ private:
+  bool read_t0() {
+    if (t0_ns_) return true;
+    const fs::path f = p_.run_dir / "started.json";
+    if (!fs::exists(f)) return false;
+    const auto j = nlohmann::json::parse(seal::common::read_file(f), nullptr, false);
+    if (j.is_discarded() || !j.contains("t0_wall_ns")) return false;
+    t0_ns_ = j["t0_wall_ns"].get<std::int64_t>();
+    return true;
+  }
+
+  [[nodiscard]] double scenario_s_now() const {
+    if (!t0_ns_) return 0.0;
+    const auto wall = std::chrono::duration_cast<std::chrono::nanoseconds>(
+                          std::chrono::system_clock::now().time_since_epoch())
+                          .count();
+    return static_cast<double>(wall - *t0_ns_) * p_.c.time_scale / 1e9;
+  }
+
+  const LaunchPlan& p_;
+  Start start_;
+  std::chrono::steady_clock::time_point start_at_;
+  bool deferred_ = false;
+  std::optional<std::int64_t> t0_ns_;
+  std::size_t next_ = 0;  // the next restart
+  pid_t killed_ = 0;      // the RSU killed by the restart in progress
+  std::set<pid_t> killed_pids_;
+  nlohmann::json current_;
+  nlohmann::json record_ = nlohmann::json::array();
+};
+
 // How the agents ended.
 struct AgentsOutcome {
   std::map<std::string, int> exit_codes;  // "vehicle", "rsu"
   double wall_s = 0.0;
   bool timed_out = false;
   bool interrupted = false;
+  nlohmann::json faults = nlohmann::json::array();  // what RsuFaults did
 };
 
 // Starts the agents (pids.json lists them; closed loop: the world too) and waits for them. They
@@ -537,24 +642,31 @@ AgentsOutcome run_agents(const LaunchPlan& p, pid_t server_pid) {
   std::map<pid_t, std::string> children;
   std::optional<std::chrono::steady_clock::time_point> vehicle_done;
   // An agent that cannot be started counts as failed with 127, as a shell reports it.
-  const auto start = [&](const std::vector<std::string>& cmd, const std::string& name) {
-    if (const auto pid = start_logged(cmd, p.run_dir / (name + ".log"))) {
+  // pids.json: the live agents (rewritten when faults start or restart the RSU).
+  const auto write_pids = [&] {
+    nlohmann::json pids;
+    for (const auto& [pid, name] : children) pids[name] = pid;
+    if (server_pid > 0) pids["discovery_server"] = server_pid;
+    seal::common::write_file_atomic(p.run_dir / "pids.json", pids.dump() + "\n");
+  };
+  const auto start = [&](const std::vector<std::string>& cmd, const std::string& name,
+                         const std::string& log_name) {
+    if (const auto pid = start_logged(cmd, p.run_dir / (log_name + ".log"))) {
       children[*pid] = name;
       return;
     }
     out.exit_codes[name] = 127;
     if (name == "vehicle") vehicle_done = std::chrono::steady_clock::now();
   };
-  start(p.vehicle_cmd, "vehicle");
-  if (p.c.rsu.enabled) start(p.rsu_cmd, "rsu");
-  if (p.c.closed_loop) start(p.world_cmd, "world");
+  RsuFaults faults(p, [&](const std::string& log_name) {
+    start(p.rsu_cmd, "rsu", log_name);
+    write_pids();
+  });
+  start(p.vehicle_cmd, "vehicle", "vehicle");
+  if (p.c.rsu.enabled && faults.starts_now()) start(p.rsu_cmd, "rsu", "rsu");
+  if (p.c.closed_loop) start(p.world_cmd, "world", "world");
   std::optional<std::chrono::steady_clock::time_point> world_done;
-  {
-    nlohmann::json pids;
-    for (const auto& [pid, name] : children) pids[name] = pid;
-    if (server_pid > 0) pids["discovery_server"] = server_pid;
-    seal::common::write_file_atomic(p.run_dir / "pids.json", pids.dump() + "\n");
-  }
+  write_pids();
   std::fprintf(stderr, "seal-launch: started %zu agents on domain %d; logs in %s\n",
                children.size(), p.domain, p.run_dir.c_str());
 
@@ -570,11 +682,17 @@ AgentsOutcome run_agents(const LaunchPlan& p, pid_t server_pid) {
     }
     if (pid > 0) {
       const std::string name = children[pid];
-      out.exit_codes[name] = seal::common::exit_code(status);
       children.erase(pid);
+      if (faults.claim_exit(pid, seal::common::exit_code(status))) continue;
+      out.exit_codes[name] = seal::common::exit_code(status);
       if (name == "vehicle") vehicle_done = std::chrono::steady_clock::now();
       if (name == "world") world_done = std::chrono::steady_clock::now();
       continue;
+    }
+    if (p.c.faults.any() && !term_sent) {
+      pid_t rsu = 0;
+      for (const auto& [child, name] : children) rsu = name == "rsu" ? child : rsu;
+      faults.step(rsu);
     }
     const auto now = std::chrono::steady_clock::now();
     const bool over_time = now - t_start > std::chrono::duration<double>(p.c.timeout_s);
@@ -596,6 +714,7 @@ AgentsOutcome run_agents(const LaunchPlan& p, pid_t server_pid) {
     std::this_thread::sleep_for(std::chrono::milliseconds(50));
   }
   out.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
+  out.faults = faults.record();
   return out;
 }
 
@@ -627,6 +746,7 @@ nlohmann::json collect_results(const LaunchPlan& p, const AgentsOutcome& o,
       {"wall_s", o.wall_s},
       {"timed_out", o.timed_out},
       {"interrupted", o.interrupted},
+      {"faults", o.faults},
       {"domain_id", p.domain},
       {"set", sets},
       {"transport", seal::agents::transport_setting_name(c.transport)},
@@ -649,7 +769,11 @@ bool note_rsu_start(const LaunchPlan& p, const AgentsOutcome& o, nlohmann::json&
   const nlohmann::json& run = results["run"];
   const bool started = run.value("start_barrier", "") == "rsu";
   results["launch"]["rsu_started"] = started;
-  if (started || !run.value("complete", false)) return false;
+  // An RSU that started after the barrier (faults.rsu_start_delay_s) joins the run under way.
+  const bool joined = !started && results.contains("overall") &&
+                      results["overall"].value("infra_fresh_fraction", 0.0) > 0.0;
+  results["launch"]["rsu_joined_late"] = joined;
+  if (started || joined || !run.value("complete", false)) return false;
   const auto rsu = o.exit_codes.find("rsu");
   const int rrc = rsu == o.exit_codes.end() ? -1 : rsu->second;
   char barrier[32];

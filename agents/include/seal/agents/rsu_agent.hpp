@@ -41,10 +41,14 @@ class RsuAgent {
 
   [[nodiscard]] std::size_t tick_count() const;
 
-  // Waits for the vehicle's READY, then publishes START with t0 one second ahead. Returns 0 when
-  // the run can start, 6 when no READY came within the barrier timeout, 130 when stopped (the
-  // channel counters are written in both cases).
+  // Waits for the vehicle's READY, then publishes START with t0 one second ahead; or, when the
+  // vehicle says RUNNING (this RSU started late or was restarted), joins its t0 from
+  // first_tick() on. Returns 0 when the run can start, 6 when neither came within the barrier
+  // timeout, 130 when stopped (the channel counters are written in both cases).
   int wait_for_vehicle();
+
+  // The first tick to publish: 0, or after a join the first still ahead of the clock.
+  [[nodiscard]] std::size_t first_tick() const;
 
   // Tick k (in order): encodes its infrastructure sample ahead of time, sleeps until its capture
   // time, then publishes the descriptor and the frame / tokens. Returns false when stopped

@@ -159,6 +159,18 @@ struct SecurityConfig {
   std::filesystem::path pki;  // deploy/security/make-pki.sh output folder (absolute after load)
 };
 
+// faults: what seal-launch injects into a replay run (docs/reliability.md, "Fault injection").
+struct RsuRestart {
+  double at_s = 0.0;    // [s] scenario time after t0 when the RSU process is killed (SIGKILL)
+  double down_s = 0.0;  // [s] scenario time from the kill until seal-launch starts it again
+};
+
+struct FaultsConfig {
+  std::vector<RsuRestart> rsu_restarts;  // in time order, not overlapping
+  double rsu_start_delay_s = 0.0;        // [s] wall time after the vehicle's start
+  [[nodiscard]] bool any() const { return !rsu_restarts.empty() || rsu_start_delay_s > 0; }
+};
+
 struct ScenarioConfig {
   std::string name;
   std::filesystem::path source_file;  // the YAML file read
@@ -177,6 +189,7 @@ struct ScenarioConfig {
   VehicleConfig vehicle;
   LinkConfig rsu_to_vehicle;
   LinkConfig vehicle_to_rsu;
+  FaultsConfig faults;
   // closed_loop: the world process (seal-world) plays these episodes with the vehicle as the
   // planner (docs/closed-loop.md); absent: the agents replay the dataset's samples.
   std::optional<seal::closedloop::ClosedLoopConfig> closed_loop;

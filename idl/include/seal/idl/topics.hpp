@@ -71,7 +71,15 @@ inline constexpr std::string_view kPong = "rt/seal/pong";
 }  // namespace topics
 
 // Codes carried in RunControl_::command.
-enum class RunCommand : unsigned char { kReady = 0, kStart = 1, kStop = 2, kFinished = 3 };
+// kRunning: the vehicle's run is under way since t0 (header.stamp); a late or restarted RSU joins
+// it.
+enum class RunCommand : unsigned char {
+  kReady = 0,
+  kStart = 1,
+  kStop = 2,
+  kFinished = 3,
+  kRunning = 4
+};
 
 // Codes carried in PlannedTrajectory_::status.
 enum class PlanStatus : unsigned char { kPlanned = 0, kFallbackLastValid = 1, kFallbackStop = 2 };
