@@ -1,0 +1,22 @@
+# perception tests (label unit). The model and TensorFlow.js come from `make deps`
+# (deploy/fetch-detector.sh); no test reaches the network.
+find_package(OpenCV REQUIRED COMPONENTS core imgcodecs imgproc)
+
+# Plain C++: float16 and base64 decoding, letterboxing, peak decoding on synthetic maps.
+seal_add_test(NAME perception_decode_test
+  SOURCES decode_test.cpp
+  LIBS seal::perception_internal
+  LABELS unit TIMEOUT 60)
+
+# Missing, truncated and corrupt model files (real copies of the installed ones, broken).
+seal_add_test(NAME perception_model_files_test
+  SOURCES model_files_test.cpp
+  LIBS seal::perception seal::common
+  LABELS unit TIMEOUT 120)
+
+# Ours against TensorFlow.js (node tests/perception/tfjs/reference.js) on the same input.
+seal_add_test(NAME perception_reference_test
+  SOURCES reference_test.cpp
+  LIBS seal::perception seal::common ${OpenCV_LIBS}
+  LABELS unit TIMEOUT 300)
+target_include_directories(perception_reference_test PRIVATE ${OpenCV_INCLUDE_DIRS})
