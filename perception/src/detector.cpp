@@ -1,6 +1,9 @@
 // Detector: the compiled network behind the plain-C++ interface.
 #include "seal/perception/detector.hpp"
 
+#include <malloc.h>
+
+#include <mutex>
 #include <stdexcept>
 
 #include "network.hpp"
@@ -22,8 +25,26 @@ struct Detector::Impl {
   Network network;
 };
 
+namespace {
+
+// A forward pass allocates and frees ~100 MB of intermediates (up to 16 MB each). With glibc's
+// default, dynamic thresholds the freed heap top is often trimmed back to the OS and every next
+// frame page-faults it in again: measured 17 000 faults and 130-145 ms per 640x384 frame
+// instead of 0 and 40 ms. Fixed thresholds keep that memory in the process (process-wide).
+void keep_heap_for_frames() {
+  static std::once_flag once;
+  std::call_once(once, [] {
+    mallopt(M_MMAP_THRESHOLD, 64 << 20);   // tensors up to 64 MB come from the heap
+    mallopt(M_TRIM_THRESHOLD, 256 << 20);  // and up to 256 MB of free heap top is kept
+  });
+}
+
+}  // namespace
+
 Detector::Detector(const ModelFiles& files)
-    : impl_(std::make_unique<Impl>(tfjs::load_graph(files))) {}
+    : impl_(std::make_unique<Impl>(tfjs::load_graph(files))) {
+  keep_heap_for_frames();
+}
 Detector::~Detector() = default;
 Detector::Detector(Detector&&) noexcept = default;
 Detector& Detector::operator=(Detector&&) noexcept = default;
@@ -60,10 +81,12 @@ DetectorMaps to_maps(const Network::Outputs& out) {
 DetectorMaps Detector::forward(std::span<const float> rgb, int height, int width) const {
   check_input(rgb.size(), height, width);
   c10::InferenceMode guard;
-  // from_blob does not copy; permute + contiguous makes the NCHW copy the network reads.
+  // from_blob does not copy; the NCHW view of HWC memory is already the channels-last layout
+  // the network runs in.
   const torch::Tensor hwc =
       torch::from_blob(const_cast<float*>(rgb.data()), {1, height, width, 3}, torch::kFloat32);
-  return to_maps(impl_->network.run(hwc.permute({0, 3, 1, 2}).contiguous()));
+  return to_maps(
+      impl_->network.run(hwc.permute({0, 3, 1, 2}).contiguous(torch::MemoryFormat::ChannelsLast)));
 }
 
 DetectorMaps Detector::forward(std::span<const std::uint8_t> rgb, int height, int width) const {
@@ -71,7 +94,8 @@ DetectorMaps Detector::forward(std::span<const std::uint8_t> rgb, int height, in
   c10::InferenceMode guard;
   const torch::Tensor hwc =
       torch::from_blob(const_cast<std::uint8_t*>(rgb.data()), {1, height, width, 3}, torch::kUInt8);
-  return to_maps(impl_->network.run(hwc.permute({0, 3, 1, 2}).to(torch::kFloat32).contiguous()));
+  return to_maps(impl_->network.run(
+      hwc.permute({0, 3, 1, 2}).to(torch::kFloat32).contiguous(torch::MemoryFormat::ChannelsLast)));
 }
 
 std::vector<Detection> Detector::detect(std::span<const std::uint8_t> rgb, int height, int width,

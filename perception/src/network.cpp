@@ -147,7 +147,7 @@ void Compiler::conv(const tfjs::Node& n, bool depthwise, Step& s) const {
   } else {  // [kh, kw, in, out] -> [out, in, kh, kw]
     s.weight = filter.permute({3, 2, 0, 1});
   }
-  s.weight = s.weight.contiguous();
+  s.weight = s.weight.contiguous(torch::MemoryFormat::ChannelsLast);
   const auto fused = tfjs::attr_strings(graph_, n, "fused_ops");
   for (std::size_t i = 0; i < fused.size(); ++i) {
     const std::string& f = fused[i];
@@ -271,7 +271,9 @@ torch::Tensor run_conv(const Step& s, torch::Tensor x) {
       pad[0] = top;
       pad[1] = left;
     } else {  // asymmetric: pad explicitly, as torch's padding is symmetric
-      x = torch::constant_pad_nd(x, {left, right, top, bottom}, 0.0);
+      // (constant_pad_nd returns NCHW; convolutions are fast only on channels-last)
+      x = torch::constant_pad_nd(x, {left, right, top, bottom}, 0.0)
+              .contiguous(torch::MemoryFormat::ChannelsLast);
     }
   }
   torch::Tensor y = at::conv2d(x, s.weight, s.bias, s.stride, pad, s.dilation, s.groups);
@@ -280,29 +282,24 @@ torch::Tensor run_conv(const Step& s, torch::Tensor x) {
   return y;
 }
 
-// TF's legacy bilinear rule along one axis, to twice its size: source = dest * in / out,
-// lower index floor(source), upper min(in - 1, ceil(source)), weight source - lower.
-torch::Tensor resize_axis(const torch::Tensor& x, std::int64_t dim) {
-  const std::int64_t in = x.size(dim);
-  const std::int64_t out = 2 * in;
-  const double ratio = static_cast<double>(in) / static_cast<double>(out);
-  std::vector<std::int64_t> lower(out), upper(out);
-  std::vector<float> weight(out);
-  for (std::int64_t d = 0; d < out; ++d) {
-    const double source = ratio * static_cast<double>(d);
-    lower[d] = std::max<std::int64_t>(0, static_cast<std::int64_t>(std::floor(source)));
-    upper[d] = std::min<std::int64_t>(in - 1, static_cast<std::int64_t>(std::ceil(source)));
-    weight[d] = static_cast<float>(source - static_cast<double>(lower[d]));
-  }
-  std::vector<std::int64_t> shape(4, 1);
-  shape[dim] = out;
-  const torch::Tensor lo = x.index_select(dim, torch::tensor(lower));
-  const torch::Tensor hi = x.index_select(dim, torch::tensor(upper));
-  return lo + (hi - lo) * torch::tensor(weight).view(shape);
+// TF's legacy bilinear rule (source = dest * in / out; lower floor(source), upper
+// min(in - 1, ceil(source)), weight source - lower) at out = 2 * in along `dim` of an NHWC
+// tensor: dest 2i is source i, dest 2i + 1 is x[i] + (x[min(i + 1, in - 1)] - x[i]) * 0.5.
+torch::Tensor double_axis(const torch::Tensor& v, std::int64_t dim) {
+  const std::int64_t n = v.size(dim);
+  const torch::Tensor next = torch::cat({v.narrow(dim, 1, n - 1), v.narrow(dim, n - 1, 1)}, dim);
+  const torch::Tensor odd = v + (next - v) * 0.5;
+  std::vector<std::int64_t> shape = v.sizes().vec();
+  shape[static_cast<std::size_t>(dim)] *= 2;
+  return torch::stack({v, odd}, dim + 1).view(shape);
 }
 
-// Columns first, then rows: the order TFJS's kernel interpolates in.
-torch::Tensor resize_2x(const torch::Tensor& x) { return resize_axis(resize_axis(x, 3), 2); }
+// Columns first, then rows (the order TFJS's kernel interpolates in), on the NHWC view of a
+// channels-last tensor; the result is channels-last again.
+torch::Tensor resize_2x(const torch::Tensor& x) {
+  const torch::Tensor nhwc = x.permute({0, 2, 3, 1}).contiguous();
+  return double_axis(double_axis(nhwc, 2), 1).permute({0, 3, 1, 2});
+}
 
 const torch::Tensor& value(const std::vector<torch::Tensor>& slots, const Operand& op) {
   return op.slot >= 0 ? slots[op.slot] : op.constant;

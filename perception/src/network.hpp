@@ -1,6 +1,7 @@
-// The TFJS graph compiled to a flat list of LibTorch steps over numbered value slots, run in
-// NCHW. Compilation resolves names, converts weights (HWIO -> OIHW) and plans when each
-// intermediate can be freed, so a forward pass touches no maps and no strings.
+// The TFJS graph compiled to a flat list of LibTorch steps over numbered value slots: NCHW
+// shapes in channels-last memory (LibTorch 1.13's CPU depthwise convolution is 10-100x faster
+// there than on NCHW memory). Compilation resolves names, converts weights (HWIO -> OIHW) and
+// plans when each intermediate can be freed, so a forward pass touches no maps and no strings.
 #pragma once
 
 #include <torch/torch.h>
@@ -22,7 +23,7 @@ class Network {
     torch::Tensor heatmap;  // [1, 80, H/4, W/4]
     torch::Tensor wh;       // [1, 4, H/4, W/4]
   };
-  // `input`: [1, 3, H, W] float RGB 0..255, H and W multiples of 32.
+  // `input`: [1, 3, H, W] float RGB 0..255, channels-last, H and W multiples of 32.
   [[nodiscard]] Outputs run(const torch::Tensor& input) const;
 
   enum class Kind {

@@ -83,6 +83,8 @@ void set_threads(int threads);
 class Detector {
  public:
   // Reads, checks and converts the model; throws ModelError naming the file and the fault.
+  // Process-wide side effect, once: fixes glibc's mmap (64 MB) and trim (256 MB) thresholds so
+  // the frame's intermediates stay in the heap between frames (3x faster, docs/perception.md).
   explicit Detector(const ModelFiles& files);
   ~Detector();
   Detector(Detector&&) noexcept;
