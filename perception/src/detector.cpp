@@ -27,9 +27,9 @@ struct Detector::Impl {
 
 namespace {
 
-// A forward pass allocates and frees ~100 MB of intermediates (up to 16 MB each). With glibc's
+// A forward pass allocates and frees its intermediates (up to 16 MB each). With glibc's
 // default, dynamic thresholds the freed heap top is often trimmed back to the OS and every next
-// frame page-faults it in again: measured 17 000 faults and 130-145 ms per 640x384 frame
+// frame page-faults it in again: measured 8 500 faults and 130-145 ms per 640x384 frame
 // instead of 0 and 40 ms. Fixed thresholds keep that memory in the process (process-wide).
 void keep_heap_for_frames() {
   static std::once_flag once;

@@ -17,12 +17,6 @@ using Operand = Network::Operand;
 
 const char* const kOutputs[] = {"tower_0/keypoints", "tower_0/wh"};
 
-std::int64_t nchw_axis(std::int64_t nhwc_axis) {
-  static constexpr std::int64_t kMap[] = {0, 2, 3, 1};
-  if (nhwc_axis < 0) nhwc_axis += 4;
-  return kMap[nhwc_axis];
-}
-
 // A node input's producer name: "x:0" and "x" are output 0 of x; "^x" is a control edge.
 std::string producer(const std::string& input) {
   const std::size_t colon = input.find(':');
@@ -47,6 +41,13 @@ class Compiler {
                        "detector's outputs)");
     }
     return graph_.nodes[it->second];
+  }
+
+  // A rank-4 NHWC axis (negative counts from the end) as its NCHW axis.
+  std::int64_t nchw_axis(const tfjs::Node& reader, std::int64_t nhwc_axis) const {
+    static constexpr std::int64_t kMap[] = {0, 2, 3, 1};
+    if (nhwc_axis < -4 || nhwc_axis > 3) fail(reader, "axis " + std::to_string(nhwc_axis));
+    return kMap[nhwc_axis < 0 ? nhwc_axis + 4 : nhwc_axis];
   }
 
   // The needed nodes, every producer before its readers (depth-first from the outputs).
@@ -191,12 +192,12 @@ void Compiler::add_step(const tfjs::Node& n, std::vector<Step>& steps) {
     s.kind = Kind::kMean;
     if (n.inputs.size() != 2) fail(n, "needs an input and reduction indices");
     if (!tfjs::attr_bool(graph_, n, "keep_dims", false)) fail(n, "only keep_dims=true");
-    for (auto axis : constant_ints(n, n.inputs[1])) s.dims.push_back(nchw_axis(axis));
+    for (auto axis : constant_ints(n, n.inputs[1])) s.dims.push_back(nchw_axis(n, axis));
     s.in = {operand(n, n.inputs[0])};
   } else if (op == "ConcatV2") {
     s.kind = Kind::kConcat;
     if (n.inputs.size() < 2) fail(n, "needs inputs and an axis");
-    s.dims = {nchw_axis(constant_ints(n, n.inputs.back()).at(0))};
+    s.dims = {nchw_axis(n, constant_ints(n, n.inputs.back()).at(0))};
     for (std::size_t i = 0; i + 1 < n.inputs.size(); ++i) s.in.push_back(operand(n, n.inputs[i]));
   } else if (op == "ResizeBilinear") {
     // The stored size was folded for a 512x512 input; the graph doubles the map, so do that.
