@@ -279,9 +279,9 @@ std::vector<bool> fresh_ticks(const fs::path& dir) {
   return fresh;
 }
 
-// The first tick at or after scenario time `t_s` (8 Hz) with fresh RSU data; -1 when none.
-int first_fresh_from(const std::vector<bool>& fresh, double t_s) {
-  for (std::size_t k = static_cast<std::size_t>(std::ceil(t_s * 8.0)); k < fresh.size(); ++k) {
+// The first tick at or after scenario time `t_s` with fresh RSU data; -1 when none.
+int first_fresh_from(const std::vector<bool>& fresh, double t_s, double rate_hz = 8.0) {
+  for (std::size_t k = static_cast<std::size_t>(std::ceil(t_s * rate_hz)); k < fresh.size(); ++k) {
     if (fresh[k]) return static_cast<int>(k);
   }
   return -1;
@@ -334,13 +334,14 @@ TEST_F(EndToEnd, RestartedRsuRejoinsTheRunAndTheVehicleHasFreshDataAgain) {
 }
 
 // faults.rsu_start_delay_s past vehicle.barrier_timeout_s: the vehicle starts alone, the RSU
-// starts 3 s later, finds the vehicle RUNNING and joins its timeline; the run is not reported as
-// one without infrastructure.
+// starts 4 s after the vehicle process, finds the vehicle RUNNING and joins its timeline; the run
+// is not reported as one without infrastructure. 4 Hz: 36 ticks are 9 s.
 TEST_F(EndToEnd, LateJoiningRsuJoinsTheVehiclesTimeline) {
   std::string v = vehicle("descriptor", "newest");
   v.replace(v.find("barrier_timeout_s: 6"), 20, "barrier_timeout_s: 1");
   const auto s = scenario(
-      "rsu-late", 43, "rsu: {encoding: jpeg-stored}\n" + v + "faults: {rsu_start_delay_s: 3}\n");
+      "rsu-late", 43,
+      "rate_hz: 4\nrsu: {encoding: jpeg-stored}\n" + v + "faults: {rsu_start_delay_s: 4}\n");
   const json r = launch(s, "rsu-late");
   ASSERT_TRUE(r.contains("run"));
   EXPECT_TRUE(r["run"]["complete"].get<bool>());
@@ -349,18 +350,18 @@ TEST_F(EndToEnd, LateJoiningRsuJoinsTheVehiclesTimeline) {
   EXPECT_EQ(r["launch"]["rsu_joined_late"], true);
   EXPECT_TRUE(r["launch"]["warnings"].empty()) << r["launch"]["warnings"].dump();
   ASSERT_EQ(r["launch"]["faults"].size(), 1u) << r["launch"].dump();
+  ASSERT_TRUE(r["launch"]["faults"][0]["started_at_s"].is_number()) << r["launch"].dump();
   const double started = r["launch"]["faults"][0]["started_at_s"].get<double>();
-  // The vehicle's t0 is 0.2 s after its 1 s barrier (and its start-up); the RSU starts 3 s after
-  // the vehicle process.
+  // The vehicle's t0 is 0.2 s after its start-up (about 0.8 s) and its 1 s barrier.
   EXPECT_GT(started, 0.0);
-  EXPECT_LT(started, 2.0);
+  EXPECT_LT(started, 3.5);
   const std::vector<bool> fresh = fresh_ticks(root_ / "rsu-late");
   ASSERT_EQ(fresh.size(), 36u);
-  for (int k = 0; k < static_cast<int>(started * 8.0); ++k)
+  for (int k = 0; k < static_cast<int>(started * 4.0); ++k)
     EXPECT_FALSE(fresh[k]) << "tick " << k << " before the RSU started";
-  const int first = first_fresh_from(fresh, started);
+  const int first = first_fresh_from(fresh, started, 4.0);
   ASSERT_GE(first, 0) << "the late RSU never delivered fresh data";
-  const double join_s = first / 8.0 - started;
+  const double join_s = first / 4.0 - started;
   EXPECT_LT(join_s, 2.5);
   std::printf("late RSU started at %.3f s: first fresh tick %d (%.3f s after its start)\n", started,
               first, join_s);
@@ -395,12 +396,14 @@ TEST_F(EndToEnd, LinkOutageLeavesTheTicksInsideItWithoutRsuData) {
   }
   EXPECT_EQ(tick, 36);
   // Ticks 16 (2.0 s) .. 23 (2.875 s) lack a fresh frame; one tick of slack at either end for
-  // the camera skew and planning times (measured: 15 .. 24, fresh again at 3.125 s).
+  // the camera skew and planning times (measured: 15 .. 24, fresh again at 3.125 s). Policy
+  // newest does not wait: when the whole suite loads both cores, tick 25 can plan before the
+  // first frame after the partition is in (seen: 15 .. 25).
   ASSERT_FALSE(without.empty());
   EXPECT_GE(without.front(), 15);
   EXPECT_LE(without.front(), 17);
   EXPECT_GE(without.back(), 22);
-  EXPECT_LE(without.back(), 24);
+  EXPECT_LE(without.back(), 25);
   EXPECT_EQ(without.back() - without.front() + 1, static_cast<int>(without.size()))
       << "ticks without RSU data outside the partition";
   std::uint64_t outage_drops = 0;
