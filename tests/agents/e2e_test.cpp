@@ -367,6 +367,28 @@ TEST_F(EndToEnd, LateJoiningRsuJoinsTheVehiclesTimeline) {
               first, join_s);
 }
 
+// A start delay longer than the run: the vehicle plans alone, the RSU is never started, and the
+// record and the warning say so (no exit code of an RSU that never ran).
+TEST_F(EndToEnd, RsuStartDelayLongerThanTheRunIsRecordedAsNotStarted) {
+  std::string v = vehicle("descriptor", "newest");
+  v.replace(v.find("barrier_timeout_s: 6"), 20, "barrier_timeout_s: 1");
+  const auto s = scenario(
+      "rsu-never", 45,
+      "frames: 8\nrsu: {encoding: jpeg-stored}\n" + v + "faults: {rsu_start_delay_s: 600}\n");
+  const json r = launch(s, "rsu-never");
+  ASSERT_TRUE(r.contains("run"));
+  EXPECT_TRUE(r["run"]["complete"].get<bool>());
+  EXPECT_FALSE(r["launch"]["exit_codes"].contains("rsu"));
+  ASSERT_EQ(r["launch"]["faults"].size(), 1u) << r["launch"].dump();
+  EXPECT_TRUE(r["launch"]["faults"][0]["started_at_s"].is_null());
+  EXPECT_EQ(r["launch"]["faults"][0]["skipped"], "the run ended before the delay");
+  ASSERT_EQ(r["launch"]["warnings"].size(), 1u);
+  EXPECT_EQ(r["launch"]["warnings"][0].get<std::string>().rfind(
+                "seal-rsu was not started (faults.rsu_start_delay_s)", 0),
+            0u)
+      << r["launch"]["warnings"][0];
+}
+
 // A partition of the RSU's link from 1.5 s to 3 s of scenario time (8 Hz, staleness 500 ms):
 // ticks up to 1.5 s + 500 ms still have a fresh frame, ticks from there to 3 s have none, and
 // the first tick after 3 s has one again.

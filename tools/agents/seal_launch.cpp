@@ -590,7 +590,23 @@ class RsuFaults {
     return true;
   }
 
-  [[nodiscard]] nlohmann::json record() const { return record_; }
+  // What was done; a restart still waiting when the run ended has restarted_at_s null, a start
+  // delay longer than the run says so.
+  [[nodiscard]] nlohmann::json record() const {
+    nlohmann::json all = record_;
+    if (killed_ != 0) {
+      nlohmann::json pending = current_;
+      pending["restarted_at_s"] = nullptr;
+      all.push_back(pending);
+    }
+    if (deferred_) {
+      all.push_back({{"kind", "rsu_start_delay"},
+                     {"delay_s", p_.c.faults.rsu_start_delay_s},
+                     {"started_at_s", nullptr},
+                     {"skipped", "the run ended before the delay"}});
+    }
+    return all;
+  }
 
  private:
   bool read_t0() {
@@ -778,10 +794,12 @@ bool note_rsu_start(const LaunchPlan& p, const AgentsOutcome& o, nlohmann::json&
   const int rrc = rsu == o.exit_codes.end() ? -1 : rsu->second;
   char barrier[32];
   std::snprintf(barrier, sizeof barrier, "%g", p.c.vehicle.barrier_timeout_s);
-  // A failed RSU never started the run; one that ended well sent a START the link lost.
-  const std::string who = rrc != 0 ? "seal-rsu never started the run (exit " + std::to_string(rrc) +
-                                         ", see " + (p.run_dir / "rsu.log").string() + "): "
-                                   : "";
+  // A failed RSU never started the run; one that ended well sent a START the link lost; none at
+  // all was still waiting for its faults.rsu_start_delay_s.
+  std::string who = rrc != 0 ? "seal-rsu never started the run (exit " + std::to_string(rrc) +
+                                   ", see " + (p.run_dir / "rsu.log").string() + "): "
+                             : "";
+  if (rsu == o.exit_codes.end()) who = "seal-rsu was not started (faults.rsu_start_delay_s): ";
   const std::string warning = who + "no START from seal-rsu reached the vehicle within " +
                               "vehicle.barrier_timeout_s = " + barrier + " s, so it planned all " +
                               run.value("ticks_planned", nlohmann::json(0)).dump() +
