@@ -17,9 +17,15 @@ option(SEAL_BUILD_TESTS "Build the test suite" ON)
 # libFuzzer targets (tests/fuzz) and only the libraries they link, instrumented; needs clang
 # (CC=clang CXX=clang++), no LibTorch. tools/fuzz.sh configures it in build-fuzz.
 option(SEAL_FUZZ "Build only the libFuzzer targets of tests/fuzz (clang, ASan + UBSan)" OFF)
+# Every target with AddressSanitizer + UBSan (cmake/SealSanitize.cmake); `make asan` configures it
+# in build-asan and runs the unit and dds tests there.
+option(SEAL_SANITIZE "Build every project target with ASan + UBSan" OFF)
 
 list(APPEND CMAKE_MODULE_PATH ${PROJECT_SOURCE_DIR}/cmake)
 include(SealTargets)
+if(SEAL_SANITIZE)
+  include(SealSanitize)
+endif()
 
 if(SEAL_FUZZ)
   include(SealFuzz)
@@ -60,4 +66,5 @@ add_subdirectory(sweep)
 add_subdirectory(tools)
 if(SEAL_BUILD_TESTS)
   add_subdirectory(tests)
+  seal_add_label_target(unit_dds_tests unit dds)
 endif()

@@ -4,7 +4,7 @@ BUILD_DIR ?= build
 JOBS ?= $(shell nproc)
 CTEST_ARGS ?=
 
-.PHONY: all build deps configure test demo fuzz clean format format-check
+.PHONY: all build deps configure test demo fuzz asan clean format format-check
 
 all: build
 
@@ -32,6 +32,20 @@ demo: deps
 FUZZ_SECONDS ?= 60
 fuzz: deps
 	FUZZ_SECONDS=$(FUZZ_SECONDS) JOBS=$(JOBS) ./tools/fuzz.sh
+
+# ASan + UBSan build of every project target (SEAL_SANITIZE) in build-asan: builds only what the
+# unit and dds tests need, then runs them there. Any sanitizer report, a leak at exit included,
+# fails its test; tests/sanitizers/lsan.supp lists the leaks inside uninstrumented libraries.
+ASAN_BUILD_DIR ?= build-asan
+CCACHE_FLAGS = $(if $(shell command -v ccache),-DCMAKE_C_COMPILER_LAUNCHER=ccache -DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
+asan: deps
+	cmake -S . -B $(ASAN_BUILD_DIR) -DCMAKE_BUILD_TYPE=RelWithDebInfo -DSEAL_SANITIZE=ON $(CCACHE_FLAGS)
+	cmake --build $(ASAN_BUILD_DIR) -j $(JOBS) --target unit_dds_tests
+	cd $(ASAN_BUILD_DIR) && \
+	  ASAN_OPTIONS=detect_leaks=1:abort_on_error=1:check_initialization_order=1:detect_stack_use_after_return=1 \
+	  LSAN_OPTIONS=suppressions=$(CURDIR)/tests/sanitizers/lsan.supp:print_suppressions=0 \
+	  UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
+	  ctest -L 'unit|dds' --output-on-failure -j $(JOBS) $(CTEST_ARGS)
 
 FORMAT_FILES = git ls-files '*.hpp' '*.cpp' '*.h' '*.c'
 

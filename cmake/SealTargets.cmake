@@ -13,6 +13,26 @@ function(seal_set_warnings target)
   endif()
 endfunction()
 
+# seal_label_targets(<labels> <targets...>) records targets that the tests of any of <labels>
+# need built; seal_add_label_target(<name> <labels...>) then adds the target <name> building the
+# targets recorded for those labels (plus each test's own add_dependencies), and nothing else.
+function(seal_label_targets labels)
+  foreach(label IN LISTS labels)
+    set_property(GLOBAL APPEND PROPERTY SEAL_LABEL_TARGETS_${label} ${ARGN})
+  endforeach()
+endfunction()
+
+function(seal_add_label_target name)
+  set(targets)
+  foreach(label IN LISTS ARGN)
+    get_property(t GLOBAL PROPERTY SEAL_LABEL_TARGETS_${label})
+    list(APPEND targets ${t})
+  endforeach()
+  list(REMOVE_DUPLICATES targets)
+  add_custom_target(${name})
+  add_dependencies(${name} ${targets})
+endfunction()
+
 # seal_add_test(NAME <name> SOURCES <src...> LIBS <libs...> LABELS <labels...> [TIMEOUT s])
 # builds one GoogleTest executable linked against the component targets (never recompiling their
 # sources) and registers it with ctest under the given labels.
@@ -25,6 +45,10 @@ function(seal_add_test)
   if(NOT T_TIMEOUT)
     set(T_TIMEOUT 300)
   endif()
+  if(SEAL_TEST_TIMEOUT_FACTOR)
+    math(EXPR T_TIMEOUT "${T_TIMEOUT} * ${SEAL_TEST_TIMEOUT_FACTOR}")
+  endif()
+  seal_label_targets("${T_LABELS}" ${T_NAME})
   add_test(NAME ${T_NAME} COMMAND ${T_NAME})
   set_tests_properties(${T_NAME} PROPERTIES LABELS "${T_LABELS}" TIMEOUT ${T_TIMEOUT}
     ENVIRONMENT "SEAL_SOURCE_DIR=${PROJECT_SOURCE_DIR};SEAL_BIN_DIR=${CMAKE_BINARY_DIR}/bin")

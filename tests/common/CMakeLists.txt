@@ -7,3 +7,4 @@ seal_add_test(NAME common_schema_doc_test SOURCES schema_doc_test.cpp LIBS seal:
 add_test(NAME docs_schema_tables_test
   COMMAND seal-schema-doc ${PROJECT_SOURCE_DIR}/docs/scenarios.md --schemas ${PROJECT_SOURCE_DIR}/schemas --check)
 set_tests_properties(docs_schema_tables_test PROPERTIES LABELS unit)
+seal_label_targets(unit seal-schema-doc)

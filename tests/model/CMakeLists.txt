@@ -32,7 +32,7 @@ if(TARGET seal_model_tools)
     SOURCES train_cli_test.cpp
     LIBS seal::model seal::common nlohmann_json::nlohmann_json
     LABELS unit TIMEOUT 240)
-  add_dependencies(model_train_cli_test seal-gen seal-train seal-eval seal-probe)
+  add_dependencies(model_train_cli_test seal-gen seal-train seal-eval seal-probe seal-weather)
   # seal-compare on seal-eval-format CSVs over a real seal-gen + seal-weather folder.
   seal_add_test(NAME model_compare_cli_test
     SOURCES compare_cli_test.cpp
