@@ -4,6 +4,7 @@
 #include <openssl/evp.h>
 
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -15,7 +16,9 @@ namespace seal::model {
 
 torch::Tensor text_to_tensor(const std::string& text) {
   auto t = torch::empty({static_cast<std::int64_t>(text.size())}, torch::kByte);
-  std::memcpy(t.data_ptr<std::uint8_t>(), text.data(), text.size());
+  // An empty tensor's data_ptr is null, and memcpy to null is undefined even for 0 bytes (UBSan
+  // caught it on the empty meta record of every checkpoint saved without metadata).
+  if (!text.empty()) std::memcpy(t.data_ptr<std::uint8_t>(), text.data(), text.size());
   return t;
 }
 

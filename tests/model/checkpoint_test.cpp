@@ -84,6 +84,15 @@ TEST(Checkpoint, SaveLoadGivesBitIdenticalOutputs) {
 // decode_teacher_forced's blank mask (TrainOptions::decoder_input_dropout): a blanked input is
 // the BOS token, exactly as if the previous target had been BOS; outputs before it are
 // unchanged (causal decoder); with every input blanked the targets no longer matter.
+// Text records of zero bytes (the meta record of a checkpoint saved without metadata) round-trip;
+// under `make asan` this failed with UBSan's "null pointer passed as argument 1" (memcpy).
+TEST(Checkpoint, EmptyTextRecordRoundTrips) {
+  const auto t = text_to_tensor("");
+  EXPECT_EQ(t.numel(), 0);
+  EXPECT_EQ(tensor_to_text(t), "");
+  EXPECT_EQ(tensor_to_text(text_to_tensor(std::string("a\0b", 3))), std::string("a\0b", 3));
+}
+
 TEST(Checkpoint, BlankedDecoderInputsAreBos) {
   auto [cfg, tok, net, in, enc, targets] = tiny_net(12, {"snowy road ahead"});
   torch::NoGradGuard ng;
