@@ -36,16 +36,24 @@ fuzz: deps
 # ASan + UBSan build of every project target (SEAL_SANITIZE) in build-asan: builds only what the
 # unit and dds tests need, then runs them there. Any sanitizer report, a leak at exit included,
 # fails its test; tests/sanitizers/lsan.supp lists the leaks inside uninstrumented libraries.
+# The dds tests run with new_delete_type_mismatch=0: Debian's Fast DDS 2.9 (statistics on)
+# allocates its StatisticsReaderImpl / StatisticsWriterImpl members and deletes them through a
+# smaller base, both inside libfastrtps.so, and ASan has no suppression for that one check
+# (docs/reliability.md, "Sanitizers"). Every other check stays on for them.
 ASAN_BUILD_DIR ?= build-asan
 CCACHE_FLAGS = $(if $(shell command -v ccache),-DCMAKE_C_COMPILER_LAUNCHER=ccache -DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
+ASAN_OPTS = detect_leaks=1:abort_on_error=1:check_initialization_order=1:detect_stack_use_after_return=1
+ASAN_ENV = LSAN_OPTIONS=suppressions=$(CURDIR)/tests/sanitizers/lsan.supp:print_suppressions=0 \
+  UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
 asan: deps
 	cmake -S . -B $(ASAN_BUILD_DIR) -DCMAKE_BUILD_TYPE=RelWithDebInfo -DSEAL_SANITIZE=ON $(CCACHE_FLAGS)
 	cmake --build $(ASAN_BUILD_DIR) -j $(JOBS) --target unit_dds_tests
-	cd $(ASAN_BUILD_DIR) && \
-	  ASAN_OPTIONS=detect_leaks=1:abort_on_error=1:check_initialization_order=1:detect_stack_use_after_return=1 \
-	  LSAN_OPTIONS=suppressions=$(CURDIR)/tests/sanitizers/lsan.supp:print_suppressions=0 \
-	  UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
-	  ctest -L 'unit|dds' --output-on-failure -j $(JOBS) $(CTEST_ARGS)
+	cd $(ASAN_BUILD_DIR) || exit 1; rc=0; \
+	  $(ASAN_ENV) ASAN_OPTIONS=$(ASAN_OPTS) \
+	    ctest -L unit --output-on-failure -j $(JOBS) $(CTEST_ARGS) || rc=1; \
+	  $(ASAN_ENV) ASAN_OPTIONS=$(ASAN_OPTS):new_delete_type_mismatch=0 \
+	    ctest -L dds --output-on-failure -j $(JOBS) $(CTEST_ARGS) || rc=1; \
+	  exit $$rc
 
 FORMAT_FILES = git ls-files '*.hpp' '*.cpp' '*.h' '*.c'
 
