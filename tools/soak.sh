@@ -30,13 +30,12 @@ while getopts "m:i:w:o:b:h" opt; do
   esac
 done
 shift $((OPTIND - 1))
-for v in minutes interval warmup; do
-  if ! [[ ${!v} =~ ^[0-9]+([.][0-9]+)?$ ]] || [ "$(awk -v x="${!v}" 'BEGIN{print (x>0)}')" != 1 ]; then
-    [ "$v" = warmup ] && [[ ${!v} =~ ^0+([.]0+)?$ ]] && continue
-    echo "soak: -${v:0:1} ${!v}: expected a positive number" >&2
-    exit 2
-  fi
-done
+# -m and -i are positive numbers, -w a number >= 0.
+# number VALUE [zero_ok]
+number() { [[ $1 =~ ^[0-9]+([.][0-9]+)?$ ]] && awk -v x="$1" -v z="${2:-}" 'BEGIN{exit !(x > 0 || z)}'; }
+number "$minutes" || { echo "soak: -m $minutes: expected a positive number" >&2; exit 2; }
+number "$interval" || { echo "soak: -i $interval: expected a positive number" >&2; exit 2; }
+number "$warmup" 1 || { echo "soak: -w $warmup: expected a number >= 0" >&2; exit 2; }
 [ -x "$bin/seal-launch" ] || { echo "soak: $bin/seal-launch not found (build first: make)" >&2; exit 2; }
 launch_args=("$@")
 if [ ${#launch_args[@]} -eq 0 ]; then

@@ -427,7 +427,8 @@ void read_faults(const Reader& r, const YAML::Node& root, ScenarioConfig& c) {
   if (!c.faults.any()) return;
   const auto refuse = [&](const std::string& why) { r.fail(block, "faults", why); };
   if (c.closed_loop) refuse("faults act in replay runs only (not with a closed_loop block)");
-  if (!c.rsu.enabled) refuse("RSU faults need an RSU (rsu.enabled is false)");
+  if (!c.rsu.enabled)
+    refuse("RSU faults need an RSU: rsu.enabled is false (set it to true or remove faults)");
   if (c.rsu.placement.host.kind == HostSpec::Kind::kSsh)
     refuse("seal-launch cannot kill or start an RSU on an ssh host (rsu.host)");
 }

@@ -136,12 +136,15 @@ class EndToEnd : public ::testing::Test {
 
 const char* kVehicle =
     "vehicle: {model: MODEL, label_source: LABEL, policy: POLICY, wait_ms: WAIT, "
-    "barrier_timeout_s: 6}\n";
+    "barrier_timeout_s: BARRIER}\n";
 
-// `wait_ms` bounds how long each tick waits for its frame (every tick, when nothing arrives).
-std::string vehicle(const std::string& label, const std::string& policy, int wait_ms = 2000) {
+// `wait_ms` bounds how long each tick waits for its frame (every tick, when nothing arrives);
+// `barrier_s` how long the vehicle waits for the RSU's START before it starts alone.
+std::string vehicle(const std::string& label, const std::string& policy, int wait_ms = 2000,
+                    int barrier_s = 6) {
   std::string v = kVehicle;
   v.replace(v.find("WAIT"), 4, std::to_string(wait_ms));
+  v.replace(v.find("BARRIER"), 7, std::to_string(barrier_s));
   const char* env = std::getenv("SEAL_E2E_MODEL");
   v.replace(v.find("MODEL"), 5,
             env ? std::string(env) : (kSource / "models" / "seal-base.pt").string());
@@ -337,8 +340,7 @@ TEST_F(EndToEnd, RestartedRsuRejoinsTheRunAndTheVehicleHasFreshDataAgain) {
 // starts 4 s after the vehicle process, finds the vehicle RUNNING and joins its timeline; the run
 // is not reported as one without infrastructure. 4 Hz: 36 ticks are 9 s.
 TEST_F(EndToEnd, LateJoiningRsuJoinsTheVehiclesTimeline) {
-  std::string v = vehicle("descriptor", "newest");
-  v.replace(v.find("barrier_timeout_s: 6"), 20, "barrier_timeout_s: 1");
+  const std::string v = vehicle("descriptor", "newest", 2000, 1);
   const auto s = scenario(
       "rsu-late", 43,
       "rate_hz: 4\nrsu: {encoding: jpeg-stored}\n" + v + "faults: {rsu_start_delay_s: 4}\n");
@@ -370,8 +372,7 @@ TEST_F(EndToEnd, LateJoiningRsuJoinsTheVehiclesTimeline) {
 // A start delay longer than the run: the vehicle plans alone, the RSU is never started, and the
 // record and the warning say so (no exit code of an RSU that never ran).
 TEST_F(EndToEnd, RsuStartDelayLongerThanTheRunIsRecordedAsNotStarted) {
-  std::string v = vehicle("descriptor", "newest");
-  v.replace(v.find("barrier_timeout_s: 6"), 20, "barrier_timeout_s: 1");
+  const std::string v = vehicle("descriptor", "newest", 2000, 1);
   const auto s = scenario(
       "rsu-never", 45,
       "frames: 8\nrsu: {encoding: jpeg-stored}\n" + v + "faults: {rsu_start_delay_s: 600}\n");
@@ -400,23 +401,13 @@ TEST_F(EndToEnd, LinkOutageLeavesTheTicksInsideItWithoutRsuData) {
   const json r = launch(s, "partition");
   ASSERT_TRUE(r.contains("run"));
   ASSERT_EQ(r["run"]["start_barrier"], "rsu");
-  std::ifstream csv(root_ / "partition" / "frames.csv");
-  std::string line;
-  std::getline(csv, line);
-  std::vector<std::string> header;
-  for (std::stringstream h(line); std::getline(h, line, ',');) header.push_back(line);
-  const auto col = std::find(header.begin(), header.end(), "infra_fresh") - header.begin();
-  ASSERT_LT(col, static_cast<long>(header.size()));
+  const std::vector<bool> fresh = fresh_ticks(root_ / "partition");
+  // Tick 0 may plan before the first frame is in (policy newest: no waiting).
   std::vector<int> without;
-  int tick = 0;
-  while (std::getline(csv, line)) {
-    std::vector<std::string> cells;
-    for (std::stringstream c(line); std::getline(c, line, ',');) cells.push_back(line);
-    // Tick 0 may plan before the first frame is in (policy newest: no waiting).
-    if (cells.at(col) == "0" && tick > 0) without.push_back(tick);
-    ++tick;
+  for (std::size_t k = 1; k < fresh.size(); ++k) {
+    if (!fresh[k]) without.push_back(static_cast<int>(k));
   }
-  EXPECT_EQ(tick, 36);
+  EXPECT_EQ(fresh.size(), 36u);
   // Ticks 16 (2.0 s) .. 23 (2.875 s) lack a fresh frame; one tick of slack at either end for
   // the camera skew and planning times (measured: 15 .. 24, fresh again at 3.125 s). Policy
   // newest does not wait: when the whole suite loads both cores, tick 25 can plan before the
