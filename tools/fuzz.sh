@@ -3,10 +3,13 @@
 # FUZZ_SECONDS on a scratch copy of its seeds (tests/fuzz/corpus/<target>), then prints one row
 # per target: executions, exec/s, corpus size and crashes (inputs under build-fuzz/artifacts).
 # Usage: tools/fuzz.sh [target...]   (default: every target; names without the fuzz_ prefix)
-# Environment: FUZZ_SECONDS (60), FUZZ_SEED (1; 0 draws one), FUZZ_BUILD_DIR (build-fuzz),
-#              JOBS (nproc), FUZZ_ARGS (extra libFuzzer flags). Exits 1 when any target crashed.
-# With a fixed seed a run executes a fixed sequence of inputs (the first FUZZ_SECONDS of it), so
-# a CI pass of 15 s covers a prefix of what a longer local run with the same seed covered.
+# Environment: FUZZ_SECONDS (60), FUZZ_RUNS (unset: no bound), FUZZ_SEED (1; 0 draws one),
+#              FUZZ_BUILD_DIR (build-fuzz), JOBS (nproc), FUZZ_ARGS (extra libFuzzer flags).
+# Exits 1 when any target crashed.
+# Each target starts from a fresh copy of its checked-in seeds, so a CI pass explores the same
+# neighbourhood as any local run with the same seed; it is not a replay (coverage and timing
+# vary between runs), so the way to keep CI green is local runs from the seeds, several seeds,
+# much longer than CI's. FUZZ_RUNS bounds a run by count, FUZZ_SECONDS by time (first wins).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -39,25 +42,30 @@ for t in "${targets[@]}"; do
   corpus="$build/corpus/$t"
   artifacts="$build/artifacts/$t"
   log="$build/logs/$t.log"
+  rm -rf "$corpus"
   mkdir -p "$corpus" "$artifacts" "$(dirname "$log")"
-  cp -n tests/fuzz/corpus/"$t"/* "$corpus"/ 2> /dev/null || true
+  cp tests/fuzz/corpus/"$t"/* "$corpus"/ 2> /dev/null || true
   dict=()
   [ -f "tests/fuzz/dict/$t.dict" ] && dict=(-dict="tests/fuzz/dict/$t.dict")
   before=$(find "$artifacts" -type f | wc -l)
-  echo "fuzz: $t for ${seconds}s, seed $seed (log $log)"
+  bound=(-max_total_time="$seconds")
+  [ -n "${FUZZ_RUNS:-}" ] && bound+=(-runs="$FUZZ_RUNS")
+  echo "fuzz: $t for ${seconds}s${FUZZ_RUNS:+ or $FUZZ_RUNS runs}, seed $seed (log $log)"
   # -timeout: an input slower than 10 s is a hang; -rss_limit_mb: one over 2 GiB an OOM.
+  started=$SECONDS
   set +e
-  "$build/bin/fuzz_$t" "$corpus" "${dict[@]}" -max_total_time="$seconds" -seed="$seed" -timeout=10 \
+  "$build/bin/fuzz_$t" "$corpus" "${dict[@]}" "${bound[@]}" -seed="$seed" -timeout=10 \
     -rss_limit_mb=2048 -print_final_stats=1 -artifact_prefix="$artifacts/" ${FUZZ_ARGS:-} \
     > "$log" 2>&1
   rc=$?
   set -e
+  took=$((SECONDS - started))
   execs=$(sed -n 's/^stat::number_of_executed_units: *//p' "$log" | tail -1)
   rate=$(sed -n 's/^stat::average_exec_per_sec: *//p' "$log" | tail -1)
   crashes=$(($(find "$artifacts" -type f | wc -l) - before))
   [ "$rc" -ne 0 ] && [ "$crashes" -eq 0 ] && crashes=1  # died without writing an artifact
   [ "$crashes" -gt 0 ] && failed=1
-  rows+=("$(printf '%-20s %8s %12s %10s %8s %8s' "$t" "$seconds" "${execs:-?}" "${rate:-?}" \
+  rows+=("$(printf '%-20s %8s %12s %10s %8s %8s' "$t" "$took" "${execs:-?}" "${rate:-?}" \
     "$(find "$corpus" -type f | wc -l)" "$crashes")")
   if [ "$crashes" -gt 0 ]; then
     grep -m1 -E 'ERROR: |runtime error|SUMMARY|terminate called' "$log" || true

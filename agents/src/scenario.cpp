@@ -133,6 +133,19 @@ class Reader {
     return n;
   }
 
+  // The deepest node present along `keys` from `map` (`map` itself when the first is absent):
+  // where an error about that field points, without indexing a missing node (which throws).
+  static YAML::Node deepest(const YAML::Node& map, std::initializer_list<const char*> keys) {
+    YAML::Node at;
+    at.reset(map);  // reset rebinds; operator= would overwrite the tree's node
+    for (const char* key : keys) {
+      const auto n = child(at, key);
+      if (!n) break;
+      at.reset(*n);
+    }
+    return at;
+  }
+
   template <class T>
   static void get(const YAML::Node& map, const std::string& key, T& out) {
     if (const auto n = child(map, key)) out = n->as<T>();
@@ -373,28 +386,28 @@ void read_closed_loop(const Reader& r, const YAML::Node& root, ScenarioConfig& c
   const YAML::Node block = root["closed_loop"];
   if (!block) {
     if (c.vehicle.safety != SafetySetting::kNone)
-      r.fail(root["vehicle"]["safety"], "vehicle.safety",
+      r.fail(Reader::deepest(root, {"vehicle", "safety"}), "vehicle.safety",
              "the safety layer acts in closed loop only (a closed_loop block)");
     return;
   }
   c.closed_loop = seal::closedloop::scenario_closed_loop(block, r.file(), c.name, r.from_set());
-  const YAML::Node enc = root["rsu"]["encoding"];
+  const auto enc = Reader::child(Reader::deepest(root, {"rsu"}), "encoding");
   const bool supported =
       c.rsu.encoding == RsuEncoding::kJpeg || c.rsu.encoding == RsuEncoding::kPng ||
       c.rsu.encoding == RsuEncoding::kRaw || c.rsu.encoding == RsuEncoding::kNone;
   if (c.vehicle.safety == SafetySetting::kCooperative && !(c.rsu.enabled && c.rsu.objects)) {
-    r.fail(root["vehicle"]["safety"], "vehicle.safety",
+    r.fail(Reader::deepest(root, {"vehicle", "safety"}), "vehicle.safety",
            "cooperative safety acts on the RSU's object list: it needs rsu.objects: true");
   }
   if (c.rsu.enabled && !supported) {
-    r.fail(enc ? enc : block, "rsu.encoding",
+    r.fail(enc ? *enc : block, "rsu.encoding",
            "closed loop sends the rendered RSU camera: jpeg, png, raw or none (not " +
                std::string(encoding_name(c.rsu.encoding)) + ")");
   }
   for (const char* key : {"rsu_to_vehicle", "vehicle_to_rsu"}) {
     const auto& link = key[0] == 'r' ? c.rsu_to_vehicle : c.vehicle_to_rsu;
     if (!link.profile.outages.empty())
-      r.fail(root["links"][key], std::string("links.") + key + ".outages",
+      r.fail(Reader::deepest(root, {"links", key}), std::string("links.") + key + ".outages",
              "link outages act in replay runs only (the closed-loop agents have no shared "
              "scenario clock yet)");
   }

@@ -176,6 +176,11 @@ TEST(ScenarioClosedLoop, BadValuesNameTheirField) {
   expect_error(with("  encoding: jpeg", "  encoding: tokens-fp16"), 6, "rsu.encoding",
                "closed loop sends the rendered RSU camera");
   expect_error(k, 0, "closed_loop.episodes", "", {"closed_loop.episodes=-4"});
+  // Without an rsu block the default encoding (jpeg-stored) is refused at the closed_loop block
+  // (its first line)
+  // (a fuzzer found this path indexing the missing block: yaml-cpp's InvalidNode, an abort).
+  expect_error(with("rsu:\n  encoding: jpeg\n", ""), 3, "rsu.encoding",
+               "closed loop sends the rendered RSU camera");
   expect_error(with("  model: models/m.pt", "  model: models/m.pt\n  safety: cooperative"), 9,
                "vehicle.safety", "needs rsu.objects: true");
   expect_error(std::string(kMinimal) + "  safety: vehicle\n", 6, "vehicle.safety",
