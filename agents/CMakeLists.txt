@@ -8,7 +8,8 @@ find_package(nlohmann_json REQUIRED)
 find_package(OpenSSL REQUIRED)
 
 seal_add_library(agents_config
-  SOURCES src/scenario.cpp src/deployment.cpp src/dataset_prep.cpp src/run_files.cpp
+  SOURCES src/scenario.cpp src/deployment.cpp src/security_check.cpp src/dataset_prep.cpp
+          src/run_files.cpp
   PUBLIC seal::common seal::channel seal::closedloop_config
   PRIVATE yaml-cpp OpenSSL::Crypto)
 target_compile_definitions(seal_agents_config PRIVATE SEAL_VERSION="${PROJECT_VERSION}")

@@ -188,15 +188,25 @@ Participant::Participant(const ParticipantOptions& options)
   participant_ =
       dds::DomainParticipantFactory::get_instance()->create_participant(options.domain_id, qos);
   if (participant_ == nullptr) {
+    std::string why;
+    if (secure_) {
+      for (const auto& problem : security_problems(*options.security)) why += "; " + problem;
+      if (why.empty())
+        why = "; check the permissions grant (subject, validity, domains); Fast DDS logged why";
+    }
     throw DdsError("cannot create DDS participant '" + options.name + "' on domain " +
                    std::to_string(options.domain_id) + " with transport " +
                    transport_name(options.transport) +
-                   (secure_ ? " (DDS Security refused it: check the identity certificate, key, "
-                              "governance and permissions; Fast DDS logged why)"
-                            : ""));
+                   (secure_ ? " (DDS Security refused it" + why + ")" : ""));
   }
-  publisher_ = participant_->create_publisher(dds::PUBLISHER_QOS_DEFAULT);
-  subscriber_ = participant_->create_subscriber(dds::SUBSCRIBER_QOS_DEFAULT);
+  dds::PublisherQos pub_qos = dds::PUBLISHER_QOS_DEFAULT;
+  dds::SubscriberQos sub_qos = dds::SUBSCRIBER_QOS_DEFAULT;
+  for (const auto& name : options.partitions) {
+    pub_qos.partition().push_back(name.c_str());
+    sub_qos.partition().push_back(name.c_str());
+  }
+  publisher_ = participant_->create_publisher(pub_qos);
+  subscriber_ = participant_->create_subscriber(sub_qos);
   if (publisher_ == nullptr || subscriber_ == nullptr) {
     dds::DomainParticipantFactory::get_instance()->delete_participant(participant_);
     throw DdsError("cannot create publisher/subscriber for participant '" + options.name + "'");

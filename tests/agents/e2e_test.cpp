@@ -501,6 +501,49 @@ TEST_F(EndToEnd, DryRunChecksTheCheckpointTheDatasetPathAndTheFileItself) {
   EXPECT_NE(out.find("/dev/zero:0:0: not a regular file"), std::string::npos) << out;
 }
 
+// A PKI that DDS Security would refuse is refused before anything starts, naming the agent, the
+// file and the flaw (Fast DDS itself logs nearly nothing for these).
+TEST_F(EndToEnd, DryRunRefusesAnExpiredIdentityAndAnEditedGovernance) {
+  const fs::path pki = root_ / "pki", tampered = root_ / "tampered-pki";
+  std::string log;
+  ASSERT_EQ(run({(kSource / "deploy/security/make-pki.sh").string(), "--out", pki.string()}, &log),
+            0)
+      << log;
+  ASSERT_EQ(run({(kSource / "tests/multihost/make-bad-identities.sh").string(), pki.string(),
+                 tampered.string()},
+                &log),
+            0)
+      << log;
+  const fs::path s = scenario("secured", 47, vehicle("descriptor", "wait"));
+  auto launch = [&](const std::vector<std::string>& sets) {
+    std::vector<std::string> args = {(kBin / "seal-launch").string(), s.string(), "--dry-run"};
+    for (const auto& set : sets) args.insert(args.end(), {"--set", set});
+    std::string out;
+    EXPECT_EQ(run(args, &out), 2) << out;
+    return out;
+  };
+  std::string out =
+      launch({"security.enabled=true", "security.pki=" + pki.string(), "rsu.identity=expired"});
+  EXPECT_NE(out.find("seal-launch: rsu: security: identity certificate " +
+                     (pki / "expired/cert.pem").string() +
+                     " has expired: it was valid until 2020-02-01 00:00:00 UTC"),
+            std::string::npos)
+      << out;
+  out = launch(
+      {"security.enabled=true", "security.pki=" + tampered.string(), "vehicle.identity=rsu"});
+  EXPECT_NE(out.find("seal-launch: vehicle: security: governance " +
+                     (tampered / "governance.p7s").string() +
+                     ": its signature does not verify with the permissions CA"),
+            std::string::npos)
+      << out;
+  // The same scenario with the valid PKI passes the dry run.
+  EXPECT_EQ(run({(kBin / "seal-launch").string(), s.string(), "--dry-run", "--set",
+                 "security.enabled=true", "--set", "security.pki=" + pki.string()},
+                &out),
+            0)
+      << out;
+}
+
 TEST_F(EndToEnd, MalformedScenarioFilesAreRejectedWithFileLineAndField) {
   struct Case {
     std::string yaml;

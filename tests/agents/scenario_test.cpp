@@ -7,6 +7,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <functional>
@@ -176,9 +177,8 @@ TEST(ScenarioClosedLoop, BadValuesNameTheirField) {
   expect_error(with("  encoding: jpeg", "  encoding: tokens-fp16"), 6, "rsu.encoding",
                "closed loop sends the rendered RSU camera");
   expect_error(k, 0, "closed_loop.episodes", "", {"closed_loop.episodes=-4"});
-  // Without an rsu block the default encoding (jpeg-stored) is refused at the closed_loop block
-  // (its first line)
-  // (a fuzzer found this path indexing the missing block: yaml-cpp's InvalidNode, an abort).
+  // Without an rsu block the default encoding (jpeg-stored) is refused at the closed_loop block's
+  // first line (this path once indexed the missing block: yaml-cpp's InvalidNode, an abort).
   expect_error(with("rsu:\n  encoding: jpeg\n", ""), 3, "rsu.encoding",
                "closed loop sends the rendered RSU camera");
   expect_error(with("  model: models/m.pt", "  model: models/m.pt\n  safety: cooperative"), 9,
@@ -462,6 +462,70 @@ TEST(ParticipantSecurity, PropertiesNameEveryPluginAndRejectMissingFiles) {
         << e.what();
   }
   std::filesystem::remove_all(dir);
+}
+
+// Runs a script with arguments; its exit status (output to stderr of the test on failure).
+int run_script(const std::string& script, const std::vector<std::string>& args) {
+  std::string cmd = std::string(SEAL_SOURCE_DIR) + "/" + script;
+  for (const auto& a : args) cmd += " '" + a + "'";
+  return std::system((cmd + " > /dev/null").c_str());
+}
+
+// Real make-pki.sh material, then one flaw at a time: each is found and named with its file.
+TEST(ParticipantSecurity, ProblemsNameTheFileAndTheFlaw) {
+  namespace fs = std::filesystem;
+  using seal::agents::security_files_in;
+  using seal::agents::security_problems;
+  const fs::path dir = fs::temp_directory_path() / ("seal-secp-" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  ASSERT_EQ(run_script("deploy/security/make-pki.sh", {"--out", (dir / "pki").string()}), 0);
+  ASSERT_EQ(run_script("deploy/security/make-pki.sh",
+                       {"--out", (dir / "rogue").string(), "--agent", "rsu:rsu"}),
+            0);
+  ASSERT_EQ(run_script("tests/multihost/make-bad-identities.sh",
+                       {(dir / "pki").string(), (dir / "tampered").string()}),
+            0);
+  auto problems = [](const seal::agents::SecurityFiles& f) {
+    std::string all;
+    for (const auto& p : security_problems(f)) all += p + "\n";
+    return all;
+  };
+  EXPECT_EQ(problems(security_files_in(dir / "pki", "rsu")), "");
+  EXPECT_EQ(problems(security_files_in(dir / "pki", "zoned")), "");  // its limit is the grant's
+  const std::string expired = problems(security_files_in(dir / "pki", "expired"));
+  EXPECT_EQ(expired, "identity certificate " + (dir / "pki/expired/cert.pem").string() +
+                         " has expired: it was valid until 2020-02-01 00:00:00 UTC\n");
+  const std::string tampered = problems(security_files_in(dir / "tampered", "rsu"));
+  EXPECT_NE(tampered.find("governance " + (dir / "tampered/governance.p7s").string() +
+                          ": its signature does not verify with the permissions CA"),
+            std::string::npos)
+      << tampered;
+  EXPECT_EQ(tampered.find("identity"), std::string::npos) << tampered;  // only the governance
+  // The rogue CA's rsu against the deployment's CA: issuer and both signatures fail.
+  seal::agents::SecurityFiles rogue = security_files_in(dir / "rogue", "rsu");
+  rogue.identity_ca = rogue.permissions_ca = dir / "pki/ca.pem";
+  const std::string r = problems(rogue);
+  EXPECT_NE(r.find("was not issued by the identity CA " + (dir / "pki/ca.pem").string()),
+            std::string::npos)
+      << r;
+  EXPECT_NE(r.find("permissions " + (dir / "rogue/rsu/permissions.p7s").string() +
+                   ": its signature does not verify"),
+            std::string::npos)
+      << r;
+  seal::agents::SecurityFiles swapped = security_files_in(dir / "pki", "rsu");
+  swapped.private_key = dir / "pki/vehicle/key.pem";
+  EXPECT_EQ(problems(swapped), "private key " + (dir / "pki/vehicle/key.pem").string() +
+                                   " does not belong to identity certificate " +
+                                   (dir / "pki/rsu/cert.pem").string() + "\n");
+  std::ofstream(dir / "pki/garbage.pem") << "not a certificate\n";
+  seal::agents::SecurityFiles garbage = security_files_in(dir / "pki", "rsu");
+  garbage.identity_certificate = dir / "pki/garbage.pem";
+  EXPECT_EQ(problems(garbage).rfind("identity certificate " + (dir / "pki/garbage.pem").string() +
+                                        " is not a PEM X.509 certificate",
+                                    0),
+            0u)
+      << problems(garbage);
+  fs::remove_all(dir);
 }
 
 TEST(ParticipantQos, ProfileDiscoveryAndTransportPrecedence) {

@@ -13,6 +13,7 @@
 #include <chrono>
 #include <csignal>
 #include <cstdio>
+#include <fastdds/dds/log/Log.hpp>
 #include <map>
 #include <nlohmann/json.hpp>
 #include <string>
@@ -125,6 +126,8 @@ int main(int argc, char** argv) {
                  "only use this local IPv4 interface (repeatable)");
   app.add_option("--pki", pki, "make-pki.sh folder: enable DDS Security with identity --identity");
   app.add_option("--identity", identity, "identity folder name inside --pki (e.g. rsu, vehicle)");
+  app.add_option("--partition", o.partitions,
+                 "DDS partition of its publisher and subscriber (repeatable; default: none)");
   app.add_option("--name", name, "header.frame_id written into every sample (who sent it)")
       ->capture_default_str();
   app.add_option("--publish", publish,
@@ -156,6 +159,7 @@ int main(int argc, char** argv) {
   try {
     p = std::make_unique<seal::agents::Participant>(o);
   } catch (const std::exception& e) {
+    fdds::Log::Flush();  // Fast DDS's reason first, in the order it was logged
     out["participant"] = "refused";
     out["error"] = e.what();
     std::printf("%s\n", out.dump().c_str());
@@ -222,6 +226,7 @@ int main(int argc, char** argv) {
     out["readers"][t]["received"] = received[t];
     out["readers"][t]["received_self"] = received_self[t];
   }
+  fdds::Log::Flush();
   std::printf("%s\n", out.dump().c_str());
   return 0;
 }

@@ -28,6 +28,13 @@ using nlohmann::json;
 
 const fs::path kBin = SEAL_BIN_DIR;
 const fs::path kTests = SEAL_TEST_DIR;
+
+// What a user sees when DDS Security refuses an identity (our diagnosis in the participant's
+// error; Fast DDS 2.9 logs only "validate_local_identity" or nothing) or an endpoint (Fast DDS's
+// log line). docs/deploy.md lists them.
+constexpr const char* kExpiredLogLine = "has expired: it was valid until 2020-02-01 00:00:00 UTC";
+constexpr const char* kTamperedLogLine = "its signature does not verify with the permissions CA";
+constexpr const char* kPartitionLogLine = "zone-b partition not found in rule";
 const fs::path kSource = SEAL_SOURCE_DIR;
 
 using seal::common::wait_exit;
@@ -130,6 +137,13 @@ class MultiHost : public ::testing::Test {
                   &log),
               0)
         << log;
+    // Identities of the deployment's own CA with one flaw each (expired, partition-bound) and a
+    // copy of the PKI whose governance was edited after signing.
+    ASSERT_EQ(run({(kSource / "tests/multihost/make-bad-identities.sh").string(),
+                   (root_ / "pki").string(), (root_ / "tampered-pki").string()},
+                  &log),
+              0)
+        << log;
   }
 
   static void TearDownTestSuite() {
@@ -224,8 +238,9 @@ class MultiHost : public ::testing::Test {
 
   // Runs the probes at once, each in its namespace, peers = every probe's address; returns
   // their JSON outputs in order.
-  static std::vector<json> run_probes(const std::vector<Probe>& probes, int domain,
-                                      double seconds) {
+  // `texts` (when given) receives each probe's whole output: Fast DDS's log lines, then the JSON.
+  static std::vector<json> run_probes(const std::vector<Probe>& probes, int domain, double seconds,
+                                      std::vector<std::string>* texts = nullptr) {
     std::vector<pid_t> pids;
     std::vector<fs::path> outs;
     for (std::size_t i = 0; i < probes.size(); ++i) {
@@ -252,6 +267,7 @@ class MultiHost : public ::testing::Test {
     for (std::size_t i = 0; i < pids.size(); ++i) {
       const int rc = wait_exit(pids[i]);
       const std::string text = slurp(outs[i]);
+      if (texts) texts->push_back(text);
       const auto brace = text.rfind("\n{");
       const std::string line = text.substr(brace == std::string::npos ? 0 : brace + 1);
       json j = json::parse(line, nullptr, false);
@@ -441,6 +457,59 @@ TEST_F(MultiHost, AccessControlRefusesCameraFramesFromAVehicleIdentity) {
   EXPECT_GT(received(veh, "camera", "rsu"), 0) << veh.dump();
   EXPECT_EQ(received(veh, "camera", "fake-rsu"), 0) << veh.dump();
   EXPECT_EQ(veh["readers"]["camera"]["matched_max"].get<int>(), 1) << veh.dump();
+}
+
+// A participant whose own identity or governance is invalid is refused at creation: the probe
+// exits 3, says "refused", and Fast DDS logs the reason a user would search for.
+TEST_F(MultiHost, ExpiredCertificateAndTamperedGovernanceAreRefused) {
+  std::vector<std::string> logs;
+  const auto out = run_probes(
+      {
+          {2,
+           {"--pki", (root_ / "pki").string(), "--identity", "expired", "--name", "expired",
+            "--publish", "camera"}},
+          {3,
+           {"--pki", (root_ / "tampered-pki").string(), "--identity", "rsu", "--name", "tampered",
+            "--publish", "camera"}},
+          {4,
+           {"--pki", (root_ / "pki").string(), "--identity", "rsu", "--name", "valid", "--publish",
+            "camera"}},
+      },
+      69, 2.0, &logs);
+  ASSERT_EQ(out.size(), 3u);
+  ASSERT_EQ(logs.size(), 3u);
+  EXPECT_EQ(out[0].value("participant", ""), "refused") << logs[0];
+  EXPECT_NE(logs[0].find(kExpiredLogLine), std::string::npos) << logs[0];
+  EXPECT_EQ(out[1].value("participant", ""), "refused") << logs[1];
+  EXPECT_NE(logs[1].find(kTamperedLogLine), std::string::npos) << logs[1];
+  // Positive control: the same CA's valid identity, same options.
+  EXPECT_EQ(out[2].value("participant", ""), "created") << logs[2];
+  EXPECT_TRUE(out[2]["writers"]["camera"]["created"].get<bool>()) << logs[2];
+}
+
+// Permissions that grant the camera topic only in partition zone-a: the same identity's writer is
+// refused in zone-b (with the log line) and created in zone-a, where another participant of the
+// same identity receives its frames.
+TEST_F(MultiHost, PermissionsBoundToAPartitionRefuseTheTopicInAnother) {
+  auto zoned = [&](const std::string& name, const std::string& partition,
+                   const std::string& direction) {
+    return std::vector<std::string>{
+        "--pki",   (root_ / "pki").string(), "--identity", "zoned", "--name", name, "--partition",
+        partition, "--" + direction,         "camera"};
+  };
+  std::vector<std::string> logs;
+  const auto out = run_probes({{2, zoned("zone-a-writer", "zone-a", "publish")},
+                               {3, zoned("zone-a-reader", "zone-a", "subscribe")},
+                               {4, zoned("zone-b-writer", "zone-b", "publish")}},
+                              70, 5.0, &logs);
+  ASSERT_EQ(out.size(), 3u);
+  for (std::size_t i = 0; i < 3; ++i)
+    ASSERT_EQ(out[i].value("participant", ""), "created") << logs[i];
+  EXPECT_TRUE(out[0]["writers"]["camera"]["created"].get<bool>()) << logs[0];
+  EXPECT_GT(received(out[1], "camera", "zone-a-writer"), 0) << out[1].dump();
+  EXPECT_FALSE(out[2]["writers"]["camera"]["created"].get<bool>()) << logs[2];
+  EXPECT_NE(logs[2].find(kPartitionLogLine), std::string::npos) << logs[2];
+  EXPECT_EQ(received(out[1], "camera", "zone-b-writer"), 0) << out[1].dump();
 }
 
 }  // namespace

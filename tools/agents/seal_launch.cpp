@@ -336,8 +336,8 @@ LaunchPlan make_plan(const LaunchArgs& a, ScenarioConfig c) {
   return p;
 }
 
-// Security files must exist where the agents run (checked here for this host's file system);
-// 0, or 2 after saying which is missing.
+// Security files must exist where the agents run (checked here for this host's file system) and
+// pass security_problems (dates, issuer, key, signatures); 0, or 2 after saying what is wrong.
 int check_security(const ScenarioConfig& c) {
   if (!c.security.enabled) return 0;
   for (auto role : {seal::agents::Role::kVehicle, seal::agents::Role::kRsu}) {
@@ -346,14 +346,19 @@ int check_security(const ScenarioConfig& c) {
     if (placement.host.kind == HostKind::kSsh ||
         (role == seal::agents::Role::kRsu && !c.rsu.enabled))
       continue;
+    const char* who = role == seal::agents::Role::kRsu ? "rsu" : "vehicle";
+    const auto files =
+        seal::agents::security_files_in(c.security.pki, seal::agents::agent_identity(c, role));
     try {
-      (void)seal::agents::security_properties(
-          seal::agents::security_files_in(c.security.pki, seal::agents::agent_identity(c, role)));
+      (void)seal::agents::security_properties(files);
     } catch (const std::invalid_argument& e) {
-      std::fprintf(stderr, "seal-launch: %s: %s\n",
-                   role == seal::agents::Role::kRsu ? "rsu" : "vehicle", e.what());
+      std::fprintf(stderr, "seal-launch: %s: %s\n", who, e.what());
       return 2;
     }
+    const auto problems = seal::agents::security_problems(files);
+    for (const auto& problem : problems)
+      std::fprintf(stderr, "seal-launch: %s: security: %s\n", who, problem.c_str());
+    if (!problems.empty()) return 2;
   }
   return 0;
 }

@@ -43,6 +43,13 @@ struct SecurityFiles {
 [[nodiscard]] std::vector<std::pair<std::string, std::string>> security_properties(
     const SecurityFiles& files);
 
+// What DDS Security would refuse in `files`, each problem one sentence naming its file: an
+// identity certificate that is unreadable, expired or not yet valid, not issued by the identity
+// CA, or not matching the private key; a governance or permissions document whose S/MIME
+// signature does not verify with the permissions CA. Empty when all pass (the permissions'
+// grant itself, its subject and validity, is left to Fast DDS). Files must exist.
+[[nodiscard]] std::vector<std::string> security_problems(const SecurityFiles& files);
+
 enum class Role { kRsu, kVehicle };
 
 // The DDS Security identity of an agent: rsu.identity / vehicle.identity, else "rsu" / "vehicle".

@@ -99,6 +99,9 @@ struct ParticipantOptions {
   DiscoveryMode discovery = DiscoveryMode::kAuto;
   std::vector<DiscoveryServerAddress> discovery_servers;  // kServer: at least one
   std::optional<SecurityFiles> security;                  // set = DDS Security on
+  // DDS partitions of the publisher and the subscriber (empty = the default partition ""). With
+  // security, a permissions file that lists partitions refuses endpoints outside them.
+  std::vector<std::string> partitions;
 };
 
 class Participant {
