@@ -13,10 +13,10 @@
 
 namespace seal::agents {
 
-std::int64_t WallClock::now_ns() const { return wall_clock_ns(); }
+std::int64_t WallClock::now_ns() const { return wall_clock_ns() + offset_ns_; }
 
 void WallClock::sleep_until_ns(std::int64_t wall_ns) const {
-  const std::int64_t delta = wall_ns - wall_clock_ns();
+  const std::int64_t delta = wall_ns - now_ns();
   if (delta > 0) std::this_thread::sleep_for(std::chrono::nanoseconds(delta));
 }
 

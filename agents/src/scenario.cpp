@@ -418,6 +418,7 @@ void read_faults(const Reader& r, const YAML::Node& root, ScenarioConfig& c) {
   const YAML::Node block = root["faults"];
   if (!block || block.IsNull()) return;
   Reader::get(block, "rsu_start_delay_s", c.faults.rsu_start_delay_s);
+  Reader::get(block, "rsu_clock_offset_s", c.faults.rsu_clock_offset_s);
   if (const auto list = Reader::child(block, "rsu_restarts")) {
     double free_from = 0.0;  // the end of the previous restart
     for (std::size_t i = 0; i < list->size(); ++i) {
@@ -442,7 +443,7 @@ void read_faults(const Reader& r, const YAML::Node& root, ScenarioConfig& c) {
   if (c.closed_loop) refuse("faults act in replay runs only (not with a closed_loop block)");
   if (!c.rsu.enabled)
     refuse("RSU faults need an RSU: rsu.enabled is false (set it to true or remove faults)");
-  if (c.rsu.placement.host.kind == HostSpec::Kind::kSsh)
+  if (c.faults.launched() && c.rsu.placement.host.kind == HostSpec::Kind::kSsh)
     refuse("seal-launch cannot kill or start an RSU on an ssh host (rsu.host)");
 }
 

@@ -264,22 +264,42 @@ TEST_F(EndToEnd, RsuThatNeverStartsLeavesACompleteRunWithAWarning) {
             std::string::npos);
 }
 
-// frames.csv's infra_fresh column of a run folder, one entry per tick.
-std::vector<bool> fresh_ticks(const fs::path& dir) {
+// Column `name` of a run folder's frames.csv, one cell per tick.
+std::vector<std::string> frames_column(const fs::path& dir, const std::string& name) {
   std::ifstream csv(dir / "frames.csv");
   std::string line;
   std::getline(csv, line);
   std::vector<std::string> header;
   for (std::stringstream h(line); std::getline(h, line, ',');) header.push_back(line);
-  const auto col = std::find(header.begin(), header.end(), "infra_fresh") - header.begin();
-  EXPECT_LT(col, static_cast<long>(header.size())) << "frames.csv has no infra_fresh column";
-  std::vector<bool> fresh;
+  const auto col = std::find(header.begin(), header.end(), name) - header.begin();
+  EXPECT_LT(col, static_cast<long>(header.size())) << "frames.csv has no " << name << " column";
+  std::vector<std::string> out;
   while (std::getline(csv, line)) {
     std::vector<std::string> cells;
     for (std::stringstream c(line); std::getline(c, line, ',');) cells.push_back(line);
-    fresh.push_back(static_cast<std::size_t>(col) < cells.size() && cells[col] == "1");
+    out.push_back(static_cast<std::size_t>(col) < cells.size() ? cells[col] : "");
   }
+  return out;
+}
+
+// frames.csv's infra_fresh column of a run folder, one entry per tick.
+std::vector<bool> fresh_ticks(const fs::path& dir) {
+  std::vector<bool> fresh;
+  for (const auto& cell : frames_column(dir, "infra_fresh")) fresh.push_back(cell == "1");
   return fresh;
+}
+
+// The median of a numeric frames.csv column over the ticks that used RSU data.
+double median_used(const fs::path& dir, const std::string& name) {
+  const auto used = frames_column(dir, "infra_used");
+  const auto cells = frames_column(dir, name);
+  std::vector<double> v;
+  for (std::size_t k = 0; k < cells.size() && k < used.size(); ++k) {
+    if (used[k] == "1") v.push_back(std::stod(cells[k]));
+  }
+  if (v.empty()) return std::nan("");
+  std::sort(v.begin(), v.end());
+  return v[v.size() / 2];
 }
 
 // The first tick at or after scenario time `t_s` with fresh RSU data; -1 when none.
@@ -367,6 +387,45 @@ TEST_F(EndToEnd, LateJoiningRsuJoinsTheVehiclesTimeline) {
   EXPECT_LT(join_s, 2.5);
   std::printf("late RSU started at %.3f s: first fresh tick %d (%.3f s after its start)\n", started,
               first, join_s);
+}
+
+// faults.rsu_clock_offset_s: the RSU's host clock is off. It sets t0 and sends tick k's data at
+// t0 + k / rate on its own clock, so 0.3 s behind means every frame arrives 0.3 s late (at 8 Hz
+// the newest one in at a tick is 3 ticks old: 375 ms) and 0.3 s ahead means 0.3 s early. The
+// vehicle's freshness compares scenario-time stamps, so the ages it reports are the true ones in
+// both cases; only its network latency (receive time minus capture time, two clocks) carries
+// the offset.
+TEST_F(EndToEnd, RsuClockOffsetShowsAsTrueAgesAndOffsetLatency) {
+  struct Case {
+    double offset_s;
+    double age_lo_ms, age_hi_ms, net_lo_ms, net_hi_ms;
+  } cases[] = {{-0.3, 300, 450, 280, 450}, {+0.3, -60, 60, -320, -200}};
+  for (const auto& c : cases) {
+    const std::string name = c.offset_s < 0 ? "clock-behind" : "clock-ahead";
+    const auto s =
+        scenario(name, 48,
+                 "rsu: {encoding: jpeg-stored}\n" + vehicle("descriptor", "newest") +
+                     "faults: {rsu_clock_offset_s: " + std::to_string(c.offset_s) + "}\n");
+    const json r = launch(s, name);
+    ASSERT_TRUE(r.contains("run")) << name;
+    EXPECT_TRUE(r["run"]["complete"].get<bool>()) << name;
+    EXPECT_EQ(r["run"]["start_barrier"], "rsu") << name;
+    ASSERT_EQ(r["launch"]["faults"].size(), 1u) << r["launch"].dump();
+    EXPECT_EQ(r["launch"]["faults"][0]["kind"], "rsu_clock_offset");
+    EXPECT_DOUBLE_EQ(r["launch"]["faults"][0]["offset_s"].get<double>(), c.offset_s);
+    const double age = median_used(root_ / name, "infra_age_ms");
+    const double net = median_used(root_ / name, "network_ms");
+    EXPECT_GE(age, c.age_lo_ms) << name;
+    EXPECT_LE(age, c.age_hi_ms) << name;
+    EXPECT_GE(net, c.net_lo_ms) << name;
+    EXPECT_LE(net, c.net_hi_ms) << name;
+    const auto fresh = fresh_ticks(root_ / name);
+    const auto n_fresh = std::count(fresh.begin(), fresh.end(), true);
+    // Fresh (age <= 500 ms) from the first ticks whose data can have arrived.
+    EXPECT_GE(n_fresh, static_cast<long>(fresh.size()) - 5) << name;
+    std::printf("RSU clock %+.1f s: infra age p50 %.1f ms, network p50 %.1f ms, %ld of %zu fresh\n",
+                c.offset_s, age, net, static_cast<long>(n_fresh), fresh.size());
+  }
 }
 
 // A start delay longer than the run: the vehicle plans alone, the RSU is never started, and the

@@ -208,6 +208,13 @@ TEST(ScenarioFaults, RestartsAndALateStartAreRead) {
   // resolved.yaml (what the agents read) keeps them.
   const auto back = parse_scenario(c.resolved_yaml, "resolved.yaml", {}, "/base");
   EXPECT_EQ(back.faults.rsu_restarts.size(), 2u);
+  // A clock offset alone is a fault the RSU applies itself: also on an ssh host.
+  const auto skew = parse_scenario(
+      std::string(kMinimal) + "faults: {rsu_clock_offset_s: -0.25}\nrsu: {host: 'ssh:pole'}\n",
+      "s.yaml", {}, "/base");
+  EXPECT_DOUBLE_EQ(skew.faults.rsu_clock_offset_s, -0.25);
+  EXPECT_TRUE(skew.faults.any());
+  EXPECT_FALSE(skew.faults.launched());
 }
 
 TEST(ScenarioFaults, BadFaultsNameTheirField) {
@@ -225,6 +232,10 @@ TEST(ScenarioFaults, BadFaultsNameTheirField) {
   expect_error(k + "faults: {rsu_start_delay_s: 2}\nrsu: {host: 'ssh:pole'}\n", 6, "faults",
                "ssh host");
   expect_error(k + "faults: {rsu_kills: 2}\n", 6, "faults.rsu_kills", "");
+  expect_error(k + "faults: {rsu_clock_offset_s: 4000}\n", 6, "faults.rsu_clock_offset_s", "");
+  expect_error(k + "faults: {rsu_clock_offset_s: 0.5}\nclosed_loop: {episodes: 2, world_seed: 5}\n"
+                   "rsu: {encoding: jpeg}\n",
+               6, "faults", "replay runs only");
   expect_error(k, 0, "faults", "need an RSU", {"faults.rsu_start_delay_s=1", "rsu.enabled=false"});
 }
 

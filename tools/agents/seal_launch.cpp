@@ -598,7 +598,10 @@ class RsuFaults {
   // What was done; a restart still waiting when the run ended has restarted_at_s null, a start
   // delay longer than the run says so.
   [[nodiscard]] nlohmann::json record() const {
-    nlohmann::json all = record_;
+    nlohmann::json all = nlohmann::json::array();
+    if (p_.c.faults.rsu_clock_offset_s != 0.0)
+      all.push_back({{"kind", "rsu_clock_offset"}, {"offset_s", p_.c.faults.rsu_clock_offset_s}});
+    all.insert(all.end(), record_.begin(), record_.end());
     if (killed_ != 0) {
       nlohmann::json pending = current_;
       pending["restarted_at_s"] = nullptr;

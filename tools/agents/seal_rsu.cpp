@@ -1,5 +1,8 @@
 // seal-rsu: the roadside-unit agent (see seal/agents/rsu_agent.hpp). Normally started by
 // seal-launch; run by hand on a roadside host with the run's resolved.yaml.
+#include <cmath>
+#include <cstdio>
+
 #include "agent_main.hpp"
 #include "seal/agents/closed_loop.hpp"
 #include "seal/agents/rsu_agent.hpp"
@@ -13,7 +16,10 @@ int main(int argc, char** argv) {
       60.0, [](const seal::agents::ScenarioConfig& c, const seal::tools::AgentArgs& a) {
         const auto o = seal::tools::agent_options<seal::agents::RsuOptions>(a);
         if (c.closed_loop) return seal::agents::run_closed_loop_rsu(c, o, seal::tools::g_stop);
-        seal::agents::WallClock clock;
+        const double offset_s = c.faults.rsu_clock_offset_s;
+        if (offset_s != 0.0)
+          std::fprintf(stderr, "seal-rsu: fault: this RSU's clock is off by %+.3f s\n", offset_s);
+        seal::agents::WallClock clock(std::llround(offset_s * 1e9));
         return seal::agents::run_rsu(c, o, clock, seal::tools::g_stop);
       });
 }

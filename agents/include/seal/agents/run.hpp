@@ -31,11 +31,16 @@ class Clock {
   virtual void sleep_until_ns(std::int64_t wall_ns) const = 0;
 };
 
-// CLOCK_REALTIME: shared by processes on one host (and by hosts that run NTP/PTP).
+// CLOCK_REALTIME: shared by processes on one host (and by hosts that run NTP/PTP). `offset_ns`
+// is added to every reading: a host whose clock is off by that much (faults.rsu_clock_offset_s).
 class WallClock final : public Clock {
  public:
+  explicit WallClock(std::int64_t offset_ns = 0) : offset_ns_(offset_ns) {}
   [[nodiscard]] std::int64_t now_ns() const override;
   void sleep_until_ns(std::int64_t wall_ns) const override;
+
+ private:
+  std::int64_t offset_ns_ = 0;
 };
 
 struct Timeline {

@@ -168,7 +168,10 @@ struct RsuRestart {
 struct FaultsConfig {
   std::vector<RsuRestart> rsu_restarts;  // in time order, not overlapping
   double rsu_start_delay_s = 0.0;        // [s] wall time after the vehicle's start
-  [[nodiscard]] bool any() const { return !rsu_restarts.empty() || rsu_start_delay_s > 0; }
+  double rsu_clock_offset_s = 0.0;       // [s] added to every wall-clock reading of the RSU
+  // Faults seal-launch injects (kills, starts); the clock offset the RSU applies itself.
+  [[nodiscard]] bool launched() const { return !rsu_restarts.empty() || rsu_start_delay_s > 0; }
+  [[nodiscard]] bool any() const { return launched() || rsu_clock_offset_s != 0.0; }
 };
 
 struct ScenarioConfig {
