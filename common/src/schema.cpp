@@ -115,10 +115,13 @@ json scalar_to_json(const YAML::Node& n, const std::set<std::string>& types) {
     if (!any || text == "true" || text == "false") return b;
   }
   long long i = 0;
-  if ((any || types.count("integer") || types.count("number")) &&
-      YAML::convert<long long>::decode(n, i))
-    return i;
   double d = 0;
+  // yaml-cpp reads 0x / 0o integers but not as double: a field that only admits "number" (read
+  // with as<double>) takes such text as a string, so the schema refuses what the reader cannot.
+  if ((any || types.count("integer") || types.count("number")) &&
+      YAML::convert<long long>::decode(n, i) &&
+      (any || types.count("integer") || YAML::convert<double>::decode(n, d)))
+    return i;
   if ((any || types.count("number")) && YAML::convert<double>::decode(n, d)) return d;
   return text;
 }

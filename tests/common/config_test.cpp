@@ -192,6 +192,9 @@ TEST(SchemaTest, ValidDocumentPasses) {
   EXPECT_TRUE(s.violations(doc, "f.yaml").empty());
   EXPECT_NO_THROW(
       s.validate(seal::common::parse_yaml("name: '3'\nlink: dsrc\n", "f.yaml"), "f.yaml"));
+  // An integer field takes what yaml-cpp's integer conversion reads (as the reader does).
+  EXPECT_TRUE(
+      s.violations(seal::common::parse_yaml("name: a\ncount: 0x3\n", "f.yaml"), "f.yaml").empty());
   // A plain scalar where a string is expected is that string.
   EXPECT_NO_THROW(s.validate(seal::common::parse_yaml("name: 2024\n", "f.yaml"), "f.yaml"));
 }
@@ -205,6 +208,8 @@ TEST(SchemaTest, ErrorsSayWhereAndWhat) {
   const std::vector<Case> cases = {
       {"name: a\nrate_hz: 0\n", 2, 10, "rate_hz", "value 0 out of range (0, 100]"},
       {"name: a\nrate_hz: fast\n", 2, 10, "rate_hz", "expected a number, got 'fast'"},
+      // yaml-cpp reads hex as an integer but not as a double: a number field refuses it.
+      {"name: a\nrate_hz: 0x10\n", 2, 10, "rate_hz", "expected a number, got '0x10'"},
       {"name: a\ncount: 1.5\n", 2, 8, "count", "expected an integer, got '1.5'"},
       {"name: a\ncount: 0\n", 2, 8, "count", "value 0 out of range [1, inf)"},
       {"name: a\nenabled: maybe\n", 2, 10, "enabled", "expected true or false, got 'maybe'"},
