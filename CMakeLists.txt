@@ -53,6 +53,7 @@ endif()
 
 add_subdirectory(common)
 add_subdirectory(idl)
+add_subdirectory(bag)
 add_subdirectory(channel)
 add_subdirectory(model)
 add_subdirectory(perception)

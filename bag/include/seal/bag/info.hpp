@@ -1,0 +1,54 @@
+// info(): the summary seal-bag info prints, like `ros2 bag info` plus per-topic rates, sizes
+// and (SEAL bags) reception latency.
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "seal/bag/metadata.hpp"
+#include "seal/bag/reader.hpp"
+
+namespace seal::bag {
+
+struct TopicSummary {
+  TopicMetadata topic;
+  std::uint64_t message_count = 0;
+  std::int64_t first_ns = 0, last_ns = 0;  // 0 when the topic has no messages
+  // (count - 1) / (last - first): the mean message rate; nullopt below two messages or when all
+  // share one timestamp.
+  std::optional<double> rate_hz;
+  std::uint64_t total_bytes = 0;
+  double mean_bytes = 0;
+  // Reception - publication in milliseconds, over the messages recorded with a reception time.
+  std::uint64_t latency_count = 0;
+  std::optional<double> latency_mean_ms, latency_min_ms, latency_max_ms;
+};
+
+struct FileSummary {
+  std::string path;  // relative to the bag folder
+  std::uint64_t size_bytes = 0;
+};
+
+struct BagInfo {
+  std::filesystem::path folder;
+  std::string storage_identifier;
+  int schema_version = 0;
+  std::string ros_distro;
+  std::int64_t start_ns = 0, end_ns = 0, duration_ns = 0;
+  std::uint64_t message_count = 0;
+  std::uint64_t bag_size_bytes = 0;  // every file in the bag folder
+  std::vector<FileSummary> files;
+  std::vector<TopicSummary> topics;  // in topic id order
+};
+
+[[nodiscard]] BagInfo info(const Reader& reader);
+
+// The table seal-bag info prints.
+[[nodiscard]] std::string format_info(const BagInfo& info);
+// The same as JSON (seal-bag info --json).
+[[nodiscard]] std::string info_json(const BagInfo& info);
+
+}  // namespace seal::bag
