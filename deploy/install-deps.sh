@@ -18,6 +18,7 @@ packages=(
   clang libclang-rt-14-dev  # make fuzz: clang and its libFuzzer / sanitizer runtimes
   chromium  # closedloop_replay_test loads the HTML replay in headless chromium
   nodejs  # deploy/fetch-detector.sh (npm) and the detector's TensorFlow.js reference test
+  libsqlite3-dev sqlite3  # seal::bag's rosbag2 .db3 files; bag_test checks them with the CLI
 )
 
 missing=()

@@ -1,5 +1,6 @@
 #include "seal/bag/reader.hpp"
 
+#include <algorithm>
 #include <set>
 #include <system_error>
 
@@ -95,7 +96,7 @@ void Reader::check_tables() {
                      "' (it has " + quoted_list(columns) + ")");
     }
   }
-  has_reception_ = columns.count("reception_timestamp") != 0;
+  has_reception_ = tables.count("seal_reception") != 0;
 }
 
 void Reader::load_topics() {
@@ -109,28 +110,19 @@ void Reader::load_topics() {
 }
 
 void Reader::load_stats() {
-  // One scan of messages; length(data) reads the record header only, not the blob.
-  const std::string latency =
-      has_reception_ ? "count(reception_timestamp), avg(reception_timestamp - timestamp), "
-                       "min(reception_timestamp - timestamp), max(reception_timestamp - timestamp)"
-                     : "0, 0, 0, 0";
-  auto q = db_->prepare(
-      "SELECT topic_id, count(*), min(timestamp), max(timestamp), "
-      "sum(length(data)), " +
-          latency + " FROM messages GROUP BY topic_id",
-      "counting its messages");
+  // One plain scan, aggregated here: length(data) reads the record header, not the blob, but a
+  // GROUP BY would copy every blob into its sorter (~100x slower on 1 MiB frames).
+  auto q = db_->prepare("SELECT topic_id, timestamp, length(data) FROM messages",
+                        "counting its messages");
   while (q.step()) {
-    TopicStats s;
-    s.count = static_cast<std::uint64_t>(q.int64(1));
-    s.first_ns = q.int64(2);
-    s.last_ns = q.int64(3);
-    s.total_bytes = static_cast<std::uint64_t>(q.int64(4));
-    s.latency_count = static_cast<std::uint64_t>(q.int64(5));
-    s.latency_mean_ns = q.real(6);
-    s.latency_min_ns = q.int64(7);
-    s.latency_max_ns = q.int64(8);
-    stats_[static_cast<int>(q.int64(0))] = s;
+    const std::int64_t t = q.int64(1);
+    TopicStats& s = stats_[static_cast<int>(q.int64(0))];
+    s.first_ns = s.count == 0 ? t : std::min(s.first_ns, t);
+    s.last_ns = s.count == 0 ? t : std::max(s.last_ns, t);
+    ++s.count;
+    s.total_bytes += static_cast<std::uint64_t>(q.int64(2));
   }
+  if (has_reception_) load_latency();
   for (const auto& [id, s] : stats_) {
     if (topics_.count(id) != 0) continue;
     auto first = db_->prepare("SELECT min(id) FROM messages WHERE topic_id = ?",
@@ -140,6 +132,21 @@ void Reader::load_stats() {
     throw BagError(db_file_.string() + ": " + std::to_string(s.count) +
                    " messages (the first with id " + std::to_string(first.int64(0)) +
                    ") have topic_id " + std::to_string(id) + ", which no row of table topics has");
+  }
+}
+
+void Reader::load_latency() {
+  auto q = db_->prepare(
+      "SELECT m.topic_id, count(*), avg(r.reception_timestamp - m.timestamp), "
+      "min(r.reception_timestamp - m.timestamp), max(r.reception_timestamp - m.timestamp) "
+      "FROM seal_reception r JOIN messages m ON m.id = r.message_id GROUP BY m.topic_id",
+      "reading table seal_reception");
+  while (q.step()) {
+    TopicStats& s = stats_[static_cast<int>(q.int64(0))];
+    s.latency_count = static_cast<std::uint64_t>(q.int64(1));
+    s.latency_mean_ns = q.real(2);
+    s.latency_min_ns = q.int64(3);
+    s.latency_max_ns = q.int64(4);
   }
 }
 
@@ -196,9 +203,10 @@ MessageCursor Reader::messages(const std::vector<std::string>& topic_names) cons
   }
   // timestamp_idx orders by (timestamp, rowid): the scan needs no sort.
   const std::string sql =
-      std::string("SELECT topic_id, timestamp, ") +
-      (has_reception_ ? "reception_timestamp" : "NULL") + ", data FROM messages" +
-      (ids.empty() ? "" : " WHERE topic_id IN (" + ids + ")") + " ORDER BY timestamp, id";
+      std::string("SELECT m.topic_id, m.timestamp, ") +
+      (has_reception_ ? "r.reception_timestamp" : "NULL") + ", m.data FROM messages m" +
+      (has_reception_ ? " LEFT JOIN seal_reception r ON r.message_id = m.id" : "") +
+      (ids.empty() ? "" : " WHERE m.topic_id IN (" + ids + ")") + " ORDER BY m.timestamp, m.id";
   return MessageCursor(
       this, std::make_unique<detail::Statement>(db_->prepare(sql, "reading its messages")));
 }

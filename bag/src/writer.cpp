@@ -38,8 +38,9 @@ void create_empty_folder(const fs::path& folder) {
   seal::common::create_folder(folder, "bag folder");
 }
 
-// The rosbag2 schema-3 tables (rosbag2_storage_sqlite3 of Humble) plus SEAL's nullable
-// messages.reception_timestamp column.
+// The rosbag2 schema-3 tables (rosbag2_storage_sqlite3 of Humble), unchanged, plus SEAL's side
+// table of reception times. A side table, not a column after messages.data: reading a column
+// behind a 1 MiB blob walks its overflow pages, which made scanning a 300 MiB bag ~10x slower.
 void create_tables(detail::Database& db, const std::string& ros_distro) {
   db.exec(
       "CREATE TABLE schema(schema_version INTEGER PRIMARY KEY, ros_distro TEXT NOT NULL);"
@@ -48,8 +49,10 @@ void create_tables(detail::Database& db, const std::string& ros_distro) {
       "CREATE TABLE topics(id INTEGER PRIMARY KEY, name TEXT NOT NULL, type TEXT NOT NULL, "
       "serialization_format TEXT NOT NULL, offered_qos_profiles TEXT NOT NULL);"
       "CREATE TABLE messages(id INTEGER PRIMARY KEY, topic_id INTEGER NOT NULL, "
-      "timestamp INTEGER NOT NULL, data BLOB NOT NULL, reception_timestamp INTEGER);"
-      "CREATE INDEX timestamp_idx ON messages (timestamp ASC);",
+      "timestamp INTEGER NOT NULL, data BLOB NOT NULL);"
+      "CREATE INDEX timestamp_idx ON messages (timestamp ASC);"
+      "CREATE TABLE seal_reception(message_id INTEGER PRIMARY KEY, "
+      "reception_timestamp INTEGER NOT NULL);",
       "creating the rosbag2 tables");
   auto insert = db.prepare("INSERT INTO schema (schema_version, ros_distro) VALUES (3, ?)",
                            "writing the schema version");
@@ -69,8 +72,10 @@ Writer::Writer(const fs::path& folder, WriterOptions options)
   db_->exec("PRAGMA synchronous=NORMAL;", "setting synchronous=NORMAL");
   create_tables(*db_, options_.ros_distro);
   insert_ = std::make_unique<detail::Statement>(db_->prepare(
-      "INSERT INTO messages (timestamp, topic_id, data, reception_timestamp) VALUES (?, ?, ?, ?)",
-      "inserting a message"));
+      "INSERT INTO messages (timestamp, topic_id, data) VALUES (?, ?, ?)", "inserting a message"));
+  insert_reception_ = std::make_unique<detail::Statement>(
+      db_->prepare("INSERT INTO seal_reception (message_id, reception_timestamp) VALUES (?, ?)",
+                   "inserting a reception time"));
 }
 
 Writer::~Writer() {
@@ -122,13 +127,14 @@ void Writer::write(int topic_id, std::int64_t publication_ns, std::span<const st
   insert_->bind(1, publication_ns);
   insert_->bind(2, std::int64_t{topic_id});
   insert_->bind(3, data);
-  if (reception_ns) {
-    insert_->bind(4, *reception_ns);
-  } else {
-    insert_->bind_null(4);
-  }
   insert_->step();
   insert_->reset();
+  if (reception_ns) {
+    insert_reception_->bind(1, std::int64_t{sqlite3_last_insert_rowid(db_->handle())});
+    insert_reception_->bind(2, *reception_ns);
+    insert_reception_->step();
+    insert_reception_->reset();
+  }
   ++topic->second.count;
   first_ns_ = message_count_ == 0 ? publication_ns : std::min(first_ns_, publication_ns);
   last_ns_ = message_count_ == 0 ? publication_ns : std::max(last_ns_, publication_ns);
@@ -176,6 +182,7 @@ void Writer::close() {
   closed_ = true;  // a failure below is reported once, not again by the destructor
   commit();
   insert_.reset();
+  insert_reception_.reset();
   const BagMetadata m = metadata();
   {
     // rosbag2 (Iron on) keeps the metadata in the db too (without the top-level key), so the

@@ -206,7 +206,7 @@ TEST(Bag, MessagesComeInTimestampOrderAndFilterByTopic) {
 TEST(Bag, SqliteCliSeesTheRosbag2Tables) {
   const fs::path db = db_of(write_reference_bag(test_dir()));
   EXPECT_EQ(sqlite(db, "SELECT name FROM sqlite_master WHERE type = 'table' ORDER BY name"),
-            "messages\nmetadata\nschema\ntopics\n");
+            "messages\nmetadata\nschema\nseal_reception\ntopics\n");
   EXPECT_EQ(sqlite(db, "SELECT name FROM sqlite_master WHERE type = 'index'"), "timestamp_idx\n");
   EXPECT_EQ(sqlite(db, "SELECT count(*) FROM messages"), "16\n");
   EXPECT_EQ(sqlite(db, "SELECT schema_version, ros_distro FROM schema"), "3|humble\n");
@@ -217,8 +217,8 @@ TEST(Bag, SqliteCliSeesTheRosbag2Tables) {
                    "SELECT length(data), timestamp, topics.name FROM messages JOIN topics ON "
                    "messages.topic_id = topics.id ORDER BY timestamp LIMIT 2"),
             "100|1704067200000000000|/a\n10|1704067200050000000|/b\n");
-  EXPECT_EQ(sqlite(db, "SELECT count(*) FROM messages WHERE reception_timestamp IS NOT NULL"),
-            "10\n");
+  EXPECT_EQ(sqlite(db, "SELECT count(*), min(reception_timestamp) FROM seal_reception"),
+            "10|1704067200005000000\n");
   EXPECT_EQ(sqlite(db, "SELECT metadata_version, length(metadata) > 0 FROM metadata"), "5|1\n");
 }
 
@@ -416,7 +416,7 @@ TEST(BagErrors, MissingTable) {
   EXPECT_EQ(open_error(bag), db_of(bag).string() +
                                  ": no table 'topics' (a rosbag2 sqlite3 bag has schema, "
                                  "metadata, topics and messages; this file has messages, "
-                                 "metadata, schema)");
+                                 "metadata, schema, seal_reception)");
 }
 
 TEST(BagErrors, MessageWithoutTopic) {

@@ -23,7 +23,7 @@ struct Message {
   int topic_id = 0;
   std::string topic;
   std::int64_t publication_ns = 0;           // rosbag2's timestamp column
-  std::optional<std::int64_t> reception_ns;  // SEAL's reception_timestamp, when recorded
+  std::optional<std::int64_t> reception_ns;  // SEAL's seal_reception time, when recorded
   std::vector<std::uint8_t> data;            // the serialized (CDR) message
 };
 
@@ -78,7 +78,7 @@ class Reader {
   // The schema table (0 and "" for bags older than rosbag2 schema 3).
   [[nodiscard]] int schema_version() const { return schema_version_; }
   [[nodiscard]] const std::string& ros_distro() const { return ros_distro_; }
-  // Whether the messages table has SEAL's reception_timestamp column.
+  // Whether the db has SEAL's seal_reception table (bags from ros2 bag record do not).
   [[nodiscard]] bool has_reception_time() const { return has_reception_; }
 
   // The messages of `topic_names` (all topics when empty) in timestamp order. Throws BagError
@@ -89,6 +89,7 @@ class Reader {
   void check_tables();
   void load_topics();
   void load_stats();
+  void load_latency();
   void check_against_metadata() const;
 
   std::filesystem::path folder_, db_file_;

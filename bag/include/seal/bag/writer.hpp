@@ -31,9 +31,9 @@ struct WriterOptions {
 
 // Creates `folder` (refusing an existing non-empty one) with `<folder name>_0.db3` in the
 // rosbag2 schema-3 layout (tables schema, metadata, topics, messages + timestamp_idx), and
-// writes metadata.yaml on close(). The messages table has one SEAL column more,
-// reception_timestamp (nullable, nanoseconds): rosbag2 readers select their columns by name and
-// ignore it. Not thread-safe: one recorder thread writes.
+// writes metadata.yaml on close(). SEAL's reception times go to one table more,
+// seal_reception(message_id, reception_timestamp), which rosbag2 readers never look at. Not
+// thread-safe: one recorder thread writes.
 class Writer {
  public:
   explicit Writer(const std::filesystem::path& folder, WriterOptions options = {});
@@ -46,8 +46,8 @@ class Writer {
   int add_topic(const TopicMetadata& topic);
 
   // Stores one message: `publication_ns` (the source timestamp, nanoseconds since the epoch) in
-  // rosbag2's timestamp column, `reception_ns` (when this host received it) in
-  // reception_timestamp, NULL when not given.
+  // rosbag2's timestamp column, `reception_ns` (when this host received it, when given) in
+  // seal_reception.
   void write(int topic_id, std::int64_t publication_ns, std::span<const std::uint8_t> data,
              std::optional<std::int64_t> reception_ns = std::nullopt);
   void write(const std::string& topic, std::int64_t publication_ns,
@@ -71,7 +71,7 @@ class Writer {
   std::filesystem::path folder_, db_file_;
   WriterOptions options_;
   std::unique_ptr<detail::Database> db_;
-  std::unique_ptr<detail::Statement> insert_;
+  std::unique_ptr<detail::Statement> insert_, insert_reception_;
   std::map<int, TopicState> topics_;
   std::map<std::string, int> topic_ids_;
   std::size_t pending_messages_ = 0, pending_bytes_ = 0;
