@@ -5,6 +5,7 @@
 #include <unistd.h>
 #include <yaml-cpp/yaml.h>
 
+#include <csignal>
 #include <cstdint>
 #include <cstdlib>
 #include <filesystem>
@@ -264,13 +265,17 @@ TEST(Bag, WriterClosesInItsDestructorAndEmptyTopicsCount) {
     w.write(w.add_topic({"/x", "seal_msgs/msg/X", "cdr", ""}), kT0, bytes(3, 1));
     EXPECT_EQ(w.add_topic({"/x", "seal_msgs/msg/X", "cdr", ""}), 2);
     EXPECT_THROW(w.add_topic({"/x", "seal_msgs/msg/Other", "cdr", ""}), BagError);
+    w.write("/x", kT0 + 1, bytes(4, 2));  // by name
+    EXPECT_THROW(w.write("/y", kT0, bytes(1, 0)), BagError);
+    EXPECT_THROW(w.write(7, kT0, bytes(1, 0)), BagError);
   }
   const seal::bag::Reader r(dir / "bag");
   const auto info = seal::bag::info(r);
   ASSERT_EQ(info.topics.size(), 2u);
   EXPECT_EQ(info.topics[0].message_count, 0u);
-  EXPECT_EQ(info.topics[1].message_count, 1u);
-  EXPECT_EQ(info.duration_ns, 0);
+  EXPECT_EQ(info.topics[1].message_count, 2u);
+  EXPECT_EQ(info.topics[1].total_bytes, 7u);
+  EXPECT_EQ(info.duration_ns, 1);
 }
 
 TEST(Bag, ReadsABagInTheExactRosbag2Layout) {
@@ -328,6 +333,28 @@ TEST(Bag, ReadsABagInTheExactRosbag2Layout) {
   ASSERT_TRUE(cursor.next(m));
   EXPECT_FALSE(m.reception_ns);
   EXPECT_EQ(m.data.size(), 8u);
+}
+
+TEST(Bag, AKilledRecorderKeepsItsCommittedBatches) {
+  const fs::path bag = test_dir() / "bag";
+  const pid_t pid = ::fork();
+  ASSERT_GE(pid, 0);
+  if (pid == 0) {  // the recorder: 10 messages in batches of 4, then killed before close()
+    seal::bag::WriterOptions options;
+    options.batch_messages = 4;
+    seal::bag::Writer w(bag, options);
+    const int id = w.add_topic({"/a", "seal_msgs/msg/A", "cdr", ""});
+    for (int i = 0; i < 10; ++i) w.write(id, kT0 + i, bytes(1000, 1));
+    ::raise(SIGKILL);
+  }
+  EXPECT_EQ(seal::common::wait_exit(pid), 128 + SIGKILL);
+  // Two batches committed; the open one (2 messages) rolled back by sqlite's hot journal.
+  EXPECT_EQ(sqlite(db_of(bag), "SELECT count(*) FROM messages"), "8\n");
+  EXPECT_EQ(sqlite(db_of(bag), "PRAGMA integrity_check"), "ok\n");
+  const std::string e = open_error(bag);
+  EXPECT_NE(e.find("metadata.yaml: missing; not a rosbag2 bag, or its recording did not finish"),
+            std::string::npos)
+      << e;
 }
 
 TEST(BagErrors, ExistingNonEmptyOutputFolder) {
