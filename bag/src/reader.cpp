@@ -158,6 +158,11 @@ void Reader::check_against_metadata() const {
     throw BagError(meta + ": message_count is " + std::to_string(metadata_.message_count) +
                    " but " + db_file_.string() + " holds " + std::to_string(total) + " messages");
   }
+  if (!metadata_.files.empty() && metadata_.files.front().message_count != total) {
+    throw BagError(meta + ": files[0].message_count is " +
+                   std::to_string(metadata_.files.front().message_count) + " but " +
+                   db_file_.string() + " holds " + std::to_string(total) + " messages");
+  }
   std::set<std::string> listed;
   for (const auto& t : metadata_.topics_with_message_count) {
     listed.insert(t.topic.name);

@@ -109,8 +109,11 @@ void Statement::bind(int index, const std::string& value) {
 }
 
 void Statement::bind(int index, std::span<const std::uint8_t> value) {
-  // SQLITE_STATIC: the caller's bytes stay valid until step() has copied them into the page.
-  const int rc = sqlite3_bind_blob64(statement_, index, value.data(), value.size(), SQLITE_STATIC);
+  // SQLITE_STATIC: the caller's bytes stay valid until step() has copied them into the page. An
+  // empty span may have no data pointer, which sqlite would bind as NULL: bind a zero-length blob.
+  const int rc = value.empty() ? sqlite3_bind_zeroblob(statement_, index, 0)
+                               : sqlite3_bind_blob64(statement_, index, value.data(), value.size(),
+                                                     SQLITE_STATIC);
   if (rc != SQLITE_OK) db_->fail(rc, what_);
 }
 

@@ -35,7 +35,11 @@ void create_empty_folder(const fs::path& folder) {
                      ": output bag folder exists and is not empty; choose a new name or remove it");
     }
   }
-  seal::common::create_folder(folder, "bag folder");
+  try {
+    seal::common::create_folder(folder, "bag folder");
+  } catch (const seal::common::FolderError& e) {
+    throw BagError(e.what());
+  }
 }
 
 // The rosbag2 schema-3 tables (rosbag2_storage_sqlite3 of Humble), unchanged, plus SEAL's side

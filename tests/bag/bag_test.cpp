@@ -266,6 +266,7 @@ TEST(Bag, WriterClosesInItsDestructorAndEmptyTopicsCount) {
     EXPECT_EQ(w.add_topic({"/x", "seal_msgs/msg/X", "cdr", ""}), 2);
     EXPECT_THROW(w.add_topic({"/x", "seal_msgs/msg/Other", "cdr", ""}), BagError);
     w.write("/x", kT0 + 1, bytes(4, 2));  // by name
+    w.write("/x", kT0 + 1, {});           // an empty payload is a zero-length blob, not NULL
     EXPECT_THROW(w.write("/y", kT0, bytes(1, 0)), BagError);
     EXPECT_THROW(w.write(7, kT0, bytes(1, 0)), BagError);
   }
@@ -273,7 +274,7 @@ TEST(Bag, WriterClosesInItsDestructorAndEmptyTopicsCount) {
   const auto info = seal::bag::info(r);
   ASSERT_EQ(info.topics.size(), 2u);
   EXPECT_EQ(info.topics[0].message_count, 0u);
-  EXPECT_EQ(info.topics[1].message_count, 2u);
+  EXPECT_EQ(info.topics[1].message_count, 3u);
   EXPECT_EQ(info.topics[1].total_bytes, 7u);
   EXPECT_EQ(info.duration_ns, 1);
 }
@@ -428,10 +429,30 @@ TEST(BagErrors, MessageCountDisagrees) {
                                  db_of(bag).string() + " holds 16 messages");
 }
 
+TEST(BagErrors, FileMessageCountDisagrees) {
+  const fs::path bag = write_reference_bag(test_dir());
+  replace_in_file(bag / "metadata.yaml", "      message_count: 16", "      message_count: 15");
+  EXPECT_EQ(open_error(bag), (bag / "metadata.yaml").string() +
+                                 ": files[0].message_count is 15 but " + db_of(bag).string() +
+                                 " holds 16 messages");
+}
+
+TEST(BagErrors, OutputFolderIsAFile) {
+  const fs::path file = test_dir() / "bag";
+  std::ofstream(file) << "x";
+  try {
+    seal::bag::Writer w(file / "inner");
+    FAIL() << "created a bag below a file";
+  } catch (const BagError& e) {
+    EXPECT_NE(std::string(e.what()).find(file.string()), std::string::npos) << e.what();
+  }
+}
+
 TEST(BagErrors, TopicMessageCountDisagrees) {
   const fs::path bag = write_reference_bag(test_dir());
   sqlite(db_of(bag), "DELETE FROM messages WHERE id = (SELECT max(id) FROM messages)");
   replace_in_file(bag / "metadata.yaml", "  message_count: 16", "  message_count: 15");
+  replace_in_file(bag / "metadata.yaml", "      message_count: 16", "      message_count: 15");
   EXPECT_EQ(open_error(bag), (bag / "metadata.yaml").string() +
                                  ": topic /a has message_count 10 but " + db_of(bag).string() +
                                  " holds 9 messages of it");
