@@ -26,9 +26,7 @@ void create_empty_folder(const fs::path& folder) {
   std::error_code ec;
   if (fs::exists(folder, ec)) {
     if (!fs::is_directory(folder, ec)) {
-      throw BagError(folder.string() +
-                     ": exists and is not a folder; a bag is written into a "
-                     "new folder");
+      throw BagError(folder.string() + ": exists and is not a folder; a bag is a new folder");
     }
     if (!fs::is_empty(folder, ec)) {
       throw BagError(folder.string() +
