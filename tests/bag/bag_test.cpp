@@ -458,6 +458,31 @@ TEST(BagErrors, TopicMessageCountDisagrees) {
                                  " holds 9 messages of it");
 }
 
+TEST(BagErrors, StorageWeCannotRead) {
+  const fs::path bag = write_reference_bag(test_dir());
+  const std::string meta = (bag / "metadata.yaml").string();
+  replace_in_file(bag / "metadata.yaml", "storage_identifier: sqlite3", "storage_identifier: mcap");
+  EXPECT_EQ(open_error(bag),
+            meta + ": storage_identifier is 'mcap'; seal::bag reads sqlite3 bags only");
+  replace_in_file(bag / "metadata.yaml", "storage_identifier: mcap", "storage_identifier: sqlite3");
+  replace_in_file(bag / "metadata.yaml", "    - bag_0.db3\n", "    - bag_0.db3\n    - bag_1.db3\n");
+  EXPECT_EQ(open_error(bag), meta +
+                                 ": relative_file_paths lists 2 files; seal::bag reads bags of "
+                                 "exactly one .db3 (no split bags)");
+}
+
+TEST(Bag, EmptyBagInfo) {
+  const fs::path dir = test_dir();
+  seal::bag::Writer(dir / "bag").close();
+  const seal::bag::Reader r(dir / "bag");
+  const std::string text = seal::bag::format_info(seal::bag::info(r));
+  EXPECT_NE(text.find("Messages:   0\nTopics:     0\n"), std::string::npos) << text;
+  EXPECT_NE(text.find("Start:      -\n"), std::string::npos) << text;
+  seal::bag::Message m;
+  auto cursor = r.messages();
+  EXPECT_FALSE(cursor.next(m));
+}
+
 TEST(BagErrors, MissingTable) {
   const fs::path bag = write_reference_bag(test_dir());
   sqlite(db_of(bag), "DROP TABLE topics");
