@@ -54,6 +54,7 @@ SecurityFiles security_files_in(const std::filesystem::path& pki_dir, const std:
   f.identity_certificate = pki_dir / identity / "cert.pem";
   f.private_key = pki_dir / identity / "key.pem";
   f.permissions = pki_dir / identity / "permissions.p7s";
+  if (std::filesystem::exists(pki_dir / "crl.pem")) f.identity_crl = pki_dir / "crl.pem";
   return f;
 }
 
@@ -69,7 +70,7 @@ std::vector<std::pair<std::string, std::string>> security_properties(const Secur
   };
   const std::string auth = "dds.sec.auth.builtin.PKI-DH.";
   const std::string access = "dds.sec.access.builtin.Access-Permissions.";
-  return {
+  std::vector<std::pair<std::string, std::string>> props = {
       {"dds.sec.auth.plugin", "builtin.PKI-DH"},
       {auth + "identity_ca", uri(files.identity_ca, "identity CA")},
       {auth + "identity_certificate", uri(files.identity_certificate, "identity certificate")},
@@ -80,6 +81,9 @@ std::vector<std::pair<std::string, std::string>> security_properties(const Secur
       {access + "permissions", uri(files.permissions, "permissions")},
       {"dds.sec.crypto.plugin", "builtin.AES-GCM-GMAC"},
   };
+  if (!files.identity_crl.empty())
+    props.emplace_back(auth + "identity_crl", uri(files.identity_crl, "revocation list"));
+  return props;
 }
 
 std::string agent_identity(const ScenarioConfig& config, Role role) {

@@ -27,6 +27,7 @@ using Key = std::unique_ptr<EVP_PKEY, Deleter<EVP_PKEY, EVP_PKEY_free>>;
 using Store = std::unique_ptr<X509_STORE, Deleter<X509_STORE, X509_STORE_free>>;
 using StoreCtx = std::unique_ptr<X509_STORE_CTX, Deleter<X509_STORE_CTX, X509_STORE_CTX_free>>;
 using Pkcs7 = std::unique_ptr<PKCS7, Deleter<PKCS7, PKCS7_free>>;
+using Crl = std::unique_ptr<X509_CRL, Deleter<X509_CRL, X509_CRL_free>>;
 
 // OpenSSL's queued errors as one line (emptied), "" when none.
 std::string openssl_errors() {
@@ -125,11 +126,44 @@ void check_signed(const std::filesystem::path& file, const std::string& what,
   ERR_clear_error();
 }
 
+// The revocation list: a PEM CRL signed by the identity CA, not past its next update, and not
+// listing this participant's certificate.
+void check_revocation(const SecurityFiles& f, std::vector<std::string>& out) {
+  if (f.identity_crl.empty()) return;
+  const std::string crl_name = "revocation list " + f.identity_crl.string();
+  const Bio in = open_file(f.identity_crl);
+  Crl crl(in ? PEM_read_bio_X509_CRL(in.get(), nullptr, nullptr, nullptr) : nullptr);
+  if (!crl) {
+    out.push_back(crl_name + " is not a PEM certificate revocation list (" + openssl_errors() +
+                  ")");
+    return;
+  }
+  Cert ca = read_cert(f.identity_ca);
+  EVP_PKEY* ca_key = ca ? X509_get0_pubkey(ca.get()) : nullptr;
+  if (ca_key == nullptr || X509_CRL_verify(crl.get(), ca_key) != 1) {
+    out.push_back(crl_name + " is not signed by the identity CA " + f.identity_ca.string());
+    ERR_clear_error();
+    return;  // what it lists says nothing about this CA's certificates
+  }
+  const ASN1_TIME* next = X509_CRL_get0_nextUpdate(crl.get());
+  if (next != nullptr && X509_cmp_current_time(next) < 0)
+    out.push_back(crl_name + " is out of date: it was valid until " + when(next) +
+                  " (run deploy/security/revoke.sh again and copy the new list to every host)");
+  Cert cert = read_cert(f.identity_certificate);
+  X509_REVOKED* entry = nullptr;
+  if (cert && X509_CRL_get0_by_cert(crl.get(), &entry, cert.get()) == 1 && entry != nullptr)
+    out.push_back("identity certificate " + f.identity_certificate.string() +
+                  " is revoked: listed in " + f.identity_crl.string() + " since " +
+                  when(X509_REVOKED_get0_revocationDate(entry)));
+  ERR_clear_error();
+}
+
 }  // namespace
 
 std::vector<std::string> security_problems(const SecurityFiles& files) {
   std::vector<std::string> out;
   check_identity(files, out);
+  check_revocation(files, out);
   if (files.permissions_ca != files.identity_ca && !ca_store(files.permissions_ca))
     out.push_back("permissions CA " + files.permissions_ca.string() +
                   " is not a PEM X.509 certificate");

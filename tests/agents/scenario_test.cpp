@@ -536,6 +536,30 @@ TEST(ParticipantSecurity, ProblemsNameTheFileAndTheFlaw) {
                                     0),
             0u)
       << problems(garbage);
+  // Revoking zoned: its own check says so; the others in the folder stay clean and every
+  // participant's properties carry the list.
+  ASSERT_EQ(run_script("deploy/security/revoke.sh", {"--pki", (dir / "pki").string(), "zoned"}), 0);
+  const std::string revoked = problems(security_files_in(dir / "pki", "zoned"));
+  EXPECT_EQ(
+      revoked.rfind("identity certificate " + (dir / "pki/zoned/cert.pem").string() +
+                        " is revoked: listed in " + (dir / "pki/crl.pem").string() + " since ",
+                    0),
+      0u)
+      << revoked;
+  EXPECT_EQ(problems(security_files_in(dir / "pki", "rsu")), "");
+  bool has_crl = false;
+  for (const auto& [name, value] :
+       seal::agents::security_properties(security_files_in(dir / "pki", "rsu")))
+    has_crl |= name == "dds.sec.auth.builtin.PKI-DH.identity_crl" &&
+               value == "file://" + (dir / "pki/crl.pem").string();
+  EXPECT_TRUE(has_crl);
+  // A list from another CA is refused.
+  seal::agents::SecurityFiles foreign = security_files_in(dir / "pki", "rsu");
+  ASSERT_EQ(run_script("deploy/security/revoke.sh", {"--pki", (dir / "rogue").string(), "rsu"}), 0);
+  foreign.identity_crl = dir / "rogue/crl.pem";
+  EXPECT_EQ(problems(foreign), "revocation list " + (dir / "rogue/crl.pem").string() +
+                                   " is not signed by the identity CA " +
+                                   (dir / "pki/ca.pem").string() + "\n");
   fs::remove_all(dir);
 }
 

@@ -137,6 +137,21 @@ class MultiHost : public ::testing::Test {
                   &log),
               0)
         << log;
+    // A deployment that revoked one of its identities; the revoked party's own copy of the PKI
+    // has no revocation list (it would not use one).
+    const fs::path rv = root_ / "rv-pki";
+    ASSERT_EQ(run({(kSource / "deploy/security/make-pki.sh").string(), "--out", rv.string(),
+                   "--agent", "rsu:rsu", "--agent", "vehicle:vehicle", "--agent", "revoked:rsu"},
+                  &log),
+              0)
+        << log;
+    ASSERT_EQ(
+        run({(kSource / "deploy/security/revoke.sh").string(), "--pki", rv.string(), "revoked"},
+            &log),
+        0)
+        << log;
+    fs::copy(rv, root_ / "rv-pki-no-crl", fs::copy_options::recursive);
+    fs::remove(root_ / "rv-pki-no-crl" / "crl.pem");
     // Identities of the deployment's own CA with one flaw each (expired, partition-bound) and a
     // copy of the PKI whose governance was edited after signing.
     ASSERT_EQ(run({(kSource / "tests/multihost/make-bad-identities.sh").string(),
@@ -510,6 +525,48 @@ TEST_F(MultiHost, PermissionsBoundToAPartitionRefuseTheTopicInAnother) {
   EXPECT_FALSE(out[2]["writers"]["camera"]["created"].get<bool>()) << logs[2];
   EXPECT_NE(logs[2].find(kPartitionLogLine), std::string::npos) << logs[2];
   EXPECT_EQ(received(out[1], "camera", "zone-b-writer"), 0) << out[1].dump();
+}
+
+// deploy/security/revoke.sh lists an identity in crl.pem: participants that have the list refuse
+// it in the handshake (it uses a copy of the PKI without the list, as a stolen identity would),
+// so it receives nothing and reaches no one while the others talk.
+TEST_F(MultiHost, RevokedIdentityIsRefusedByParticipantsWithTheRevocationList) {
+  const std::string rv = (root_ / "rv-pki").string(), stolen = (root_ / "rv-pki-no-crl").string();
+  const std::vector<std::string> rsu_topics = {"--publish", "camera",      "--publish",
+                                               "control",   "--subscribe", "control"};
+  auto with = [](std::vector<std::string> a, const std::vector<std::string>& b) {
+    a.insert(a.end(), b.begin(), b.end());
+    return a;
+  };
+  const auto out = run_probes(
+      {
+          {2, with({"--pki", rv, "--identity", "rsu", "--name", "rsu"}, rsu_topics)},
+          {3,
+           {"--pki", rv, "--identity", "vehicle", "--name", "vehicle", "--subscribe", "camera",
+            "--subscribe", "control"}},
+          {4, with({"--pki", stolen, "--identity", "revoked", "--name", "revoked"}, rsu_topics)},
+      },
+      71, 6.0);
+  ASSERT_EQ(out.size(), 3u);
+  const json &rsu_p = out[0], &veh = out[1], &revoked = out[2];
+  ASSERT_EQ(revoked.value("participant", ""), "created") << revoked.dump();
+  EXPECT_GT(received(veh, "camera", "rsu"), 0) << veh.dump();  // positive control
+  EXPECT_GT(received(veh, "control", "rsu"), 0) << veh.dump();
+  for (const char* t : {"camera", "control"}) {
+    EXPECT_EQ(received(veh, t, "revoked"), 0) << t << " " << veh.dump();
+    EXPECT_EQ(revoked["writers"][t]["matched_max"].get<int>(), 0) << t << " " << revoked.dump();
+  }
+  EXPECT_EQ(received(rsu_p, "control", "revoked"), 0) << rsu_p.dump();
+  EXPECT_EQ(total_received(revoked, "control"), 0) << revoked.dump();
+  EXPECT_GT(revoked["readers"]["control"]["received_self"].get<int>(), 0) << revoked.dump();
+  // The list is what refuses it: a vehicle without the list accepts the same identity.
+  const auto open = run_probes(
+      {{3,
+        {"--pki", stolen, "--identity", "vehicle", "--name", "vehicle", "--subscribe", "control"}},
+       {4, with({"--pki", stolen, "--identity", "revoked", "--name", "revoked"}, rsu_topics)}},
+      72, 4.0);
+  ASSERT_EQ(open.size(), 2u);
+  EXPECT_GT(received(open[0], "control", "revoked"), 0) << open[0].dump();
 }
 
 }  // namespace

@@ -30,10 +30,12 @@ struct SecurityFiles {
   std::filesystem::path permissions_ca;        // CA that signed governance and permissions
   std::filesystem::path governance;            // signed governance document (.p7s)
   std::filesystem::path permissions;           // signed permissions document (.p7s)
+  std::filesystem::path identity_crl;          // revoked identities (PEM CRL); empty = none
 };
 
 // The files of identity `identity` in a make-pki.sh folder: ca.pem (identity and permissions
-// CA), governance.p7s, <identity>/cert.pem, <identity>/key.pem, <identity>/permissions.p7s.
+// CA), governance.p7s, <identity>/cert.pem, <identity>/key.pem, <identity>/permissions.p7s,
+// and crl.pem when the folder has one (deploy/security/revoke.sh).
 [[nodiscard]] SecurityFiles security_files_in(const std::filesystem::path& pki_dir,
                                               const std::string& identity);
 
@@ -45,7 +47,8 @@ struct SecurityFiles {
 
 // What DDS Security would refuse in `files`, each problem one sentence naming its file: an
 // identity certificate that is unreadable, expired or not yet valid, not issued by the identity
-// CA, or not matching the private key; a governance or permissions document whose S/MIME
+// CA, or not matching the private key, or listed in the revocation list; a revocation list not
+// signed by the identity CA or out of date; a governance or permissions document whose S/MIME
 // signature does not verify with the permissions CA. Empty when all pass (the permissions'
 // grant itself, its subject and validity, is left to Fast DDS). Files must exist.
 [[nodiscard]] std::vector<std::string> security_problems(const SecurityFiles& files);
