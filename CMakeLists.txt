@@ -20,10 +20,13 @@ option(SEAL_FUZZ "Build only the libFuzzer targets of tests/fuzz (clang, ASan + 
 # Every target with AddressSanitizer + UBSan (cmake/SealSanitize.cmake); `make asan` configures it
 # in build-asan and runs the unit and dds tests there.
 option(SEAL_SANITIZE "Build every project target with ASan + UBSan" OFF)
+# Every target with ThreadSanitizer instead (`make tsan`, build-tsan: the shim, DDS and agents
+# tests).
+option(SEAL_TSAN "Build every project target with ThreadSanitizer" OFF)
 
 list(APPEND CMAKE_MODULE_PATH ${PROJECT_SOURCE_DIR}/cmake)
 include(SealTargets)
-if(SEAL_SANITIZE)
+if(SEAL_SANITIZE OR SEAL_TSAN)
   include(SealSanitize)
 endif()
 

@@ -4,7 +4,7 @@ BUILD_DIR ?= build
 JOBS ?= $(shell nproc)
 CTEST_ARGS ?=
 
-.PHONY: all build deps configure test demo fuzz asan clean format format-check
+.PHONY: all build deps configure test demo fuzz asan tsan clean format format-check
 
 all: build
 
@@ -54,6 +54,20 @@ asan: deps
 	  $(ASAN_ENV) ASAN_OPTIONS=$(ASAN_OPTS):new_delete_type_mismatch=0 \
 	    ctest -L dds --output-on-failure -j $(JOBS) $(CTEST_ARGS) || rc=1; \
 	  exit $$rc
+
+# ThreadSanitizer build (SEAL_TSAN) in build-tsan: the shim, DDS and agents tests whose threads
+# meet (Fast DDS listener threads calling into the shim and the agents). A report fails its test
+# (TSan exits 66); tests/sanitizers/tsan.supp lists what was found inside uninstrumented
+# libraries (docs/reliability.md, "Sanitizers").
+TSAN_BUILD_DIR ?= build-tsan
+TSAN_TESTS = channel_shim_transport_test dds_loopback_test dds_interop_test agents_scenario_test \
+  agents_vehicle_policy_test agents_vehicle_agent_test
+tsan: deps
+	cmake -S . -B $(TSAN_BUILD_DIR) -DCMAKE_BUILD_TYPE=RelWithDebInfo -DSEAL_TSAN=ON $(CCACHE_FLAGS)
+	cmake --build $(TSAN_BUILD_DIR) -j $(JOBS) $(addprefix --target ,$(TSAN_TESTS))
+	cd $(TSAN_BUILD_DIR) && \
+	  TSAN_OPTIONS=suppressions=$(CURDIR)/tests/sanitizers/tsan.supp:halt_on_error=0:second_deadlock_stack=1 \
+	  ctest -R '^($(subst $(eval) ,|,$(TSAN_TESTS)))$$' --output-on-failure -j $(JOBS) $(CTEST_ARGS)
 
 FORMAT_FILES = git ls-files '*.hpp' '*.cpp' '*.h' '*.c'
 
