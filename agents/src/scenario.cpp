@@ -413,38 +413,55 @@ void read_closed_loop(const Reader& r, const YAML::Node& root, ScenarioConfig& c
   }
 }
 
-// faults: restarts in time order without overlap, and only where seal-launch can inject them.
+// faults.<key>: restarts in time order without overlap.
+std::vector<RsuRestart> read_restarts(const Reader& r, const YAML::Node& block,
+                                      const std::string& key) {
+  std::vector<RsuRestart> out;
+  const auto list = Reader::child(block, key);
+  if (!list) return out;
+  double free_from = 0.0;  // the end of the previous restart
+  for (std::size_t i = 0; i < list->size(); ++i) {
+    const YAML::Node item = (*list)[i];
+    RsuRestart f;
+    f.at_s = item["at_s"].as<double>();
+    f.down_s = item["down_s"].as<double>();
+    if (i > 0 && f.at_s < free_from) {
+      char back[32];
+      std::snprintf(back, sizeof back, "%g", free_from);
+      r.fail(item["at_s"], "faults." + key + "[" + std::to_string(i) + "].at_s",
+             std::string("restarts are in time order and do not overlap: this one starts "
+                         "before the one before it is back up (at ") +
+                 back + " s)");
+    }
+    free_from = f.at_s + f.down_s;
+    out.push_back(f);
+  }
+  return out;
+}
+
+// faults: what they act on must be there, and seal-launch must be able to inject them.
 void read_faults(const Reader& r, const YAML::Node& root, ScenarioConfig& c) {
   const YAML::Node block = root["faults"];
   if (!block || block.IsNull()) return;
   Reader::get(block, "rsu_start_delay_s", c.faults.rsu_start_delay_s);
   Reader::get(block, "rsu_clock_offset_s", c.faults.rsu_clock_offset_s);
-  if (const auto list = Reader::child(block, "rsu_restarts")) {
-    double free_from = 0.0;  // the end of the previous restart
-    for (std::size_t i = 0; i < list->size(); ++i) {
-      const YAML::Node item = (*list)[i];
-      RsuRestart f;
-      f.at_s = item["at_s"].as<double>();
-      f.down_s = item["down_s"].as<double>();
-      if (i > 0 && f.at_s < free_from) {
-        char back[32];
-        std::snprintf(back, sizeof back, "%g", free_from);
-        r.fail(item["at_s"], "faults.rsu_restarts[" + std::to_string(i) + "].at_s",
-               std::string("restarts are in time order and do not overlap: this one starts "
-                           "before the one before it is back up (at ") +
-                   back + " s)");
-      }
-      free_from = f.at_s + f.down_s;
-      c.faults.rsu_restarts.push_back(f);
-    }
-  }
+  c.faults.rsu_restarts = read_restarts(r, block, "rsu_restarts");
+  c.faults.discovery_server_restarts = read_restarts(r, block, "discovery_server_restarts");
   if (!c.faults.any()) return;
   const auto refuse = [&](const std::string& why) { r.fail(block, "faults", why); };
   if (c.closed_loop) refuse("faults act in replay runs only (not with a closed_loop block)");
-  if (!c.rsu.enabled)
+  if (c.faults.rsu_any() && !c.rsu.enabled)
     refuse("RSU faults need an RSU: rsu.enabled is false (set it to true or remove faults)");
-  if (c.faults.launched() && c.rsu.placement.host.kind == HostSpec::Kind::kSsh)
+  if (c.faults.rsu_launched() && c.rsu.placement.host.kind == HostSpec::Kind::kSsh)
     refuse("seal-launch cannot kill or start an RSU on an ssh host (rsu.host)");
+  if (!c.faults.discovery_server_restarts.empty() &&
+      (c.discovery.mode != DiscoverySetting::kServer || !c.discovery.start_server))
+    refuse(
+        "discovery_server_restarts need the discovery server seal-launch starts "
+        "(discovery.mode: server with server.start: true)");
+  if (!c.faults.discovery_server_restarts.empty() &&
+      c.discovery.server_host.kind == HostSpec::Kind::kSsh)
+    refuse("seal-launch cannot kill or start a discovery server on an ssh host");
 }
 
 // The validated tree with absolute paths: what the agents read back from the run folder.

@@ -215,6 +215,16 @@ TEST(ScenarioFaults, RestartsAndALateStartAreRead) {
   EXPECT_DOUBLE_EQ(skew.faults.rsu_clock_offset_s, -0.25);
   EXPECT_TRUE(skew.faults.any());
   EXPECT_FALSE(skew.faults.launched());
+  // A server restart needs no RSU.
+  const auto server = parse_scenario(
+      std::string(kMinimal) +
+          "faults: {discovery_server_restarts: [{at_s: 1, down_s: 2}]}\nrsu: {enabled: false}\n"
+          "discovery: {mode: server, server: {address: 10.0.0.1}}\n",
+      "s.yaml", {}, "/base");
+  ASSERT_EQ(server.faults.discovery_server_restarts.size(), 1u);
+  EXPECT_DOUBLE_EQ(server.faults.discovery_server_restarts[0].down_s, 2.0);
+  EXPECT_TRUE(server.faults.launched());
+  EXPECT_FALSE(server.faults.rsu_any());
 }
 
 TEST(ScenarioFaults, BadFaultsNameTheirField) {
@@ -233,6 +243,11 @@ TEST(ScenarioFaults, BadFaultsNameTheirField) {
                "ssh host");
   expect_error(k + "faults: {rsu_kills: 2}\n", 6, "faults.rsu_kills", "");
   expect_error(k + "faults: {rsu_clock_offset_s: 4000}\n", 6, "faults.rsu_clock_offset_s", "");
+  expect_error(k + "faults: {discovery_server_restarts: [{at_s: 1, down_s: 1}]}\n", 6, "faults",
+               "discovery.mode: server");
+  expect_error(k + "faults: {discovery_server_restarts: [{at_s: 1, down_s: 1}, {at_s: 1.5, "
+                   "down_s: 1}]}\ndiscovery: {mode: server, server: {address: 10.0.0.1}}\n",
+               6, "faults.discovery_server_restarts[1].at_s", "back up (at 2 s)");
   expect_error(k + "faults: {rsu_clock_offset_s: 0.5}\nclosed_loop: {episodes: 2, world_seed: 5}\n"
                    "rsu: {encoding: jpeg}\n",
                6, "faults", "replay runs only");

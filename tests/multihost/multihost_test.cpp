@@ -353,6 +353,36 @@ TEST_F(MultiHost, DiscoveryServerAcrossNamespacesEqualsOneHost) {
   EXPECT_TRUE(pids.empty()) << "left running in " << ns(1) << ": " << pids;
 }
 
+// faults.discovery_server_restarts: the server is killed 0.25 s into the run and started again
+// 0.5 s later. The RSU and the vehicle matched through it before t0, and matched endpoints talk
+// directly, so every tick still has fresh RSU data while the server is down; the new server
+// comes up on the same address and id.
+TEST_F(MultiHost, DiscoveryServerKilledMidRunLeavesMatchedAgentsTalking) {
+  const json r = launch(scenario("server-restart", 64,
+                                 "discovery: {mode: server, server: {address: " + ip(1) +
+                                     ", port: 11811, id: 0, host: netns:" + ns(1) + "}}\n" +
+                                     rsu(in_ns(2)) + vehicle(in_ns(3)) +
+                                     "faults: {discovery_server_restarts: [{at_s: 0.25, "
+                                     "down_s: 0.5}]}\n"),
+                        "server-restart");
+  expect_complete(r, "server restart");
+  ASSERT_EQ(r["launch"]["faults"].size(), 1u) << r["launch"].dump();
+  const json f = r["launch"]["faults"][0];
+  EXPECT_EQ(f["kind"], "discovery_server_restart");
+  EXPECT_NEAR(f["killed_at_s"].get<double>(), 0.25, 0.2);
+  EXPECT_NEAR(f["restarted_at_s"].get<double>(), 0.75, 0.2);
+  EXPECT_EQ(f["started"], true);
+  EXPECT_NE(slurp(f["log"].get<std::string>()).find("Server is running"), std::string::npos);
+  std::string pids;
+  run({"ip", "netns", "pids", ns(1)}, &pids);
+  EXPECT_TRUE(pids.empty()) << "left running in " << ns(1) << ": " << pids;
+  std::printf(
+      "discovery server killed at %.3f s, restarted at %.3f s, up at %.3f s; RSU data "
+      "fresh on every tick\n",
+      f["killed_at_s"].get<double>(), f["restarted_at_s"].get<double>(),
+      f["up_at_s"].get<double>());
+}
+
 TEST_F(MultiHost, XmlProfileFromTheEnvironmentGivesUnicastDiscovery) {
   // deploy/profiles/unicast.xml lists 198.18.0.2 and .3 as initial peers (the netns hosts);
   // discovery.mode auto keeps the profile's discovery while the agents keep the shim transport.

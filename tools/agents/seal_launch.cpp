@@ -520,11 +520,38 @@ class DiscoveryServer {
     pid_ = 0;
   }
 
+  // SIGKILL to its process group at once (a crash, for faults), reaped.
+  void kill_now() {
+    if (pid_ <= 0) return;
+    kill(-pid_, SIGKILL);
+    kill(pid_, SIGKILL);
+    int st = 0;
+    waitpid(pid_, &st, 0);
+    pid_ = 0;
+  }
+
   [[nodiscard]] pid_t pid() const { return pid_; }
 
  private:
   pid_t pid_ = 0;
 };
+
+// The vehicle's t0 (wall ns) from its started.json in the run folder, once it has written it.
+std::optional<std::int64_t> read_t0_ns(const fs::path& run_dir) {
+  const fs::path f = run_dir / "started.json";
+  if (!fs::exists(f)) return std::nullopt;
+  const auto j = nlohmann::json::parse(seal::common::read_file(f), nullptr, false);
+  if (j.is_discarded() || !j.contains("t0_wall_ns")) return std::nullopt;
+  return j["t0_wall_ns"].get<std::int64_t>();
+}
+
+// Scenario seconds since t0 now.
+double scenario_s_since(std::int64_t t0_ns, double time_scale) {
+  const auto wall = std::chrono::duration_cast<std::chrono::nanoseconds>(
+                        std::chrono::system_clock::now().time_since_epoch())
+                        .count();
+  return static_cast<double>(wall - t0_ns) * time_scale / 1e9;
+}
 
 // faults: starts the RSU late and kills / restarts it on the vehicle's timeline (the vehicle's
 // started.json gives t0), recording what it did (results.json: launch.faults). Scenario times
@@ -618,21 +645,12 @@ class RsuFaults {
 
  private:
   bool read_t0() {
-    if (t0_ns_) return true;
-    const fs::path f = p_.run_dir / "started.json";
-    if (!fs::exists(f)) return false;
-    const auto j = nlohmann::json::parse(seal::common::read_file(f), nullptr, false);
-    if (j.is_discarded() || !j.contains("t0_wall_ns")) return false;
-    t0_ns_ = j["t0_wall_ns"].get<std::int64_t>();
-    return true;
+    if (!t0_ns_) t0_ns_ = read_t0_ns(p_.run_dir);
+    return t0_ns_.has_value();
   }
 
   [[nodiscard]] double scenario_s_now() const {
-    if (!t0_ns_) return 0.0;
-    const auto wall = std::chrono::duration_cast<std::chrono::nanoseconds>(
-                          std::chrono::system_clock::now().time_since_epoch())
-                          .count();
-    return static_cast<double>(wall - *t0_ns_) * p_.c.time_scale / 1e9;
+    return t0_ns_ ? scenario_s_since(*t0_ns_, p_.c.time_scale) : 0.0;
   }
 
   const LaunchPlan& p_;
@@ -647,20 +665,80 @@ class RsuFaults {
   nlohmann::json record_ = nlohmann::json::array();
 };
 
+// faults.discovery_server_restarts: kills seal-launch's discovery server (SIGKILL) and starts it
+// again on the vehicle's timeline, recording what it did (results.json: launch.faults).
+class ServerFaults {
+ public:
+  ServerFaults(const LaunchPlan& p, DiscoveryServer& server) : p_(p), server_(server) {}
+
+  // One look at the clock.
+  void step() {
+    const auto& all = p_.c.faults.discovery_server_restarts;
+    if (next_ >= all.size()) return;
+    if (!t0_ns_) t0_ns_ = read_t0_ns(p_.run_dir);
+    if (!t0_ns_) return;
+    const auto& f = all[next_];
+    const double now_s = scenario_s_since(*t0_ns_, p_.c.time_scale);
+    if (!down_ && now_s >= f.at_s) {
+      const pid_t pid = server_.pid();
+      server_.kill_now();
+      down_ = true;
+      current_ = {{"kind", "discovery_server_restart"},
+                  {"at_s", f.at_s},
+                  {"down_s", f.down_s},
+                  {"pid", pid},
+                  {"killed_at_s", now_s}};
+      std::fprintf(stderr, "seal-launch: fault: killed the discovery server at %.3f s\n", now_s);
+    } else if (down_ && now_s >= f.at_s + f.down_s) {
+      const std::string log = "discovery-server-restart-" + std::to_string(next_ + 1) + ".log";
+      const int rc = server_.start(p_.server_cmd, p_.run_dir / log);
+      current_["restarted_at_s"] = now_s;
+      current_["up_at_s"] = scenario_s_since(*t0_ns_, p_.c.time_scale);
+      current_["started"] = rc == 0;
+      current_["log"] = (p_.run_dir / log).string();
+      record_.push_back(current_);
+      std::fprintf(stderr, "seal-launch: fault: restarted the discovery server at %.3f s (%s)\n",
+                   now_s, log.c_str());
+      down_ = false;
+      ++next_;
+    }
+  }
+
+  // What was done; a restart still waiting when the run ended has restarted_at_s null.
+  [[nodiscard]] nlohmann::json record() const {
+    nlohmann::json all = record_;
+    if (down_) {
+      nlohmann::json pending = current_;
+      pending["restarted_at_s"] = nullptr;
+      all.push_back(pending);
+    }
+    return all;
+  }
+
+ private:
+  const LaunchPlan& p_;
+  DiscoveryServer& server_;
+  std::optional<std::int64_t> t0_ns_;
+  std::size_t next_ = 0;
+  bool down_ = false;
+  nlohmann::json current_;
+  nlohmann::json record_ = nlohmann::json::array();
+};
+
 // How the agents ended.
 struct AgentsOutcome {
   std::map<std::string, int> exit_codes;  // "vehicle", "rsu"
   double wall_s = 0.0;
   bool timed_out = false;
   bool interrupted = false;
-  nlohmann::json faults = nlohmann::json::array();  // what RsuFaults did
+  nlohmann::json faults = nlohmann::json::array();  // what RsuFaults and ServerFaults did
 };
 
 // Starts the agents (pids.json lists them; closed loop: the world too) and waits for them. They
 // are stopped (SIGTERM, then SIGKILL after 10 s) on Ctrl-C, after the scenario's timeout, when
 // the RSU outlives the vehicle by 10 s, and in closed loop 5 s after the world ended or as soon as
 // the vehicle ended 5 s before it.
-AgentsOutcome run_agents(const LaunchPlan& p, pid_t server_pid) {
+AgentsOutcome run_agents(const LaunchPlan& p, DiscoveryServer& server) {
   AgentsOutcome out;
   const auto t_start = std::chrono::steady_clock::now();
   std::map<pid_t, std::string> children;
@@ -670,7 +748,7 @@ AgentsOutcome run_agents(const LaunchPlan& p, pid_t server_pid) {
   const auto write_pids = [&] {
     nlohmann::json pids;
     for (const auto& [pid, name] : children) pids[name] = pid;
-    if (server_pid > 0) pids["discovery_server"] = server_pid;
+    if (server.pid() > 0) pids["discovery_server"] = server.pid();
     seal::common::write_file_atomic(p.run_dir / "pids.json", pids.dump() + "\n");
   };
   const auto start = [&](const std::vector<std::string>& cmd, const std::string& name,
@@ -682,6 +760,7 @@ AgentsOutcome run_agents(const LaunchPlan& p, pid_t server_pid) {
     out.exit_codes[name] = 127;
     if (name == "vehicle") vehicle_done = std::chrono::steady_clock::now();
   };
+  ServerFaults server_faults(p, server);
   RsuFaults faults(p, [&](const std::string& log_name) {
     start(p.rsu_cmd, "rsu", log_name);
     write_pids();
@@ -717,6 +796,9 @@ AgentsOutcome run_agents(const LaunchPlan& p, pid_t server_pid) {
       pid_t rsu = 0;
       for (const auto& [child, name] : children) rsu = name == "rsu" ? child : rsu;
       faults.step(rsu);
+      const pid_t server_before = server.pid();
+      server_faults.step();
+      if (server.pid() != server_before) write_pids();
     }
     const auto now = std::chrono::steady_clock::now();
     const bool over_time = now - t_start > std::chrono::duration<double>(p.c.timeout_s);
@@ -739,6 +821,7 @@ AgentsOutcome run_agents(const LaunchPlan& p, pid_t server_pid) {
   }
   out.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
   out.faults = faults.record();
+  for (const auto& f : server_faults.record()) out.faults.push_back(f);
   return out;
 }
 
@@ -883,7 +966,7 @@ int launch(const LaunchPlan& p, const std::vector<std::string>& sets) {
     if (const int rc = server.start(p.server_cmd, p.run_dir / "discovery-server.log"); rc != 0)
       return rc;
   }
-  const AgentsOutcome outcome = run_agents(p, server.pid());
+  const AgentsOutcome outcome = run_agents(p, server);
   server.stop();
   fetch_ssh_outputs(p);
   nlohmann::json results = collect_results(p, outcome, sets);

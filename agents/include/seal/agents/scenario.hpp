@@ -161,16 +161,22 @@ struct SecurityConfig {
 
 // faults: what seal-launch injects into a replay run (docs/reliability.md, "Fault injection").
 struct RsuRestart {
-  double at_s = 0.0;    // [s] scenario time after t0 when the RSU process is killed (SIGKILL)
+  double at_s = 0.0;    // [s] scenario time after t0 when the process is killed (SIGKILL)
   double down_s = 0.0;  // [s] scenario time from the kill until seal-launch starts it again
 };
 
 struct FaultsConfig {
-  std::vector<RsuRestart> rsu_restarts;  // in time order, not overlapping
-  double rsu_start_delay_s = 0.0;        // [s] wall time after the vehicle's start
-  double rsu_clock_offset_s = 0.0;       // [s] added to every wall-clock reading of the RSU
-  // Faults seal-launch injects (kills, starts); the clock offset the RSU applies itself.
-  [[nodiscard]] bool launched() const { return !rsu_restarts.empty() || rsu_start_delay_s > 0; }
+  std::vector<RsuRestart> rsu_restarts;               // in time order, not overlapping
+  std::vector<RsuRestart> discovery_server_restarts;  // likewise, of seal-launch's server
+  double rsu_start_delay_s = 0.0;                     // [s] wall time after the vehicle's start
+  double rsu_clock_offset_s = 0.0;  // [s] added to every wall-clock reading of the RSU
+  // Faults of the RSU process that seal-launch injects (kills, starts).
+  [[nodiscard]] bool rsu_launched() const { return !rsu_restarts.empty() || rsu_start_delay_s > 0; }
+  // Faults seal-launch injects; the clock offset the RSU applies itself.
+  [[nodiscard]] bool launched() const {
+    return rsu_launched() || !discovery_server_restarts.empty();
+  }
+  [[nodiscard]] bool rsu_any() const { return rsu_launched() || rsu_clock_offset_s != 0.0; }
   [[nodiscard]] bool any() const { return launched() || rsu_clock_offset_s != 0.0; }
 };
 
