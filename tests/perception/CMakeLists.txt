@@ -8,6 +8,12 @@ seal_add_test(NAME perception_decode_test
   LIBS seal::perception_internal
   LABELS unit TIMEOUT 60)
 
+# Ground projection and the tracker (hand-computed Kalman gain, sequences).
+seal_add_test(NAME perception_tracking_test
+  SOURCES tracking_test.cpp
+  LIBS seal::perception
+  LABELS unit TIMEOUT 60)
+
 # Missing, truncated and corrupt model files (real copies of the installed ones, broken).
 seal_add_test(NAME perception_model_files_test
   SOURCES model_files_test.cpp
