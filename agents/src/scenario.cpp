@@ -2,6 +2,7 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <algorithm>
 #include <cctype>
 #include <cstdio>
 #include <cstdlib>
@@ -447,6 +448,29 @@ void read_faults(const Reader& r, const YAML::Node& root, ScenarioConfig& c) {
     refuse("seal-launch cannot kill or start an RSU on an ssh host (rsu.host)");
 }
 
+// record: replay runs only, and not where a killed RSU would leave an unfinished bag.
+void read_record(const Reader& r, const YAML::Node& root, ScenarioConfig& c) {
+  const YAML::Node block = root["record"];
+  if (!block || block.IsNull()) return;
+  Reader::get(block, "enabled", c.record.enabled);
+  if (const auto list = Reader::child(block, "topics")) {
+    for (const auto& t : *list) {
+      const auto name = t.as<std::string>();
+      if (std::find(c.record.topics.begin(), c.record.topics.end(), name) == c.record.topics.end())
+        c.record.topics.push_back(name);
+    }
+  }
+  if (!c.record.enabled) return;
+  const YAML::Node at = Reader::deepest(root, {"record", "enabled"});
+  if (c.closed_loop)
+    r.fail(at, "record.enabled",
+           "recording acts in replay runs only (not with a closed_loop block; docs/bag.md)");
+  if (!c.faults.rsu_restarts.empty())
+    r.fail(at, "record.enabled",
+           "recording and faults.rsu_restarts do not go together: a killed RSU leaves its bag "
+           "unfinished and its restart cannot open the same bag again");
+}
+
 // The validated tree with absolute paths: what the agents read back from the run folder.
 std::string resolved_yaml(const YAML::Node& root, const ScenarioConfig& c) {
   YAML::Node resolved = YAML::Clone(root);
@@ -528,6 +552,7 @@ ScenarioConfig parse_scenario(const std::string& yaml_text, const std::string& f
   read_links(r, root, c);
   read_closed_loop(r, root, c);
   read_faults(r, root, c);
+  read_record(r, root, c);
   c.resolved_yaml = resolved_yaml(root, c);
   return c;
 }

@@ -194,6 +194,35 @@ TEST(ScenarioClosedLoop, BadValuesNameTheirField) {
   EXPECT_EQ(c.vehicle.safety, seal::agents::SafetySetting::kCooperative);
 }
 
+TEST(ScenarioRecord, OffByDefaultAndReadWithItsTopicFilter) {
+  EXPECT_FALSE(parse_scenario(kMinimal, "s.yaml", {}, "/base").record.enabled);
+  const auto c = parse_scenario(
+      std::string(kMinimal) +
+          "record:\n  enabled: true\n  topics: [/seal/infra/camera, /seal/infra/camera, "
+          "/seal/run_control]\nfaults: {rsu_start_delay_s: 1}\n",
+      "s.yaml", {}, "/base");
+  EXPECT_TRUE(c.record.enabled);
+  EXPECT_EQ(c.record.topics, (std::vector<std::string>{"/seal/infra/camera", "/seal/run_control"}));
+  // resolved.yaml (what the agents read) keeps it; --set turns it on.
+  EXPECT_TRUE(parse_scenario(c.resolved_yaml, "resolved.yaml", {}, "/base").record.enabled);
+  EXPECT_TRUE(parse_scenario(kMinimal, "s.yaml", {"record.enabled=true"}, "/base").record.enabled);
+  // Off, it goes with anything (closed loop included).
+  EXPECT_FALSE(
+      parse_scenario(std::string(kClosedLoop) + "record: {enabled: false}\n", "s.yaml", {}, "/base")
+          .record.enabled);
+}
+
+TEST(ScenarioRecord, RefusedInClosedLoopWithRestartsAndForUnknownTopics) {
+  expect_error(std::string(kClosedLoop) + "record:\n  enabled: true\n", 10, "record.enabled",
+               "replay runs only (not with a closed_loop block");
+  expect_error(std::string(kMinimal) +
+                   "faults: {rsu_restarts: [{at_s: 1, down_s: 1}]}\nrecord:\n  enabled: true\n",
+               8, "record.enabled", "a killed RSU leaves its bag unfinished");
+  expect_error(std::string(kMinimal) + "record:\n  topics: [/seal/infra/camera, rt/seal/x]\n", 7,
+               "record.topics[1]", "unknown value 'rt/seal/x'");
+  expect_error(std::string(kMinimal) + "record: {enable: true}\n", 6, "record.enable", "");
+}
+
 TEST(ScenarioFaults, RestartsAndALateStartAreRead) {
   const auto c = parse_scenario(std::string(kMinimal) +
                                     "faults:\n  rsu_restarts: [{at_s: 1, down_s: 0.5}, "
@@ -305,6 +334,8 @@ TEST(ScenarioSchema, DefaultsAreTheReadersDefaults) {
   EXPECT_EQ(def("vehicle", "fallback"), seal::agents::fallback_name(c.vehicle.fallback));
   EXPECT_EQ(def("vehicle", "max_waypoint_m"), c.vehicle.max_waypoint_m);
   EXPECT_EQ(def("vehicle", "barrier_timeout_s"), c.vehicle.barrier_timeout_s);
+  EXPECT_EQ(def("record", "enabled"), c.record.enabled);
+  EXPECT_EQ(def("record", "topics"), c.record.topics);
   const auto& defs = schema["definitions"];
   EXPECT_EQ(defs["host"]["default"], c.vehicle.placement.host.text());
   EXPECT_EQ(defs["link"]["default"], c.rsu_to_vehicle.profile.name);

@@ -174,6 +174,12 @@ struct FaultsConfig {
   [[nodiscard]] bool any() const { return launched() || rsu_clock_offset_s != 0.0; }
 };
 
+// record: the agents record their DDS traffic into ROS 2 bags (docs/bag.md, "Recording a run").
+struct RecordConfig {
+  bool enabled = false;
+  std::vector<std::string> topics;  // ROS names to keep; empty: every topic the agent handles
+};
+
 struct ScenarioConfig {
   std::string name;
   std::filesystem::path source_file;  // the YAML file read
@@ -193,6 +199,7 @@ struct ScenarioConfig {
   LinkConfig rsu_to_vehicle;
   LinkConfig vehicle_to_rsu;
   FaultsConfig faults;
+  RecordConfig record;
   // closed_loop: the world process (seal-world) plays these episodes with the vehicle as the
   // planner (docs/closed-loop.md); absent: the agents replay the dataset's samples.
   std::optional<seal::closedloop::ClosedLoopConfig> closed_loop;
