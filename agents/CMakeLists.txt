@@ -2,7 +2,7 @@
 # deployment checks (addresses, DDS Security files), dataset preparation and run records.
 # seal-launch links only this.
 # seal::agents — the DDS participant setup and the RSU and vehicle agents on top of it, and the
-# closed-loop world, RSU and vehicle processes.
+# closed-loop world, RSU and vehicle processes, and the recorder of their bags (seal::bag).
 find_package(yaml-cpp REQUIRED)
 find_package(nlohmann_json REQUIRED)
 find_package(OpenSSL REQUIRED)
@@ -25,6 +25,7 @@ endif()
 seal_add_library(agents
   SOURCES src/participant.cpp src/run.cpp src/infra_inbox.cpp src/rsu_agent.cpp src/vehicle_agent.cpp
           src/closed_loop_world.cpp src/closed_loop_vehicle.cpp src/closed_loop_rsu.cpp
+          src/recorder.cpp
   PUBLIC seal::agents_config seal::idl seal::channel seal::scenarios seal::metrics seal::closedloop
          fastrtps
-  PRIVATE seal::model nlohmann_json::nlohmann_json)
+  PRIVATE seal::model seal::bag nlohmann_json::nlohmann_json)

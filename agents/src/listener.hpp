@@ -19,17 +19,24 @@ template <class T>
 class Listener : public eprosima::fastdds::dds::DataReaderListener {
  public:
   using Handler = std::function<void(T&&)>;
+  // Sees each valid sample with its SampleInfo before the handler (the recorder).
+  using Tap = std::function<void(const T&, const eprosima::fastdds::dds::SampleInfo&)>;
   explicit Listener(Handler h) : handler_(std::move(h)) {}
+  // Set before the reader that uses this listener exists (no locking).
+  void set_tap(Tap tap) { tap_ = std::move(tap); }
   void on_data_available(eprosima::fastdds::dds::DataReader* reader) override {
     T sample;
     eprosima::fastdds::dds::SampleInfo info;
     while (reader->take_next_sample(&sample, &info) == ReturnCode_t::RETCODE_OK) {
-      if (info.valid_data) handler_(std::move(sample));
+      if (!info.valid_data) continue;
+      if (tap_) tap_(sample, info);
+      handler_(std::move(sample));
     }
   }
 
  private:
   Handler handler_;
+  Tap tap_;
 };
 
 // Samples a listener hands over, taken newest first: one that waited behind a newer one is late

@@ -1,9 +1,13 @@
 #include "seal/agents/rsu_agent.hpp"
 
 #include <cstdio>
+#include <map>
+#include <nlohmann/json.hpp>
 #include <optional>
+#include <string_view>
 #include <thread>
 
+#include "recorder.hpp"
 #include "seal/common/files.hpp"
 #include "seal/idl/integrity.hpp"
 #include "seal/idl/time.hpp"
@@ -105,6 +109,8 @@ struct RsuAgent::Impl {
   void finish();
 
   void open_participant();
+  template <class PubSubType, class T>
+  void write_sample(dds::DataWriter* writer, std::string_view topic, T& sample);
   void write_stats();
   [[nodiscard]] VehicleState vehicle_state() const;
   void join(std::int64_t t0_wall_ns);
@@ -130,6 +136,8 @@ struct RsuAgent::Impl {
   std::size_t first_tick = 0;  // > 0: joined a run under way (late start or restart)
   std::size_t published = 0;
   std::size_t failed = 0;
+  std::map<std::string, std::uint64_t> written;  // samples written per ROS topic (rsu.json)
+  std::unique_ptr<Recorder> recorder;            // record.enabled: RUN/bag-rsu/
 };
 
 RsuAgent::Impl::Impl(const ScenarioConfig& config, const RsuOptions& opts, const Clock& clk,
@@ -144,7 +152,18 @@ RsuAgent::Impl::Impl(const ScenarioConfig& config, const RsuOptions& opts, const
     po.threads = c.vehicle.threads;
     encoder.emplace(po);
   }
+  if (c.record.enabled && !options.run_dir.empty())
+    recorder = std::make_unique<Recorder>(options.run_dir / "bag-rsu", c.record.topics);
   open_participant();
+}
+
+// Writes `sample` on `topic`; counts it and records it (published now) when the write succeeds.
+template <class PubSubType, class T>
+void RsuAgent::Impl::write_sample(dds::DataWriter* writer, std::string_view topic, T& sample) {
+  const std::int64_t sent_ns = host_now_ns();
+  if (!writer->write(&sample)) return;
+  ++written[ros_topic_name(topic)];
+  if (recorder) recorder->record<PubSubType>(topic, sample, sent_ns);
 }
 
 void RsuAgent::Impl::open_participant() {
@@ -164,11 +183,15 @@ void RsuAgent::Impl::open_participant() {
                             dds::TypeSupport(new idl::RunControlPubSubType()), control);
 }
 
+// channel-rsu.json (shim counters) and rsu.json (what this RSU wrote).
 void RsuAgent::Impl::write_stats() {
-  if (ap.shim && !options.run_dir.empty()) {
+  if (options.run_dir.empty()) return;
+  if (ap.shim)
     seal::common::write_file_atomic(options.run_dir / "channel-rsu.json",
                                     ap.shim->stats().to_json());
-  }
+  const nlohmann::json rsu = {
+      {"ticks_published", published}, {"ticks_failed", failed}, {"samples_written", written}};
+  seal::common::write_file_atomic(options.run_dir / "rsu.json", rsu.dump(2) + "\n");
 }
 
 // Takes every pending RunControl sample of the vehicle: READY, or RUNNING with its t0 (the
@@ -239,7 +262,7 @@ int RsuAgent::Impl::wait_for_vehicle() {
       run_control(tl.t0_wall_ns, c.name, "rsu", idl::RunCommand::kStart, samples.size());
   start.header().frame_id("rsu0");
   idl::seal(start);
-  control_w->write(&start);
+  write_sample<idl::RunControlPubSubType>(control_w, idl::topics::kRunControl, start);
   std::fprintf(stderr, "seal-rsu: vehicle ready, START sent\n");
   return 0;
 }
@@ -296,7 +319,7 @@ void RsuAgent::Impl::publish_descriptor(std::size_t k, const seal::scenarios::Sa
     }
   }
   idl::seal(d);
-  desc_w->write(&d);
+  write_sample<idl::SceneDescriptorPubSubType>(desc_w, idl::topics::kInfraDescriptor, d);
 }
 
 void RsuAgent::Impl::publish_payload(std::size_t k, const seal::scenarios::Sample& s,
@@ -307,14 +330,14 @@ void RsuAgent::Impl::publish_payload(std::size_t k, const seal::scenarios::Sampl
     p.frame.sequence_id(s.sequence_id);
     p.frame.frame_index(static_cast<std::uint32_t>(k));
     idl::seal(p.frame);
-    camera_w->write(&p.frame);
+    write_sample<idl::CameraFramePubSubType>(camera_w, idl::topics::kInfraCamera, p.frame);
   } else if (encoder) {
     p.tokens.header().stamp(stamp);
     p.tokens.header().frame_id("rsu0/camera");
     p.tokens.sequence_id(s.sequence_id);
     p.tokens.frame_index(static_cast<std::uint32_t>(k));
     idl::seal(p.tokens);
-    tokens_w->write(&p.tokens);
+    write_sample<idl::VisualTokensPubSubType>(tokens_w, idl::topics::kInfraTokens, p.tokens);
   }
 }
 
@@ -342,10 +365,11 @@ void RsuAgent::Impl::finish() {
   idl::RunControl fin =
       run_control(clock.now_ns(), c.name, "rsu", idl::RunCommand::kFinished, published);
   idl::seal(fin);
-  control_w->write(&fin);
+  write_sample<idl::RunControlPubSubType>(control_w, idl::topics::kRunControl, fin);
   control_w->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(2, 0));
   // Let the last best-effort samples leave the shim's queue.
   std::this_thread::sleep_for(std::chrono::milliseconds(500));
+  if (recorder) recorder->close();
   write_stats();
   std::fprintf(stderr, "seal-rsu: published %zu ticks, %zu failed\n", published, failed);
 }

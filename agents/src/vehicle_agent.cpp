@@ -4,10 +4,13 @@
 #include <cstdio>
 #include <functional>
 #include <map>
+#include <mutex>
 #include <nlohmann/json.hpp>
 #include <sstream>
+#include <string_view>
 
 #include "listener.hpp"
+#include "recorder.hpp"
 #include "seal/agents/infra_inbox.hpp"
 #include "seal/agents/plan_fallback.hpp"
 #include "seal/common/files.hpp"
@@ -143,6 +146,11 @@ struct VehicleAgent::Impl {
   void finish();
 
   void open_participant();
+  void open_recorder();
+  template <class PubSubType, class T>
+  void on_received(std::string_view topic, const T& sample, const dds::SampleInfo& info);
+  template <class PubSubType, class T>
+  void record_sent(std::string_view topic, const T& sample, std::int64_t publication_ns);
   InfraChoice choose_infra(std::size_t k, std::int64_t tick_scn, std::int64_t t_start,
                            TickRecord& rec);
   TickViews decode_views(const seal::scenarios::Sample& s, const InfraChoice& infra,
@@ -166,6 +174,12 @@ struct VehicleAgent::Impl {
   // Wire bytes: every datagram the shim delivers to this participant inside the window.
   std::atomic<std::uint64_t> wire_bytes{0};
   std::atomic<bool> counting{false};
+  // What the listeners received from the RSU per ROS topic (results.json run.samples_received)
+  // and the bag they record it in; both stop at finish(), so they agree.
+  std::unique_ptr<Recorder> recorder;
+  mutable std::mutex tap_mutex;
+  bool taps_closed = false;
+  std::map<std::string, std::uint64_t> received;
   Listener<idl::CameraFrame> frame_listener{
       [this](idl::CameraFrame&& f) { inbox.add_frame(std::move(f), clock.now_ns()); }};
   Listener<idl::VisualTokens> tokens_listener{
@@ -206,7 +220,46 @@ VehicleAgent::Impl::Impl(const ScenarioConfig& config, const VehicleOptions& opt
                policy_name(c.vehicle.policy));
   tl.rate_hz = c.rate_hz;
   tl.time_scale = c.time_scale;
+  open_recorder();
   open_participant();
+}
+
+// The taps count every sample the listeners take and, with record.enabled, record it into
+// RUN/bag-vehicle/. The vehicle's own RunControl samples come back on its reader: not counted.
+void VehicleAgent::Impl::open_recorder() {
+  if (c.record.enabled && !options.run_dir.empty())
+    recorder = std::make_unique<Recorder>(options.run_dir / "bag-vehicle", c.record.topics);
+  frame_listener.set_tap([this](const idl::CameraFrame& f, const dds::SampleInfo& i) {
+    on_received<idl::CameraFramePubSubType>(idl::topics::kInfraCamera, f, i);
+  });
+  tokens_listener.set_tap([this](const idl::VisualTokens& t, const dds::SampleInfo& i) {
+    on_received<idl::VisualTokensPubSubType>(idl::topics::kInfraTokens, t, i);
+  });
+  descriptor_listener.set_tap([this](const idl::SceneDescriptor& d, const dds::SampleInfo& i) {
+    on_received<idl::SceneDescriptorPubSubType>(idl::topics::kInfraDescriptor, d, i);
+  });
+  control_listener.set_tap([this](const idl::RunControl& m, const dds::SampleInfo& i) {
+    if (m.agent_id() != "vehicle")
+      on_received<idl::RunControlPubSubType>(idl::topics::kRunControl, m, i);
+  });
+}
+
+// A received sample: publication time its DDS source timestamp, reception time now.
+template <class PubSubType, class T>
+void VehicleAgent::Impl::on_received(std::string_view topic, const T& sample,
+                                     const dds::SampleInfo& info) {
+  const std::int64_t now = clock.now_ns();
+  std::lock_guard lock(tap_mutex);
+  if (taps_closed) return;
+  ++received[ros_topic_name(topic)];
+  if (recorder) recorder->record<PubSubType>(topic, sample, info.source_timestamp.to_ns(), now);
+}
+
+// A sample this vehicle wrote, published at `publication_ns` (no reception time).
+template <class PubSubType, class T>
+void VehicleAgent::Impl::record_sent(std::string_view topic, const T& sample,
+                                     std::int64_t publication_ns) {
+  if (recorder) recorder->record<PubSubType>(topic, sample, publication_ns);
 }
 
 void VehicleAgent::Impl::open_participant() {
@@ -243,7 +296,9 @@ void VehicleAgent::Impl::announce_running() {
   idl::RunControl running =
       run_control(tl.t0_wall_ns, c.name, "vehicle", idl::RunCommand::kRunning, samples.size());
   idl::seal(running);
-  control_w->write(&running);
+  const std::int64_t sent_ns = host_now_ns();
+  if (control_w->write(&running))
+    record_sent<idl::RunControlPubSubType>(idl::topics::kRunControl, running, sent_ns);
   if (options.run_dir.empty()) return;
   const nlohmann::json started = {{"t0_wall_ns", tl.t0_wall_ns},
                                   {"time_scale", tl.time_scale},
@@ -255,7 +310,9 @@ void VehicleAgent::Impl::wait_for_start() {
   idl::RunControl ready =
       run_control(clock.now_ns(), c.name, "vehicle", idl::RunCommand::kReady, samples.size());
   idl::seal(ready);
-  control_w->write(&ready);
+  const std::int64_t sent_ns = host_now_ns();
+  if (control_w->write(&ready))
+    record_sent<idl::RunControlPubSubType>(idl::topics::kRunControl, ready, sent_ns);
   if (c.rsu.enabled) {
     const double barrier_s =
         options.barrier_timeout_s >= 0 ? options.barrier_timeout_s : c.vehicle.barrier_timeout_s;
@@ -398,7 +455,9 @@ void VehicleAgent::Impl::publish(std::size_t k, std::int64_t tick_scn, std::int6
   out.postprocess_ms(static_cast<float>(std::max(0.0, rec.latency.postprocess_ms)));
   rec.latency.total_ms = ms_between(t_start, clock.now_ns());
   out.total_ms(static_cast<float>(rec.latency.total_ms));
-  traj_w->write(&out);
+  const std::int64_t sent_ns = host_now_ns();
+  if (traj_w->write(&out))
+    record_sent<idl::PlannedTrajectoryPubSubType>(idl::topics::kTrajectory, out, sent_ns);
   rec.latency.total_ms = ms_between(t_start, clock.now_ns());
   const double stages = rec.latency.preprocess_ms + std::max(0.0, rec.latency.inference_ms) +
                         std::max(0.0, rec.latency.postprocess_ms);
@@ -490,6 +549,10 @@ nlohmann::json VehicleAgent::Impl::run_json(bool final_write, double window_s) c
   run["corrupt_samples_dropped"] = inbox.corrupt();
   run["rsu_finished"] = inbox.rsu_finished();
   run["window_s"] = window_s;
+  {
+    std::lock_guard lock(tap_mutex);
+    run["samples_received"] = received;
+  }
   if (ap.shim) run["channel"] = nlohmann::json::parse(ap.shim->stats().to_json());
   return run;
 }
@@ -498,6 +561,11 @@ void VehicleAgent::Impl::finish() {
   counting = false;
   inbox.set_counting(false);
   if (ap.shim) ap.shim->set_ingress_tap({});
+  {
+    std::lock_guard lock(tap_mutex);
+    taps_closed = true;
+  }
+  if (recorder) recorder->close();
   write_results(true);
   traj_w->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(1, 0));
   std::fprintf(stderr, "seal-vehicle: planned %zu/%zu ticks\n", ticks_done, samples.size());

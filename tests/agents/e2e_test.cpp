@@ -1,6 +1,6 @@
 // End-to-end runs through seal-launch: real seal-rsu and seal-vehicle processes exchanging DDS
 // traffic through the channel shim, checked against seal-eval on the same frames.
-// Uses the shipped checkpoint models/seal-base.pt (or $SEAL_E2E_MODEL). Domains 40..49 (48 is
+// Uses the shipped checkpoint models/seal-base.pt (or $SEAL_E2E_MODEL). Domains 40..50 (48 is
 // vehicle_agent_test's).
 #include <gtest/gtest.h>
 #include <signal.h>
@@ -13,14 +13,18 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
 #include <thread>
 #include <vector>
 
+#include "seal/bag/reader.hpp"
 #include "seal/common/files.hpp"
 #include "seal/common/process.hpp"
+#include "seal/idl/integrity.hpp"
+#include "seal/idl/topics.hpp"
 
 namespace {
 
@@ -487,6 +491,117 @@ TEST_F(EndToEnd, LinkOutageLeavesTheTicksInsideItWithoutRsuData) {
       "dropped\n",
       without.front(), without.back(), without.size(),
       static_cast<unsigned long long>(outage_drops));
+}
+
+// Per ROS topic name: what a bag's db holds.
+std::map<std::string, seal::bag::TopicStats> bag_stats(const seal::bag::Reader& bag) {
+  std::map<std::string, seal::bag::TopicStats> out;
+  for (const auto& [id, st] : bag.stats()) out[bag.topics().at(id).name] = st;
+  return out;
+}
+
+// A recorded message back into its type (the bag stores its CDR with the encapsulation header).
+template <class PubSubType, class T>
+bool deserialize(const seal::bag::Message& m, T& out) {
+  PubSubType type;
+  eprosima::fastrtps::rtps::SerializedPayload_t payload(static_cast<std::uint32_t>(m.data.size()));
+  std::copy(m.data.begin(), m.data.end(), payload.data);
+  payload.length = static_cast<std::uint32_t>(m.data.size());
+  return type.deserialize(&payload, &out);
+}
+
+// The frames of a bag's camera topic by frame index, with their publication times.
+std::map<std::uint32_t, std::pair<seal::idl::CameraFrame, seal::bag::Message>> camera_frames(
+    const seal::bag::Reader& bag) {
+  std::map<std::uint32_t, std::pair<seal::idl::CameraFrame, seal::bag::Message>> out;
+  auto cursor = bag.messages({"/seal/infra/camera"});
+  for (seal::bag::Message m; cursor.next(m);) {
+    seal::idl::CameraFrame f;
+    EXPECT_TRUE((deserialize<seal::idl::CameraFramePubSubType>(m, f)));
+    EXPECT_TRUE(seal::idl::intact(f)) << "frame " << f.frame_index();
+    out[f.frame_index()] = {f, m};
+  }
+  return out;
+}
+
+TEST_F(EndToEnd, RecordedBagsHoldWhatTheRsuSentAndWhatCameThroughALossyLink) {
+  const auto s =
+      scenario("record", 50,
+               "rsu: {encoding: jpeg-stored}\n" + vehicle("descriptor", "wait", 100, 30) +
+                   "transport: shim\nrecord: {enabled: true}\nlinks:\n  rsu_to_vehicle:"
+                   "\n    name: lossy\n    loss: {model: bernoulli, probability: 0.3}\n");
+  // Discovery runs through the lossy link too: a barrier of 30 s, not 6.
+  const json r = launch(s, "record");
+  ASSERT_TRUE(r.contains("run"));
+  ASSERT_EQ(r["run"]["start_barrier"], "rsu");
+  const fs::path dir = root_ / "record";
+  ASSERT_EQ(r["launch"]["bags"]["rsu"], (dir / "bag-rsu").string());
+  ASSERT_EQ(r["launch"]["bags"]["vehicle"], (dir / "bag-vehicle").string());
+  const seal::bag::Reader rsu(dir / "bag-rsu"), veh(dir / "bag-vehicle");
+  EXPECT_TRUE(rsu.has_reception_time() && veh.has_reception_time());
+  const auto rs = bag_stats(rsu), vs = bag_stats(veh);
+  // The RSU's bag: every sample it wrote (rsu.json counts them), nothing else.
+  const json& written = r["rsu"]["samples_written"];
+  ASSERT_TRUE(written.contains("/seal/infra/camera"));
+  EXPECT_EQ(written.size(), rs.size());
+  for (const auto& [topic, n] : written.items())
+    EXPECT_EQ(rs.count(topic) ? rs.at(topic).count : 0, n.get<std::uint64_t>()) << topic;
+  EXPECT_EQ(rs.at("/seal/infra/camera").count, r["run"]["ticks_expected"].get<std::uint64_t>());
+  EXPECT_EQ(rs.at("/seal/run_control").count, 2u);           // START, FINISHED
+  EXPECT_EQ(rs.at("/seal/infra/camera").latency_count, 0u);  // sent: no reception time
+  // The vehicle's bag: what its readers took from the RSU (run.samples_received), fewer frames
+  // than were sent through 30 % loss, and its own plans.
+  // Received samples are the ones with a reception time; /seal/run_control also holds the
+  // vehicle's own READY and RUNNING, without one.
+  const json& got = r["run"]["samples_received"];
+  for (const auto& [topic, n] : got.items())
+    EXPECT_EQ(vs.count(topic) ? vs.at(topic).latency_count : 0, n.get<std::uint64_t>()) << topic;
+  EXPECT_EQ(got["/seal/infra/camera"], vs.at("/seal/infra/camera").count);
+  EXPECT_EQ(got["/seal/infra/descriptor"], vs.at("/seal/infra/descriptor").count);
+  EXPECT_EQ(vs.at("/seal/run_control").count, got["/seal/run_control"].get<std::uint64_t>() + 2);
+  ASSERT_TRUE(vs.count("/seal/infra/camera"));
+  EXPECT_LT(vs.at("/seal/infra/camera").count, rs.at("/seal/infra/camera").count);
+  EXPECT_GT(vs.at("/seal/infra/camera").count, 0u);
+  EXPECT_EQ(vs.at("/seal/vehicle/planned_trajectory").count,
+            r["run"]["ticks_planned"].get<std::uint64_t>());
+  EXPECT_EQ(vs.at("/seal/vehicle/planned_trajectory").latency_count, 0u);
+  for (const auto& [id, t] : veh.topics()) {
+    EXPECT_EQ(t.serialization_format, "cdr");
+    if (t.name == "/seal/infra/camera") {
+      EXPECT_EQ(t.type, "seal_msgs/msg/CameraFrame");
+    } else if (t.name == "/seal/vehicle/planned_trajectory") {
+      EXPECT_EQ(t.type, "seal_msgs/msg/PlannedTrajectory");
+    }
+  }
+  // Received samples carry a reception time no earlier than their publication.
+  auto cursor = veh.messages({"/seal/infra/camera", "/seal/infra/descriptor"});
+  std::size_t received = 0;
+  for (seal::bag::Message m; cursor.next(m); ++received) {
+    ASSERT_TRUE(m.reception_ns.has_value()) << m.topic;
+    EXPECT_GE(*m.reception_ns, m.publication_ns) << m.topic;
+  }
+  EXPECT_EQ(received, vs.at("/seal/infra/camera").count + vs.at("/seal/infra/descriptor").count);
+  // Each frame the vehicle recorded is one the RSU sent: the same tick, header and bytes,
+  // published (DDS source timestamp) just after the RSU took its publication time.
+  const auto sent = camera_frames(rsu), came = camera_frames(veh);
+  EXPECT_EQ(sent.size(), rs.at("/seal/infra/camera").count);
+  for (const auto& [k, fm] : came) {
+    ASSERT_TRUE(sent.count(k)) << "frame " << k;
+    const auto& [f, m] = fm;
+    const auto& [f0, m0] = sent.at(k);
+    EXPECT_LT(k, r["run"]["ticks_expected"].get<std::uint32_t>());
+    EXPECT_EQ(f.header().frame_id(), "rsu0/camera");
+    EXPECT_EQ(f.header().stamp().sec(), f0.header().stamp().sec()) << k;
+    EXPECT_EQ(f.header().stamp().nanosec(), f0.header().stamp().nanosec()) << k;
+    EXPECT_EQ(f.sequence_id(), f0.sequence_id()) << k;
+    EXPECT_EQ(f.data(), f0.data()) << k;
+    EXPECT_EQ(m.data, m0.data) << k;
+    EXPECT_GE(m.publication_ns, m0.publication_ns) << k;
+    EXPECT_LT(m.publication_ns - m0.publication_ns, 1'000'000'000) << k;
+  }
+  std::printf("recorded: RSU bag %llu frames, vehicle bag %llu frames (30 %% loss)\n",
+              static_cast<unsigned long long>(rs.at("/seal/infra/camera").count),
+              static_cast<unsigned long long>(vs.at("/seal/infra/camera").count));
 }
 
 TEST_F(EndToEnd, UnusableRunFolderIsABadInputNotACrash) {

@@ -457,16 +457,20 @@ int prepare_ssh_hosts(const LaunchPlan& p) {
   return 0;
 }
 
-// Copies the agents' outputs back from ssh hosts.
+// Copies the agents' outputs (and bags, with record.enabled) back from ssh hosts.
 void fetch_ssh_outputs(const LaunchPlan& p) {
-  for (const auto& [placement, files] :
-       {std::pair{&p.c.vehicle.placement,
-                  std::vector<std::string>{"results.json", "frames.csv", "channel-vehicle.json"}},
-        std::pair{&p.c.rsu.placement, std::vector<std::string>{"channel-rsu.json"}}}) {
+  std::vector<std::string> vehicle_files = {"results.json", "frames.csv", "channel-vehicle.json"};
+  std::vector<std::string> rsu_files = {"channel-rsu.json", "rsu.json"};
+  if (p.c.record.enabled) {
+    vehicle_files.push_back("bag-vehicle");
+    rsu_files.push_back("bag-rsu");
+  }
+  for (const auto& [placement, files] : {std::pair{&p.c.vehicle.placement, vehicle_files},
+                                         std::pair{&p.c.rsu.placement, rsu_files}}) {
     if (placement->host.kind != HostKind::kSsh) continue;
     for (const auto& f : files) {
       (void)run_blocking(
-          {"scp", "-q", "-o", "BatchMode=yes",
+          {"scp", "-q", "-r", "-o", "BatchMode=yes",
            placement->host.name + ":" + (p.run_dir / f).string(), (p.run_dir / f).string()},
           p.run_dir / "ssh.log");
     }
@@ -761,6 +765,11 @@ nlohmann::json collect_results(const LaunchPlan& p, const AgentsOutcome& o,
       if (!j.is_discarded()) results["channel"][side] = j;
     }
   }
+  if (const fs::path f = p.run_dir / "rsu.json"; fs::exists(f)) {  // what the RSU wrote
+    std::ifstream in(f);
+    auto j = nlohmann::json::parse(in, nullptr, false);
+    if (!j.is_discarded()) results["rsu"] = j;
+  }
   if (results.contains("run") && results["run"].contains("channel")) {
     results["channel"]["vehicle"] = results["run"]["channel"];
     results["run"].erase("channel");
@@ -781,6 +790,14 @@ nlohmann::json collect_results(const LaunchPlan& p, const AgentsOutcome& o,
       {"links",
        {{"rsu_to_vehicle", c.rsu_to_vehicle.profile.name},
         {"vehicle_to_rsu", c.vehicle_to_rsu.profile.name}}}};
+  if (c.record.enabled) {  // each side's bag folder; null when that agent left none
+    nlohmann::json bags = nlohmann::json::object();
+    for (const char* side : {"rsu", "vehicle"}) {
+      const fs::path bag = p.run_dir / (std::string("bag-") + side);
+      bags[side] = fs::is_directory(bag) ? nlohmann::json(bag.string()) : nlohmann::json(nullptr);
+    }
+    results["launch"]["bags"] = bags;
+  }
   return results;
 }
 

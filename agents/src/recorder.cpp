@@ -1,0 +1,134 @@
+#include "recorder.hpp"
+
+#include <chrono>
+#include <cstdio>
+#include <stdexcept>
+
+#include "seal/bag/writer.hpp"
+
+namespace seal::agents {
+
+std::string ros_topic_name(std::string_view dds_topic) {
+  if (dds_topic.rfind("rt/", 0) == 0) dds_topic.remove_prefix(2);  // keep the leading '/'
+  return std::string(dds_topic);
+}
+
+std::string ros_type_name(std::string_view dds_type) {
+  // The "::"-separated parts, without the IDL's "dds_" module, joined by '/'.
+  std::string out;
+  while (!dds_type.empty()) {
+    const auto at = dds_type.find("::");
+    const std::string_view part = dds_type.substr(0, at);
+    if (part != "dds_" && part != "dds") {
+      if (!out.empty()) out += '/';
+      out += part;
+    }
+    if (at == std::string_view::npos) break;
+    dds_type.remove_prefix(at + 2);
+  }
+  if (!out.empty() && out.back() == '_') out.pop_back();
+  return out;
+}
+
+std::int64_t host_now_ns() {
+  return std::chrono::duration_cast<std::chrono::nanoseconds>(
+             std::chrono::system_clock::now().time_since_epoch())
+      .count();
+}
+
+std::vector<std::uint8_t> serialize_sample(eprosima::fastdds::dds::TopicDataType& type,
+                                           const void* sample) {
+  void* data = const_cast<void*>(sample);  // the generated API takes void*; it only reads
+  eprosima::fastrtps::rtps::SerializedPayload_t payload(type.getSerializedSizeProvider(data)());
+  if (!type.serialize(data, &payload))
+    throw std::runtime_error(std::string("cannot serialize a ") + type.getName());
+  return {payload.data, payload.data + payload.length};
+}
+
+Recorder::Recorder(const std::filesystem::path& folder, std::vector<std::string> topics,
+                   std::size_t max_queued_bytes)
+    : folder_(folder),
+      topics_(topics.begin(), topics.end()),
+      max_queued_bytes_(max_queued_bytes),
+      writer_(std::make_unique<seal::bag::Writer>(folder)) {
+  thread_ = std::thread([this] { run(); });
+}
+
+Recorder::~Recorder() { close(); }
+
+bool Recorder::wants(std::string_view dds_topic) const {
+  return topics_.empty() || topics_.count(ros_topic_name(dds_topic)) > 0;
+}
+
+void Recorder::enqueue(std::string_view dds_topic, const char* dds_type,
+                       std::vector<std::uint8_t> data, std::int64_t publication_ns,
+                       std::optional<std::int64_t> reception_ns) {
+  Item item{ros_topic_name(dds_topic), ros_type_name(dds_type), publication_ns, reception_ns,
+            std::move(data)};
+  {
+    std::lock_guard lock(mutex_);
+    if (closing_) return;
+    if (queued_bytes_ + item.data.size() > max_queued_bytes_ && !queue_.empty()) {
+      ++dropped_;
+      return;
+    }
+    queued_bytes_ += item.data.size();
+    queue_.push_back(std::move(item));
+  }
+  cv_.notify_one();
+}
+
+// The writer thread: takes the queue in batches and writes them outside the lock; after an
+// error it keeps draining (and dropping) so that callers never wait.
+void Recorder::run() {
+  std::map<std::string, int> ids;
+  std::unique_lock lock(mutex_);
+  while (true) {
+    cv_.wait(lock, [&] { return closing_ || !queue_.empty(); });
+    if (queue_.empty() && closing_) break;
+    std::deque<Item> batch;
+    batch.swap(queue_);
+    queued_bytes_ = 0;
+    lock.unlock();
+    std::uint64_t done = 0;
+    if (error_.empty()) {
+      try {
+        for (const Item& m : batch) {
+          auto it = ids.find(m.topic);
+          if (it == ids.end())
+            it = ids.emplace(m.topic, writer_->add_topic({m.topic, m.type, "cdr", ""})).first;
+          writer_->write(it->second, m.publication_ns, m.data, m.reception_ns);
+          ++done;
+        }
+      } catch (const std::exception& e) {
+        error_ = e.what();
+      }
+    }
+    lock.lock();
+    written_ += done;
+    dropped_ += batch.size() - done;
+  }
+  lock.unlock();
+  try {
+    writer_->close();
+  } catch (const std::exception& e) {
+    if (error_.empty()) error_ = e.what();
+  }
+}
+
+void Recorder::close() {
+  {
+    std::lock_guard lock(mutex_);
+    if (closing_) return;
+    closing_ = true;
+  }
+  cv_.notify_one();
+  if (thread_.joinable()) thread_.join();
+  if (!error_.empty())
+    std::fprintf(stderr, "seal: recording %s failed: %s\n", folder_.c_str(), error_.c_str());
+  std::fprintf(stderr, "seal: recorded %llu messages into %s (%llu dropped)\n",
+               static_cast<unsigned long long>(written_), folder_.c_str(),
+               static_cast<unsigned long long>(dropped_));
+}
+
+}  // namespace seal::agents
