@@ -1,6 +1,6 @@
 // End-to-end runs through seal-launch: real seal-rsu and seal-vehicle processes exchanging DDS
 // traffic through the channel shim, checked against seal-eval on the same frames.
-// Uses the shipped checkpoint models/seal-base.pt (or $SEAL_E2E_MODEL). Domains 40..50 (48 is
+// Uses the shipped checkpoint models/seal-base.pt (or $SEAL_E2E_MODEL). Domains 40..51 (48 is
 // vehicle_agent_test's).
 #include <gtest/gtest.h>
 #include <signal.h>
@@ -602,6 +602,39 @@ TEST_F(EndToEnd, RecordedBagsHoldWhatTheRsuSentAndWhatCameThroughALossyLink) {
   std::printf("recorded: RSU bag %llu frames, vehicle bag %llu frames (30 %% loss)\n",
               static_cast<unsigned long long>(rs.at("/seal/infra/camera").count),
               static_cast<unsigned long long>(vs.at("/seal/infra/camera").count));
+}
+
+TEST_F(EndToEnd, CtrlCClosesBothBags) {
+  const auto s = scenario("record-int", 51,
+                          "rate_hz: 2\nrsu: {encoding: jpeg-stored}\n" +
+                              vehicle("descriptor", "newest") + "record: {enabled: true}\n");
+  const fs::path dir = root_ / "record-int";
+  const pid_t launch_pid = start(
+      {(kBin / "seal-launch").string(), s.string(), "--out", dir.string()}, root_ / "int.out");
+  ASSERT_GT(launch_pid, 0);
+  for (int i = 0; i < 600 && !fs::exists(dir / "started.json"); ++i)
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  ASSERT_TRUE(fs::exists(dir / "started.json")) << "the vehicle never started";
+  std::this_thread::sleep_for(std::chrono::milliseconds(3000));  // ~6 of 36 ticks
+  ASSERT_EQ(kill(launch_pid, SIGINT), 0);
+  EXPECT_EQ(wait_exit(launch_pid), 130);
+  const json r = read_json(dir / "results.json");
+  EXPECT_TRUE(r["launch"]["interrupted"].get<bool>());
+  EXPECT_FALSE(r["run"]["complete"].get<bool>());
+  // Both agents closed their bags (metadata.yaml written: Reader opens them) with what they
+  // counted.
+  const seal::bag::Reader rsu(r["launch"]["bags"]["rsu"].get<std::string>());
+  const seal::bag::Reader veh(r["launch"]["bags"]["vehicle"].get<std::string>());
+  const auto rs = bag_stats(rsu), vs = bag_stats(veh);
+  ASSERT_TRUE(rs.count("/seal/infra/camera"));
+  EXPECT_EQ(rs.at("/seal/infra/camera").count,
+            r["rsu"]["samples_written"]["/seal/infra/camera"].get<std::uint64_t>());
+  EXPECT_LT(rs.at("/seal/infra/camera").count, r["run"]["ticks_expected"].get<std::uint64_t>());
+  ASSERT_TRUE(vs.count("/seal/infra/camera"));
+  EXPECT_EQ(vs.at("/seal/infra/camera").count,
+            r["run"]["samples_received"]["/seal/infra/camera"].get<std::uint64_t>());
+  EXPECT_EQ(vs.at("/seal/vehicle/planned_trajectory").count,
+            r["run"]["ticks_planned"].get<std::uint64_t>());
 }
 
 TEST_F(EndToEnd, UnusableRunFolderIsABadInputNotACrash) {
