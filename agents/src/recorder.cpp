@@ -78,6 +78,21 @@ void Recorder::enqueue(std::string_view dds_topic, const char* dds_type,
   cv_.notify_one();
 }
 
+std::uint64_t Recorder::written() const {
+  std::lock_guard lock(mutex_);
+  return written_;
+}
+
+std::uint64_t Recorder::dropped() const {
+  std::lock_guard lock(mutex_);
+  return dropped_;
+}
+
+void Recorder::drop() noexcept {
+  std::lock_guard lock(mutex_);
+  ++dropped_;
+}
+
 // The writer thread: takes the queue in batches and writes them outside the lock; after an
 // error it keeps draining (and dropping) so that callers never wait.
 void Recorder::run() {

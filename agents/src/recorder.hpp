@@ -57,14 +57,19 @@ class Recorder {
 
   // Queues `sample` (a value of PubSubType's data type) on DDS topic `dds_topic`, published at
   // `publication_ns` and received at `reception_ns` (wall clock, ns since the epoch). Ignored
-  // for a filtered-out topic or after close().
+  // for a filtered-out topic or after close(). Never throws (listener threads call it): a
+  // sample that cannot be serialized or queued is counted as dropped.
   template <class PubSubType, class T>
   void record(std::string_view dds_topic, const T& sample, std::int64_t publication_ns,
-              std::optional<std::int64_t> reception_ns = std::nullopt) {
-    if (!wants(dds_topic)) return;
-    static thread_local PubSubType type;  // serialize() keeps no state, but one per thread
-    enqueue(dds_topic, type.getName(), serialize_sample(type, &sample), publication_ns,
-            reception_ns);
+              std::optional<std::int64_t> reception_ns = std::nullopt) noexcept {
+    try {
+      if (!wants(dds_topic)) return;
+      static thread_local PubSubType type;  // serialize() keeps no state, but one per thread
+      enqueue(dds_topic, type.getName(), serialize_sample(type, &sample), publication_ns,
+              reception_ns);
+    } catch (const std::exception&) {
+      drop();
+    }
   }
 
   // Writes what is queued, closes the bag (metadata.yaml) and stops the writer thread; says on
@@ -72,6 +77,9 @@ class Recorder {
   void close();
 
   [[nodiscard]] const std::filesystem::path& folder() const { return folder_; }
+  // Messages written to the bag / dropped (queue full, serialization or bag errors) so far.
+  [[nodiscard]] std::uint64_t written() const;
+  [[nodiscard]] std::uint64_t dropped() const;
 
  private:
   struct Item {
@@ -83,11 +91,12 @@ class Recorder {
   void enqueue(std::string_view dds_topic, const char* dds_type, std::vector<std::uint8_t> data,
                std::int64_t publication_ns, std::optional<std::int64_t> reception_ns);
   void run();
+  void drop() noexcept;
 
   const std::filesystem::path folder_;
   const std::set<std::string> topics_;
   const std::size_t max_queued_bytes_;
-  std::mutex mutex_;
+  mutable std::mutex mutex_;
   std::condition_variable cv_;
   std::deque<Item> queue_;
   std::size_t queued_bytes_ = 0;

@@ -527,44 +527,55 @@ std::map<std::uint32_t, std::pair<seal::idl::CameraFrame, seal::bag::Message>> c
 TEST_F(EndToEnd, RecordedBagsHoldWhatTheRsuSentAndWhatCameThroughALossyLink) {
   const auto s =
       scenario("record", 50,
-               "rsu: {encoding: jpeg-stored}\n" + vehicle("descriptor", "wait", 100, 30) +
+               "rsu: {encoding: jpeg-stored}\n" + vehicle("descriptor", "wait", 100, 10) +
                    "transport: shim\nrecord: {enabled: true}\nlinks:\n  rsu_to_vehicle:"
                    "\n    name: lossy\n    loss: {model: bernoulli, probability: 0.3}\n");
-  // Discovery runs through the lossy link too: a barrier of 30 s, not 6.
+  // START (reliable) crosses the lossy link too and now and then arrives after the barrier
+  // (seen with 10 s and 30 s barriers); the vehicle then starts alone. The bags must agree with
+  // the counters either way, so the start path is not asserted.
   const json r = launch(s, "record");
   ASSERT_TRUE(r.contains("run"));
-  ASSERT_EQ(r["run"]["start_barrier"], "rsu");
   const fs::path dir = root_ / "record";
   ASSERT_EQ(r["launch"]["bags"]["rsu"], (dir / "bag-rsu").string());
   ASSERT_EQ(r["launch"]["bags"]["vehicle"], (dir / "bag-vehicle").string());
   const seal::bag::Reader rsu(dir / "bag-rsu"), veh(dir / "bag-vehicle");
   EXPECT_TRUE(rsu.has_reception_time() && veh.has_reception_time());
   const auto rs = bag_stats(rsu), vs = bag_stats(veh);
+  const auto stat = [&](const auto& stats, const std::string& topic) {
+    const auto it = stats.find(topic);
+    if (it != stats.end()) return it->second;
+    ADD_FAILURE() << "no " << topic << " in " << (&stats == &rs ? "the RSU's" : "the vehicle's")
+                  << " bag; results: " << r.dump();
+    return seal::bag::TopicStats{};
+  };
   // The RSU's bag: every sample it wrote (rsu.json counts them), nothing else.
   const json& written = r["rsu"]["samples_written"];
   ASSERT_TRUE(written.contains("/seal/infra/camera"));
   EXPECT_EQ(written.size(), rs.size());
   for (const auto& [topic, n] : written.items())
-    EXPECT_EQ(rs.count(topic) ? rs.at(topic).count : 0, n.get<std::uint64_t>()) << topic;
-  EXPECT_EQ(rs.at("/seal/infra/camera").count, r["run"]["ticks_expected"].get<std::uint64_t>());
-  EXPECT_EQ(rs.at("/seal/run_control").count, 2u);           // START, FINISHED
-  EXPECT_EQ(rs.at("/seal/infra/camera").latency_count, 0u);  // sent: no reception time
+    EXPECT_EQ(rs.count(topic) ? stat(rs, topic).count : 0, n.get<std::uint64_t>()) << topic;
+  EXPECT_EQ(stat(rs, "/seal/infra/camera").count, r["rsu"]["ticks_published"].get<std::uint64_t>());
+  if (r["run"]["start_barrier"] == "rsu") {  // else the RSU may have joined late: no START
+    EXPECT_EQ(stat(rs, "/seal/run_control").count, 2u);  // START, FINISHED
+  }
+  EXPECT_EQ(stat(rs, "/seal/infra/camera").latency_count, 0u);  // sent: no reception time
   // The vehicle's bag: what its readers took from the RSU (run.samples_received), fewer frames
   // than were sent through 30 % loss, and its own plans.
   // Received samples are the ones with a reception time; /seal/run_control also holds the
   // vehicle's own READY and RUNNING, without one.
   const json& got = r["run"]["samples_received"];
   for (const auto& [topic, n] : got.items())
-    EXPECT_EQ(vs.count(topic) ? vs.at(topic).latency_count : 0, n.get<std::uint64_t>()) << topic;
-  EXPECT_EQ(got["/seal/infra/camera"], vs.at("/seal/infra/camera").count);
-  EXPECT_EQ(got["/seal/infra/descriptor"], vs.at("/seal/infra/descriptor").count);
-  EXPECT_EQ(vs.at("/seal/run_control").count, got["/seal/run_control"].get<std::uint64_t>() + 2);
+    EXPECT_EQ(vs.count(topic) ? stat(vs, topic).latency_count : 0, n.get<std::uint64_t>()) << topic;
+  const auto got_n = [&](const char* topic) { return got.value(topic, std::uint64_t{0}); };
+  EXPECT_EQ(got_n("/seal/infra/camera"), stat(vs, "/seal/infra/camera").count);
+  EXPECT_EQ(got_n("/seal/infra/descriptor"), stat(vs, "/seal/infra/descriptor").count);
+  EXPECT_EQ(stat(vs, "/seal/run_control").count, got_n("/seal/run_control") + 2);
   ASSERT_TRUE(vs.count("/seal/infra/camera"));
-  EXPECT_LT(vs.at("/seal/infra/camera").count, rs.at("/seal/infra/camera").count);
-  EXPECT_GT(vs.at("/seal/infra/camera").count, 0u);
-  EXPECT_EQ(vs.at("/seal/vehicle/planned_trajectory").count,
+  EXPECT_LT(stat(vs, "/seal/infra/camera").count, stat(rs, "/seal/infra/camera").count);
+  EXPECT_GT(stat(vs, "/seal/infra/camera").count, 0u);
+  EXPECT_EQ(stat(vs, "/seal/vehicle/planned_trajectory").count,
             r["run"]["ticks_planned"].get<std::uint64_t>());
-  EXPECT_EQ(vs.at("/seal/vehicle/planned_trajectory").latency_count, 0u);
+  EXPECT_EQ(stat(vs, "/seal/vehicle/planned_trajectory").latency_count, 0u);
   for (const auto& [id, t] : veh.topics()) {
     EXPECT_EQ(t.serialization_format, "cdr");
     if (t.name == "/seal/infra/camera") {
@@ -580,11 +591,12 @@ TEST_F(EndToEnd, RecordedBagsHoldWhatTheRsuSentAndWhatCameThroughALossyLink) {
     ASSERT_TRUE(m.reception_ns.has_value()) << m.topic;
     EXPECT_GE(*m.reception_ns, m.publication_ns) << m.topic;
   }
-  EXPECT_EQ(received, vs.at("/seal/infra/camera").count + vs.at("/seal/infra/descriptor").count);
+  EXPECT_EQ(received,
+            stat(vs, "/seal/infra/camera").count + stat(vs, "/seal/infra/descriptor").count);
   // Each frame the vehicle recorded is one the RSU sent: the same tick, header and bytes,
   // published (DDS source timestamp) just after the RSU took its publication time.
   const auto sent = camera_frames(rsu), came = camera_frames(veh);
-  EXPECT_EQ(sent.size(), rs.at("/seal/infra/camera").count);
+  EXPECT_EQ(sent.size(), stat(rs, "/seal/infra/camera").count);
   for (const auto& [k, fm] : came) {
     ASSERT_TRUE(sent.count(k)) << "frame " << k;
     const auto& [f, m] = fm;
@@ -599,9 +611,10 @@ TEST_F(EndToEnd, RecordedBagsHoldWhatTheRsuSentAndWhatCameThroughALossyLink) {
     EXPECT_GE(m.publication_ns, m0.publication_ns) << k;
     EXPECT_LT(m.publication_ns - m0.publication_ns, 1'000'000'000) << k;
   }
-  std::printf("recorded: RSU bag %llu frames, vehicle bag %llu frames (30 %% loss)\n",
-              static_cast<unsigned long long>(rs.at("/seal/infra/camera").count),
-              static_cast<unsigned long long>(vs.at("/seal/infra/camera").count));
+  std::printf("recorded: RSU bag %llu frames, vehicle bag %llu frames (30 %% loss), start %s\n",
+              static_cast<unsigned long long>(stat(rs, "/seal/infra/camera").count),
+              static_cast<unsigned long long>(stat(vs, "/seal/infra/camera").count),
+              r["run"]["start_barrier"].get<std::string>().c_str());
 }
 
 TEST_F(EndToEnd, CtrlCClosesBothBags) {

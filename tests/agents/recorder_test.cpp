@@ -1,0 +1,124 @@
+// The agents' Recorder: names as rosbag2 stores them, CDR that deserializes back, many listener
+// threads at once, the topic filter and the bounded queue.
+#include "../../agents/src/recorder.hpp"
+
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "seal/bag/reader.hpp"
+#include "seal/idl/integrity.hpp"
+#include "seal/idl/topics.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+using seal::agents::Recorder;
+
+fs::path root() {
+  return fs::temp_directory_path() / ("seal-recorder-" + std::to_string(getpid()));
+}
+
+// Removes this process's folders when the tests end.
+struct Cleanup {
+  ~Cleanup() { fs::remove_all(root()); }
+} cleanup;
+
+fs::path fresh_dir(const std::string& name) {
+  const fs::path p = root() / name;
+  fs::remove_all(p);
+  fs::create_directories(p.parent_path());
+  return p;
+}
+
+seal::idl::RunControl control(std::uint32_t n) {
+  seal::idl::RunControl m;
+  m.header().frame_id("rsu0");
+  m.header().stamp().sec(static_cast<std::int32_t>(n));
+  m.run_id("t");
+  m.agent_id("rsu");
+  m.expected_frames(n);
+  seal::idl::seal(m);
+  return m;
+}
+
+TEST(Recorder, NamesAreRosbag2s) {
+  EXPECT_EQ(seal::agents::ros_topic_name(seal::idl::topics::kInfraCamera), "/seal/infra/camera");
+  EXPECT_EQ(seal::agents::ros_topic_name("/already/ros"), "/already/ros");
+  EXPECT_EQ(seal::agents::ros_type_name(seal::idl::CameraFramePubSubType().getName()),
+            "seal_msgs/msg/CameraFrame");
+  EXPECT_EQ(seal::agents::ros_type_name("builtin_interfaces::msg::dds_::Time_"),
+            "builtin_interfaces/msg/Time");
+}
+
+TEST(Recorder, ListenerThreadsAtOnceAndTheTopicFilter) {
+  const fs::path dir = fresh_dir("threads");
+  {
+    Recorder rec(dir, {"/seal/run_control"});
+    EXPECT_FALSE(rec.wants(seal::idl::topics::kInfraCamera));
+    std::vector<std::thread> threads;
+    for (int t = 0; t < 4; ++t) {
+      threads.emplace_back([&rec, t] {
+        for (std::uint32_t i = 0; i < 200; ++i) {
+          const std::uint32_t n = static_cast<std::uint32_t>(t) * 1000 + i;
+          rec.record<seal::idl::RunControlPubSubType>(seal::idl::topics::kRunControl, control(n),
+                                                      1'000'000'000 + n, 2'000'000'000 + n);
+          seal::idl::CameraFrame f;  // filtered out
+          rec.record<seal::idl::CameraFramePubSubType>(seal::idl::topics::kInfraCamera, f, n);
+        }
+      });
+    }
+    for (auto& th : threads) th.join();
+    rec.close();
+    EXPECT_EQ(rec.written(), 800u);
+    EXPECT_EQ(rec.dropped(), 0u);
+    rec.record<seal::idl::RunControlPubSubType>(seal::idl::topics::kRunControl, control(1), 1);
+    rec.close();  // idempotent; the sample after close() is ignored
+    EXPECT_EQ(rec.written(), 800u);
+  }
+  const seal::bag::Reader bag(dir);
+  ASSERT_EQ(bag.topics().size(), 1u);
+  EXPECT_EQ(bag.topics().begin()->second.type, "seal_msgs/msg/RunControl");
+  EXPECT_EQ(bag.metadata().message_count, 800u);
+  auto cursor = bag.messages();
+  std::size_t n = 0;
+  for (seal::bag::Message m; cursor.next(m); ++n) {
+    seal::idl::RunControlPubSubType type;
+    eprosima::fastrtps::rtps::SerializedPayload_t payload(
+        static_cast<std::uint32_t>(m.data.size()));
+    std::copy(m.data.begin(), m.data.end(), payload.data);
+    payload.length = static_cast<std::uint32_t>(m.data.size());
+    seal::idl::RunControl back;
+    ASSERT_TRUE(type.deserialize(&payload, &back));
+    EXPECT_TRUE(seal::idl::intact(back));
+    EXPECT_EQ(m.publication_ns, 1'000'000'000 + static_cast<std::int64_t>(back.expected_frames()));
+    ASSERT_TRUE(m.reception_ns.has_value());
+    EXPECT_EQ(*m.reception_ns, 2'000'000'000 + static_cast<std::int64_t>(back.expected_frames()));
+  }
+  EXPECT_EQ(n, 800u);
+}
+
+TEST(Recorder, AFullQueueDropsInsteadOfBlocking) {
+  const fs::path dir = fresh_dir("full");
+  Recorder rec(dir, {}, 1);  // one queued message at a time
+  seal::idl::CameraFrame f;
+  f.data(std::vector<std::uint8_t>(std::size_t{1} << 20, 7));
+  for (int i = 0; i < 200; ++i)
+    rec.record<seal::idl::CameraFramePubSubType>(seal::idl::topics::kInfraCamera, f, i + 1);
+  rec.close();
+  EXPECT_EQ(rec.written() + rec.dropped(), 200u);
+  EXPECT_GT(rec.written(), 0u);
+  EXPECT_EQ(seal::bag::Reader(dir).metadata().message_count, rec.written());
+}
+
+TEST(Recorder, AnExistingBagIsRefused) {
+  const fs::path dir = fresh_dir("exists");
+  { Recorder rec(dir, {}); }
+  EXPECT_THROW(Recorder(dir, {}), std::exception);
+}
+
+}  // namespace
