@@ -533,9 +533,18 @@ TEST_F(EndToEnd, RecordedBagsHoldWhatTheRsuSentAndWhatCameThroughALossyLink) {
   // START (reliable) crosses the lossy link too and now and then arrives after the barrier
   // (seen with 10 s and 30 s barriers); the vehicle then starts alone. The bags must agree with
   // the counters either way, so the start path is not asserted.
-  const json r = launch(s, "record");
+  // Now and then (1 in 18 runs without recording) the vehicle discovers nothing of the RSU
+  // through this link in the whole run: then the run is tried once more.
+  std::string name = "record";
+  json r = launch(s, name);
   ASSERT_TRUE(r.contains("run"));
-  const fs::path dir = root_ / "record";
+  if (r["run"]["samples_received"].empty()) {
+    std::printf("the vehicle received nothing through the lossy link; running again\n");
+    name = "record-again";
+    r = launch(s, name);
+    ASSERT_TRUE(r.contains("run"));
+  }
+  const fs::path dir = root_ / name;
   ASSERT_EQ(r["launch"]["bags"]["rsu"], (dir / "bag-rsu").string());
   ASSERT_EQ(r["launch"]["bags"]["vehicle"], (dir / "bag-vehicle").string());
   const seal::bag::Reader rsu(dir / "bag-rsu"), veh(dir / "bag-vehicle");
