@@ -392,7 +392,8 @@ void read_closed_loop(const Reader& r, const YAML::Node& root, ScenarioConfig& c
     return;
   }
   c.closed_loop = seal::closedloop::scenario_closed_loop(block, r.file(), c.name, r.from_set());
-  const auto enc = Reader::child(Reader::deepest(root, {"rsu"}), "encoding");
+  const auto rsu_block = Reader::child(root, "rsu");
+  const auto enc = rsu_block ? Reader::child(*rsu_block, "encoding") : std::nullopt;
   const bool supported =
       c.rsu.encoding == RsuEncoding::kJpeg || c.rsu.encoding == RsuEncoding::kPng ||
       c.rsu.encoding == RsuEncoding::kRaw || c.rsu.encoding == RsuEncoding::kNone;
