@@ -97,6 +97,25 @@ void Reader::check_tables() {
     }
   }
   has_reception_ = tables.count("seal_reception") != 0;
+  has_attachments_ = tables.count("seal_attachments") != 0;
+}
+
+std::optional<std::string> Reader::attachment(const std::string& name) const {
+  if (!has_attachments_) return std::nullopt;
+  auto q = db_->prepare("SELECT data FROM seal_attachments WHERE name = ?",
+                        "reading attachment " + name);
+  q.bind(1, name);
+  if (!q.step()) return std::nullopt;
+  const auto bytes = q.blob(0);
+  return std::string(reinterpret_cast<const char*>(bytes.data()), bytes.size());
+}
+
+std::vector<std::string> Reader::attachment_names() const {
+  std::vector<std::string> out;
+  if (!has_attachments_) return out;
+  auto q = db_->prepare("SELECT name FROM seal_attachments ORDER BY name", "listing attachments");
+  while (q.step()) out.push_back(q.text(0));
+  return out;
 }
 
 void Reader::load_topics() {

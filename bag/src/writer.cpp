@@ -41,7 +41,7 @@ void create_empty_folder(const fs::path& folder) {
 }
 
 // The rosbag2 schema-3 tables (rosbag2_storage_sqlite3 of Humble), unchanged, plus SEAL's side
-// table of reception times. A side table, not a column after messages.data: reading a column
+// tables of reception times and of attachments. A side table, not a column after messages.data: reading a column
 // behind a 1 MiB blob walks its overflow pages, which made scanning a 300 MiB bag ~10x slower.
 void create_tables(detail::Database& db, const std::string& ros_distro) {
   db.exec(
@@ -54,7 +54,8 @@ void create_tables(detail::Database& db, const std::string& ros_distro) {
       "timestamp INTEGER NOT NULL, data BLOB NOT NULL);"
       "CREATE INDEX timestamp_idx ON messages (timestamp ASC);"
       "CREATE TABLE seal_reception(message_id INTEGER PRIMARY KEY, "
-      "reception_timestamp INTEGER NOT NULL);",
+      "reception_timestamp INTEGER NOT NULL);"
+      "CREATE TABLE seal_attachments(name TEXT PRIMARY KEY, data BLOB NOT NULL);",
       "creating the rosbag2 tables");
   auto insert = db.prepare("INSERT INTO schema (schema_version, ros_distro) VALUES (3, ?)",
                            "writing the schema version");
@@ -155,6 +156,17 @@ void Writer::write(const std::string& topic, std::int64_t publication_ns,
     throw BagError(db_file_.string() + ": write to topic " + topic + ", which was not added");
   }
   write(it->second, publication_ns, data, reception_ns);
+}
+
+void Writer::attach(const std::string& name, std::string_view content) {
+  if (closed_) throw BagError(db_file_.string() + ": attach after close()");
+  if (name.empty()) throw BagError(db_file_.string() + ": an attachment needs a name");
+  auto insert = db_->prepare("INSERT OR REPLACE INTO seal_attachments (name, data) VALUES (?, ?)",
+                             "writing attachment " + name);
+  insert.bind(1, name);
+  insert.bind(2, std::span<const std::uint8_t>(
+                     reinterpret_cast<const std::uint8_t*>(content.data()), content.size()));
+  insert.step();
 }
 
 void Writer::commit() {

@@ -11,6 +11,7 @@
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -207,8 +208,9 @@ TEST(Bag, MessagesComeInTimestampOrderAndFilterByTopic) {
 TEST(Bag, SqliteCliSeesTheRosbag2Tables) {
   const fs::path db = db_of(write_reference_bag(test_dir()));
   EXPECT_EQ(sqlite(db, "SELECT name FROM sqlite_master WHERE type = 'table' ORDER BY name"),
-            "messages\nmetadata\nschema\nseal_reception\ntopics\n");
-  EXPECT_EQ(sqlite(db, "SELECT name FROM sqlite_master WHERE type = 'index'"), "timestamp_idx\n");
+            "messages\nmetadata\nschema\nseal_attachments\nseal_reception\ntopics\n");
+  EXPECT_EQ(sqlite(db, "SELECT name FROM sqlite_master WHERE type = 'index' ORDER BY name"),
+            "sqlite_autoindex_seal_attachments_1\ntimestamp_idx\n");
   EXPECT_EQ(sqlite(db, "SELECT count(*) FROM messages"), "16\n");
   EXPECT_EQ(sqlite(db, "SELECT schema_version, ros_distro FROM schema"), "3|humble\n");
   EXPECT_EQ(sqlite(db, "SELECT id, name, type, serialization_format FROM topics ORDER BY id"),
@@ -279,6 +281,26 @@ TEST(Bag, WriterClosesInItsDestructorAndEmptyTopicsCount) {
   EXPECT_EQ(info.duration_ns, 1);
 }
 
+TEST(Bag, AttachmentsRoundTripAndAreReplacedByName) {
+  const fs::path dir = test_dir();
+  {
+    seal::bag::Writer w(dir / "bag");
+    w.attach("scenario.yaml", "name: a\n");
+    w.attach("empty", "");
+    w.attach("scenario.yaml", "name: b\n");  // replaces
+    EXPECT_THROW(w.attach("", "x"), BagError);
+    w.close();
+    EXPECT_THROW(w.attach("late", "x"), BagError);
+  }
+  const seal::bag::Reader r(dir / "bag");
+  EXPECT_EQ(r.attachment("scenario.yaml"), std::optional<std::string>("name: b\n"));
+  EXPECT_EQ(r.attachment("empty"), std::optional<std::string>(""));
+  EXPECT_EQ(r.attachment("absent"), std::nullopt);
+  EXPECT_EQ(r.attachment_names(), (std::vector<std::string>{"empty", "scenario.yaml"}));
+  EXPECT_EQ(sqlite(db_of(dir / "bag"), "SELECT name, length(data) FROM seal_attachments ORDER BY name"),
+            "empty|0\nscenario.yaml|8\n");
+}
+
 TEST(Bag, ReadsABagInTheExactRosbag2Layout) {
   // A bag as `ros2 bag record` (Humble) writes it: no reception_timestamp column.
   const fs::path bag = test_dir() / "ros";
@@ -325,6 +347,8 @@ TEST(Bag, ReadsABagInTheExactRosbag2Layout) {
 )");
   const seal::bag::Reader r(bag);
   EXPECT_FALSE(r.has_reception_time());
+  EXPECT_EQ(r.attachment("scenario.yaml"), std::nullopt);
+  EXPECT_TRUE(r.attachment_names().empty());
   const auto info = seal::bag::info(r);
   ASSERT_EQ(info.topics.size(), 1u);
   EXPECT_DOUBLE_EQ(*info.topics[0].rate_hz, 2e6);  // 1 interval of 500 ns
@@ -489,7 +513,7 @@ TEST(BagErrors, MissingTable) {
   EXPECT_EQ(open_error(bag), db_of(bag).string() +
                                  ": no table 'topics' (a rosbag2 sqlite3 bag has schema, "
                                  "metadata, topics and messages; this file has messages, "
-                                 "metadata, schema, seal_reception)");
+                                 "metadata, schema, seal_attachments, seal_reception)");
 }
 
 TEST(BagErrors, MessageWithoutTopic) {

@@ -81,6 +81,11 @@ class Reader {
   // Whether the db has SEAL's seal_reception table (bags from ros2 bag record do not).
   [[nodiscard]] bool has_reception_time() const { return has_reception_; }
 
+  // The content of SEAL attachment `name` (Writer::attach), or nothing when the bag has none of
+  // that name (or no seal_attachments table: bags of ros2 bag record).
+  [[nodiscard]] std::optional<std::string> attachment(const std::string& name) const;
+  [[nodiscard]] std::vector<std::string> attachment_names() const;
+
   // The messages of `topic_names` (all topics when empty) in timestamp order. Throws BagError
   // for a name that is not in the bag.
   [[nodiscard]] MessageCursor messages(const std::vector<std::string>& topic_names = {}) const;
@@ -100,6 +105,7 @@ class Reader {
   int schema_version_ = 0;
   std::string ros_distro_;
   bool has_reception_ = false;
+  bool has_attachments_ = false;
 };
 
 }  // namespace seal::bag

@@ -9,6 +9,7 @@
 #include <optional>
 #include <span>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "seal/bag/metadata.hpp"
@@ -32,7 +33,8 @@ struct WriterOptions {
 // Creates `folder` (refusing an existing non-empty one) with `<folder name>_0.db3` in the
 // rosbag2 schema-3 layout (tables schema, metadata, topics, messages + timestamp_idx), and
 // writes metadata.yaml on close(). SEAL's reception times go to one table more,
-// seal_reception(message_id, reception_timestamp), which rosbag2 readers never look at. Not
+// seal_reception(message_id, reception_timestamp), and named files to seal_attachments; rosbag2
+// readers never look at either. Not
 // thread-safe: one recorder thread writes.
 class Writer {
  public:
@@ -53,6 +55,11 @@ class Writer {
   void write(const std::string& topic, std::int64_t publication_ns,
              std::span<const std::uint8_t> data,
              std::optional<std::int64_t> reception_ns = std::nullopt);
+
+  // Stores a named file in SEAL's side table seal_attachments(name, data) (MCAP calls these
+  // attachments: what a recording needs besides its messages, e.g. the run's scenario); a name
+  // written again replaces the earlier content. rosbag2 readers never look at the table.
+  void attach(const std::string& name, std::string_view content);
 
   // Commits the open batch, closes the db and writes metadata.yaml. Idempotent.
   void close();
