@@ -1,5 +1,6 @@
 #include "recorder.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <stdexcept>
@@ -45,6 +46,18 @@ std::vector<std::uint8_t> serialize_sample(eprosima::fastdds::dds::TopicDataType
   return {payload.data, payload.data + payload.length};
 }
 
+bool deserialize_sample(eprosima::fastdds::dds::TopicDataType& type,
+                        const std::vector<std::uint8_t>& bytes, void* sample) {
+  eprosima::fastrtps::rtps::SerializedPayload_t payload(static_cast<std::uint32_t>(bytes.size()));
+  std::copy(bytes.begin(), bytes.end(), payload.data);
+  payload.length = static_cast<std::uint32_t>(bytes.size());
+  try {
+    return type.deserialize(&payload, sample);
+  } catch (const std::exception&) {  // fastcdr throws NotEnoughMemoryException on short data
+    return false;
+  }
+}
+
 Recorder::Recorder(const std::filesystem::path& folder, std::vector<std::string> topics,
                    std::size_t max_queued_bytes)
     : folder_(folder),
@@ -76,6 +89,11 @@ void Recorder::enqueue(std::string_view dds_topic, const char* dds_type,
     queue_.push_back(std::move(item));
   }
   cv_.notify_one();
+}
+
+void Recorder::attach(const std::string& name, std::string content) {
+  std::lock_guard lock(mutex_);
+  if (!closing_) attachments_[name] = std::move(content);
 }
 
 std::uint64_t Recorder::written() const {
@@ -123,8 +141,11 @@ void Recorder::run() {
     written_ += done;
     dropped_ += batch.size() - done;
   }
+  const auto attachments = std::move(attachments_);
   lock.unlock();
   try {
+    if (error_.empty())
+      for (const auto& [name, content] : attachments) writer_->attach(name, content);
     writer_->close();
   } catch (const std::exception& e) {
     if (error_.empty()) error_ = e.what();

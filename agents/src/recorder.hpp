@@ -42,6 +42,11 @@ namespace seal::agents {
 [[nodiscard]] std::vector<std::uint8_t> serialize_sample(
     eprosima::fastdds::dds::TopicDataType& type, const void* sample);
 
+// The inverse: `bytes` (CDR with encapsulation header) into `sample` through `type`; false when
+// they do not deserialize (truncated, another type).
+[[nodiscard]] bool deserialize_sample(eprosima::fastdds::dds::TopicDataType& type,
+                                      const std::vector<std::uint8_t>& bytes, void* sample);
+
 class Recorder {
  public:
   // Opens a new bag at `folder` (seal::bag::Writer refuses an existing non-empty one, which
@@ -72,8 +77,12 @@ class Recorder {
     }
   }
 
-  // Writes what is queued, closes the bag (metadata.yaml) and stops the writer thread; says on
-  // stderr how many messages it holds and how many were dropped. Idempotent.
+  // Keeps a named file for the bag's attachments (seal::bag::Writer::attach), written when the
+  // bag closes; the last content given for a name wins. Ignored after close().
+  void attach(const std::string& name, std::string content);
+
+  // Writes what is queued and the attachments, closes the bag (metadata.yaml) and stops the writer
+  // thread; says on stderr how many messages it holds and how many were dropped. Idempotent.
   void close();
 
   [[nodiscard]] const std::filesystem::path& folder() const { return folder_; }
@@ -102,6 +111,7 @@ class Recorder {
   std::size_t queued_bytes_ = 0;
   std::uint64_t written_ = 0, dropped_ = 0;
   bool closing_ = false;
+  std::map<std::string, std::string> attachments_;
   std::string error_;                          // the writer's exception, when it failed
   std::unique_ptr<seal::bag::Writer> writer_;  // made here, then used by the writer thread only
   std::thread thread_;

@@ -13,11 +13,11 @@
 #include "recorder.hpp"
 #include "seal/agents/infra_inbox.hpp"
 #include "seal/agents/plan_fallback.hpp"
+#include "seal/agents/tick_planner.hpp"
 #include "seal/common/files.hpp"
 #include "seal/idl/integrity.hpp"
 #include "seal/idl/time.hpp"
 #include "seal/idl/topics.hpp"
-#include "seal/model/planner.hpp"
 #include "seal/scenarios/image_io.hpp"
 
 namespace seal::agents {
@@ -27,74 +27,9 @@ using seal::geometry::Pose2;
 
 namespace {
 
-std::string csv_row(const TickRecord& r) {
-  std::ostringstream os;
-  const auto& s = *r.sample;
-  os << r.tick << ',' << s.sequence_id << ',' << s.vehicle_frame_id << ','
-     << seal::scenarios::scenario_label_name(s.scenario_label) << ',' << r.status << ','
-     << (r.reason.empty() ? "" : r.reason) << ',' << (r.infra_used ? 1 : 0) << ',' << r.infra_index
-     << ',' << r.infra_age_ms << ',' << (r.fresh ? 1 : 0) << ',' << r.used_label << ','
-     << r.predicted_label << ',' << r.latency.network_ms << ',' << r.latency.preprocess_ms << ','
-     << r.latency.inference_ms << ',' << r.latency.postprocess_ms << ',' << r.latency.residual_ms
-     << ',' << r.latency.total_ms;
-  for (int h = 0; h < 3; ++h) os << ',' << r.m.l2_at[h];
-  for (int h = 0; h < 3; ++h) os << ',' << r.m.l2_avg[h];
-  for (int h = 0; h < 3; ++h) os << ',' << (r.m.col_any[h] ? 1 : 0);
-  os << ',' << (r.m.excluded_from_collision ? 1 : 0);
-  for (int h = 0; h < 3; ++h) os << ',' << r.cv.l2_at[h];
-  os << '\n';
-  return os.str();
-}
-
-const char* kCsvHeader =
-    "tick,sequence_id,vehicle_frame_id,weather,status,reason,infra_used,infra_tick,infra_age_ms,"
-    "infra_fresh,used_label,predicted_label,network_ms,preprocess_ms,inference_ms,postprocess_ms,"
-    "residual_ms,total_ms,l2_at_2.5,l2_at_3.5,l2_at_4.5,l2_avg_2.5,l2_avg_3.5,l2_avg_4.5,"
-    "col_any_2.5,col_any_3.5,col_any_4.5,gt_collides,cv_l2_at_2.5,cv_l2_at_3.5,cv_l2_at_4.5\n";
-
-std::vector<Pose2> to_poses(const seal::model::Trajectory& t) {
-  std::vector<Pose2> out;
-  for (const auto& p : t) out.push_back({p.x, p.y, p.yaw});
-  return out;
-}
-
-seal::model::VisualTokens to_model_tokens(const idl::VisualTokens& t) {
-  seal::model::VisualTokens out;
-  out.count = static_cast<int>(t.token_count());
-  out.dim = static_cast<int>(t.dim());
-  out.dtype = t.dtype() == 1 ? seal::model::TokenDType::kInt8 : seal::model::TokenDType::kFloat16;
-  out.scale = t.scale();
-  out.data = t.data();
-  return out;
-}
-
 double ms_between(std::int64_t a_ns, std::int64_t b_ns) {
   return static_cast<double>(b_ns - a_ns) * 1e-6;
 }
-
-seal::model::PlannerOptions planner_options(const ScenarioConfig& c) {
-  seal::model::PlannerOptions po;
-  po.model_path = c.vehicle.model.string();
-  po.device = seal::model::parse_device(c.vehicle.device);
-  po.threads = c.vehicle.threads;
-  return po;
-}
-
-// The decoded inputs of one tick.
-struct TickViews {
-  seal::scenarios::DecodeResult own;
-  seal::scenarios::RgbImage infra_image;
-  seal::model::VisualTokens infra_tokens;
-  bool have_infra_image = false;
-  bool have_infra_tokens = false;
-  double decode_ms = 0.0;
-};
-
-// The planner's output for one tick before the fallback policy.
-struct PlanAttempt {
-  seal::model::Trajectory trajectory{};  // all zeros when planning failed
-  bool valid = false;
-};
 
 }  // namespace
 
@@ -153,13 +88,8 @@ struct VehicleAgent::Impl {
   void record_sent(std::string_view topic, const T& sample, std::int64_t publication_ns);
   InfraChoice choose_infra(std::size_t k, std::int64_t tick_scn, std::int64_t t_start,
                            TickRecord& rec);
-  TickViews decode_views(const seal::scenarios::Sample& s, const InfraChoice& infra,
-                         TickRecord& rec) const;
-  PlanAttempt plan(const seal::scenarios::Sample& s, const InfraChoice& infra,
-                   const TickViews& views, TickRecord& rec);
   void publish(std::size_t k, std::int64_t tick_scn, std::int64_t t_start,
                const seal::model::Trajectory& traj, TickRecord& rec);
-  void record_metrics(std::size_t k, const seal::model::Trajectory& traj, TickRecord& rec);
   nlohmann::json run_json(bool final_write, double window_s) const;
 
   const ScenarioConfig c;
@@ -167,7 +97,7 @@ struct VehicleAgent::Impl {
   const Clock& clock;
   const std::atomic<bool>& stop;
   const std::vector<seal::scenarios::Sample> samples;
-  seal::model::Planner planner;
+  TickPlanner planner;
   const InfraRule rule;
   Timeline tl;
   InfraInbox inbox;
@@ -193,11 +123,8 @@ struct VehicleAgent::Impl {
   dds::DataWriter* control_w = nullptr;
 
   std::string start_source = "rsu";
-  PlanFallback fallback;
-  seal::metrics::Summary summary, cv_summary;
-  std::string csv = kCsvHeader;
-  std::map<std::string, std::size_t> reasons;
-  std::map<std::string, std::size_t> statuses;
+  TickMetrics metrics;
+  std::string decisions;  // ticks.jsonl of the bag: what each tick chose from the inbox
   double busy_ms_sum = 0.0;
   std::size_t ticks_done = 0;
 };
@@ -209,15 +136,13 @@ VehicleAgent::Impl::Impl(const ScenarioConfig& config, const VehicleOptions& opt
       clock(clk),
       stop(stop_flag),
       samples(select_samples(config)),
-      planner(planner_options(config)),
+      planner(config),
       rule(InfraRule::from(config)),
       inbox(opts.max_sample_bytes),
-      fallback(config.vehicle.fallback) {
-  planner.warm_up();
+      metrics(config.vehicle.staleness_ms) {
   std::fprintf(stderr, "seal-vehicle: model %s (%s, %s), %zu ticks at %.2f Hz, policy %s\n",
-               c.vehicle.model.filename().c_str(), planner.info().preset.c_str(),
-               planner.info().device.c_str(), samples.size(), c.rate_hz,
-               policy_name(c.vehicle.policy));
+               c.vehicle.model.filename().c_str(), planner.preset().c_str(),
+               planner.device().c_str(), samples.size(), c.rate_hz, policy_name(c.vehicle.policy));
   tl.rate_hz = c.rate_hz;
   tl.time_scale = c.time_scale;
   open_recorder();
@@ -227,8 +152,10 @@ VehicleAgent::Impl::Impl(const ScenarioConfig& config, const VehicleOptions& opt
 // The taps count every sample the listeners take and, with record.enabled, record it into
 // RUN/bag-vehicle/. The vehicle's own RunControl samples come back on its reader: not counted.
 void VehicleAgent::Impl::open_recorder() {
-  if (c.record.enabled && !options.run_dir.empty())
+  if (c.record.enabled && !options.run_dir.empty()) {
     recorder = std::make_unique<Recorder>(options.run_dir / "bag-vehicle", c.record.topics);
+    recorder->attach("scenario.yaml", c.resolved_yaml);  // what seal-replan re-plans with
+  }
   frame_listener.set_tap([this](const idl::CameraFrame& f, const dds::SampleInfo& i) {
     on_received<idl::CameraFramePubSubType>(idl::topics::kInfraCamera, f, i);
   });
@@ -345,13 +272,10 @@ TickRecord VehicleAgent::Impl::tick(std::size_t k) {
   rec.tick = k;
   rec.sample = &s;
   const InfraChoice infra = choose_infra(k, tick_scn, t_start, rec);
-  const TickViews views = decode_views(s, infra, rec);
-  const PlanAttempt attempt = plan(s, infra, views, rec);
-  const PlanFallback::Outcome out = fallback.resolve(attempt.trajectory, attempt.valid);
-  rec.status = out.status;
-  if (rec.latency.preprocess_ms < 0) rec.latency.preprocess_ms = views.decode_ms;
-  publish(k, tick_scn, t_start, out.trajectory, rec);
-  record_metrics(k, out.trajectory, rec);
+  if (recorder) decisions += decision_json(decision_of(k, tick_scn, clock.now_ns(), infra));
+  const seal::model::Trajectory traj = planner.plan(s, infra, rec);
+  publish(k, tick_scn, t_start, traj, rec);
+  metrics.record(traj, rec);
   ++ticks_done;
   if (ticks_done % 10 == 0) write_results(false);
   return rec;
@@ -365,84 +289,13 @@ InfraChoice VehicleAgent::Impl::choose_infra(std::size_t k, std::int64_t tick_sc
     wait_until = t_start + static_cast<std::int64_t>(c.vehicle.wait_ms * 1e6);
   }
   InfraChoice infra = inbox.choose(k, tick_scn, rule, wait_until, clock, stop);
-  if (const ReceivedStamp* chosen = infra.counted(rule)) {
-    rec.infra_age_ms = static_cast<double>(tick_scn - chosen->capture_ns) * 1e-6;
-    rec.latency.network_ms = ms_between(tl.wall_ns(chosen->capture_ns), chosen->receive_wall_ns);
-    rec.infra_index = infra.index(rule);
-  } else if (rule.use_infra && !s.infra_frame_id.empty()) {
-    rec.reason = "no_fresh_infra";
-  }
+  note_infra_choice(infra, rule, tl, tick_scn, !s.infra_frame_id.empty(), rec);
   return infra;
-}
-
-TickViews VehicleAgent::Impl::decode_views(const seal::scenarios::Sample& s,
-                                           const InfraChoice& infra, TickRecord& rec) const {
-  const int vw = planner.view_width(), vh = planner.view_height();
-  const std::int64_t t_pre0 = clock.now_ns();
-  TickViews v;
-  v.own = seal::scenarios::decode_rgb_file(s.vehicle_image, vw, vh);
-  // Without its own camera the vehicle cannot plan this tick.
-  if (!v.own.ok()) rec.reason = "vehicle_image_error";
-  if (infra.frame) {
-    const std::string err = decode_infra_frame(infra.frame->sample, vw, vh, v.infra_image);
-    if (err.empty())
-      v.have_infra_image = true;
-    else
-      rec.reason = err;
-  } else if (infra.tokens) {
-    v.infra_tokens = to_model_tokens(infra.tokens->sample);
-    v.have_infra_tokens = true;
-  }
-  v.decode_ms = ms_between(t_pre0, clock.now_ns());
-  return v;
-}
-
-PlanAttempt VehicleAgent::Impl::plan(const seal::scenarios::Sample& s, const InfraChoice& infra,
-                                     const TickViews& views, TickRecord& rec) {
-  PlanAttempt out;
-  if (!views.own.ok()) return out;
-  const int vw = planner.view_width(), vh = planner.view_height();
-  seal::model::PlanInput in;
-  in.vehicle = {views.own.image.data.data(), vh, vw};
-  if (views.have_infra_image)
-    in.infra_image = seal::model::ImageView{views.infra_image.data.data(), vh, vw};
-  if (views.have_infra_tokens) in.infra_tokens = &views.infra_tokens;
-  // The planner's text is the vehicle's own scene description, as in training and seal-eval;
-  // the RSU's descriptor contributes the scenario label (label_source: descriptor).
-  in.description = s.description;
-  in.scenario_label = -1;
-  in.label_source = seal::model::LabelSource::kPredicted;
-  if (c.vehicle.label_source == LabelSourceSetting::kOracle) {
-    in.scenario_label = s.scenario_label;
-    in.label_source = seal::model::LabelSource::kOracle;
-  } else if (c.vehicle.label_source == LabelSourceSetting::kDescriptor && infra.descriptor) {
-    in.scenario_label = infra.descriptor->sample.scenario_label();
-    in.label_source = seal::model::LabelSource::kDescriptor;
-  }
-  in.ego_speed = s.ego_speed;
-  in.ego_accel = s.ego_accel;
-  in.ego_yaw_rate = s.ego_yaw_rate;
-  const auto r = planner.plan(in);
-  if (!r.ok()) {
-    rec.reason = "plan_error: " + r.error;
-    return out;
-  }
-  out.trajectory = r.plan->waypoints;
-  rec.infra_used = r.plan->infra_used;
-  rec.used_label = r.plan->used_label;
-  rec.predicted_label = r.plan->predicted_label;
-  rec.latency.preprocess_ms = views.decode_ms + r.plan->timing.preprocess_ms;
-  rec.latency.inference_ms = r.plan->timing.inference_ms;
-  rec.latency.postprocess_ms = r.plan->timing.postprocess_ms;
-  out.valid = trajectory_valid(out.trajectory, c.vehicle.max_waypoint_m);
-  if (!out.valid) rec.reason = "invalid_trajectory";
-  return out;
 }
 
 void VehicleAgent::Impl::publish(std::size_t k, std::int64_t tick_scn, std::int64_t t_start,
                                  const seal::model::Trajectory& traj, TickRecord& rec) {
-  idl::PlannedTrajectory out =
-      trajectory_message(traj, rec.status, c.vehicle.model.filename().string());
+  idl::PlannedTrajectory out = trajectory_message(traj, rec.status, planner.model_id());
   out.header().stamp(idl::to_time(tick_scn));
   out.header().frame_id("vehicle0/ego");
   out.sequence_id(samples[k].sequence_id);
@@ -465,41 +318,6 @@ void VehicleAgent::Impl::publish(std::size_t k, std::int64_t tick_scn, std::int6
   busy_ms_sum += stages;
 }
 
-void VehicleAgent::Impl::record_metrics(std::size_t k, const seal::model::Trajectory& traj,
-                                        TickRecord& rec) {
-  const auto& s = samples[k];
-  const bool finite = trajectory_valid(traj, 1e9);
-  if (finite) rec.m = seal::metrics::evaluate_frame(to_poses(traj), s.future, s.future_obstacles);
-  const auto cv_traj = seal::model::constant_velocity(s.ego_speed);
-  rec.cv = seal::metrics::evaluate_frame(to_poses(cv_traj), s.future, s.future_obstacles);
-  // Negative ages happen: the RSU camera may capture slightly after the vehicle's (the dataset's
-  // matching tolerance); such a frame is as fresh as it gets.
-  rec.fresh = rec.infra_used && rec.infra_age_ms <= c.vehicle.staleness_ms;
-
-  seal::metrics::PlanRecord pr;
-  pr.sequence_id = s.sequence_id;
-  pr.frame_index = static_cast<std::uint32_t>(k);
-  pr.weather = static_cast<seal::metrics::Weather>(s.scenario_label);
-  pr.metrics = rec.m;
-  pr.latency = rec.latency;
-  if (rec.infra_used) pr.infra_age_ms = rec.infra_age_ms;
-  pr.infra_fresh = rec.fresh;
-  if (finite)
-    summary.add(pr);
-  else
-    ++reasons["metrics_skipped_non_finite"];
-  seal::metrics::PlanRecord cvr = pr;
-  cvr.metrics = rec.cv;
-  cvr.latency.reset();
-  cvr.infra_age_ms.reset();
-  cvr.infra_fresh.reset();
-  cv_summary.add(cvr);
-
-  ++statuses[rec.status];
-  if (!rec.reason.empty()) ++reasons[rec.reason.substr(0, rec.reason.find(':'))];
-  csv += csv_row(rec);
-}
-
 void VehicleAgent::Impl::write_results(bool final_write) {
   nlohmann::json j;
   j["scenario"] = c.name;
@@ -507,7 +325,8 @@ void VehicleAgent::Impl::write_results(bool final_write) {
   j["versions"] = {{"seal", seal_version()}, {"fastdds", fastdds_version()}};
   const double window_s = static_cast<double>(ticks_done) / c.rate_hz / c.time_scale;
   if (ticks_done > 0) {
-    if (busy_ms_sum > 0) summary.set_fps(1000.0 * static_cast<double>(ticks_done) / busy_ms_sum);
+    if (busy_ms_sum > 0)
+      metrics.summary.set_fps(1000.0 * static_cast<double>(ticks_done) / busy_ms_sum);
     seal::metrics::NetworkFigures net;
     const std::uint64_t payload = inbox.payload_bytes();
     net.bps_payload = window_s > 0 ? 8.0 * static_cast<double>(payload) / window_s : 0.0;
@@ -517,17 +336,17 @@ void VehicleAgent::Impl::write_results(bool final_write) {
       const double s = c.rsu.encoding == RsuEncoding::kJpegStored ? 1.0 : c.rsu.scale;
       net.bps_paper = s * s * c.dataset.width * c.dataset.height * 3.0 * c.rate_hz;
     }
-    summary.set_network(net);
+    metrics.summary.set_network(net);
   }
-  nlohmann::json body = summary.to_json();
+  nlohmann::json body = metrics.summary.to_json();
   j["overall"] = body["overall"];
   if (ticks_done > 0 && !ap.shim)
     j["overall"].erase("bps_wire");  // not measurable without the shim
   j["by_weather"] = body["by_weather"];
-  j["baselines"]["constant_velocity"] = cv_summary.to_json();
+  j["baselines"]["constant_velocity"] = metrics.cv_summary.to_json();
   j["run"] = run_json(final_write, window_s);
   seal::common::write_file_atomic(options.run_dir / "results.json", j.dump(2) + "\n");
-  seal::common::write_file_atomic(options.run_dir / "frames.csv", csv);
+  seal::common::write_file_atomic(options.run_dir / "frames.csv", metrics.csv());
 }
 
 nlohmann::json VehicleAgent::Impl::run_json(bool final_write, double window_s) const {
@@ -535,16 +354,16 @@ nlohmann::json VehicleAgent::Impl::run_json(bool final_write, double window_s) c
   run["ticks_planned"] = ticks_done;
   run["ticks_expected"] = samples.size();
   run["complete"] = final_write && ticks_done == samples.size();
-  run["statuses"] = statuses;
-  run["reasons"] = reasons;
+  run["statuses"] = metrics.statuses;
+  run["reasons"] = metrics.reasons;
   run["start_barrier"] = start_source;
   run["label_source"] = label_source_name(c.vehicle.label_source);
   run["policy"] = policy_name(c.vehicle.policy);
   run["staleness_ms"] = c.vehicle.staleness_ms;
   run["rsu_encoding"] = c.rsu.enabled ? encoding_name(c.rsu.encoding) : "disabled";
   run["model"] = c.vehicle.model.filename().string();
-  run["model_preset"] = planner.info().preset;
-  run["device"] = planner.info().device;
+  run["model_preset"] = planner.preset();
+  run["device"] = planner.device();
   run["oversized_samples_skipped"] = inbox.oversized();
   run["corrupt_samples_dropped"] = inbox.corrupt();
   run["rsu_finished"] = inbox.rsu_finished();
@@ -565,7 +384,10 @@ void VehicleAgent::Impl::finish() {
     std::lock_guard lock(tap_mutex);
     taps_closed = true;
   }
-  if (recorder) recorder->close();
+  if (recorder) {
+    recorder->attach("ticks.jsonl", decisions);
+    recorder->close();
+  }
   write_results(true);
   traj_w->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(1, 0));
   std::fprintf(stderr, "seal-vehicle: planned %zu/%zu ticks\n", ticks_done, samples.size());

@@ -626,6 +626,78 @@ TEST_F(EndToEnd, RecordedBagsHoldWhatTheRsuSentAndWhatCameThroughALossyLink) {
               r["run"]["start_barrier"].get<std::string>().c_str());
 }
 
+// seal-replan on the vehicle's bag of a run through a lossy link: with the run's checkpoint every
+// plan comes out bit-identical and each tick used the infrastructure tick frames.csv names; with
+// a tiny model trained here the plans differ and the comparison is printed.
+TEST_F(EndToEnd, ReplanningARecordedRunReproducesItsPlansAndComparesAnotherModel) {
+  const auto s =
+      scenario("replan", 52,
+               "rsu: {encoding: jpeg-stored}\n" + vehicle("descriptor", "newest", 100, 10) +
+                   "transport: shim\nrecord: {enabled: true}\nlinks:\n  rsu_to_vehicle:"
+                   "\n    name: lossy\n    loss: {model: bernoulli, probability: 0.5}\n");
+  const json r = launch(s, "replan");
+  ASSERT_TRUE(r.contains("run"));
+  const fs::path dir = root_ / "replan";
+  const fs::path same = root_ / "replan-same.json", other = root_ / "replan-other.json";
+  std::string log;
+  ASSERT_EQ(run({(kBin / "seal-replan").string(), dir.string(), "-q", "-o", same.string()}, &log),
+            0)
+      << log;
+  const json a = read_json(same);
+  const auto planned = r["run"]["ticks_planned"].get<std::size_t>();
+  EXPECT_EQ(a["ticks_replanned"], planned);
+  EXPECT_EQ(a["ticks_with_recorded_plan"], planned);
+  EXPECT_EQ(a["identical_plans"], planned) << log;
+  EXPECT_EQ(a["samples_missing"], 0);
+  // The recorded plans, scored from the bag's float waypoints, score as the live run did.
+  expect_same_metrics(a["recorded"], r["overall"], "recorded plans");
+  expect_same_metrics(a["replanned"], r["overall"], "re-planned");
+  // Each tick used the infrastructure tick the vehicle's frames.csv names (-1: none).
+  std::ifstream csv(dir / "frames.csv");
+  std::string line;
+  std::getline(csv, line);
+  std::size_t k = 0, without = 0;
+  for (; std::getline(csv, line); ++k) {
+    std::vector<std::string> cells;
+    std::stringstream row(line);
+    for (std::string c; std::getline(row, c, ',');) cells.push_back(c);
+    ASSERT_GT(cells.size(), 7u);
+    ASSERT_LT(k, a["ticks"].size());
+    EXPECT_EQ(a["ticks"][k]["infra_tick"].get<long>(), std::stol(cells[7])) << "tick " << k;
+    if (cells[7] == "-1") ++without;
+  }
+  EXPECT_EQ(k, planned);
+  // Another model: a tiny one trained for two steps on the same data.
+  std::ofstream(root_ / "tiny.yaml")
+      << "seed: 3\nthreads: 1\nout_dir: " << (root_ / "tiny").string() << "\ndata:\n  train: ["
+      << data_.string() << "]\n  val: [" << data_.string()
+      << "]\nstages:\n  - name: student\n    preset: tiny\n"
+         "    epochs: 1\n    batch_size: 2\n    max_steps: 2\n";
+  ASSERT_EQ(
+      run({(kBin / "seal-train").string(), "--quiet", "--config", (root_ / "tiny.yaml").string()},
+          &log),
+      0)
+      << log;
+  ASSERT_EQ(run({(kBin / "seal-replan").string(), (dir / "bag-vehicle").string(), "-q", "--model",
+                 (root_ / "tiny" / "student.pt").string(), "-o", other.string()},
+                &log),
+            0)
+      << log;
+  const json b = read_json(other);
+  EXPECT_EQ(b["model"], "student.pt");
+  EXPECT_EQ(b["recorded_model"], "seal-base.pt");
+  EXPECT_LT(b["identical_plans"].get<std::size_t>(), planned);
+  expect_same_metrics(b["recorded"], r["overall"], "recorded plans");
+  EXPECT_NE(log.find("re-planned - recorded [95 % CI over worlds]"), std::string::npos) << log;
+  EXPECT_NE(log.find("with student.pt (recorded with seal-base.pt)"), std::string::npos) << log;
+  // The RSU's bag is not one to re-plan: a clear error.
+  EXPECT_EQ(run({(kBin / "seal-replan").string(), (dir / "bag-rsu").string(), "-q"}, &log), 2);
+  EXPECT_NE(log.find("bag-rsu: no attachment scenario.yaml"), std::string::npos) << log;
+  std::printf("re-planned %zu ticks (%zu without infrastructure): %zu identical; tiny model %zu\n",
+              planned, without, a["identical_plans"].get<std::size_t>(),
+              b["identical_plans"].get<std::size_t>());
+}
+
 TEST_F(EndToEnd, CtrlCClosesBothBags) {
   const auto s = scenario("record-int", 51,
                           "rate_hz: 2\nrsu: {encoding: jpeg-stored}\n" +

@@ -9,6 +9,7 @@
 
 #include "seal/agents/infra_inbox.hpp"
 #include "seal/agents/plan_fallback.hpp"
+#include "seal/agents/tick_planner.hpp"
 #include "seal/idl/integrity.hpp"
 #include "seal/idl/time.hpp"
 
@@ -158,6 +159,69 @@ TEST(InfraSelection, RuleFollowsTheScenario) {
   c.vehicle.policy = seal::agents::StalenessPolicy::kNewest;
   c.rsu.enabled = false;
   EXPECT_FALSE(InfraRule::from(c).use_infra);
+}
+
+// What a tick chose, as the vehicle records it for seal-replan (ticks.jsonl), and back.
+TEST(TickDecisionTest, NamesTheChosenSamplesAndRoundTripsThroughJson) {
+  InfraInbox inbox;
+  const StepClock clock;
+  inbox.add_frame(frame(1, 500 * kMs), 0);
+  inbox.add_descriptor(descriptor(1, 500 * kMs, 1), 0);
+  inbox.add_tokens(tokens(2, 1000 * kMs), 0);
+  const auto c = inbox.choose(2, 1000 * kMs, image_rule(), std::nullopt, clock, kRunning);
+  const auto d = seal::agents::decision_of(2, 1000 * kMs, 77, c);
+  ASSERT_TRUE(d.sample && d.descriptor);
+  EXPECT_EQ(d.sample->topic, "/seal/infra/camera");
+  EXPECT_EQ(d.sample->frame_index, 1u);
+  EXPECT_EQ(d.sample->capture_ns, 500 * kMs);
+  EXPECT_EQ(d.descriptor->topic, "/seal/infra/descriptor");
+  const std::string line = seal::agents::decision_json(d);
+  EXPECT_EQ(
+      line,
+      "{\"decision_wall_ns\":77,\"descriptor\":{\"capture_ns\":500000000,\"frame_index\":1,"
+      "\"topic\":\"/seal/infra/descriptor\"},\"sample\":{\"capture_ns\":500000000,"
+      "\"frame_index\":1,\"topic\":\"/seal/infra/camera\"},\"tick\":2,\"tick_ns\":1000000000}\n");
+  const auto back = seal::agents::parse_decision(line);
+  EXPECT_EQ(back.tick, 2u);
+  EXPECT_EQ(back.tick_ns, 1000 * kMs);
+  EXPECT_EQ(back.decision_wall_ns, 77);
+  ASSERT_TRUE(back.sample && back.descriptor);
+  EXPECT_EQ(back.sample->topic, "/seal/infra/camera");
+  EXPECT_EQ(back.descriptor->capture_ns, 500 * kMs);
+  // Token encodings name the tokens topic; nothing chosen is null.
+  InfraRule token_rule;
+  token_rule.wants_tokens = true;
+  const auto t = inbox.choose(2, 1000 * kMs, token_rule, std::nullopt, clock, kRunning);
+  EXPECT_EQ(seal::agents::decision_of(2, 0, 0, t).sample->topic, "/seal/infra/visual_tokens");
+  const auto none = seal::agents::decision_of(9, 0, 0, seal::agents::InfraChoice{});
+  EXPECT_FALSE(none.sample || none.descriptor);
+  EXPECT_FALSE(seal::agents::parse_decision(seal::agents::decision_json(none)).sample);
+}
+
+TEST(TickDecisionTest, BadLinesNameTheField) {
+  const auto error = [](const std::string& line) {
+    try {
+      (void)seal::agents::parse_decision(line);
+    } catch (const std::runtime_error& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  EXPECT_EQ(error("{"), "not a JSON object");
+  EXPECT_EQ(error("[1]"), "not a JSON object");
+  EXPECT_EQ(error(R"({"tick_ns":0,"decision_wall_ns":0,"sample":null,"descriptor":null})"),
+            "tick: field 'tick' missing");
+  EXPECT_EQ(
+      error(R"({"tick":"3","tick_ns":0,"decision_wall_ns":0,"sample":null,"descriptor":null})"),
+      "tick: field 'tick' has the wrong type (\"3\")");
+  EXPECT_EQ(error(R"({"tick":3,"tick_ns":0,"decision_wall_ns":0,"descriptor":null})"),
+            "tick 3: field 'sample' missing");
+  EXPECT_EQ(
+      error(
+          R"({"tick":3,"tick_ns":0,"decision_wall_ns":0,"sample":{"topic":"/x","capture_ns":1},"descriptor":null})"),
+      "tick 3 sample: field 'frame_index' missing");
+  EXPECT_EQ(error(R"({"tick":3,"tick_ns":0,"decision_wall_ns":0,"sample":7,"descriptor":null})"),
+            "tick 3: field 'sample' is not an object");
 }
 
 TEST(InfraInboxTest, OversizedSamplesAreCountedAndDroppedAndOldOnesForgotten) {

@@ -297,8 +297,9 @@ TEST(Bag, AttachmentsRoundTripAndAreReplacedByName) {
   EXPECT_EQ(r.attachment("empty"), std::optional<std::string>(""));
   EXPECT_EQ(r.attachment("absent"), std::nullopt);
   EXPECT_EQ(r.attachment_names(), (std::vector<std::string>{"empty", "scenario.yaml"}));
-  EXPECT_EQ(sqlite(db_of(dir / "bag"), "SELECT name, length(data) FROM seal_attachments ORDER BY name"),
-            "empty|0\nscenario.yaml|8\n");
+  EXPECT_EQ(
+      sqlite(db_of(dir / "bag"), "SELECT name, length(data) FROM seal_attachments ORDER BY name"),
+      "empty|0\nscenario.yaml|8\n");
 }
 
 TEST(Bag, ReadsABagInTheExactRosbag2Layout) {

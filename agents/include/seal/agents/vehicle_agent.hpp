@@ -19,7 +19,7 @@
 #include <vector>
 
 #include "seal/agents/run.hpp"
-#include "seal/metrics/summary.hpp"
+#include "seal/agents/tick_record.hpp"
 
 namespace seal::agents {
 
@@ -29,24 +29,6 @@ struct VehicleOptions {
   std::size_t max_sample_bytes = 64u << 20;  // larger infrastructure samples are skipped
   std::vector<std::string> peers;
   std::vector<std::string> interfaces;
-};
-
-// One planning tick as recorded in frames.csv.
-struct TickRecord {
-  std::size_t tick = 0;
-  const seal::scenarios::Sample* sample = nullptr;
-  // planned | fallback_last_valid | fallback_stop | published_invalid
-  std::string status = "planned";
-  std::string reason;  // why the plan was not used as-is / infra not used
-  bool infra_used = false;
-  long infra_index = -1;
-  double infra_age_ms = -1;
-  bool fresh = false;
-  int used_label = -1;
-  int predicted_label = -1;
-  seal::metrics::Latency latency;
-  seal::metrics::FrameMetrics m;   // the published plan
-  seal::metrics::FrameMetrics cv;  // the constant-velocity baseline
 };
 
 class VehicleAgent {
