@@ -41,8 +41,9 @@ void create_empty_folder(const fs::path& folder) {
 }
 
 // The rosbag2 schema-3 tables (rosbag2_storage_sqlite3 of Humble), unchanged, plus SEAL's side
-// tables of reception times and of attachments. A side table, not a column after messages.data: reading a column
-// behind a 1 MiB blob walks its overflow pages, which made scanning a 300 MiB bag ~10x slower.
+// tables of reception times and of attachments. A side table, not a column after messages.data:
+// reading a column behind a 1 MiB blob walks its overflow pages, which made scanning a 300 MiB bag
+// ~10x slower.
 void create_tables(detail::Database& db, const std::string& ros_distro) {
   db.exec(
       "CREATE TABLE schema(schema_version INTEGER PRIMARY KEY, ros_distro TEXT NOT NULL);"
