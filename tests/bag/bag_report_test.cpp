@@ -256,6 +256,37 @@ TEST(BagReport, ResolvesARunFolderAndRefusesThreeBags) {
   EXPECT_TRUE(one.plans.has_value());
 }
 
+// A bag of foreign types and an empty topic: nothing decoded, nothing counted as damaged, a
+// page all the same; a bag without messages too.
+TEST(BagReport, ForeignTypesAndEmptyBags) {
+  const fs::path dir = test_dir();
+  {
+    seal::bag::Writer w(dir / "foreign");
+    const int x = w.add_topic({"/x", "other_msgs/msg/X", "cdr", ""});
+    (void)w.add_topic({"/seal/infra/camera", "seal_msgs/msg/CameraFrame", "cdr", ""});
+    w.write(x, kT0, std::vector<std::uint8_t>{1, 2, 3});
+    w.write(x, kT0 + 2500 * kMs, std::vector<std::uint8_t>{4}, kT0 + 2600 * kMs);
+    seal::bag::Writer empty(dir / "empty");
+  }
+  const report::Report r = compute({dir / "foreign", dir / "empty"});
+  ASSERT_EQ(r.bags.size(), 2u);
+  const report::TopicFigures& x = r.bags[0].topics[0];
+  EXPECT_FALSE(x.decoded);
+  EXPECT_EQ(x.undecodable, 0u);
+  EXPECT_EQ(x.per_bin, (std::vector<std::uint64_t>{1, 0, 1}));
+  EXPECT_DOUBLE_EQ(x.latency.max, 100);
+  EXPECT_TRUE(r.bags[0].topics[1].per_bin.empty());  // no camera messages
+  EXPECT_EQ(r.bags[0].side, report::Side::kUnknown);
+  EXPECT_TRUE(r.delivery.empty());
+  EXPECT_FALSE(r.plans.has_value());
+  ASSERT_EQ(r.notes.size(), 1u);  // no RSU / vehicle pair
+  EXPECT_EQ(r.notes[0].rfind("delivery not computed", 0), 0u) << r.notes[0];
+  const std::string html = report::render_html(r);
+  EXPECT_EQ(count(html, "<svg "), 2u);  // /x: rate and latency
+  EXPECT_EQ(count(html, "</svg>"), 2u);
+  EXPECT_NE(html.find("<td>not decoded</td>"), std::string::npos);
+}
+
 TEST(BagReport, EscapesText) {
   EXPECT_EQ(report::html_escape("a<b>&\"c'"), "a&lt;b&gt;&amp;&quot;c&#39;");
 }

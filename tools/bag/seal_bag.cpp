@@ -63,7 +63,7 @@ int main(int argc, char** argv) {
       "reception latency over time; with an RSU and a vehicle bag, per /seal/infra/* topic the "
       "frames sent, received and lost (by frame_index) and the latency vehicle reception - RSU "
       "publication; from /seal/vehicle/planned_trajectory the plan status counts, total_ms, "
-      "infrastructure use and age per tick. docs/bag.md, \"seal-bag report\"");
+      "infrastructure use and age per tick (details: docs/bag.md, section \"seal-bag report\")");
   report
       ->add_option("bags", report_bags,
                    "one or two bag folders (typically RUN/bag-rsu and RUN/bag-vehicle), or a run "
