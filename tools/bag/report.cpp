@@ -334,7 +334,7 @@ std::vector<fs::path> resolve_bags(const std::vector<std::string>& args) {
   }
   if (out.empty() || out.size() > 2) {
     std::string names;
-    for (const fs::path& p : out) names += " " + p.string();
+    for (const fs::path& p : out) names.append(" ").append(p.string());
     throw std::invalid_argument(
         "seal-bag report takes one or two bags (a run's bag-rsu and "
         "bag-vehicle, or a run folder holding them); got " +

@@ -383,7 +383,11 @@ std::string render_html(const Report& report) {
   h += "<title>SEAL run report</title>\n<style>" + std::string(kStyle) + "</style>\n</head>\n";
   h += "<body>\n<h1>SEAL run report</h1>\n<p>Made by seal-bag report from";
   for (const BagFigures& b : report.bags)
-    h += " " + html_escape(b.info.folder.string()) + " (" + side_name(b.side) + ")";
+    h.append(" ")
+        .append(html_escape(b.info.folder.string()))
+        .append(" (")
+        .append(side_name(b.side))
+        .append(")");
   h += ".</p>\n";
   for (const std::string& n : report.notes) h += "<p class=\"note\">" + html_escape(n) + "</p>\n";
   for (const BagFigures& b : report.bags) {
