@@ -698,6 +698,107 @@ TEST_F(EndToEnd, ReplanningARecordedRunReproducesItsPlansAndComparesAnotherModel
               b["identical_plans"].get<std::size_t>());
 }
 
+// The plans of a vehicle bag by tick: x, y, yaw and status.
+std::map<std::uint32_t, std::vector<float>> plans(const seal::bag::Reader& bag) {
+  std::map<std::uint32_t, std::vector<float>> out;
+  auto cursor = bag.messages({"/seal/vehicle/planned_trajectory"});
+  for (seal::bag::Message m; cursor.next(m);) {
+    seal::idl::PlannedTrajectory p;
+    EXPECT_TRUE((deserialize<seal::idl::PlannedTrajectoryPubSubType>(m, p)));
+    std::vector<float> v(p.x().begin(), p.x().end());
+    v.insert(v.end(), p.y().begin(), p.y().end());
+    v.insert(v.end(), p.yaw().begin(), p.yaw().end());
+    v.push_back(p.status());
+    out[p.frame_index()] = v;
+  }
+  return out;
+}
+
+// Column `col` of a frames.csv.
+std::vector<std::string> csv_column(const fs::path& file, std::size_t col) {
+  std::ifstream in(file);
+  std::vector<std::string> out;
+  std::string line;
+  std::getline(in, line);
+  while (std::getline(in, line)) {
+    std::stringstream row(line);
+    std::string cell;
+    for (std::size_t i = 0; i <= col && std::getline(row, cell, ','); ++i) {
+    }
+    out.push_back(cell);
+  }
+  return out;
+}
+
+// seal-replay plays a recorded run's bags into a live seal-vehicle (no RSU) over an ideal link:
+// the RSU's bag delivers every frame the RSU sent; the vehicle's bag replays what came through a
+// link partitioned from 1 s to 2.5 s at its reception times, so the new vehicle chooses the same
+// infrastructure tick at every tick and publishes the same plans, bit for bit.
+TEST_F(EndToEnd, ReplayingBagsIntoALiveVehicleReproducesWhatItReceived) {
+  const auto s =
+      scenario("replay", 53,
+               "rsu: {encoding: jpeg-stored}\n" + vehicle("descriptor", "wait", 100, 10) +
+                   "transport: shim\nrecord: {enabled: true}\nlinks:\n  rsu_to_vehicle:"
+                   "\n    name: partition\n    outages: [{start_s: 1.0, end_s: 2.5}]\n");
+  const json a = launch(s, "replay");
+  ASSERT_TRUE(a.contains("run"));
+  ASSERT_EQ(a["run"]["start_barrier"], "rsu");
+  const fs::path dir = root_ / "replay";
+  const fs::path config = dir / "resolved.yaml";
+  const auto play = [&](const std::string& bag, const std::string& name) {
+    const fs::path out = root_ / name;
+    fs::create_directories(out);
+    const pid_t vehicle = start({(kBin / "seal-vehicle").string(), "--config", config.string(),
+                                 "--run-dir", out.string(), "--set", "record.enabled=true"},
+                                out / "vehicle.log");
+    EXPECT_GT(vehicle, 0);
+    std::string log;
+    EXPECT_EQ(run({(kBin / "seal-replay").string(), "--config", config.string(), "--run-dir",
+                   out.string(), "--set", "links.rsu_to_vehicle=ideal", "-q", (dir / bag).string()},
+                  &log),
+              0)
+        << log;
+    EXPECT_EQ(wait_exit(vehicle), 0);
+    return std::make_pair(read_json(out / "results.json"), read_json(out / "replay.json"));
+  };
+  const seal::bag::Reader rsu(dir / "bag-rsu"), veh(dir / "bag-vehicle");
+  const auto sent = bag_stats(rsu).at("/seal/infra/camera").count;
+  // The RSU's bag: every frame it sent, played at its publication times.
+  const auto [b, pb] = play("bag-rsu", "replay-rsu");
+  EXPECT_EQ(pb["times"], "publication");
+  EXPECT_EQ(pb["written"]["/seal/infra/camera"], sent);
+  EXPECT_EQ(b["run"]["start_barrier"], "rsu");
+  EXPECT_EQ(b["run"]["ticks_planned"], a["run"]["ticks_expected"]);
+  EXPECT_EQ(b["run"]["samples_received"]["/seal/infra/camera"], sent);
+  // The vehicle's bag: what came through the lossy link, at its reception times.
+  const auto [c, pc] = play("bag-vehicle", "replay-vehicle");
+  EXPECT_EQ(pc["times"], "reception");
+  const auto got = a["run"]["samples_received"]["/seal/infra/camera"].get<std::uint64_t>();
+  EXPECT_LT(got, sent);
+  EXPECT_EQ(pc["written"]["/seal/infra/camera"], got);
+  EXPECT_EQ(c["run"]["start_barrier"], "rsu");
+  EXPECT_EQ(c["run"]["samples_received"]["/seal/infra/camera"], got);
+  EXPECT_EQ(csv_column(root_ / "replay-vehicle" / "frames.csv", 7),
+            csv_column(dir / "frames.csv", 7));  // infra_tick
+  const auto before = plans(veh);
+  const auto after = plans(seal::bag::Reader(root_ / "replay-vehicle" / "bag-vehicle"));
+  EXPECT_EQ(after.size(), before.size());
+  EXPECT_TRUE(after == before) << "the replayed stream gave other plans";
+  // A corrupt bag: a clear error, exit 2.
+  const fs::path cut = root_ / "cut";
+  fs::create_directories(cut);
+  fs::copy(dir / "bag-rsu" / "metadata.yaml", cut / "metadata.yaml");
+  std::string log;
+  EXPECT_EQ(run({(kBin / "seal-replay").string(), "--config", config.string(), "--run-dir",
+                 cut.string(), "-q", cut.string()},
+                &log),
+            2);
+  EXPECT_NE(log.find("bag-rsu_0.db3: missing"), std::string::npos) << log;
+  std::printf("replayed: RSU bag %llu frames, vehicle bag %llu frames; late by at most %.1f ms\n",
+              static_cast<unsigned long long>(sent), static_cast<unsigned long long>(got),
+              std::max(pb["max_late_ms"].get<double>(), pc["max_late_ms"].get<double>()));
+}
+
 TEST_F(EndToEnd, CtrlCClosesBothBags) {
   const auto s = scenario("record-int", 51,
                           "rate_hz: 2\nrsu: {encoding: jpeg-stored}\n" +

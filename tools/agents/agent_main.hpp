@@ -38,11 +38,13 @@ Options agent_options(const AgentArgs& a) {
   return o;
 }
 
-// Parses the common options, loads the scenario and calls `run`. Exit codes: 2 bad command
-// line or scenario, otherwise what `run` returns (1 for exceptions).
+// Parses the common options (and the tool's, from `add_options`), loads the scenario and calls
+// `run`. Exit codes: 2 bad command line or scenario, otherwise what `run` returns (1 for
+// exceptions).
 inline int agent_main(
     int argc, char** argv, const char* name, const char* about, double default_barrier_s,
-    const std::function<int(const seal::agents::ScenarioConfig&, const AgentArgs&)>& run) {
+    const std::function<int(const seal::agents::ScenarioConfig&, const AgentArgs&)>& run,
+    const std::function<void(CLI::App&)>& add_options = {}) {
   AgentArgs a;
   a.barrier_timeout_s = default_barrier_s;
   CLI::App app{about};
@@ -61,6 +63,7 @@ inline int agent_main(
                                          "scenario's vehicle.barrier_timeout_s)"
                                        : "[s] how long to wait at the start barrier")
       ->check(CLI::PositiveNumber);
+  if (add_options) add_options(app);  // the tool's own options
   if (const auto rc = seal::common::parse_cli(app, argc, argv, name)) return *rc;
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);

@@ -1,0 +1,263 @@
+#include "seal/agents/bag_replay.hpp"
+
+#include <chrono>
+#include <cstdio>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <queue>
+#include <set>
+#include <thread>
+
+#include "recorder.hpp"
+#include "seal/agents/participant.hpp"
+#include "seal/bag/reader.hpp"
+#include "seal/idl/integrity.hpp"
+#include "seal/idl/time.hpp"
+#include "seal/idl/topics.hpp"
+
+namespace seal::agents {
+
+namespace dds = eprosima::fastdds::dds;
+
+namespace {
+
+// Recorded wall time -> replay wall time.
+struct TimeMap {
+  std::int64_t recorded_first_ns = 0, replay_first_ns = 0;
+  double rate = 1.0;
+  [[nodiscard]] std::int64_t operator()(std::int64_t recorded_ns) const {
+    return replay_first_ns +
+           static_cast<std::int64_t>(static_cast<double>(recorded_ns - recorded_first_ns) / rate);
+  }
+};
+
+// One topic the player writes: deserializes a recorded message and writes it.
+class TopicPlayer {
+ public:
+  virtual ~TopicPlayer() = default;
+  // false: the CDR did not deserialize; `written` says whether write() took it.
+  virtual bool play(const seal::bag::Message& m, const TimeMap& map, bool& written) = 0;
+};
+
+template <class PubSubType>
+class TypedPlayer final : public TopicPlayer {
+ public:
+  explicit TypedPlayer(dds::DataWriter* w) : writer_(w) {}
+  bool play(const seal::bag::Message& m, const TimeMap& map, bool& written) override {
+    typename PubSubType::type sample;
+    if (!deserialize_sample(type_, m.data, &sample)) return false;
+    if constexpr (std::is_same_v<typename PubSubType::type, idl::RunControl>) {
+      // START / FINISHED stamps are wall times: onto the replay's timeline, resealed.
+      const bool was_intact = idl::intact(sample);
+      sample.header().stamp(idl::to_time(map(idl::to_ns(sample.header().stamp()))));
+      if (was_intact) idl::seal(sample);
+    }
+    written = writer_->write(&sample);
+    return true;
+  }
+
+ private:
+  dds::DataWriter* writer_;
+  PubSubType type_;
+};
+
+// The RSU participant with a writer per topic the bag holds, and a RunControl reader.
+struct Player {
+  AgentParticipant ap;
+  dds::DataReader* control_r = nullptr;
+  std::map<std::string, std::unique_ptr<TopicPlayer>> topics;  // by ROS name
+  std::vector<dds::DataWriter*> reliable;
+};
+
+template <class PubSubType>
+void add_topic(Player& p, std::string_view dds_topic, idl::TopicKind kind,
+               const std::set<std::string>& in_bag) {
+  if (in_bag.count(ros_topic_name(dds_topic)) == 0) return;
+  dds::DataWriter* w = p.ap.participant->make_writer(dds_topic, dds::TypeSupport(new PubSubType()),
+                                                     idl::default_preset(kind));
+  if (kind != idl::TopicKind::kSensor) p.reliable.push_back(w);
+  p.topics[ros_topic_name(dds_topic)] = std::make_unique<TypedPlayer<PubSubType>>(w);
+}
+
+Player open_player(const ScenarioConfig& c, const ReplayOptions& o,
+                   const std::set<std::string>& in_bag) {
+  Player p;
+  p.ap = make_agent_participant(c, Role::kRsu, o.peers, o.interfaces);
+  using K = idl::TopicKind;
+  add_topic<idl::CameraFramePubSubType>(p, idl::topics::kInfraCamera, K::kSensor, in_bag);
+  add_topic<idl::SceneDescriptorPubSubType>(p, idl::topics::kInfraDescriptor, K::kSensor, in_bag);
+  add_topic<idl::VisualTokensPubSubType>(p, idl::topics::kInfraTokens, K::kSensor, in_bag);
+  add_topic<idl::CooperativePerceptionPubSubType>(p, idl::topics::kInfraPerception, K::kSensor,
+                                                  in_bag);
+  add_topic<idl::RunControlPubSubType>(p, idl::topics::kRunControl, K::kControl, in_bag);
+  p.control_r = p.ap.participant->make_reader(idl::topics::kRunControl,
+                                              dds::TypeSupport(new idl::RunControlPubSubType()),
+                                              idl::default_preset(idl::TopicKind::kControl));
+  return p;
+}
+
+// Waits for the vehicle's READY (or RUNNING: a vehicle already under way).
+bool wait_for_ready(Player& p, double timeout_s, const std::atomic<bool>& stop) {
+  const auto deadline = std::chrono::steady_clock::now() +
+                        std::chrono::milliseconds(static_cast<long>(timeout_s * 1000));
+  idl::RunControl msg;
+  dds::SampleInfo info;
+  while (!stop && std::chrono::steady_clock::now() < deadline) {
+    while (p.control_r->take_next_sample(&msg, &info) == ReturnCode_t::RETCODE_OK) {
+      if (info.valid_data && idl::intact(msg) && msg.agent_id() == "vehicle" &&
+          (msg.command() == static_cast<unsigned char>(idl::RunCommand::kReady) ||
+           msg.command() == static_cast<unsigned char>(idl::RunCommand::kRunning)))
+        return true;
+    }
+    p.control_r->wait_for_unread_message(eprosima::fastrtps::Duration_t(0, 100'000'000));
+  }
+  return false;
+}
+
+bool received_infra(const seal::bag::Reader& r) {
+  for (const auto& [id, st] : r.stats()) {
+    const std::string& name = r.topics().at(id).name;
+    if (name.rfind("/seal/infra/", 0) == 0 && st.latency_count > 0) return true;
+  }
+  return false;
+}
+
+// The bag's messages in play order. Publication times: the reader's order. Reception times: a
+// reorder heap; a message is released once the next publication time passes its reception time
+// (no later message can then be received before it, reception >= publication on one host).
+class PlayOrder {
+ public:
+  PlayOrder(const seal::bag::Reader& r, bool reception)
+      : cursor_(r.messages()), reception_(reception) {}
+  // The next message to play and its recorded play time; false at the end.
+  bool next(seal::bag::Message& out, std::int64_t& at_ns) {
+    if (!reception_) {
+      if (!cursor_.next(out)) return false;
+      at_ns = out.publication_ns;
+      return true;
+    }
+    while (!done_ && (heap_.empty() || heap_.top().at >= horizon_)) {
+      seal::bag::Message m;
+      if (!cursor_.next(m)) {
+        done_ = true;
+        break;
+      }
+      horizon_ = m.publication_ns;
+      if (!m.reception_ns) continue;  // the recording host's own message: not received
+      const std::int64_t at = *m.reception_ns;
+      heap_.push({at, seq_++, std::make_shared<seal::bag::Message>(std::move(m))});
+    }
+    if (heap_.empty()) return false;
+    out = std::move(*heap_.top().m);
+    at_ns = heap_.top().at;
+    heap_.pop();
+    return true;
+  }
+
+ private:
+  struct Entry {
+    std::int64_t at;
+    std::uint64_t seq;
+    std::shared_ptr<seal::bag::Message> m;
+    bool operator<(const Entry& o) const { return at != o.at ? at > o.at : seq > o.seq; }
+  };
+  seal::bag::MessageCursor cursor_;
+  bool reception_;
+  bool done_ = false;
+  std::int64_t horizon_ = INT64_MIN;
+  std::uint64_t seq_ = 0;
+  std::priority_queue<Entry> heap_;
+};
+
+std::int64_t wall_now_ns() { return host_now_ns(); }
+
+void sleep_until_wall(std::int64_t wall_ns, const std::atomic<bool>& stop) {
+  while (!stop) {
+    const std::int64_t left = wall_ns - wall_now_ns();
+    if (left <= 0) return;
+    std::this_thread::sleep_for(std::chrono::nanoseconds(std::min<std::int64_t>(left, 50'000'000)));
+  }
+}
+
+void play_all(const seal::bag::Reader& bag, bool reception, double rate, Player& p,
+              const ReplayOptions& o, const std::atomic<bool>& stop, ReplayStats& st) {
+  PlayOrder order(bag, reception);
+  std::uint64_t total = 0;
+  for (const auto& [id, s] : bag.stats()) total += reception ? s.latency_count : s.count;
+  TimeMap map;
+  map.rate = rate;
+  std::size_t played = 0;
+  const auto t0 = std::chrono::steady_clock::now();
+  std::int64_t at = 0;
+  for (seal::bag::Message m; !stop && order.next(m, at);) {
+    if (played++ == 0) {
+      map.recorded_first_ns = at;
+      map.replay_first_ns = wall_now_ns() + 100'000'000;
+    }
+    const auto it = p.topics.find(m.topic);
+    if (it == p.topics.end()) {
+      ++st.skipped_topics;
+      continue;
+    }
+    const std::int64_t target = map(at);
+    sleep_until_wall(target, stop);
+    if (stop) break;
+    st.max_late_ms = std::max(st.max_late_ms, static_cast<double>(wall_now_ns() - target) * 1e-6);
+    bool written = false;
+    if (!it->second->play(m, map, written))
+      ++st.undecodable;
+    else if (written)
+      ++st.written[m.topic];
+    else
+      ++st.not_written;
+    if (o.progress) o.progress(played, total);
+  }
+  st.duration_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+}  // namespace
+
+ReplayStats replay_bag(const ScenarioConfig& config, const ReplayOptions& o,
+                       const std::atomic<bool>& stop) {
+  if (!(o.rate > 0)) throw ReplayError("rate must be > 0, got " + std::to_string(o.rate));
+  std::optional<seal::bag::Reader> bag;
+  try {
+    bag.emplace(o.bag);
+  } catch (const seal::bag::BagError& e) {
+    throw ReplayError(e.what());
+  }
+  const bool reception =
+      o.times == ReplayTimes::kReception || (o.times == ReplayTimes::kAuto && received_infra(*bag));
+  if (reception && !bag->has_reception_time())
+    throw ReplayError(o.bag.string() + ": has no reception times to play by (not a SEAL bag)");
+  std::set<std::string> in_bag;
+  for (const auto& [id, t] : bag->topics()) in_bag.insert(t.name);
+  ReplayStats st;
+  st.times = reception ? "reception" : "publication";
+  Player p = open_player(config, o, in_bag);
+  if (p.topics.empty())
+    throw ReplayError(o.bag.string() +
+                      ": no topic seal-replay plays (/seal/infra/camera, /seal/infra/descriptor, "
+                      "/seal/infra/visual_tokens, /seal/infra/cpm, /seal/run_control)");
+  st.vehicle_ready = o.ready_timeout_s <= 0 || wait_for_ready(p, o.ready_timeout_s, stop);
+  if (!st.vehicle_ready || stop) return st;
+  play_all(*bag, reception, o.rate, p, o, stop, st);
+  for (dds::DataWriter* w : p.reliable) w->wait_for_acknowledgments({2, 0});
+  std::this_thread::sleep_for(std::chrono::milliseconds(500));  // the shim's queue drains
+  return st;
+}
+
+std::string replay_json(const ReplayStats& s) {
+  const nlohmann::json j = {{"times", s.times},
+                            {"vehicle_ready", s.vehicle_ready},
+                            {"written", s.written},
+                            {"skipped_topics", s.skipped_topics},
+                            {"undecodable", s.undecodable},
+                            {"not_written", s.not_written},
+                            {"max_late_ms", s.max_late_ms},
+                            {"duration_s", s.duration_s}};
+  return j.dump(2) + "\n";
+}
+
+}  // namespace seal::agents
