@@ -25,7 +25,8 @@ endif()
 seal_add_library(agents
   SOURCES src/participant.cpp src/run.cpp src/infra_inbox.cpp src/rsu_agent.cpp src/vehicle_agent.cpp src/tick_planner.cpp
           src/replan.cpp src/bag_replay.cpp
-          src/closed_loop_world.cpp src/closed_loop_vehicle.cpp src/closed_loop_rsu.cpp
+          src/closed_loop_world.cpp src/closed_loop_vehicle.cpp src/closed_loop_planner.cpp
+          src/closed_loop_rsu.cpp
           src/recorder.cpp
   PUBLIC seal::agents_config seal::idl seal::channel seal::scenarios seal::metrics seal::closedloop
          fastrtps

@@ -6,6 +6,7 @@
 #include <mutex>
 
 #include "listener.hpp"
+#include "recorder.hpp"
 #include "seal/agents/closed_loop.hpp"
 #include "seal/common/files.hpp"
 #include "seal/idl/integrity.hpp"
@@ -21,6 +22,9 @@ class Rsu {
  public:
   Rsu(const ScenarioConfig& c, const RsuOptions& o, const std::atomic<bool>& stop)
       : c_(c), o_(o), stop_(stop) {
+    // With record.enabled: RUN/bag-rsu gets what this RSU sends the vehicle.
+    if (c.record.enabled && !o.run_dir.empty())
+      recorder_ = std::make_unique<Recorder>(o.run_dir / "bag-rsu", c.record.topics);
     v2x_ = make_agent_participant(c, Role::kRsu, o.peers, o.interfaces);
     camera_w_ = v2x_.participant->make_writer(idl::topics::kInfraCamera,
                                               dds::TypeSupport(new idl::CameraFramePubSubType()),
@@ -78,6 +82,7 @@ class Rsu {
     }
     std::this_thread::sleep_for(std::chrono::milliseconds(300));  // the last frame leaves
     write_channel();
+    if (recorder_) recorder_->close();
     std::fprintf(stderr, "seal-rsu: %d frames sent (%s), %d skipped, %d object lists sent\n", sent,
                  encoding_name(c_.rsu.encoding), queue_.skipped(), cpm_sent_.load());
     return stop_ ? 130 : 0;
@@ -96,7 +101,9 @@ class Rsu {
     out.frame_index(raw.frame_index());
     encode_camera_image(c_, img, out);
     idl::seal(out);
-    camera_w_->write(&out);
+    const std::int64_t sent_ns = host_now_ns();
+    if (camera_w_->write(&out) && recorder_)
+      recorder_->record<idl::CameraFramePubSubType>(idl::topics::kInfraCamera, out, sent_ns);
   }
 
   void write_channel() {
@@ -108,6 +115,7 @@ class Rsu {
   const ScenarioConfig& c_;
   const RsuOptions& o_;
   const std::atomic<bool>& stop_;
+  std::unique_ptr<Recorder> recorder_;  // before the listeners that use it: destroyed after them
   Latest<idl::CameraFrame> queue_;
   std::atomic<bool> finished_{false};
   Listener<idl::CameraFrame> raw_listener_{
@@ -116,7 +124,10 @@ class Rsu {
   Listener<idl::CooperativePerception> cpm_listener_{[this](idl::CooperativePerception&& m) {
     m.header().frame_id("rsu0/perception");
     idl::seal(m);
-    cpm_w_->write(&m);
+    const std::int64_t sent_ns = host_now_ns();
+    if (cpm_w_->write(&m) && recorder_)
+      recorder_->record<idl::CooperativePerceptionPubSubType>(idl::topics::kInfraPerception, m,
+                                                              sent_ns);
     ++cpm_sent_;
   }};
   Listener<idl::RunControl> control_listener_{[this](idl::RunControl&& m) {

@@ -9,33 +9,21 @@
 #include <mutex>
 
 #include "listener.hpp"
+#include "recorder.hpp"
 #include "seal/agents/closed_loop.hpp"
+#include "seal/agents/closed_loop_planner.hpp"
 #include "seal/agents/infra_inbox.hpp"
 #include "seal/agents/plan_fallback.hpp"
-#include "seal/closedloop/safety.hpp"
+#include "seal/agents/tick_planner.hpp"
 #include "seal/idl/integrity.hpp"
 #include "seal/idl/qos.hpp"
 #include "seal/idl/time.hpp"
 #include "seal/idl/topics.hpp"
-#include "seal/model/planner.hpp"
 
 namespace seal::agents {
 namespace dds = eprosima::fastdds::dds;
 
 namespace {
-
-// One tick as plans.csv records it.
-struct PlanRecord {
-  std::uint32_t tick = 0, episode = 0, episode_tick = 0;
-  std::string status = "planned", reason;
-  bool infra_used = false;
-  double infra_age_ms = -1, inference_ms = 0, total_ms = 0;
-  // The safety layer: whether it braked, for which object, and whether only the RSU reported it;
-  // the age of the RSU object list it read [ms of scenario time] (-1: none).
-  bool safety = false, safety_from_rsu = false;
-  int safety_object = -1;
-  double cpm_age_ms = -1;
-};
 
 // The RSU's object lists by run tick, as the listener receives them.
 class CpmInbox {
@@ -77,37 +65,12 @@ class CpmInbox {
   std::uint64_t corrupt_ = 0;
 };
 
-// A CPM's objects as the safety layer reads them (world frame, scenario seconds).
-void add_objects(const idl::CooperativePerception& m, bool from_rsu,
-                 std::vector<seal::closedloop::PerceivedObject>& out) {
-  const double ref_t = static_cast<double>(idl::to_ns(m.header().stamp())) * 1e-9;
-  for (const idl::PerceivedObject& o : m.objects()) {
-    if (from_rsu) {  // the vehicle's own report of the same road user wins
-      bool known = false;
-      for (const auto& k : out) known = known || k.id == static_cast<int>(o.object_id());
-      if (known) continue;
-    }
-    out.push_back({static_cast<int>(o.object_id()),
-                   static_cast<seal::geometry::ObstacleClass>(o.object_class()),
-                   m.reference_x() + o.x(), m.reference_y() + o.y(), o.heading(),
-                   std::hypot(o.vx(), o.vy()), o.length(), o.width(),
-                   ref_t + o.time_offset_ms() * 1e-3, from_rsu});
-  }
-}
-
 class Vehicle {
  public:
   Vehicle(const ScenarioConfig& c, const VehicleOptions& o, const std::atomic<bool>& stop)
-      : c_(c),
-        o_(o),
-        stop_(stop),
-        rule_(InfraRule::from(c)),
-        fallback_(c.vehicle.fallback),
-        planner_({.model_path = c.vehicle.model.string(),
-                  .device = seal::model::parse_device(c.vehicle.device),
-                  .threads = c.vehicle.threads}) {
+      : c_(c), o_(o), stop_(stop), rule_(InfraRule::from(c)), planner_(c) {
     rule_.descriptors = false;  // closed loop sends frames only
-    planner_.warm_up();
+    open_recorder();
     const auto sensor = idl::default_preset(idl::TopicKind::kSensor);
     const auto reliable = idl::QosPreset{idl::TopicKind::kReliable, 8};
     const bool cpm = c.vehicle.safety == SafetySetting::kCooperative;
@@ -147,7 +110,7 @@ class Vehicle {
     while (!stop_) {
       std::optional<idl::VehicleObservation> obs = queue_.take();
       if (obs) {
-        const PlanRecord r = plan(*obs);
+        const ClosedLoopRecord r = plan(*obs);
         ++planned;
         csv << r.tick << ',' << r.episode << ',' << r.episode_tick << ',' << r.status << ','
             << r.reason << ',' << (r.infra_used ? 1 : 0) << ',' << r.infra_age_ms << ','
@@ -160,10 +123,11 @@ class Vehicle {
       if (finished_ || (world_seen && !writer)) break;
     }
     csv.flush();
+    close_recorder();
     std::fprintf(stderr,
                  "seal-vehicle: %d plans, %d observations skipped, %d safety interventions, "
                  "%llu damaged RSU samples dropped; %s\n",
-                 planned, queue_.skipped(), interventions_,
+                 planned, queue_.skipped(), planner_.interventions(),
                  static_cast<unsigned long long>(inbox_.corrupt() + cpm_inbox_.corrupt()),
                  stop_       ? "stopped"
                  : finished_ ? "the world finished"
@@ -172,115 +136,98 @@ class Vehicle {
   }
 
  private:
-  // The RSU frame of this tick (policy wait: up to wait_ms for it), decoded to the view size.
-  std::optional<seal::scenarios::RgbImage> infra_view(const idl::VehicleObservation& obs,
-                                                      std::int64_t tick_ns, PlanRecord& rec) {
+  // The RSU frame of this tick (policy wait: up to wait_ms for it; else the newest fresh one).
+  std::optional<idl::CameraFrame> choose_frame(const idl::VehicleObservation& obs,
+                                               std::int64_t tick_ns) {
     if (!rule_.use_infra) return std::nullopt;
     std::optional<std::int64_t> until;
     if (c_.vehicle.policy == StalenessPolicy::kWait)
       until = clock_.now_ns() + static_cast<std::int64_t>(c_.vehicle.wait_ms * 1e6);
-    const InfraChoice choice = inbox_.choose(obs.tick(), tick_ns, rule_, until, clock_, stop_);
-    if (!choice.frame) {
-      rec.reason = "no_fresh_infra";
-      return std::nullopt;
-    }
-    seal::scenarios::RgbImage img;
-    const std::string err = decode_infra_frame(choice.frame->sample, planner_.view_width(),
-                                               planner_.view_height(), img);
-    if (!err.empty()) {
-      rec.reason = err;
-      return std::nullopt;
-    }
-    rec.infra_age_ms = static_cast<double>(tick_ns - choice.frame->capture_ns) * 1e-6;
-    return img;
+    InfraChoice choice = inbox_.choose(obs.tick(), tick_ns, rule_, until, clock_, stop_);
+    if (!choice.frame) return std::nullopt;
+    return std::move(choice.frame->sample);
   }
 
-  PlanRecord plan(const idl::VehicleObservation& obs) {
+  // Cooperative safety: the RSU's object list of this tick (waiting up to wait_ms for it when
+  // the RSU sends no image to wait for), else its newest list within staleness_ms.
+  std::optional<idl::CooperativePerception> choose_cpm(const idl::VehicleObservation& obs,
+                                                       std::int64_t tick_ns) {
+    if (c_.vehicle.safety != SafetySetting::kCooperative) return std::nullopt;
+    std::optional<std::chrono::steady_clock::time_point> until;
+    if (!rule_.wants_image && c_.vehicle.policy == StalenessPolicy::kWait)
+      until = std::chrono::steady_clock::now() +
+              std::chrono::microseconds(static_cast<long>(c_.vehicle.wait_ms * 1000));
+    auto m = cpm_inbox_.choose(obs.tick(), until, stop_);
+    if (!m) return std::nullopt;
+    const double age_ms = static_cast<double>(tick_ns - idl::to_ns(m->header().stamp())) * 1e-6;
+    if (age_ms > c_.vehicle.staleness_ms) return std::nullopt;
+    return m;
+  }
+
+  ClosedLoopRecord plan(const idl::VehicleObservation& obs) {
     const std::int64_t t0 = clock_.now_ns();
-    PlanRecord rec;
-    rec.tick = obs.tick();
-    rec.episode = obs.episode();
-    rec.episode_tick = obs.episode_tick();
     const std::int64_t tick_ns = idl::to_ns(obs.header().stamp());
-    const std::optional<seal::scenarios::RgbImage> infra = infra_view(obs, tick_ns, rec);
-    seal::model::Trajectory traj{};
-    bool valid = false;
-    seal::scenarios::RgbImage own;
-    const std::string own_err =
-        decode_infra_frame(obs.camera(), planner_.view_width(), planner_.view_height(), own);
-    if (own_err.empty()) {
-      seal::model::PlanInput in;
-      in.vehicle = {own.data.data(), own.height, own.width};
-      if (infra)
-        in.infra_image = seal::model::ImageView{infra->data.data(), infra->height, infra->width};
-      in.description = obs.description();
-      in.scenario_label = obs.scenario_label();
-      in.label_source = seal::model::LabelSource::kOracle;
-      in.ego_speed = obs.speed();
-      in.ego_accel = obs.acceleration();
-      in.ego_yaw_rate = obs.yaw_rate();
-      const seal::model::PlanResult r = planner_.plan(in);
-      if (r.ok()) {
-        traj = r.plan->waypoints;
-        rec.inference_ms = r.plan->timing.inference_ms;
-        rec.infra_used = r.plan->infra_used;
-        valid = trajectory_valid(traj, c_.vehicle.max_waypoint_m);
-        if (!valid) rec.reason = "invalid_trajectory";
-      } else {
-        rec.reason = r.error;
-      }
-    } else {
-      rec.reason = "vehicle_image_error";
-    }
-    if (valid && c_.vehicle.safety != SafetySetting::kNone) traj = safe(obs, traj, rec);
-    const PlanFallback::Outcome out = fallback_.resolve(traj, valid);
-    rec.status = valid ? "planned" : out.status;
+    const std::optional<idl::CameraFrame> frame = choose_frame(obs, tick_ns);
+    const std::optional<idl::CooperativePerception> cpm = choose_cpm(obs, tick_ns);
+    if (recorder_) decisions_ += decision_json(closed_loop_decision(obs, tick_ns, frame, cpm));
+    ClosedLoopRecord rec;
+    const seal::model::Trajectory traj =
+        planner_.plan(obs, frame ? &*frame : nullptr, cpm ? &*cpm : nullptr, rec);
     rec.total_ms = static_cast<double>(clock_.now_ns() - t0) * 1e-6;
-    publish(obs, out.trajectory, rec);
+    publish(obs, traj, rec);
     return rec;
   }
 
-  // The safety layer on `traj`: the objects the vehicle's camera reports and, cooperative, the
-  // RSU's object list of this tick (waiting up to wait_ms for it when the RSU sends no image to
-  // wait for), else its newest list within staleness_ms.
-  seal::model::Trajectory safe(const idl::VehicleObservation& obs,
-                               const seal::model::Trajectory& traj, PlanRecord& rec) {
-    std::vector<seal::closedloop::PerceivedObject> objects;
-    add_objects(obs.perception(), false, objects);
-    const std::int64_t tick_ns = idl::to_ns(obs.header().stamp());
-    if (c_.vehicle.safety == SafetySetting::kCooperative) {
-      std::optional<std::chrono::steady_clock::time_point> until;
-      if (!rule_.wants_image && c_.vehicle.policy == StalenessPolicy::kWait)
-        until = std::chrono::steady_clock::now() +
-                std::chrono::microseconds(static_cast<long>(c_.vehicle.wait_ms * 1000));
-      if (const auto m = cpm_inbox_.choose(obs.tick(), until, stop_)) {
-        const double age_ms = static_cast<double>(tick_ns - idl::to_ns(m->header().stamp())) * 1e-6;
-        if (age_ms <= c_.vehicle.staleness_ms) {
-          rec.cpm_age_ms = age_ms;
-          add_objects(*m, true, objects);
-        }
-      }
-    }
-    seal::closedloop::Plan plan;
-    for (const auto& wp : traj) plan.waypoints.push_back({wp.x, wp.y, wp.yaw});
-    const seal::closedloop::SafetyDecision d =
-        seal::closedloop::safety_check(plan, {obs.x(), obs.y(), obs.yaw()}, obs.speed(),
-                                       static_cast<double>(tick_ns) * 1e-9, objects);
-    if (!d.intervened) return traj;
-    rec.safety = true;
-    rec.safety_object = d.object_id;
-    rec.safety_from_rsu = d.object_from_rsu;
-    ++interventions_;
-    seal::model::Trajectory out{};
-    for (std::size_t k = 0; k < out.size() && k < d.plan.waypoints.size(); ++k)
-      out[k] = {d.plan.waypoints[k].x, d.plan.waypoints[k].y, d.plan.waypoints[k].yaw};
-    return out;
+  TickDecision closed_loop_decision(const idl::VehicleObservation& obs, std::int64_t tick_ns,
+                                    const std::optional<idl::CameraFrame>& frame,
+                                    const std::optional<idl::CooperativePerception>& cpm) const {
+    TickDecision d;
+    d.tick = obs.tick();
+    d.tick_ns = tick_ns;
+    d.decision_wall_ns = clock_.now_ns();
+    if (frame)
+      d.sample = ChosenSample{ros_topic_name(idl::topics::kInfraCamera), frame->frame_index(),
+                              idl::to_ns(frame->header().stamp())};
+    if (cpm)
+      d.cpm = ChosenSample{ros_topic_name(idl::topics::kInfraPerception), cpm->frame_index(),
+                           idl::to_ns(cpm->header().stamp())};
+    return d;
+  }
+
+  // With record.enabled: RUN/bag-vehicle gets what the listeners take (RSU frames and object
+  // lists through the link, the world's observations and control on board) and the plans.
+  void open_recorder() {
+    if (!c_.record.enabled || o_.run_dir.empty()) return;
+    recorder_ = std::make_unique<Recorder>(o_.run_dir / "bag-vehicle", c_.record.topics);
+    recorder_->attach("scenario.yaml", c_.resolved_yaml);
+    frame_listener_.set_tap([this](const idl::CameraFrame& f, const dds::SampleInfo& i) {
+      received<idl::CameraFramePubSubType>(idl::topics::kInfraCamera, f, i);
+    });
+    cpm_listener_.set_tap([this](const idl::CooperativePerception& m, const dds::SampleInfo& i) {
+      received<idl::CooperativePerceptionPubSubType>(idl::topics::kInfraPerception, m, i);
+    });
+    obs_listener_.set_tap([this](const idl::VehicleObservation& o, const dds::SampleInfo& i) {
+      received<idl::VehicleObservationPubSubType>(idl::topics::kVehicleObservation, o, i);
+    });
+    control_listener_.set_tap([this](const idl::RunControl& m, const dds::SampleInfo& i) {
+      received<idl::RunControlPubSubType>(idl::topics::kWorldControl, m, i);
+    });
+  }
+
+  template <class PubSubType, class T>
+  void received(std::string_view topic, const T& sample, const dds::SampleInfo& info) {
+    recorder_->record<PubSubType>(topic, sample, info.source_timestamp.to_ns(), clock_.now_ns());
+  }
+
+  void close_recorder() {
+    if (!recorder_) return;
+    recorder_->attach("ticks.jsonl", decisions_);
+    recorder_->close();
   }
 
   void publish(const idl::VehicleObservation& obs, const seal::model::Trajectory& traj,
-               const PlanRecord& rec) {
-    idl::PlannedTrajectory t =
-        trajectory_message(traj, rec.status, c_.vehicle.model.filename().string());
+               const ClosedLoopRecord& rec) {
+    idl::PlannedTrajectory t = trajectory_message(traj, rec.status, planner_.model_id());
     t.header().stamp(obs.header().stamp());
     t.header().frame_id("vehicle0/ego");
     t.sequence_id("episode-" + std::to_string(obs.episode()));
@@ -289,21 +236,23 @@ class Vehicle {
     t.infra_age_ms(static_cast<float>(rec.infra_age_ms));
     t.inference_ms(static_cast<float>(rec.inference_ms));
     t.total_ms(static_cast<float>(rec.total_ms));
-    traj_w_->write(&t);
+    const std::int64_t sent_ns = host_now_ns();
+    if (traj_w_->write(&t) && recorder_)
+      recorder_->record<idl::PlannedTrajectoryPubSubType>(idl::topics::kTrajectory, t, sent_ns);
   }
 
   const ScenarioConfig& c_;
   const VehicleOptions& o_;
   const std::atomic<bool>& stop_;
   InfraRule rule_;
-  PlanFallback fallback_;
-  seal::model::Planner planner_;
+  ClosedLoopPlanner planner_;
   WallClock clock_;
+  std::unique_ptr<Recorder> recorder_;  // before the listeners that use it: destroyed after them
+  std::string decisions_;               // ticks.jsonl
   InfraInbox inbox_;
   Latest<idl::VehicleObservation> queue_;
   std::atomic<bool> finished_{false};
   CpmInbox cpm_inbox_;
-  int interventions_ = 0;
   Listener<idl::CooperativePerception> cpm_listener_{
       [this](idl::CooperativePerception&& m) { cpm_inbox_.add(std::move(m)); }};
   Listener<idl::CameraFrame> frame_listener_{

@@ -12,6 +12,7 @@
 #include <tuple>
 
 #include "recorder.hpp"
+#include "seal/agents/closed_loop_planner.hpp"
 #include "seal/agents/plan_fallback.hpp"
 #include "seal/bag/reader.hpp"
 #include "seal/idl/integrity.hpp"
@@ -68,6 +69,7 @@ struct ChosenSamples {
   std::map<Key, ReceivedFrame> frames;
   std::map<Key, ReceivedTokens> tokens;
   std::map<Key, ReceivedDescriptor> descriptors;
+  std::map<Key, idl::CooperativePerception> cpms;
   std::size_t undecodable = 0;
 };
 
@@ -88,17 +90,31 @@ void take(const seal::bag::Message& m, const std::set<Key>& wanted, std::map<Key
   out.emplace(k, std::move(r));
 }
 
+// Object lists have no frame-index accessor in common with frames: their own taker.
+void take_cpm(const seal::bag::Message& m, const std::set<Key>& wanted, ChosenSamples& out) {
+  static idl::CooperativePerceptionPubSubType type;
+  idl::CooperativePerception c;
+  if (!deserialize_sample(type, m.data, &c)) {
+    ++out.undecodable;
+    return;
+  }
+  const Key k{m.topic, c.frame_index(), idl::to_ns(c.header().stamp())};
+  if (wanted.count(k) != 0 && out.cpms.count(k) == 0 && idl::intact(c))
+    out.cpms.emplace(k, std::move(c));
+}
+
 ChosenSamples load_chosen(const seal::bag::Reader& r, const std::vector<TickDecision>& decisions) {
   std::set<Key> wanted;
   for (const auto& d : decisions) {
     if (d.sample) wanted.insert(key_of(*d.sample));
     if (d.descriptor) wanted.insert(key_of(*d.descriptor));
+    if (d.cpm) wanted.insert(key_of(*d.cpm));
   }
   std::set<std::string> names;
   for (const auto& [id, t] : r.topics()) names.insert(t.name);
   std::vector<std::string> topics;
-  for (std::string_view t :
-       {idl::topics::kInfraCamera, idl::topics::kInfraTokens, idl::topics::kInfraDescriptor})
+  for (std::string_view t : {idl::topics::kInfraCamera, idl::topics::kInfraTokens,
+                             idl::topics::kInfraDescriptor, idl::topics::kInfraPerception})
     if (names.count(ros_topic_name(t))) topics.push_back(ros_topic_name(t));
   ChosenSamples out;
   if (topics.empty()) return out;
@@ -109,8 +125,10 @@ ChosenSamples load_chosen(const seal::bag::Reader& r, const std::vector<TickDeci
       take<idl::CameraFramePubSubType>(m, wanted, out.frames, out.undecodable);
     else if (m.topic == ros_topic_name(idl::topics::kInfraTokens))
       take<idl::VisualTokensPubSubType>(m, wanted, out.tokens, out.undecodable);
-    else
+    else if (m.topic == ros_topic_name(idl::topics::kInfraDescriptor))
       take<idl::SceneDescriptorPubSubType>(m, wanted, out.descriptors, out.undecodable);
+    else
+      take_cpm(m, wanted, out);
   }
   return out;
 }
@@ -252,6 +270,74 @@ nlohmann::json overall(const TickMetrics& m) {
 
 namespace {
 
+// Closed loop: each recorded observation the vehicle planned (ticks.jsonl names it), streamed
+// from the bag, with the RSU frame and object list it chose, through the ClosedLoopPlanner.
+void replan_closed_loop(const ReplanOptions& options, const seal::bag::Reader& bag,
+                        const ScenarioConfig& config, const std::vector<TickDecision>& decisions,
+                        ReplanResult& r) {
+  std::map<std::size_t, const TickDecision*> by_tick;
+  for (const auto& d : decisions) by_tick[d.tick] = &d;
+  const ChosenSamples chosen = load_chosen(bag, decisions);
+  const RecordedPlans plans = load_plans(bag);
+  ClosedLoopPlanner planner(config, options.model);
+  r.model = planner.model_id();
+  const std::string topic = ros_topic_name(idl::topics::kVehicleObservation);
+  bool has_topic = false;
+  for (const auto& [id, t] : bag.topics()) has_topic = has_topic || t.name == topic;
+  if (!has_topic)
+    throw ReplanError(r.bag.string() + ": no " + topic +
+                      " messages (a closed-loop vehicle bag records the world's observations)");
+  static idl::VehicleObservationPubSubType type;
+  auto cursor = bag.messages({topic});
+  std::set<std::size_t> done;
+  for (seal::bag::Message m; cursor.next(m);) {
+    idl::VehicleObservation obs;
+    if (!deserialize_sample(type, m.data, &obs)) {
+      ++r.samples_missing;
+      continue;
+    }
+    const auto it = by_tick.find(obs.tick());
+    if (it == by_tick.end() || !done.insert(obs.tick()).second) continue;
+    const TickDecision& d = *it->second;
+    const idl::CameraFrame* frame = nullptr;
+    const idl::CooperativePerception* cpm = nullptr;
+    if (d.sample) {
+      const auto f = chosen.frames.find(key_of(*d.sample));
+      if (f != chosen.frames.end())
+        frame = &f->second.sample;
+      else
+        ++r.samples_missing;
+    }
+    if (d.cpm) {
+      const auto c = chosen.cpms.find(key_of(*d.cpm));
+      if (c != chosen.cpms.end())
+        cpm = &c->second;
+      else
+        ++r.samples_missing;
+    }
+    ClosedLoopRecord rec;
+    const idl::PlannedTrajectory now =
+        trajectory_message(planner.plan(obs, frame, cpm, rec), rec.status, "");
+    ReplanTick t;
+    t.tick = d.tick;
+    t.sequence_id = "episode-" + std::to_string(obs.episode());
+    t.status = rec.status;
+    t.safety = rec.safety;
+    if (const auto p = plans.plans.find(d.tick); p != plans.plans.end()) {
+      t.recorded = true;
+      t.recorded_status = status_name(p->second.status());
+      t.identical = same_plan(now, p->second, t.max_diff_m);
+      r.recorded_model = p->second.model_id();
+      ++r.recorded;
+      if (t.identical) ++r.identical;
+    }
+    ++r.statuses[t.status];
+    r.ticks.push_back(t);
+    if (options.progress) options.progress(r.ticks.size(), decisions.size());
+  }
+  r.samples_missing += decisions.size() - done.size();  // planned ticks whose observation is gone
+}
+
 ReplanResult replan_bag(const ReplanOptions& options) {
   ReplanResult r;
   r.bag = vehicle_bag_folder(options.bag);
@@ -262,6 +348,12 @@ ReplanResult replan_bag(const ReplanOptions& options) {
           : parse_scenario(required_attachment(bag, "scenario.yaml", "the run's scenario"),
                            (r.bag / "scenario.yaml").string());
   const std::vector<TickDecision> decisions = read_decisions(bag);
+  if (config.closed_loop) {
+    r.closed_loop = true;
+    r.ticks_in_run = decisions.size();
+    replan_closed_loop(options, bag, config, decisions, r);
+    return r;
+  }
   const std::vector<seal::scenarios::Sample> samples = select_samples(config);
   r.ticks_in_run = samples.size();
   for (const auto& d : decisions) {
@@ -308,8 +400,15 @@ std::string replan_json(const ReplanResult& r) {
   j["ticks_with_recorded_plan"] = r.recorded;
   j["identical_plans"] = r.identical;
   j["samples_missing"] = r.samples_missing;
-  j["recorded"] = overall(r.recorded_metrics);
-  j["replanned"] = overall(r.replanned_metrics);
+  j["closed_loop"] = r.closed_loop;
+  if (r.closed_loop) {
+    std::size_t safety = 0;
+    for (const auto& t : r.ticks) safety += t.safety ? 1 : 0;
+    j["replanned"] = {{"statuses", r.statuses}, {"safety_interventions", safety}};
+  } else {
+    j["recorded"] = overall(r.recorded_metrics);
+    j["replanned"] = overall(r.replanned_metrics);
+  }
   nlohmann::json ticks = nlohmann::json::array();
   for (const auto& t : r.ticks)
     ticks.push_back({{"tick", t.tick},
@@ -362,6 +461,21 @@ std::string statuses_text(const std::map<std::string, std::size_t>& m) {
   return out.empty() ? "-" : out;
 }
 
+// Closed loop: the plans against the recorded ones on the same observations.
+std::string closed_loop_table(const ReplanResult& r) {
+  std::ostringstream os;
+  std::size_t safety = 0;
+  for (const auto& t : r.ticks) safety += t.safety ? 1 : 0;
+  os << "\n  largest waypoint distance re-planned - recorded, mean over ticks [m]: "
+     << paired_difference(r, [](const ReplanTick& t) { return std::optional(t.max_diff_m); })
+     << " (95 % CI over episodes)\n"
+     << "  statuses of the new plans: " << statuses_text(r.statuses)
+     << "; safety interventions: " << safety << "\n"
+     << "  (closed loop: the new plans answer the recorded observations; how the world would have "
+        "moved on under them is not known)\n";
+  return os.str();
+}
+
 }  // namespace
 
 std::string replan_table(const ReplanResult& r) {
@@ -371,14 +485,16 @@ std::string replan_table(const ReplanResult& r) {
   std::set<std::string> worlds;
   for (const auto& t : r.ticks) worlds.insert(t.sequence_id);
   os << "seal-replan: " << r.bag.string() << "\n"
-     << "  " << r.ticks.size() << " of the run's " << r.ticks_in_run << " ticks re-planned with "
-     << r.model << " (recorded with " << (r.recorded_model.empty() ? "?" : r.recorded_model)
-     << "), " << worlds.size() << " worlds\n"
+     << "  " << r.ticks.size() << " of the run's " << r.ticks_in_run
+     << (r.closed_loop ? " planned ticks" : " ticks") << " re-planned with " << r.model
+     << " (recorded with " << (r.recorded_model.empty() ? "?" : r.recorded_model) << "), "
+     << worlds.size() << (r.closed_loop ? " closed-loop episodes\n" : " worlds\n")
      << "  plans identical to the recorded ones: " << r.identical << "/" << r.recorded
      << " (largest waypoint difference " << max_diff << " m)\n";
   if (r.samples_missing > 0)
     os << "  " << r.samples_missing
        << " ticks chose a sample the bag lacks (the recorder dropped it): planned without it\n";
+  if (r.closed_loop) return os.str() + closed_loop_table(r);
   const nlohmann::json a = overall(r.recorded_metrics), b = overall(r.replanned_metrics);
   os << "\n";
   row(os, "", "recorded", "re-planned", "re-planned - recorded [95 % CI over worlds]");

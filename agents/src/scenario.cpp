@@ -466,7 +466,7 @@ void read_faults(const Reader& r, const YAML::Node& root, ScenarioConfig& c) {
     refuse("seal-launch cannot kill or start a discovery server on an ssh host");
 }
 
-// record: replay runs only, and not where a killed RSU would leave an unfinished bag.
+// record: not where a killed RSU would leave an unfinished bag.
 void read_record(const Reader& r, const YAML::Node& root, ScenarioConfig& c) {
   const YAML::Node block = root["record"];
   if (!block || block.IsNull()) return;
@@ -480,9 +480,6 @@ void read_record(const Reader& r, const YAML::Node& root, ScenarioConfig& c) {
   }
   if (!c.record.enabled) return;
   const YAML::Node at = Reader::deepest(root, {"record", "enabled"});
-  if (c.closed_loop)
-    r.fail(at, "record.enabled",
-           "recording acts in replay runs only (not with a closed_loop block; docs/bag.md)");
   if (!c.faults.rsu_restarts.empty())
     r.fail(at, "record.enabled",
            "recording and faults.rsu_restarts do not go together: a killed RSU leaves its bag "

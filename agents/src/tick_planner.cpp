@@ -276,7 +276,7 @@ void TickMetrics::record(const seal::model::Trajectory& traj, TickRecord& rec) {
 
 TickDecision decision_of(std::size_t k, std::int64_t tick_ns, std::int64_t decision_wall_ns,
                          const InfraChoice& infra) {
-  TickDecision d{k, tick_ns, decision_wall_ns, std::nullopt, std::nullopt};
+  TickDecision d{k, tick_ns, decision_wall_ns, std::nullopt, std::nullopt, std::nullopt};
   if (infra.frame)
     d.sample = chosen(idl::topics::kInfraCamera, *infra.frame);
   else if (infra.tokens)
@@ -290,7 +290,8 @@ std::string decision_json(const TickDecision& d) {
                             {"tick_ns", d.tick_ns},
                             {"decision_wall_ns", d.decision_wall_ns},
                             {"sample", chosen_json(d.sample)},
-                            {"descriptor", chosen_json(d.descriptor)}};
+                            {"descriptor", chosen_json(d.descriptor)},
+                            {"cpm", chosen_json(d.cpm)}};
   return j.dump() + "\n";
 }
 
@@ -305,6 +306,7 @@ TickDecision parse_decision(const std::string& line) {
   const std::string here = "tick " + std::to_string(d.tick);
   d.sample = parse_chosen(j, "sample", here);
   d.descriptor = parse_chosen(j, "descriptor", here);
+  d.cpm = parse_chosen(j, "cpm", here);
   return d;
 }
 

@@ -2,7 +2,8 @@
 // processes, the RSU camera through the channel shim. Lockstep determinism (two runs, same seeds,
 // ideal link: byte-identical per-episode metrics), the realtime clock (a delayed RSU frame is
 // late), killing the RSU (the run completes without it) or the world (the run ends with partial
-// results), and bad closed_loop values (exit 2, nothing started). Uses the shipped checkpoint.
+// results), recording a run and re-planning its bag, and bad closed_loop values (exit 2, nothing
+// started). Uses the shipped checkpoint.
 // Domains 70..79.
 #include <gtest/gtest.h>
 #include <signal.h>
@@ -224,6 +225,52 @@ TEST_F(ClosedLoopDds, CooperativeSafetyReadsTheRsuObjectList) {
   EXPECT_EQ(same_tick, rows);
   EXPECT_NE(seal::common::read_file(root_ / "cpm/rsu.log").find("object lists sent"),
             std::string::npos);
+}
+
+// A recorded closed-loop run (RSU camera and object lists, cooperative safety): the bags hold what
+// plans.csv and the RSU's log count, and seal-replan on the vehicle's bag re-plans every tick
+// bit-identically with the run's checkpoint, safety interventions included.
+TEST_F(ClosedLoopDds, RecordedRunReplansBitIdentically) {
+  std::string log;
+  ASSERT_EQ(seal::common::run_capture(
+                command("rec", 78,
+                        {"closed_loop.episodes=2", "closed_loop.duration_s=6", "rsu.objects=true",
+                         "vehicle.safety=cooperative", "record.enabled=true"}),
+                &log),
+            0)
+      << log;
+  const fs::path run = root_ / "rec";
+  const json r = read_json(run / "results.json");
+  EXPECT_EQ(r["launch"]["bags"]["vehicle"], (run / "bag-vehicle").string());
+  EXPECT_EQ(r["launch"]["bags"]["rsu"], (run / "bag-rsu").string());
+  const int plans = count_lines(run / "plans.csv") - 1;
+  ASSERT_GT(plans, 0);
+  int safety = 0;
+  {
+    std::ifstream in(run / "plans.csv");
+    std::string line;
+    std::getline(in, line);
+    while (std::getline(in, line)) {
+      std::vector<std::string> cells;
+      std::stringstream row(line);
+      for (std::string c; std::getline(row, c, ',');) cells.push_back(c);
+      ASSERT_GT(cells.size(), 9u);
+      safety += cells[9] == "1";
+    }
+  }
+  const fs::path out = root_ / "replan.json";
+  ASSERT_EQ(seal::common::run_capture(
+                {(kBin / "seal-replan").string(), run.string(), "-q", "-o", out.string()}, &log),
+            0)
+      << log;
+  const json a = read_json(out);
+  EXPECT_TRUE(a["closed_loop"].get<bool>());
+  EXPECT_EQ(a["ticks_replanned"], plans);
+  EXPECT_EQ(a["identical_plans"], plans) << log;
+  EXPECT_EQ(a["samples_missing"], 0);
+  EXPECT_EQ(a["replanned"]["safety_interventions"], safety);
+  EXPECT_NE(log.find("closed-loop episodes"), std::string::npos) << log;
+  std::printf("closed loop: %d plans re-planned, %d with a safety intervention\n", plans, safety);
 }
 
 TEST_F(ClosedLoopDds, BadClosedLoopValuesStartNothing) {

@@ -212,9 +212,12 @@ TEST(ScenarioRecord, OffByDefaultAndReadWithItsTopicFilter) {
           .record.enabled);
 }
 
-TEST(ScenarioRecord, RefusedInClosedLoopWithRestartsAndForUnknownTopics) {
-  expect_error(std::string(kClosedLoop) + "record:\n  enabled: true\n", 10, "record.enabled",
-               "replay runs only (not with a closed_loop block");
+TEST(ScenarioRecord, RefusedWithRestartsAndForUnknownTopics) {
+  // Closed loop records too.
+  EXPECT_TRUE(parse_scenario(std::string(kClosedLoop) + "record:\n  enabled: true\n  topics: "
+                                                        "[/seal/world/vehicle_observation]\n",
+                             "s.yaml", {}, "/base")
+                  .record.enabled);
   expect_error(std::string(kMinimal) +
                    "faults: {rsu_restarts: [{at_s: 1, down_s: 1}]}\nrecord:\n  enabled: true\n",
                8, "record.enabled", "a killed RSU leaves its bag unfinished");

@@ -16,6 +16,7 @@
 #include <cstddef>
 #include <filesystem>
 #include <functional>
+#include <map>
 #include <optional>
 #include <stdexcept>
 #include <string>
@@ -46,6 +47,7 @@ struct ReplanTick {
   std::string recorded_status, status;
   long infra_tick = -1;     // tick index of the infrastructure sample used; -1 none
   std::string sequence_id;  // the world the tick's sample belongs to (bootstrap cluster)
+  bool safety = false;      // closed loop: the safety layer braked in the new plan
   bool scored = true;       // false when the ground truth collides (excluded from collisions)
   // L2 [m] and any-collision at 2.5 / 3.5 / 4.5 s of the new and the recorded plan.
   double l2_at[3] = {0, 0, 0}, recorded_l2_at[3] = {0, 0, 0};
@@ -55,12 +57,14 @@ struct ReplanTick {
 struct ReplanResult {
   std::filesystem::path bag;  // the vehicle bag read
   std::string recorded_model, model;
-  std::size_t ticks_in_run = 0;  // the scenario's ticks
+  bool closed_loop = false;      // a closed-loop run: no per-tick ground truth to score against
+  std::size_t ticks_in_run = 0;  // the scenario's ticks (closed loop: the ticks planned)
   std::vector<ReplanTick> ticks;
   std::size_t identical = 0, recorded = 0;
   std::size_t samples_missing =
       0;  // chosen samples the bag lacks (recorder drops): planned without
-  TickMetrics recorded_metrics{500}, replanned_metrics{500};
+  TickMetrics recorded_metrics{500}, replanned_metrics{500};  // replay runs
+  std::map<std::string, std::size_t> statuses;                // closed loop: the new plans'
 };
 
 // Re-plans the bag. Throws ReplanError naming the bag and what is missing or wrong (unreadable

@@ -84,6 +84,7 @@ struct TickDecision {
   std::int64_t decision_wall_ns = 0;
   std::optional<ChosenSample> sample;      // frame or tokens
   std::optional<ChosenSample> descriptor;  // the descriptor used
+  std::optional<ChosenSample> cpm;         // closed loop: the RSU object list the safety layer read
 };
 [[nodiscard]] TickDecision decision_of(std::size_t k, std::int64_t tick_ns,
                                        std::int64_t decision_wall_ns, const InfraChoice& infra);
