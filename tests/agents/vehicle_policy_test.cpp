@@ -178,7 +178,8 @@ TEST(TickDecisionTest, NamesTheChosenSamplesAndRoundTripsThroughJson) {
   const std::string line = seal::agents::decision_json(d);
   EXPECT_EQ(
       line,
-      "{\"cpm\":null,\"decision_wall_ns\":77,\"descriptor\":{\"capture_ns\":500000000,\"frame_index\":1,"
+      "{\"cpm\":null,\"decision_wall_ns\":77,\"descriptor\":{\"capture_ns\":500000000,\"frame_"
+      "index\":1,"
       "\"topic\":\"/seal/infra/descriptor\"},\"sample\":{\"capture_ns\":500000000,"
       "\"frame_index\":1,\"topic\":\"/seal/infra/camera\"},\"tick\":2,\"tick_ns\":1000000000}\n");
   const auto back = seal::agents::parse_decision(line);

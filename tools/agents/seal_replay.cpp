@@ -39,7 +39,8 @@ int main(int argc, char** argv) {
       argc, argv, "seal-replay",
       "seal-replay: play a recorded bag onto DDS as the scenario's RSU (same domain, discovery, "
       "security and channel shim), after the vehicle's READY, at the recorded times shifted to "
-      "now; START's t0 is shifted the same way. Give the run's resolved.yaml as --config; the summary goes to stdout and RUN_DIR/replay.json.",
+      "now; START's t0 is shifted the same way. Give the run's resolved.yaml as --config; the "
+      "summary goes to stdout and RUN_DIR/replay.json.",
       60.0,
       [&](const seal::agents::ScenarioConfig& c, const seal::tools::AgentArgs& a) {
         seal::agents::ReplayOptions o;
