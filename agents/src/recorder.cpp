@@ -3,8 +3,10 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <nlohmann/json.hpp>
 #include <stdexcept>
 
+#include "seal/bag/info.hpp"
 #include "seal/bag/writer.hpp"
 
 namespace seal::agents {
@@ -83,6 +85,7 @@ void Recorder::enqueue(std::string_view dds_topic, const char* dds_type,
     if (closing_) return;
     if (queued_bytes_ + item.data.size() > max_queued_bytes_ && !queue_.empty()) {
       ++dropped_;
+      ++dropped_by_topic_[item.topic];
       return;
     }
     queued_bytes_ += item.data.size();
@@ -106,9 +109,13 @@ std::uint64_t Recorder::dropped() const {
   return dropped_;
 }
 
-void Recorder::drop() noexcept {
+void Recorder::drop(std::string_view dds_topic) noexcept {
   std::lock_guard lock(mutex_);
   ++dropped_;
+  try {
+    ++dropped_by_topic_[ros_topic_name(dds_topic)];
+  } catch (const std::exception&) {  // out of memory: the total still counts it
+  }
 }
 
 // The writer thread: takes the queue in batches and writes them outside the lock; after an
@@ -140,7 +147,13 @@ void Recorder::run() {
     lock.lock();
     written_ += done;
     dropped_ += batch.size() - done;
+    for (std::size_t i = done; i < batch.size(); ++i) ++dropped_by_topic_[batch[i].topic];
   }
+  // Its drops per topic (seal-bag info's dropped column), zeros for the topics it stored.
+  nlohmann::json drops = nlohmann::json::object();
+  for (const auto& [topic, id] : ids) drops[topic] = 0;
+  for (const auto& [topic, n] : dropped_by_topic_) drops[topic] = n;
+  attachments_[seal::bag::kDroppedAttachment] = drops.dump();
   const auto attachments = std::move(attachments_);
   lock.unlock();
   try {

@@ -73,7 +73,7 @@ class Recorder {
       enqueue(dds_topic, type.getName(), serialize_sample(type, &sample), publication_ns,
               reception_ns);
     } catch (const std::exception&) {
-      drop();
+      drop(dds_topic);
     }
   }
 
@@ -81,7 +81,8 @@ class Recorder {
   // bag closes; the last content given for a name wins. Ignored after close().
   void attach(const std::string& name, std::string content);
 
-  // Writes what is queued and the attachments, closes the bag (metadata.yaml) and stops the writer
+  // Writes what is queued and the attachments (with its drops per topic as dropped.json,
+  // seal::bag::kDroppedAttachment), closes the bag (metadata.yaml) and stops the writer
   // thread; says on stderr how many messages it holds and how many were dropped. Idempotent.
   void close();
 
@@ -100,7 +101,7 @@ class Recorder {
   void enqueue(std::string_view dds_topic, const char* dds_type, std::vector<std::uint8_t> data,
                std::int64_t publication_ns, std::optional<std::int64_t> reception_ns);
   void run();
-  void drop() noexcept;
+  void drop(std::string_view dds_topic) noexcept;
 
   const std::filesystem::path folder_;
   const std::set<std::string> topics_;
@@ -110,6 +111,7 @@ class Recorder {
   std::deque<Item> queue_;
   std::size_t queued_bytes_ = 0;
   std::uint64_t written_ = 0, dropped_ = 0;
+  std::map<std::string, std::uint64_t> dropped_by_topic_;  // ROS names
   bool closing_ = false;
   std::map<std::string, std::string> attachments_;
   std::string error_;                          // the writer's exception, when it failed

@@ -122,7 +122,33 @@ std::vector<std::string> topic_row(const TopicSummary& t, std::int64_t start_ns)
           t.rate_hz ? fixed(*t.rate_hz, 3) : "-",
           std::to_string(t.total_bytes),
           any ? fixed(t.mean_bytes, 1) : "-",
-          latency};
+          latency,
+          t.dropped ? std::to_string(*t.dropped) : "-"};
+}
+
+// dropped.json into the topics' rows (topics without a row are kept apart).
+void add_drops(const Reader& reader, BagInfo& b) {
+  const auto text = reader.attachment(kDroppedAttachment);
+  if (!text) return;
+  const auto fail = [&](const std::string& why) {
+    throw BagError(reader.db_file().string() + ": attachment " + kDroppedAttachment + ": " + why);
+  };
+  const nlohmann::json j = nlohmann::json::parse(*text, nullptr, false);
+  if (j.is_discarded() || !j.is_object()) fail("not a JSON object");
+  std::map<std::string, std::uint64_t> drops;
+  for (const auto& [topic, n] : j.items()) {
+    if (!n.is_number_unsigned()) fail("'" + topic + "' is not a count (" + n.dump() + ")");
+    drops[topic] = n.get<std::uint64_t>();
+  }
+  b.dropped_total = 0;
+  for (auto& t : b.topics) {
+    const auto it = drops.find(t.topic.name);
+    t.dropped = it == drops.end() ? 0 : it->second;
+    if (it != drops.end()) drops.erase(it);
+    *b.dropped_total += *t.dropped;
+  }
+  for (const auto& [topic, n] : drops) *b.dropped_total += n;
+  b.dropped_without_messages = std::move(drops);
 }
 
 }  // namespace
@@ -149,6 +175,7 @@ BagInfo info(const Reader& reader) {
   b.files.push_back({reader.db_file().lexically_relative(reader.folder()).string(),
                      ec ? 0 : static_cast<std::uint64_t>(db_size)});
   b.bag_size_bytes = folder_size(reader.folder());
+  add_drops(reader, b);
   return b;
 }
 
@@ -173,11 +200,22 @@ std::string format_info(const BagInfo& b) {
   out += "End:        " + (b.message_count > 0 ? utc(b.end_ns) : "-") + "\n";
   out += "Messages:   " + std::to_string(b.message_count) + "\n";
   out += "Topics:     " + std::to_string(b.topics.size()) + "\n";
+  if (b.dropped_total) {
+    out += "Dropped:    " + std::to_string(*b.dropped_total) +
+           " (messages the recorder could not store)";
+    for (const auto& [topic, n] : b.dropped_without_messages)
+      out += "; " + topic + " " + std::to_string(n) + " (none stored)";
+    out += "\n";
+  }
   if (b.topics.empty()) return out;
   std::vector<std::vector<std::string>> rows{{"topic", "type", "count", "first s", "last s",
-                                              "rate Hz", "total B", "mean B",
-                                              "latency mean/max ms"}};
-  for (const auto& t : b.topics) rows.push_back(topic_row(t, b.start_ns));
+                                              "rate Hz", "total B", "mean B", "latency mean/max ms",
+                                              "dropped"}};
+  for (const auto& t : b.topics) {
+    rows.push_back(topic_row(t, b.start_ns));
+    if (!b.dropped_total) rows.back().pop_back();
+  }
+  if (!b.dropped_total) rows.front().pop_back();
   return out + "\n" + table(rows);
 }
 
@@ -198,7 +236,8 @@ std::string info_json(const BagInfo& b) {
                       {"latency_count", t.latency_count},
                       {"latency_mean_ms", opt(t.latency_mean_ms)},
                       {"latency_min_ms", opt(t.latency_min_ms)},
-                      {"latency_max_ms", opt(t.latency_max_ms)}});
+                      {"latency_max_ms", opt(t.latency_max_ms)},
+                      {"dropped", t.dropped ? json(*t.dropped) : json(nullptr)}});
   }
   json files = json::array();
   for (const auto& f : b.files) files.push_back({{"path", f.path}, {"size_bytes", f.size_bytes}});
@@ -212,7 +251,9 @@ std::string info_json(const BagInfo& b) {
                     {"message_count", b.message_count},
                     {"bag_size_bytes", b.bag_size_bytes},
                     {"files", files},
-                    {"topics", topics}};
+                    {"topics", topics},
+                    {"dropped_total", b.dropped_total ? json(*b.dropped_total) : json(nullptr)},
+                    {"dropped_without_messages", b.dropped_without_messages}};
   return out.dump(2) + "\n";
 }
 

@@ -6,10 +6,12 @@
 #include <unistd.h>
 
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <thread>
 #include <vector>
 
+#include "seal/bag/info.hpp"
 #include "seal/bag/reader.hpp"
 #include "seal/idl/integrity.hpp"
 #include "seal/idl/topics.hpp"
@@ -112,7 +114,30 @@ TEST(Recorder, AFullQueueDropsInsteadOfBlocking) {
   rec.close();
   EXPECT_EQ(rec.written() + rec.dropped(), 200u);
   EXPECT_GT(rec.written(), 0u);
-  EXPECT_EQ(seal::bag::Reader(dir).metadata().message_count, rec.written());
+  const seal::bag::Reader bag(dir);
+  EXPECT_EQ(bag.metadata().message_count, rec.written());
+  // The drops per topic go into the bag (seal-bag info's dropped column).
+  const seal::bag::BagInfo info = seal::bag::info(bag);
+  ASSERT_EQ(info.topics.size(), 1u);
+  EXPECT_EQ(info.topics[0].dropped, std::optional<std::uint64_t>(rec.dropped()));
+  EXPECT_EQ(info.dropped_total, std::optional<std::uint64_t>(rec.dropped()));
+  EXPECT_GT(rec.dropped(), 0u);
+}
+
+TEST(Recorder, ABagWithoutDropsSaysZero) {
+  const fs::path dir = fresh_dir("nodrops");
+  {
+    Recorder rec(dir, {});
+    seal::idl::RunControl m;
+    rec.record<seal::idl::RunControlPubSubType>(seal::idl::topics::kRunControl, m, 1);
+  }
+  const seal::bag::BagInfo info = seal::bag::info(seal::bag::Reader(dir));
+  ASSERT_EQ(info.topics.size(), 1u);
+  EXPECT_EQ(info.topics[0].dropped, std::optional<std::uint64_t>(0));
+  EXPECT_EQ(info.dropped_total, std::optional<std::uint64_t>(0));
+  EXPECT_NE(
+      seal::bag::format_info(info).find("Dropped:    0 (messages the recorder could not store)"),
+      std::string::npos);
 }
 
 TEST(Recorder, AnExistingBagIsRefused) {

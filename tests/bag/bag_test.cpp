@@ -10,6 +10,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
@@ -300,6 +301,52 @@ TEST(Bag, AttachmentsRoundTripAndAreReplacedByName) {
   EXPECT_EQ(
       sqlite(db_of(dir / "bag"), "SELECT name, length(data) FROM seal_attachments ORDER BY name"),
       "empty|0\nscenario.yaml|8\n");
+}
+
+TEST(Bag, InfoShowsTheRecordersDropsPerTopic) {
+  const fs::path dir = test_dir();
+  {
+    seal::bag::Writer w(dir / "bag");
+    w.write(w.add_topic({"/a", "seal_msgs/msg/A", "cdr", ""}), kT0, bytes(3, 1));
+    w.write(w.add_topic({"/b", "seal_msgs/msg/B", "cdr", ""}), kT0, bytes(3, 1));
+    w.attach(seal::bag::kDroppedAttachment, R"({"/a": 4, "/b": 0, "/gone": 2})");
+  }
+  const auto info = seal::bag::info(seal::bag::Reader(dir / "bag"));
+  EXPECT_EQ(info.topics[0].dropped, std::optional<std::uint64_t>(4));
+  EXPECT_EQ(info.topics[1].dropped, std::optional<std::uint64_t>(0));
+  EXPECT_EQ(info.dropped_total, std::optional<std::uint64_t>(6));
+  EXPECT_EQ(info.dropped_without_messages, (std::map<std::string, std::uint64_t>{{"/gone", 2}}));
+  const std::string text = seal::bag::format_info(info);
+  EXPECT_NE(
+      text.find("Dropped:    6 (messages the recorder could not store); /gone 2 (none stored)\n"),
+      std::string::npos)
+      << text;
+  EXPECT_NE(text.find("latency mean/max ms  dropped"), std::string::npos) << text;
+  const auto j = nlohmann::json::parse(seal::bag::info_json(info));
+  EXPECT_EQ(j["dropped_total"], 6);
+  EXPECT_EQ(j["topics"][0]["dropped"], 4);
+  // A bag without the attachment (not SEAL-recorded) has no dropped column.
+  const auto plain = seal::bag::info(seal::bag::Reader(write_reference_bag(test_dir() / "plain")));
+  EXPECT_FALSE(plain.dropped_total);
+  EXPECT_EQ(seal::bag::format_info(plain).find("dropped"), std::string::npos);
+}
+
+TEST(BagErrors, AMalformedDropsAttachmentIsNamed) {
+  for (const char* bad : {"[1]", "{\"/a\": -1}", "{\"/a\": \"x\"}", "not json"}) {
+    const fs::path dir = test_dir() / std::to_string(std::hash<std::string>{}(bad));
+    {
+      seal::bag::Writer w(dir / "bag");
+      w.attach(seal::bag::kDroppedAttachment, bad);
+    }
+    try {
+      (void)seal::bag::info(seal::bag::Reader(dir / "bag"));
+      ADD_FAILURE() << bad;
+    } catch (const BagError& e) {
+      EXPECT_NE(std::string(e.what()).find("bag_0.db3: attachment dropped.json: "),
+                std::string::npos)
+          << e.what();
+    }
+  }
 }
 
 TEST(Bag, ReadsABagInTheExactRosbag2Layout) {

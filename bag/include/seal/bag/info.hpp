@@ -1,9 +1,10 @@
 // info(): the summary seal-bag info prints, like `ros2 bag info` plus per-topic rates, sizes
-// and (SEAL bags) reception latency.
+// and (SEAL bags) reception latency and recorder drops.
 #pragma once
 
 #include <cstdint>
 #include <filesystem>
+#include <map>
 #include <optional>
 #include <string>
 #include <vector>
@@ -25,6 +26,9 @@ struct TopicSummary {
   // Reception - publication in milliseconds, over the messages recorded with a reception time.
   std::uint64_t latency_count = 0;
   std::optional<double> latency_mean_ms, latency_min_ms, latency_max_ms;
+  // Messages of this topic the recorder could not store (queue full, serialization failure),
+  // from the bag's dropped.json attachment; nullopt for bags without one (not SEAL-recorded).
+  std::optional<std::uint64_t> dropped;
 };
 
 struct FileSummary {
@@ -41,8 +45,14 @@ struct BagInfo {
   std::uint64_t message_count = 0;
   std::uint64_t bag_size_bytes = 0;  // every file in the bag folder
   std::vector<FileSummary> files;
-  std::vector<TopicSummary> topics;  // in topic id order
+  std::vector<TopicSummary> topics;            // in topic id order
+  std::optional<std::uint64_t> dropped_total;  // sum of dropped.json; nullopt without it
+  // Dropped messages of topics without a stored message (so without a row in topics).
+  std::map<std::string, std::uint64_t> dropped_without_messages;
 };
+
+// The attachment in which SEAL's recorder stores its drops per ROS topic: {"/topic": count}.
+inline constexpr const char* kDroppedAttachment = "dropped.json";
 
 [[nodiscard]] BagInfo info(const Reader& reader);
 
