@@ -10,6 +10,7 @@
 #include <thread>
 
 #include "recorder.hpp"
+#include "seal/agents/closed_loop.hpp"
 #include "seal/agents/participant.hpp"
 #include "seal/bag/reader.hpp"
 #include "seal/idl/integrity.hpp"
@@ -62,21 +63,25 @@ class TypedPlayer final : public TopicPlayer {
   PubSubType type_;
 };
 
-// The RSU participant with a writer per topic the bag holds, and a RunControl reader.
+// The RSU participant with a writer per topic the bag holds, and a RunControl reader; for a
+// closed-loop bag also an on-board participant standing in for the world (observations,
+// world control).
 struct Player {
   AgentParticipant ap;
+  std::unique_ptr<Participant> onboard;
   dds::DataReader* control_r = nullptr;
   std::map<std::string, std::unique_ptr<TopicPlayer>> topics;  // by ROS name
   std::vector<dds::DataWriter*> reliable;
+  std::vector<dds::DataWriter*> writers;  // closed loop: each must meet the vehicle's reader
 };
 
 template <class PubSubType>
-void add_topic(Player& p, std::string_view dds_topic, idl::TopicKind kind,
+void add_topic(Player& p, Participant& on, std::string_view dds_topic, idl::QosPreset qos,
                const std::set<std::string>& in_bag) {
   if (in_bag.count(ros_topic_name(dds_topic)) == 0) return;
-  dds::DataWriter* w = p.ap.participant->make_writer(dds_topic, dds::TypeSupport(new PubSubType()),
-                                                     idl::default_preset(kind));
-  if (kind != idl::TopicKind::kSensor) p.reliable.push_back(w);
+  dds::DataWriter* w = on.make_writer(dds_topic, dds::TypeSupport(new PubSubType()), qos);
+  if (qos.kind != idl::TopicKind::kSensor) p.reliable.push_back(w);
+  p.writers.push_back(w);
   p.topics[ros_topic_name(dds_topic)] = std::make_unique<TypedPlayer<PubSubType>>(w);
 }
 
@@ -84,17 +89,40 @@ Player open_player(const ScenarioConfig& c, const ReplayOptions& o,
                    const std::set<std::string>& in_bag) {
   Player p;
   p.ap = make_agent_participant(c, Role::kRsu, o.peers, o.interfaces);
-  using K = idl::TopicKind;
-  add_topic<idl::CameraFramePubSubType>(p, idl::topics::kInfraCamera, K::kSensor, in_bag);
-  add_topic<idl::SceneDescriptorPubSubType>(p, idl::topics::kInfraDescriptor, K::kSensor, in_bag);
-  add_topic<idl::VisualTokensPubSubType>(p, idl::topics::kInfraTokens, K::kSensor, in_bag);
-  add_topic<idl::CooperativePerceptionPubSubType>(p, idl::topics::kInfraPerception, K::kSensor,
+  Participant& v2x = *p.ap.participant;
+  const auto sensor = idl::default_preset(idl::TopicKind::kSensor);
+  const auto control = idl::default_preset(idl::TopicKind::kControl);
+  add_topic<idl::CameraFramePubSubType>(p, v2x, idl::topics::kInfraCamera, sensor, in_bag);
+  add_topic<idl::SceneDescriptorPubSubType>(p, v2x, idl::topics::kInfraDescriptor, sensor, in_bag);
+  add_topic<idl::VisualTokensPubSubType>(p, v2x, idl::topics::kInfraTokens, sensor, in_bag);
+  add_topic<idl::CooperativePerceptionPubSubType>(p, v2x, idl::topics::kInfraPerception, sensor,
                                                   in_bag);
-  add_topic<idl::RunControlPubSubType>(p, idl::topics::kRunControl, K::kControl, in_bag);
-  p.control_r = p.ap.participant->make_reader(idl::topics::kRunControl,
-                                              dds::TypeSupport(new idl::RunControlPubSubType()),
-                                              idl::default_preset(idl::TopicKind::kControl));
+  if (c.closed_loop) {  // the world's on-board topics, as seal-world writes them
+    p.onboard =
+        make_onboard_participant(c, Role::kVehicle, "seal-replay-world", o.peers, o.interfaces);
+    add_topic<idl::VehicleObservationPubSubType>(p, *p.onboard, idl::topics::kVehicleObservation,
+                                                 idl::QosPreset{idl::TopicKind::kReliable, 8},
+                                                 in_bag);
+    add_topic<idl::RunControlPubSubType>(p, *p.onboard, idl::topics::kWorldControl, control,
+                                         in_bag);
+    return p;
+  }
+  add_topic<idl::RunControlPubSubType>(p, v2x, idl::topics::kRunControl, control, in_bag);
+  p.control_r = v2x.make_reader(idl::topics::kRunControl,
+                                dds::TypeSupport(new idl::RunControlPubSubType()), control);
   return p;
+}
+
+// Closed loop: the vehicle has no READY; it is there when every writer met its reader.
+bool wait_for_vehicle_readers(Player& p, double timeout_s, const std::atomic<bool>& stop) {
+  const auto deadline = std::chrono::steady_clock::now() +
+                        std::chrono::milliseconds(static_cast<long>(timeout_s * 1000));
+  for (dds::DataWriter* w : p.writers) {
+    while (!wait_for_readers(w, 1, std::chrono::milliseconds(100))) {
+      if (stop || std::chrono::steady_clock::now() >= deadline) return false;
+    }
+  }
+  return true;
 }
 
 // Waits for the vehicle's READY (or RUNNING: a vehicle already under way).
@@ -239,8 +267,16 @@ ReplayStats replay_bag(const ScenarioConfig& config, const ReplayOptions& o,
   if (p.topics.empty())
     throw ReplayError(o.bag.string() +
                       ": no topic seal-replay plays (/seal/infra/camera, /seal/infra/descriptor, "
-                      "/seal/infra/visual_tokens, /seal/infra/cpm, /seal/run_control)");
-  st.vehicle_ready = o.ready_timeout_s <= 0 || wait_for_ready(p, o.ready_timeout_s, stop);
+                      "/seal/infra/visual_tokens, /seal/infra/cpm, /seal/run_control; closed loop "
+                      "also /seal/world/vehicle_observation, /seal/world/control)");
+  if (config.closed_loop && in_bag.count(ros_topic_name(idl::topics::kVehicleObservation)) == 0)
+    throw ReplayError(o.bag.string() +
+                      ": a closed-loop vehicle plans the world's observations, which this bag "
+                      "does not hold; play the run's bag-vehicle");
+  st.closed_loop = config.closed_loop.has_value();
+  st.vehicle_ready = o.ready_timeout_s <= 0 ||
+                     (config.closed_loop ? wait_for_vehicle_readers(p, o.ready_timeout_s, stop)
+                                         : wait_for_ready(p, o.ready_timeout_s, stop));
   if (!st.vehicle_ready || stop) return st;
   play_all(*bag, reception, o.rate, p, o, stop, st);
   for (dds::DataWriter* w : p.reliable) w->wait_for_acknowledgments({2, 0});
@@ -250,6 +286,7 @@ ReplayStats replay_bag(const ScenarioConfig& config, const ReplayOptions& o,
 
 std::string replay_json(const ReplayStats& s) {
   const nlohmann::json j = {{"times", s.times},
+                            {"closed_loop", s.closed_loop},
                             {"vehicle_ready", s.vehicle_ready},
                             {"written", s.written},
                             {"skipped_topics", s.skipped_topics},

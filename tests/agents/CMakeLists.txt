@@ -13,6 +13,7 @@ seal_add_test(NAME agents_e2e_test SOURCES e2e_test.cpp LIBS seal::common seal::
 target_compile_definitions(agents_e2e_test PRIVATE SEAL_BIN_DIR="${CMAKE_BINARY_DIR}/bin" SEAL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(agents_e2e_test seal-launch seal-rsu seal-vehicle seal-gen seal-weather seal-eval
   seal-replan seal-replay seal-train)
-seal_add_test(NAME agents_closed_loop_e2e_test SOURCES closed_loop_e2e_test.cpp LIBS seal::common nlohmann_json::nlohmann_json LABELS e2e TIMEOUT 600)
+seal_add_test(NAME agents_closed_loop_e2e_test SOURCES closed_loop_e2e_test.cpp LIBS seal::common seal::bag seal::idl nlohmann_json::nlohmann_json LABELS e2e TIMEOUT 600)
 target_compile_definitions(agents_closed_loop_e2e_test PRIVATE SEAL_BIN_DIR="${CMAKE_BINARY_DIR}/bin" SEAL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-add_dependencies(agents_closed_loop_e2e_test seal-launch seal-rsu seal-vehicle seal-world seal-replan)
+add_dependencies(agents_closed_loop_e2e_test seal-launch seal-rsu seal-vehicle seal-world seal-replan
+  seal-replay)

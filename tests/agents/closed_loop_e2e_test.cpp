@@ -2,9 +2,8 @@
 // processes, the RSU camera through the channel shim. Lockstep determinism (two runs, same seeds,
 // ideal link: byte-identical per-episode metrics), the realtime clock (a delayed RSU frame is
 // late), killing the RSU (the run completes without it) or the world (the run ends with partial
-// results), recording a run and re-planning its bag, and bad closed_loop values (exit 2, nothing
-// started). Uses the shipped checkpoint.
-// Domains 70..79.
+// results), recording a run, re-planning its bag and replaying it into a new vehicle, and bad
+// closed_loop values (exit 2, nothing started). Uses the shipped checkpoint. Domains 70..79.
 #include <gtest/gtest.h>
 #include <signal.h>
 #include <unistd.h>
@@ -12,14 +11,17 @@
 #include <chrono>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
 #include <thread>
 #include <vector>
 
+#include "seal/bag/reader.hpp"
 #include "seal/common/files.hpp"
 #include "seal/common/process.hpp"
+#include "seal/idl/topics.hpp"
 
 namespace {
 
@@ -227,10 +229,33 @@ TEST_F(ClosedLoopDds, CooperativeSafetyReadsTheRsuObjectList) {
             std::string::npos);
 }
 
-// A recorded closed-loop run (RSU camera and object lists, cooperative safety): the bags hold what
-// plans.csv and the RSU's log count, and seal-replan on the vehicle's bag re-plans every tick
-// bit-identically with the run's checkpoint, safety interventions included.
-TEST_F(ClosedLoopDds, RecordedRunReplansBitIdentically) {
+// The plans of a vehicle bag by tick: x, y, yaw and status.
+std::map<std::uint32_t, std::vector<float>> plans_of(const fs::path& bag_dir) {
+  std::map<std::uint32_t, std::vector<float>> out;
+  const seal::bag::Reader bag(bag_dir);
+  auto cursor = bag.messages({"/seal/vehicle/planned_trajectory"});
+  for (seal::bag::Message m; cursor.next(m);) {
+    seal::idl::PlannedTrajectoryPubSubType type;
+    eprosima::fastrtps::rtps::SerializedPayload_t payload(
+        static_cast<std::uint32_t>(m.data.size()));
+    std::copy(m.data.begin(), m.data.end(), payload.data);
+    payload.length = static_cast<std::uint32_t>(m.data.size());
+    seal::idl::PlannedTrajectory p;
+    EXPECT_TRUE(type.deserialize(&payload, &p));
+    std::vector<float> v(p.x().begin(), p.x().end());
+    v.insert(v.end(), p.y().begin(), p.y().end());
+    v.insert(v.end(), p.yaw().begin(), p.yaw().end());
+    v.push_back(p.status());
+    out[p.frame_index()] = v;
+  }
+  return out;
+}
+
+// A recorded closed-loop run (RSU camera and object lists, cooperative safety): seal-replan on the
+// vehicle's bag re-plans every tick bit-identically with the run's checkpoint, safety
+// interventions included, and seal-replay playing that bag into a new closed-loop vehicle gets
+// the same plans from it.
+TEST_F(ClosedLoopDds, RecordedRunReplansAndReplaysBitIdentically) {
   std::string log;
   ASSERT_EQ(seal::common::run_capture(
                 command("rec", 78,
@@ -270,7 +295,33 @@ TEST_F(ClosedLoopDds, RecordedRunReplansBitIdentically) {
   EXPECT_EQ(a["samples_missing"], 0);
   EXPECT_EQ(a["replanned"]["safety_interventions"], safety);
   EXPECT_NE(log.find("closed-loop episodes"), std::string::npos) << log;
-  std::printf("closed loop: %d plans re-planned, %d with a safety intervention\n", plans, safety);
+  // seal-replay plays the bag as world and RSU into a new closed-loop vehicle: the same plans.
+  const fs::path again = root_ / "again";
+  fs::create_directories(again);
+  const fs::path config = run / "resolved.yaml";
+  seal::common::SpawnOptions so;
+  so.log = again / "vehicle.log";
+  const pid_t vehicle =
+      seal::common::spawn({(kBin / "seal-vehicle").string(), "--config", config.string(),
+                           "--run-dir", again.string(), "--set", "record.enabled=true"},
+                          so);
+  ASSERT_GT(vehicle, 0);
+  EXPECT_EQ(
+      seal::common::run_capture({(kBin / "seal-replay").string(), "--config", config.string(),
+                                 "--run-dir", again.string(), "--set", "links.rsu_to_vehicle=ideal",
+                                 "-q", (run / "bag-vehicle").string()},
+                                &log),
+      0)
+      << log;
+  EXPECT_EQ(seal::common::wait_exit(vehicle), 0) << seal::common::read_file(again / "vehicle.log");
+  const json played = read_json(again / "replay.json");
+  EXPECT_TRUE(played["closed_loop"].get<bool>());
+  EXPECT_EQ(played["written"]["/seal/world/vehicle_observation"], plans);
+  const auto before = plans_of(run / "bag-vehicle"), after = plans_of(again / "bag-vehicle");
+  EXPECT_EQ(before.size(), static_cast<std::size_t>(plans));
+  EXPECT_TRUE(after == before) << "the replayed observations gave other plans";
+  std::printf("closed loop: %d plans re-planned and replayed, %d with a safety intervention\n",
+              plans, safety);
 }
 
 TEST_F(ClosedLoopDds, BadClosedLoopValuesStartNothing) {

@@ -11,9 +11,16 @@
 //     own plans and RunControl are not played.
 // RunControl START and FINISHED carry wall times (START: t0, scenario time 0); their stamps are
 // shifted with the same mapping and resealed (checksum), so the vehicle's timeline lines up with
-// the played frames exactly as in the recording. Frames, tokens and descriptors are written as
-// recorded (their stamps are scenario time); a sample that was damaged on the recorded link is
-// played damaged and dropped by the vehicle again.
+// the played frames exactly as in the recording.
+//
+// A closed-loop scenario (a closed_loop block) plays a closed-loop vehicle bag into a live
+// closed-loop vehicle: the player also stands in for the world, writing the recorded
+// observations and world control on board (the world's QoS), and starts when each of its
+// writers has met the vehicle's reader (the closed-loop vehicle sends no READY).
+//
+// Frames, tokens, descriptors, object lists and observations are written as recorded (their
+// stamps are scenario time); a sample that was damaged on the recorded link is played damaged
+// and dropped by the vehicle again.
 #pragma once
 
 #include <atomic>
@@ -47,7 +54,8 @@ struct ReplayOptions {
 };
 
 struct ReplayStats {
-  std::string times;  // "publication" | "reception"
+  std::string times;         // "publication" | "reception"
+  bool closed_loop = false;  // played as the world and the RSU of a closed-loop run
   bool vehicle_ready = false;
   std::map<std::string, std::uint64_t> written;  // per ROS topic
   std::uint64_t skipped_topics = 0;              // messages of topics the player does not publish
