@@ -449,9 +449,19 @@ void read_faults(const Reader& r, const YAML::Node& root, ScenarioConfig& c) {
   Reader::get(block, "rsu_clock_offset_s", c.faults.rsu_clock_offset_s);
   c.faults.rsu_restarts = read_restarts(r, block, "rsu_restarts");
   c.faults.discovery_server_restarts = read_restarts(r, block, "discovery_server_restarts");
+  c.faults.world_stalls = read_restarts(r, block, "world_stalls");
   if (!c.faults.any()) return;
   const auto refuse = [&](const std::string& why) { r.fail(block, "faults", why); };
-  if (c.closed_loop) refuse("faults act in replay runs only (not with a closed_loop block)");
+  const bool replay_faults = c.faults.rsu_any() || !c.faults.discovery_server_restarts.empty();
+  if (c.closed_loop && replay_faults)
+    refuse(
+        "RSU and discovery-server faults act in replay runs only (not with a closed_loop block); "
+        "closed loop has world_stalls");
+  if (!c.closed_loop && !c.faults.world_stalls.empty())
+    refuse("world_stalls need the world process: a closed_loop block");
+  if (!c.faults.world_stalls.empty() && c.closed_loop &&
+      c.vehicle.placement.host.kind == HostSpec::Kind::kSsh)
+    refuse("seal-launch cannot stop the world on an ssh host (the world runs beside the vehicle)");
   if (c.faults.rsu_any() && !c.rsu.enabled)
     refuse("RSU faults need an RSU: rsu.enabled is false (set it to true or remove faults)");
   if (c.faults.rsu_launched() && c.rsu.placement.host.kind == HostSpec::Kind::kSsh)

@@ -2,8 +2,9 @@
 // processes, the RSU camera through the channel shim. Lockstep determinism (two runs, same seeds,
 // ideal link: byte-identical per-episode metrics), the realtime clock (a delayed RSU frame is
 // late), killing the RSU (the run completes without it) or the world (the run ends with partial
-// results), recording a run, re-planning its bag and replaying it into a new vehicle, and bad
-// closed_loop values (exit 2, nothing started). Uses the shipped checkpoint. Domains 70..79.
+// results), a stalled world (lockstep: the same episodes), recording a run, re-planning its bag and
+// replaying it into a new vehicle, and bad closed_loop values (exit 2, nothing started). Uses the
+// shipped checkpoint. Domains 70..79 (78 and 79 each by two runs one after the other).
 #include <gtest/gtest.h>
 #include <signal.h>
 #include <unistd.h>
@@ -322,6 +323,32 @@ TEST_F(ClosedLoopDds, RecordedRunReplansAndReplaysBitIdentically) {
   EXPECT_TRUE(after == before) << "the replayed observations gave other plans";
   std::printf("closed loop: %d plans re-planned and replayed, %d with a safety intervention\n",
               plans, safety);
+}
+
+// faults.world_stalls: the world stopped (SIGSTOP) for 2 s half a second into playing. In lockstep
+// the vehicle and the RSU wait for it: the episodes come out byte-identical to a run without the
+// stall, and the run's wall time grows by about the stall.
+TEST_F(ClosedLoopDds, AStalledWorldInLockstepLeavesTheEpisodesUnchanged) {
+  const std::vector<std::string> small = {"closed_loop.episodes=2", "closed_loop.duration_s=4"};
+  std::vector<std::string> stalled = small;
+  stalled.push_back("faults.world_stalls=[{at_s: 0.5, down_s: 2}]");
+  std::string log;
+  ASSERT_EQ(seal::common::run_capture(command("calm", 79, small), &log), 0) << log;
+  ASSERT_EQ(seal::common::run_capture(command("stall", 79, stalled), &log), 0) << log;
+  EXPECT_EQ(seal::common::read_file(root_ / "stall/episodes.csv"),
+            seal::common::read_file(root_ / "calm/episodes.csv"));
+  const json launch = read_json(root_ / "stall/results.json")["launch"];
+  ASSERT_EQ(launch["faults"].size(), 1u) << launch.dump();
+  const json& f = launch["faults"][0];
+  EXPECT_EQ(f["kind"], "world_stall");
+  ASSERT_TRUE(f["stopped_at_s"].is_number()) << f.dump();
+  ASSERT_TRUE(f["continued_at_s"].is_number()) << f.dump();
+  const double stopped = f["continued_at_s"].get<double>() - f["stopped_at_s"].get<double>();
+  EXPECT_NEAR(stopped, 2.0, 0.2);
+  const double calm_s = read_json(root_ / "calm/results.json")["launch"]["wall_s"].get<double>();
+  EXPECT_GT(launch["wall_s"].get<double>(), calm_s + 1.0);
+  std::printf("world stalled %.2f s at %.2f s: episodes identical, wall %.2f s vs %.2f s\n",
+              stopped, f["stopped_at_s"].get<double>(), launch["wall_s"].get<double>(), calm_s);
 }
 
 TEST_F(ClosedLoopDds, BadClosedLoopValuesStartNothing) {

@@ -284,6 +284,18 @@ TEST(ScenarioFaults, BadFaultsNameTheirField) {
                    "rsu: {encoding: jpeg}\n",
                6, "faults", "replay runs only");
   expect_error(k, 0, "faults", "need an RSU", {"faults.rsu_start_delay_s=1", "rsu.enabled=false"});
+  // World stalls: closed loop only, in time order.
+  expect_error(k + "faults: {world_stalls: [{at_s: 1, down_s: 1}]}\n", 6, "faults",
+               "world_stalls need the world process: a closed_loop block");
+  expect_error(std::string(kClosedLoop) +
+                   "faults: {world_stalls: [{at_s: 1, down_s: 2}, {at_s: 2, down_s: 1}]}\n",
+               9, "faults.world_stalls[1].at_s", "back up (at 3 s)");
+  const auto stalled = parse_scenario(
+      std::string(kClosedLoop) + "faults: {world_stalls: [{at_s: 0.5, down_s: 2}]}\n", "s.yaml", {},
+      "/base");
+  ASSERT_EQ(stalled.faults.world_stalls.size(), 1u);
+  EXPECT_DOUBLE_EQ(stalled.faults.world_stalls[0].down_s, 2.0);
+  EXPECT_TRUE(stalled.faults.launched());
 }
 
 // Every scenario file the repository ships passes the schema and the reader.

@@ -729,13 +729,89 @@ class ServerFaults {
   nlohmann::json record_ = nlohmann::json::array();
 };
 
+// faults.world_stalls (closed loop): stops the world (SIGSTOP) and lets it go on (SIGCONT), wall
+// seconds after it starts playing (its episodes.csv exists), recording what it did
+// (results.json: launch.faults). release() lets a stopped world go on when the run is ended, so
+// that it can take its SIGTERM.
+class WorldFaults {
+ public:
+  explicit WorldFaults(const LaunchPlan& p) : p_(p) {}
+
+  // One look at the clock; `world` is the live world's pid (0 when it has ended).
+  void step(pid_t world) {
+    const auto& all = p_.c.faults.world_stalls;
+    if (world <= 0 || next_ >= all.size()) return;
+    if (!playing_) {
+      if (!fs::exists(p_.run_dir / "episodes.csv")) return;
+      playing_ = std::chrono::steady_clock::now();
+    }
+    const double now_s = seconds_playing();
+    const auto& f = all[next_];
+    if (stopped_ == 0 && now_s >= f.at_s) {
+      kill(world, SIGSTOP);
+      stopped_ = world;
+      current_ = {{"kind", "world_stall"},
+                  {"at_s", f.at_s},
+                  {"down_s", f.down_s},
+                  {"pid", world},
+                  {"stopped_at_s", now_s}};
+      std::fprintf(stderr, "seal-launch: fault: stopped seal-world (pid %d) at %.3f s\n", world,
+                   now_s);
+    } else if (stopped_ != 0 && now_s >= f.at_s + f.down_s) {
+      kill(stopped_, SIGCONT);
+      current_["continued_at_s"] = now_s;
+      record_.push_back(current_);
+      std::fprintf(stderr, "seal-launch: fault: seal-world goes on at %.3f s\n", now_s);
+      stopped_ = 0;
+      ++next_;
+    }
+  }
+
+  void release() {
+    if (stopped_ == 0) return;
+    kill(stopped_, SIGCONT);
+    current_["continued_at_s"] = seconds_playing();
+    current_["cut_short"] = "the run was ended during the stall";
+    record_.push_back(current_);
+    stopped_ = 0;
+    ++next_;
+  }
+
+  // What was done; stalls the run did not reach say so.
+  [[nodiscard]] nlohmann::json record() const {
+    nlohmann::json all = record_;
+    const auto& stalls = p_.c.faults.world_stalls;
+    for (std::size_t i = next_; i < stalls.size(); ++i)
+      all.push_back({{"kind", "world_stall"},
+                     {"at_s", stalls[i].at_s},
+                     {"down_s", stalls[i].down_s},
+                     {"stopped_at_s", nullptr},
+                     {"skipped", "the world ended first"}});
+    return all;
+  }
+
+ private:
+  [[nodiscard]] double seconds_playing() const {
+    return playing_
+               ? std::chrono::duration<double>(std::chrono::steady_clock::now() - *playing_).count()
+               : 0.0;
+  }
+
+  const LaunchPlan& p_;
+  std::optional<std::chrono::steady_clock::time_point> playing_;
+  std::size_t next_ = 0;
+  pid_t stopped_ = 0;
+  nlohmann::json current_;
+  nlohmann::json record_ = nlohmann::json::array();
+};
+
 // How the agents ended.
 struct AgentsOutcome {
   std::map<std::string, int> exit_codes;  // "vehicle", "rsu"
   double wall_s = 0.0;
   bool timed_out = false;
   bool interrupted = false;
-  nlohmann::json faults = nlohmann::json::array();  // what RsuFaults and ServerFaults did
+  nlohmann::json faults = nlohmann::json::array();  // what the fault injectors did
 };
 
 // Starts the agents (pids.json lists them; closed loop: the world too) and waits for them. They
@@ -765,6 +841,7 @@ AgentsOutcome run_agents(const LaunchPlan& p, DiscoveryServer& server) {
     if (name == "vehicle") vehicle_done = std::chrono::steady_clock::now();
   };
   ServerFaults server_faults(p, server);
+  WorldFaults world_faults(p);
   RsuFaults faults(p, [&](const std::string& log_name) {
     start(p.rsu_cmd, "rsu", log_name);
     write_pids();
@@ -803,6 +880,9 @@ AgentsOutcome run_agents(const LaunchPlan& p, DiscoveryServer& server) {
       const pid_t server_before = server.pid();
       server_faults.step();
       if (server.pid() != server_before) write_pids();
+      pid_t world = 0;
+      for (const auto& [child, name] : children) world = name == "world" ? child : world;
+      world_faults.step(world);
     }
     const auto now = std::chrono::steady_clock::now();
     const bool over_time = now - t_start > std::chrono::duration<double>(p.c.timeout_s);
@@ -815,6 +895,7 @@ AgentsOutcome run_agents(const LaunchPlan& p, DiscoveryServer& server) {
     if ((g_stop || over_time || rsu_lingers || world_over || world_alone) && !term_sent) {
       out.interrupted = g_stop;
       out.timed_out = over_time && !g_stop;
+      world_faults.release();
       for (const auto& [child, name] : children) kill(child, SIGTERM);
       term_sent = now;
     }
@@ -826,6 +907,7 @@ AgentsOutcome run_agents(const LaunchPlan& p, DiscoveryServer& server) {
   out.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
   out.faults = faults.record();
   for (const auto& f : server_faults.record()) out.faults.push_back(f);
+  for (const auto& f : world_faults.record()) out.faults.push_back(f);
   return out;
 }
 

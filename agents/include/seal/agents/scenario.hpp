@@ -159,7 +159,8 @@ struct SecurityConfig {
   std::filesystem::path pki;  // deploy/security/make-pki.sh output folder (absolute after load)
 };
 
-// faults: what seal-launch injects into a replay run (docs/reliability.md, "Fault injection").
+// faults: what seal-launch injects into a run (docs/reliability.md, "Fault injection"): the RSU
+// and discovery-server faults in replay runs, world stalls in closed loop.
 struct RsuRestart {
   double at_s = 0.0;    // [s] scenario time after t0 when the process is killed (SIGKILL)
   double down_s = 0.0;  // [s] scenario time from the kill until seal-launch starts it again
@@ -168,13 +169,16 @@ struct RsuRestart {
 struct FaultsConfig {
   std::vector<RsuRestart> rsu_restarts;               // in time order, not overlapping
   std::vector<RsuRestart> discovery_server_restarts;  // likewise, of seal-launch's server
-  double rsu_start_delay_s = 0.0;                     // [s] wall time after the vehicle's start
+  // Closed loop: the world stopped (SIGSTOP) at at_s for down_s, wall seconds after it starts
+  // playing.
+  std::vector<RsuRestart> world_stalls;
+  double rsu_start_delay_s = 0.0;   // [s] wall time after the vehicle's start
   double rsu_clock_offset_s = 0.0;  // [s] added to every wall-clock reading of the RSU
   // Faults of the RSU process that seal-launch injects (kills, starts).
   [[nodiscard]] bool rsu_launched() const { return !rsu_restarts.empty() || rsu_start_delay_s > 0; }
   // Faults seal-launch injects; the clock offset the RSU applies itself.
   [[nodiscard]] bool launched() const {
-    return rsu_launched() || !discovery_server_restarts.empty();
+    return rsu_launched() || !discovery_server_restarts.empty() || !world_stalls.empty();
   }
   [[nodiscard]] bool rsu_any() const { return rsu_launched() || rsu_clock_offset_s != 0.0; }
   [[nodiscard]] bool any() const { return launched() || rsu_clock_offset_s != 0.0; }
