@@ -8,6 +8,8 @@
 
 #include "seal/bag/info.hpp"
 #include "seal/bag/writer.hpp"
+#include "seal/idl/qos.hpp"
+#include "seal/idl/topics.hpp"
 
 namespace seal::agents {
 
@@ -31,6 +33,33 @@ std::string ros_type_name(std::string_view dds_type) {
   }
   if (!out.empty() && out.back() == '_') out.pop_back();
   return out;
+}
+
+std::string offered_qos_profiles(std::string_view dds_topic) {
+  namespace t = idl::topics;
+  idl::TopicKind kind = idl::TopicKind::kSensor;
+  int depth = 0;
+  if (dds_topic == t::kRunControl || dds_topic == t::kWorldControl) {
+    kind = idl::TopicKind::kControl;
+  } else if (dds_topic == t::kTrajectory) {
+    kind = idl::TopicKind::kReliable;
+  } else if (dds_topic == t::kVehicleObservation) {
+    kind = idl::TopicKind::kReliable;
+    depth = 8;  // the world's on-board preset
+  } else if (dds_topic.rfind("rt/seal/infra/", 0) != 0) {
+    return "";
+  }
+  const idl::QosPreset q{kind, depth > 0 ? depth : idl::default_preset(kind).depth};
+  // rmw enums: history 1 keep_last; reliability 1 reliable, 2 best_effort; durability
+  // 1 transient_local, 2 volatile; liveliness 1 automatic; durations 0 = the default.
+  const bool reliable = q.kind != idl::TopicKind::kSensor;
+  const bool transient = q.kind == idl::TopicKind::kControl;
+  const char* unset = "\n    sec: 0\n    nsec: 0";
+  return std::string("- history: 1\n  depth: ") + std::to_string(q.depth) +
+         "\n  reliability: " + (reliable ? "1" : "2") +
+         "\n  durability: " + (transient ? "1" : "2") + "\n  deadline:" + unset +
+         "\n  lifespan:" + unset + "\n  liveliness: 1\n  liveliness_lease_duration:" + unset +
+         "\n  avoid_ros_namespace_conventions: false";
 }
 
 std::int64_t host_now_ns() {
@@ -136,7 +165,9 @@ void Recorder::run() {
         for (const Item& m : batch) {
           auto it = ids.find(m.topic);
           if (it == ids.end())
-            it = ids.emplace(m.topic, writer_->add_topic({m.topic, m.type, "cdr", ""})).first;
+            it = ids.emplace(m.topic, writer_->add_topic({m.topic, m.type, "cdr",
+                                                          offered_qos_profiles("rt" + m.topic)}))
+                     .first;
           writer_->write(it->second, m.publication_ns, m.data, m.reception_ns);
           ++done;
         }

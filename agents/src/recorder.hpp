@@ -34,6 +34,11 @@ namespace seal::agents {
 // "seal_msgs::msg::dds_::CameraFrame_" -> "seal_msgs/msg/CameraFrame" (rosbag2's type column).
 [[nodiscard]] std::string ros_type_name(std::string_view dds_type);
 
+// rosbag2's offered_qos_profiles of a SEAL DDS topic: the QoS SEAL's writers of that topic offer
+// (seal/idl/qos.hpp presets), as the YAML list rosbag2 records (one profile); "" for a topic
+// SEAL does not write. `ros2 bag play` offers it again, so transient-local control topics stay so.
+[[nodiscard]] std::string offered_qos_profiles(std::string_view dds_topic);
+
 // The host's CLOCK_REALTIME [ns since the epoch]: what Fast DDS stamps as a sample's source
 // timestamp in write() (faults.rsu_clock_offset_s shifts the agents' Clock, not this).
 [[nodiscard]] std::int64_t host_now_ns();

@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 #include <unistd.h>
+#include <yaml-cpp/yaml.h>
 
 #include <filesystem>
 #include <optional>
@@ -138,6 +139,43 @@ TEST(Recorder, ABagWithoutDropsSaysZero) {
   EXPECT_NE(
       seal::bag::format_info(info).find("Dropped:    0 (messages the recorder could not store)"),
       std::string::npos);
+}
+
+// Each topic's offered_qos_profiles: rosbag2's YAML list with the QoS SEAL's writers offer.
+TEST(Recorder, TopicsCarryTheQosTheirWritersOffer) {
+  const auto profile = [](std::string_view topic) {
+    const YAML::Node list = YAML::Load(seal::agents::offered_qos_profiles(topic));
+    EXPECT_TRUE(list.IsSequence() && list.size() == 1) << topic;
+    return list[0];
+  };
+  const YAML::Node camera = profile(seal::idl::topics::kInfraCamera);
+  EXPECT_EQ(camera["history"].as<int>(), 1);
+  EXPECT_EQ(camera["depth"].as<int>(), 2);
+  EXPECT_EQ(camera["reliability"].as<int>(), 2);  // best effort
+  EXPECT_EQ(camera["durability"].as<int>(), 2);   // volatile
+  EXPECT_EQ(camera["deadline"]["sec"].as<int>(), 0);
+  EXPECT_EQ(camera["liveliness"].as<int>(), 1);
+  EXPECT_FALSE(camera["avoid_ros_namespace_conventions"].as<bool>());
+  const YAML::Node control = profile(seal::idl::topics::kRunControl);
+  EXPECT_EQ(control["reliability"].as<int>(), 1);  // reliable
+  EXPECT_EQ(control["durability"].as<int>(), 1);   // transient local
+  EXPECT_EQ(control["depth"].as<int>(), 16);
+  const YAML::Node plans = profile(seal::idl::topics::kTrajectory);
+  EXPECT_EQ(plans["reliability"].as<int>(), 1);
+  EXPECT_EQ(plans["durability"].as<int>(), 2);
+  EXPECT_EQ(profile(seal::idl::topics::kVehicleObservation)["depth"].as<int>(), 8);
+  EXPECT_EQ(seal::agents::offered_qos_profiles("rt/other/topic"), "");
+  // The recorder writes them into the topics table.
+  const fs::path dir = fresh_dir("qos");
+  {
+    Recorder rec(dir, {});
+    seal::idl::RunControl m;
+    rec.record<seal::idl::RunControlPubSubType>(seal::idl::topics::kRunControl, m, 1);
+  }
+  const seal::bag::Reader bag(dir);
+  ASSERT_EQ(bag.topics().size(), 1u);
+  EXPECT_EQ(bag.topics().begin()->second.offered_qos_profiles,
+            seal::agents::offered_qos_profiles(seal::idl::topics::kRunControl));
 }
 
 TEST(Recorder, AnExistingBagIsRefused) {
