@@ -34,6 +34,12 @@ int main(int argc, char** argv) {
     auto frame =
         seal::test::take_one<seal::idl::CameraFrame>(reader, std::chrono::milliseconds(200));
     if (!frame) continue;
+    // The sender's pong reader may have met this writer on its side only: a volatile writer
+    // sends nothing to a reader it meets after the write, so wait for the match here first.
+    if (!seal::agents::wait_for_readers(writer, 1, std::chrono::milliseconds(10000))) {
+      std::fprintf(stderr, "seal-dds-echo: no reader for the echo within 10 s\n");
+      return 1;
+    }
     writer->write(&*frame);
     ++echoed;
   }
