@@ -2,11 +2,9 @@
 
 #include <cmath>
 #include <cstdio>
-#include <functional>
 #include <map>
 #include <mutex>
 #include <nlohmann/json.hpp>
-#include <sstream>
 #include <string_view>
 
 #include "listener.hpp"
@@ -18,12 +16,10 @@
 #include "seal/idl/integrity.hpp"
 #include "seal/idl/time.hpp"
 #include "seal/idl/topics.hpp"
-#include "seal/scenarios/image_io.hpp"
 
 namespace seal::agents {
 
 namespace dds = eprosima::fastdds::dds;
-using seal::geometry::Pose2;
 
 namespace {
 
