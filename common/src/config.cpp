@@ -16,21 +16,26 @@ namespace {
 
 // The value past kMaxConfigValues when `root` is walked with its aliases expanded, as every
 // reader walks it; none when it holds fewer. Nested aliases (`b: &b [*a, *a]`, ...) make a few
-// hundred bytes expand exponentially, and every walk of them hang.
+// hundred bytes expand exponentially, and an anchor used inside its own node (`a: &a [*a]`)
+// makes a cycle: every walk of either hangs. Values are counted as they are queued, so the walk
+// itself holds at most kMaxConfigValues nodes.
 std::optional<YAML::Node> past_value_cap(const YAML::Node& root) {
-  std::size_t values = 0;
+  std::size_t values = 1;
   std::vector<YAML::Node> stack{root};
+  const auto queue = [&](const YAML::Node& n) {
+    if (++values > kMaxConfigValues) return false;
+    stack.push_back(n);
+    return true;
+  };
   while (!stack.empty()) {
     const YAML::Node node = stack.back();
     stack.pop_back();
-    if (++values > kMaxConfigValues) return node;
     if (node.IsSequence()) {
-      for (const auto& item : node) stack.push_back(item);
+      for (const auto& item : node)
+        if (!queue(item)) return item;
     } else if (node.IsMap()) {
-      for (const auto& kv : node) {
-        stack.push_back(kv.first);
-        stack.push_back(kv.second);
-      }
+      for (const auto& kv : node)
+        if (!queue(kv.first) || !queue(kv.second)) return kv.second;
     }
   }
   return std::nullopt;

@@ -86,6 +86,30 @@ TEST(YamlTest, AliasBombsAreRefusedBeforeAnythingWalksThem) {
   EXPECT_NO_THROW((void)seal::common::parse_yaml(alias_bomb(4, 8), "ok.yaml"));
 }
 
+// An anchor used inside its own node is a cycle: refused by the same cap, in bounded memory
+// (the walk queued every node it met before counting it: a fuzzed closed-loop file of 189
+// bytes ran out of 2 GiB).
+TEST(YamlTest, AnAnchorInsideItsOwnNodeIsRefused) {
+  // A wide one with the aliases last, as the fuzzer found it: the walk, last in first out,
+  // used to take an alias, queue 200 nodes and take the next alias, about 50 million nodes
+  // queued (past 2 GiB) before it had counted the cap.
+  std::string wide = "a: &a [x";
+  for (int i = 0; i < 200; ++i) wide += ", x";
+  wide += ", *a, *a]\n";
+  const auto start = std::chrono::steady_clock::now();
+  for (const std::string& text : {std::string("a: &a [x, *a, *a, *a]\n"),
+                                  std::string("m: &m {k: *m, j: [*m, *m]}\n"), wide}) {
+    try {
+      (void)seal::common::parse_yaml(text, "cycle.yaml");
+      FAIL() << "a cyclic node was accepted: " << text;
+    } catch (const LocatedError& e) {
+      EXPECT_NE(e.message().find("expands to more than 262144 values"), std::string::npos)
+          << e.what();
+    }
+  }
+  EXPECT_LT(std::chrono::steady_clock::now() - start, std::chrono::seconds(5));
+}
+
 TEST(YamlTest, AnAliasBombInASetValueIsRefused) {
   YAML::Node root = seal::common::parse_yaml("a: 1\n", "x.yaml");
   // A flow list whose items repeat each other: 8^9 values once expanded.
