@@ -17,6 +17,7 @@ seal_add_library(scenarios
   src/world.cpp
   src/world_map.cpp
   src/world_spawn.cpp
+  src/road_user_models.cpp
   src/expert_planner.cpp
   src/renderer.cpp
   src/description.cpp

@@ -561,7 +561,7 @@ GenStats generate_dataset(const GenOptions& opt, const std::function<void(int, i
   const auto t0 = std::chrono::steady_clock::now();
   std::unique_ptr<SpdWriter> writer;
   if (opt.write) writer = std::make_unique<SpdWriter>(opt.out, SpdWriter::Mode::kCreate);
-  const Renderer renderer(opt.width, opt.height, splitmix(opt.seed ^ 0x1234ull));
+  const Renderer renderer(opt.width, opt.height, splitmix(opt.seed ^ 0x1234ull), opt.road_users);
   std::vector<SequenceResult> results(static_cast<std::size_t>(opt.sequences));
   std::atomic<int> next{0};
   std::atomic<int> done{0};

@@ -7,6 +7,8 @@
 #include <opencv2/imgproc.hpp>
 #include <random>
 
+#include "road_user_models.hpp"
+
 namespace seal::scenarios {
 using seal::geometry::ObstacleClass;
 
@@ -39,6 +41,7 @@ struct Box3 {
   int instance;
   bool windows;
   int signal_arm;
+  int model = -1;  // index of its detailed road-user model (then l, w: the footprint only)
 };
 
 SemanticClass agent_class(ObstacleClass c) {
@@ -280,7 +283,8 @@ bool AgentVisibility::visible(int width, int height) const {
   return pixels >= std::max(12, width * height / 10000);
 }
 
-Renderer::Renderer(int width, int height, std::uint64_t seed) : width_(width), height_(height) {
+Renderer::Renderer(int width, int height, std::uint64_t seed, RoadUserStyle style)
+    : width_(width), height_(height), style_(style) {
   std::mt19937_64 rng(seed);
   const int w = width + pad_, h = height + pad_;
   const double scale = std::max(1.0, width / 640.0);
@@ -307,8 +311,10 @@ Renderer::Renderer(int width, int height, std::uint64_t seed) : width_(width), h
 
 namespace {
 
-// Static boxes (signal heads coloured by their signal's state) and the agents' boxes.
-std::vector<Box3> scene_boxes(const WorldMap& map, const WorldSnapshot& snap, int skip_agent) {
+// Static boxes (signal heads coloured by their signal's state) and the agents' boxes; in the
+// detailed style a road user other than a pedestrian is one footprint box pointing at its model.
+std::vector<Box3> scene_boxes(const WorldMap& map, const WorldSnapshot& snap, int skip_agent,
+                              RoadUserStyle style, std::vector<detail::RoadUserModel>& models) {
   std::vector<Box3> boxes;
   boxes.reserve(map.boxes.size() + snap.agents.size() * 4);
   for (const auto& b : map.boxes) {
@@ -326,6 +332,14 @@ std::vector<Box3> scene_boxes(const WorldMap& map, const WorldSnapshot& snap, in
   for (std::size_t i = 0; i < snap.agents.size(); ++i) {
     const auto& a = snap.agents[i];
     if (!a.active || a.id == skip_agent) continue;
+    if (style == RoadUserStyle::kDetailed && a.cls != ObstacleClass::kPedestrian) {
+      const double off = a.id == 0 ? seal::geometry::kEgoCentreOffset : 0.0;
+      boxes.push_back({a.x + off * std::cos(a.yaw), a.y + off * std::sin(a.yaw), a.yaw, a.length,
+                       a.width, 0.0, a.height, a.rgb, agent_class(a.cls), static_cast<int>(i),
+                       false, -1, static_cast<int>(models.size())});
+      models.push_back(detail::road_user_model(a));
+      continue;
+    }
     agent_boxes(a, static_cast<int>(i), boxes);
   }
   return boxes;
@@ -400,8 +414,32 @@ void draw_box(Raster& raster, const Box3& b, double dist, const std::array<doubl
   }
 }
 
+// A detailed road user: parts by layer, far to near within one, then the decals; front faces only.
+void draw_model(Raster& raster, const detail::RoadUserModel& m, const Box3& b, const V3& cam_pos,
+                std::vector<V3>& poly) {
+  std::vector<std::pair<double, const detail::Part*>> order;
+  for (const auto& p : m.parts) {
+    const V3 d = sub(cam_pos, p.centre);
+    order.emplace_back(p.layer * 1e6 - std::sqrt(dot3(d, d)), &p);
+  }
+  std::sort(order.begin(), order.end(),
+            [](const auto& x, const auto& y) { return x.first < y.first; });
+  auto draw_face = [&](const detail::Face& f) {
+    if (dot3(f.normal, sub(cam_pos, f.pts[0])) <= 0) return;  // back face
+    poly.assign(f.pts.begin(), f.pts.end());
+    if (f.ground)
+      raster.draw(poly, f.rgb, SemanticClass::kRoad, -1, 1.0);
+    else
+      raster.draw(poly, f.rgb, b.cls, b.instance, lambert(f.normal));
+  };
+  for (const auto& [key, part] : order)
+    for (const auto& f : part->faces) draw_face(f);
+  for (const auto& f : m.decals) draw_face(f);
+}
+
 // Boxes far to near (by the distance to the nearest point of their footprint).
-void draw_boxes(Raster& raster, const std::vector<Box3>& boxes, const PinholeCamera& cam,
+void draw_boxes(Raster& raster, const std::vector<Box3>& boxes,
+                const std::vector<detail::RoadUserModel>& models, const PinholeCamera& cam,
                 std::vector<V3>& poly) {
   const auto cam_pos = cam.local_to_camera.inverse().translation;
   std::vector<std::pair<double, std::size_t>> order;
@@ -420,7 +458,13 @@ void draw_boxes(Raster& raster, const std::vector<Box3>& boxes, const PinholeCam
   }
   std::sort(order.begin(), order.end(),
             [](const auto& x, const auto& y) { return x.first > y.first; });
-  for (const auto& [dist, bi] : order) draw_box(raster, boxes[bi], dist, cam_pos, poly);
+  for (const auto& [dist, bi] : order) {
+    const Box3& b = boxes[bi];
+    if (b.model >= 0)
+      draw_model(raster, models[static_cast<std::size_t>(b.model)], b, cam_pos, poly);
+    else
+      draw_box(raster, b, dist, cam_pos, poly);
+  }
 }
 
 // Visible pixels and bounding box of each agent, from the face ids.
@@ -447,20 +491,42 @@ void count_visible_pixels(const cv::Mat& ids, const std::vector<FaceInfo>& faces
   }
 }
 
-// Unoccluded silhouettes: project each agent's hull box alone (projected_pixels, truncated).
+// The local-frame points whose convex hull is an agent's silhouette: its model's vertices in the
+// detailed style (shadow excluded), else the corners of its box.
+void silhouette_points(const AgentState& a, const detail::RoadUserModel* model,
+                       std::vector<V3>& pts) {
+  pts.clear();
+  if (model) {
+    for (const auto& p : model->parts)
+      for (const auto& f : p.faces)
+        if (!f.ground) pts.insert(pts.end(), f.pts.begin(), f.pts.end());
+    for (const auto& f : model->decals) pts.insert(pts.end(), f.pts.begin(), f.pts.end());
+    return;
+  }
+  const double c = std::cos(a.yaw), s = std::sin(a.yaw);
+  const double off = a.id == 0 ? seal::geometry::kEgoCentreOffset : 0.0;
+  for (int k = 0; k < 8; ++k) {
+    const double u = (k & 1 ? 0.5 : -0.5) * a.length + off, v = (k & 2 ? 0.5 : -0.5) * a.width,
+                 z = k & 4 ? a.height : 0.0;
+    pts.push_back({a.x + u * c - v * s, a.y + u * s + v * c, z});
+  }
+}
+
+// Unoccluded silhouettes: project each agent's hull alone (projected_pixels, truncated).
+// model_of[i]: index in models of agent i's detailed model, -1 for a box-style agent.
 void project_silhouettes(const WorldSnapshot& snap, const PinholeCamera& cam, int skip_agent, int W,
-                         int H, std::vector<AgentVisibility>& vis) {
+                         int H, const std::vector<detail::RoadUserModel>& models,
+                         const std::vector<int>& model_of, std::vector<AgentVisibility>& vis) {
+  std::vector<V3> local;
   for (std::size_t i = 0; i < snap.agents.size(); ++i) {
     const auto& a = snap.agents[i];
     if (!a.active || a.id == skip_agent) continue;
-    const double c = std::cos(a.yaw), s = std::sin(a.yaw);
-    const double off = a.id == 0 ? seal::geometry::kEgoCentreOffset : 0.0;
+    silhouette_points(
+        a, model_of[i] >= 0 ? &models[static_cast<std::size_t>(model_of[i])] : nullptr, local);
     std::vector<cv::Point2f> pts;
     bool behind = false;
-    for (int k = 0; k < 8; ++k) {
-      const double u = (k & 1 ? 0.5 : -0.5) * a.length + off, v = (k & 2 ? 0.5 : -0.5) * a.width,
-                   z = k & 4 ? a.height : 0.0;
-      const auto p = cam.project({a.x + u * c - v * s, a.y + u * s + v * c, z});
+    for (const auto& q : local) {
+      const auto p = cam.project(q);
       if (!p) {
         behind = true;
         break;
@@ -528,7 +594,9 @@ RenderResult Renderer::render(const WorldMap& map, const WorldSnapshot& snap,
     for (const auto& p : g.pts) poly.push_back({p.x, p.y, g.z});
     raster.draw(poly, g.rgb, g.cls, -1, 1.0);
   }
-  draw_boxes(raster, scene_boxes(map, snap, skip_agent), cam, poly);
+  std::vector<detail::RoadUserModel> models;
+  const auto boxes = scene_boxes(map, snap, skip_agent, style_, models);
+  draw_boxes(raster, boxes, models, cam, poly);
 
   // Texture and sensor noise at per-frame offsets.
   std::mt19937_64 frng(frame_seed);
@@ -558,7 +626,10 @@ RenderResult Renderer::render(const WorldMap& map, const WorldSnapshot& snap,
   out.visibility.resize(snap.agents.size());
   for (std::size_t i = 0; i < snap.agents.size(); ++i) out.visibility[i].id = snap.agents[i].id;
   count_visible_pixels(ids, faces, out.visibility);
-  project_silhouettes(snap, cam, skip_agent, W, H, out.visibility);
+  std::vector<int> model_of(snap.agents.size(), -1);
+  for (const auto& b : boxes)
+    if (b.model >= 0) model_of[static_cast<std::size_t>(b.instance)] = b.model;
+  project_silhouettes(snap, cam, skip_agent, W, H, models, model_of, out.visibility);
   if (with_maps) fill_maps(ids, faces, out);
   return out;
 }

@@ -26,3 +26,17 @@ seal_add_test(NAME perception_reference_test
   LIBS seal::perception seal::common ${OpenCV_LIBS}
   LABELS unit TIMEOUT 300)
 target_include_directories(perception_reference_test PRIVATE ${OpenCV_INCLUDE_DIRS})
+
+# Scoring detections against labels (hand-computed IoU, matching order, Wilson intervals).
+seal_add_test(NAME perception_evaluation_test
+  SOURCES evaluation_test.cpp
+  LIBS seal::perception
+  LABELS unit TIMEOUT 60)
+
+# seal-perceive on seal-gen worlds drawn as boxes and as detailed road users; bad input.
+find_package(nlohmann_json REQUIRED)
+seal_add_test(NAME perception_perceive_tool_test
+  SOURCES perceive_tool_test.cpp
+  LIBS seal::common nlohmann_json::nlohmann_json
+  LABELS unit TIMEOUT 180)
+add_dependencies(perception_perceive_tool_test seal-gen seal-perceive)

@@ -3,7 +3,11 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <array>
 #include <cmath>
+#include <cstdlib>
+#include <utility>
 
 namespace seal::scenarios {
 namespace {
@@ -84,6 +88,90 @@ TEST(Renderer, DepthOfGroundPixelMatchesGeometry) {
     }
   }
   EXPECT_GT(sky, 0);
+}
+
+// One dark-red car crossing 12 m ahead of the ego's camera, its left side to the camera, drawn
+// in both styles on the same road with the same noise.
+struct CrossingCar {
+  World world{[] {
+                WorldConfig c;
+                c.vehicles = 0;
+                c.cyclists = 0;
+                c.pedestrians = 0;
+                c.occluders = 0;
+                return c;
+              }(),
+              3};
+  WorldSnapshot snap = world.snapshot();
+  PinholeCamera cam;
+  AgentState car{};
+  CrossingCar() {
+    const auto& ego = snap.agents[0];
+    cam = vehicle_camera(ego.x, ego.y, ego.yaw, 640, 360);
+    car.id = 7;
+    car.cls = seal::geometry::ObstacleClass::kCar;
+    car.length = 4.5, car.width = 1.8, car.height = 1.5;
+    const double ahead = kVehicleCamX + 12.0;
+    car.x = ego.x + ahead * std::cos(ego.yaw);
+    car.y = ego.y + ahead * std::sin(ego.yaw);
+    car.yaw = ego.yaw + M_PI / 2;
+    car.active = true;
+    car.rgb = {150, 20, 20};
+    snap.agents.push_back(car);
+  }
+  // The pixel of a point in the car's body frame (x forward, y left, z up).
+  std::pair<int, int> pixel(double x, double y, double z) const {
+    const double c = std::cos(car.yaw), s = std::sin(car.yaw);
+    const auto p = cam.project({car.x + x * c - y * s, car.y + x * s + y * c, z});
+    EXPECT_TRUE(p);
+    return {static_cast<int>((*p)[0]), static_cast<int>((*p)[1])};
+  }
+  RenderResult render(RoadUserStyle style) const {
+    return Renderer(640, 360, 1, style).render(world.map(), snap, cam, 0, true, 7);
+  }
+};
+
+const std::uint8_t* rgb_at(const RenderResult& r, std::pair<int, int> px) {
+  return &r.rgb.data[(static_cast<std::size_t>(px.second) * r.rgb.width + px.first) * 3];
+}
+std::uint8_t class_at(const RenderResult& r, std::pair<int, int> px) {
+  return r.semantic.ids[static_cast<std::size_t>(px.second) * r.semantic.width + px.first];
+}
+
+TEST(Renderer, DetailedCarsHaveWheelsAndAShadowOutsideTheirLabel) {
+  const CrossingCar s;
+  const RenderResult boxes = s.render(RoadUserStyle::kBoxes);
+  const RenderResult detailed = s.render(RoadUserStyle::kDetailed);
+  const auto car = static_cast<std::uint8_t>(SemanticClass::kCar);
+  // Front wheel centre on the near side: a grey rim in the detailed style, red body in boxes.
+  const auto wheel = s.pixel(2.25 - 0.8, 0.93, 0.32);
+  ASSERT_EQ(class_at(detailed, wheel), car);
+  ASSERT_EQ(class_at(boxes, wheel), car);
+  const std::uint8_t* d = rgb_at(detailed, wheel);
+  const std::uint8_t* b = rgb_at(boxes, wheel);
+  EXPECT_LT(std::abs(d[0] - d[2]), 30) << +d[0] << " " << +d[1] << " " << +d[2];
+  EXPECT_GT(d[1], 70);
+  EXPECT_GT(b[0] - b[2], 60) << +b[0] << " " << +b[2];
+  // The contact shadow 0.15 m in front of the car's side: road, darker than without it.
+  const auto ground = s.pixel(0.0, 0.9 + 0.15, 0.0);
+  EXPECT_EQ(class_at(detailed, ground), static_cast<std::uint8_t>(SemanticClass::kRoad));
+  const auto lum = [](const std::uint8_t* p) { return p[0] + p[1] + p[2]; };
+  EXPECT_LT(lum(rgb_at(detailed, ground)) + 60, lum(rgb_at(boxes, ground)));
+  // The label box is the car's pixels only: the bounding box of the car class, shadow excluded.
+  const AgentVisibility& v = detailed.visibility.back();
+  ASSERT_GT(v.pixels, 500);
+  int x0 = 9999, y0 = 9999, x1 = -1, y1 = -1, n = 0;
+  for (int r = 0; r < 360; ++r)
+    for (int c = 0; c < 640; ++c)
+      if (detailed.semantic.ids[static_cast<std::size_t>(r) * 640 + c] == car)
+        x0 = std::min(x0, c), y0 = std::min(y0, r), x1 = std::max(x1, c), y1 = std::max(y1, r), ++n;
+  EXPECT_EQ(v.pixels, n);
+  const std::array<int, 4> label{v.xmin, v.ymin, v.xmax, v.ymax}, pixels{x0, y0, x1, y1};
+  EXPECT_EQ(label, pixels);
+  EXPECT_LT(v.ymax, ground.second);
+  // Unoccluded, the car covers most of the hull of its own model (seal-gen's occluded_state 0
+  // needs > 0.9). The box style divides by its bounding box hull: 0.81 for this car.
+  EXPECT_GT(v.pixels / v.projected_pixels, 0.9) << v.pixels << " / " << v.projected_pixels;
 }
 
 }  // namespace

@@ -172,6 +172,7 @@ struct Cli {
   double hidden_hazards = 0.0;
   bool hazard_twins = false;
   bool decisive = false;
+  std::string road_users = "boxes";
   std::string preview_dir, preview_frame, preview_png = "preview.png";
 };
 
@@ -207,6 +208,11 @@ void add_options(CLI::App& app, Cli& c) {
                "recorded frames (the ego moves identically in both twins over the frames and their "
                "history, and "
                "the first frame's 4.5 s waypoint differs by > 1 m); other pairs are re-drawn");
+  app.add_option("--road-users", c.road_users,
+                 "How road users are drawn: boxes (a few coloured boxes each; what the shipped "
+                 "planner was trained on) or detailed (body shape, glasshouse and windows, wheels, "
+                 "lights; what a COCO detector recognises, docs/world.md)")
+      ->check(CLI::IsMember({"boxes", "detailed"}));
   app.add_flag("--no-maps", c.no_maps, "Do not write seal/depth and seal/semantic PNGs (faster)");
   app.add_flag("--stats", c.stats,
                "Print occlusion, behaviour and JPEG-size statistics after generating");
@@ -352,6 +358,8 @@ int main(int argc, char** argv) {
       return 2;
     }
     opt.decisive_hazards = c.decisive;
+    opt.road_users = c.road_users == "detailed" ? seal::scenarios::RoadUserStyle::kDetailed
+                                                : seal::scenarios::RoadUserStyle::kBoxes;
     if (c.bench) return run_bench(opt, c);
     if (c.out.empty()) {
       std::cerr << "seal-gen: error: --out is required (or use --check / --bench)\n";

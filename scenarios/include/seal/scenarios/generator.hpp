@@ -12,6 +12,8 @@
 #include <string>
 #include <vector>
 
+#include "seal/scenarios/renderer.hpp"
+
 namespace seal::scenarios {
 
 struct GenOptions {
@@ -38,6 +40,7 @@ struct GenOptions {
   // In the default worlds the hazard often passes before the ego gets there, or the ego reacts
   // before the first frame.
   bool decisive_hazards = false;
+  RoadUserStyle road_users = RoadUserStyle::kBoxes;  // how road users are drawn (renderer.hpp)
 };
 
 struct SizeStats {

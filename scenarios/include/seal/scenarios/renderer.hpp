@@ -68,10 +68,17 @@ struct RenderResult {
   std::vector<AgentVisibility> visibility;  // one per agent of the snapshot (same order)
 };
 
+// How road users are drawn. kBoxes: each a few coloured boxes (what the shipped planner was
+// trained on). kDetailed: body shape a detector trained on photographs recognises: hood, cabin
+// and glasshouse with windscreen and side windows, wheels, lights, grille, plate; truck cab and
+// cargo box; bus window band and door; cyclist on a bicycle (docs/world.md, "Road users").
+// Pedestrians are the same in both.
+enum class RoadUserStyle { kBoxes, kDetailed };
+
 class Renderer {
  public:
   // Precomputes noise/texture fields for width x height; seed makes them deterministic.
-  Renderer(int width, int height, std::uint64_t seed);
+  Renderer(int width, int height, std::uint64_t seed, RoadUserStyle style = RoadUserStyle::kBoxes);
 
   // Renders one view. skip_agent: agent id not drawn (the ego in its own camera), -1 none.
   [[nodiscard]] RenderResult render(const WorldMap& map, const WorldSnapshot& snap,
@@ -79,9 +86,11 @@ class Renderer {
                                     std::uint64_t frame_seed) const;
   [[nodiscard]] int width() const { return width_; }
   [[nodiscard]] int height() const { return height_; }
+  [[nodiscard]] RoadUserStyle style() const { return style_; }
 
  private:
   int width_, height_;
+  RoadUserStyle style_;
   std::vector<std::uint8_t> texture_pos_, texture_neg_;  // (W+pad)x(H+pad)x3 noise, split by sign
   std::vector<std::uint8_t> sensor_pos_, sensor_neg_;
   int pad_ = 64;
