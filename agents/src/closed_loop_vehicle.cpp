@@ -148,15 +148,15 @@ class Vehicle {
     return std::move(choice.frame->sample);
   }
 
-  // Cooperative safety: the RSU's object list of this tick (waiting up to wait_ms for it when
-  // the RSU sends no image to wait for), else its newest list within staleness_ms.
-  std::optional<idl::CooperativePerception> choose_cpm(const idl::VehicleObservation& obs,
-                                                       std::int64_t tick_ns) {
+  // Cooperative safety: the RSU's object list of this tick (policy wait: until `deadline`, the
+  // same one as the frame's, so that which list a tick gets does not depend on whether it
+  // arrived before or after the frame), else its newest list within staleness_ms.
+  std::optional<idl::CooperativePerception> choose_cpm(
+      const idl::VehicleObservation& obs, std::int64_t tick_ns,
+      std::chrono::steady_clock::time_point deadline) {
     if (c_.vehicle.safety != SafetySetting::kCooperative) return std::nullopt;
     std::optional<std::chrono::steady_clock::time_point> until;
-    if (!rule_.wants_image && c_.vehicle.policy == StalenessPolicy::kWait)
-      until = std::chrono::steady_clock::now() +
-              std::chrono::microseconds(static_cast<long>(c_.vehicle.wait_ms * 1000));
+    if (c_.vehicle.policy == StalenessPolicy::kWait) until = deadline;
     auto m = cpm_inbox_.choose(obs.tick(), until, stop_);
     if (!m) return std::nullopt;
     const double age_ms = static_cast<double>(tick_ns - idl::to_ns(m->header().stamp())) * 1e-6;
@@ -167,8 +167,10 @@ class Vehicle {
   ClosedLoopRecord plan(const idl::VehicleObservation& obs) {
     const std::int64_t t0 = clock_.now_ns();
     const std::int64_t tick_ns = idl::to_ns(obs.header().stamp());
+    const auto deadline = std::chrono::steady_clock::now() +
+                          std::chrono::microseconds(static_cast<long>(c_.vehicle.wait_ms * 1000));
     const std::optional<idl::CameraFrame> frame = choose_frame(obs, tick_ns);
-    const std::optional<idl::CooperativePerception> cpm = choose_cpm(obs, tick_ns);
+    const std::optional<idl::CooperativePerception> cpm = choose_cpm(obs, tick_ns, deadline);
     if (recorder_) decisions_ += decision_json(closed_loop_decision(obs, tick_ns, frame, cpm));
     ClosedLoopRecord rec;
     const seal::model::Trajectory traj =
