@@ -7,13 +7,13 @@ find_package(nlohmann_json REQUIRED)
 
 seal_add_library(perception
   SOURCES src/tfjs_model.cpp src/network.cpp src/detector.cpp src/decode.cpp src/tracking.cpp
-          src/evaluation.cpp
+          src/evaluation.cpp src/objects.cpp
   PRIVATE ${TORCH_LIBRARIES} OpenSSL::Crypto nlohmann_json::nlohmann_json)
 target_include_directories(seal_perception PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_compile_features(seal_perception PUBLIC cxx_std_20)
 # Only network.cpp and detector.cpp need torch; the header is precompiled once for both.
 set_source_files_properties(src/tfjs_model.cpp src/decode.cpp src/tracking.cpp
-                            src/evaluation.cpp
+                            src/evaluation.cpp src/objects.cpp
                             PROPERTIES SKIP_PRECOMPILE_HEADERS ON)
 target_precompile_headers(seal_perception PRIVATE <torch/torch.h>)
 

@@ -40,3 +40,9 @@ seal_add_test(NAME perception_perceive_tool_test
   LIBS seal::common nlohmann_json::nlohmann_json
   LABELS unit TIMEOUT 180)
 add_dependencies(perception_perceive_tool_test seal-gen seal-perceive)
+
+# Detections to ground measurements; tracks scored against truth (hand-computed cases).
+seal_add_test(NAME perception_objects_test
+  SOURCES objects_test.cpp
+  LIBS seal::perception
+  LABELS unit TIMEOUT 60)

@@ -1,5 +1,6 @@
 // seal-perceive end to end: seal-gen writes the same 24 worlds with box and with detailed road
-// users, the frozen detector is scored on both RSU views; bad command lines and folders.
+// users, the frozen detector is scored on both RSU views; 4 sequences of 20 frames are tracked;
+// bad command lines and folders.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -31,6 +32,14 @@ class PerceiveTool : public ::testing::Test {
                 0)
           << out;
     }
+    std::string out;
+    ASSERT_EQ(run_tool("seal-gen",
+                       words("--sequences 4 --frames-per-sequence 20 --seed 21 --resolution "
+                             "640x360 --hidden-hazards 0.5 --no-maps --road-users detailed --out " +
+                             (dir_ / "sequences").string()),
+                       &out),
+              0)
+        << out;
   }
   static nlohmann::json perceive(const std::string& style) {
     std::string out;
@@ -66,6 +75,28 @@ TEST_F(PerceiveTool, DetailedRoadUsersAreFoundWhereBoxesAreNot) {
   EXPECT_EQ(std::distance(fs::directory_iterator(dir_ / "out-detailed" / "frames"),
                           fs::directory_iterator()),
             2);
+}
+
+// Tracks on the ground from the RSU's calibration: measured 0.34 m median position error within
+// 60 m and 66 % of the road users taller than 32 px tracked in these 80 frames
+// (docs/perception.md).
+TEST_F(PerceiveTool, TracksLieWhereTheRoadUsersAre) {
+  std::string out;
+  const fs::path res = dir_ / "out-tracks";
+  ASSERT_EQ(run_tool("seal-perceive",
+                     {(dir_ / "sequences").string(), "--tracks", "--out", res.string()}, &out),
+            0)
+      << out;
+  EXPECT_NE(out.find("position error median"), std::string::npos) << out;
+  const auto tr = nlohmann::json::parse(slurp(res / "summary.json"))["tracking"];
+  ASSERT_GT(tr["position_error_by_range_m"]["<60"]["n"].get<int>(), 50);
+  EXPECT_LE(tr["position_error_by_range_m"]["<60"]["median_m"].get<double>(), 1.0);
+  EXPECT_GE(tr["recall"]["value"].get<double>(), 0.4);
+  EXPECT_LE(tr["speed_error_mps"]["median"].get<double>(), 1.5);
+  EXPECT_LT(tr["false_tracks"].get<int>() * 4, tr["confirmed_tracks"].get<int>());
+  // Each frame's confirmed tracks are in its line.
+  const std::string lines = slurp(res / "objects.jsonl");
+  EXPECT_NE(lines.find("\"tracks\":[{"), std::string::npos);
 }
 
 TEST_F(PerceiveTool, BadInputIsNamed) {

@@ -15,6 +15,7 @@
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -22,6 +23,8 @@
 #include "seal/common/files.hpp"
 #include "seal/perception/detector.hpp"
 #include "seal/perception/evaluation.hpp"
+#include "seal/perception/objects.hpp"
+#include "seal/perception/tracking.hpp"
 #include "seal/scenarios/image_io.hpp"
 #include "seal/scenarios/spd.hpp"
 
@@ -46,6 +49,7 @@ struct Cli {
   int draw = 0;
   int max_frames = 0;
   int threads = 1;
+  bool tracks = false;
 };
 
 // Weather of each sequence of the side read ("normal" / "snow" / "fog" from the sidecar's
@@ -63,8 +67,17 @@ std::map<std::string, std::string> weather_by_sequence(const ss::SpdReader& read
   return out;
 }
 
+// Tracking per sequence (time order) and its score against the LiDAR labels.
+struct Tracking {
+  sp::Tracker tracker;
+  sp::TrackScore score;
+  std::string sequence;
+  std::vector<sp::Track> last;  // confirmed tracks of the last frame (objects.jsonl)
+};
+
 struct Tally {
   sp::RecallTable table;
+  std::optional<Tracking> tracking;
   long long frames = 0, labels = 0, detections = 0;
   std::vector<double> ms;  // detector time per frame
 };
@@ -146,6 +159,8 @@ void draw_frame(const ss::RgbImage& img, const std::vector<sp::LabelledBox>& box
   if (!cv::imwrite(file.string(), bgr)) throw std::runtime_error("cannot write " + file.string());
 }
 
+json tracking_json(const sp::TrackScore& s);
+
 json proportions_json(const std::map<std::string, sp::Proportion>& m) {
   json o = json::object();
   for (const auto& [k, p] : m)
@@ -169,7 +184,8 @@ json summary_json(const Cli& c, const Tally& t, bool complete) {
           {"detections", t.detections},
           {"detector_ms_p50", p50},
           {"recall", proportions_json(t.table.recall())},
-          {"precision", proportions_json(t.table.precision())}};
+          {"precision", proportions_json(t.table.precision())},
+          {"tracking", t.tracking ? tracking_json(t.tracking->score) : json(nullptr)}};
 }
 
 void print_summary(const Cli& c, const Tally& t) {
@@ -184,6 +200,103 @@ void print_summary(const Cli& c, const Tally& t) {
   for (const auto& [k, p] : t.table.precision())
     std::printf("| %s | %lld / %lld | %.3f [%.3f, %.3f] |\n", k.c_str(), p.hits, p.total, p.value(),
                 p.low(), p.high());
+}
+
+// The frame's camera on the ground plane z = 0 of its world frame (synthetic SPD worlds):
+// camera -> world = sensor_to_world * inverse(sensor_to_camera).
+sp::GroundCamera ground_camera(const ss::SpdFrame& f) {
+  const ss::RigidTransform cam_to_world = f.sensor_to_world.compose(f.sensor_to_camera.inverse());
+  sp::GroundCamera g;
+  g.K = f.intrinsic.cam_K;
+  g.R = cam_to_world.rotation;
+  g.t = cam_to_world.translation;
+  return g;
+}
+
+// The frame's LiDAR labels on the ground, scored when the camera labels show the road user taller
+// than min_height.
+std::vector<sp::TruthObject> truth_objects(const ss::SpdFrame& f, double min_height) {
+  std::map<std::string, double> heights;
+  for (const auto& l : f.camera_labels)
+    if (!l.box_2d_missing) heights[l.track_id] = l.ymax - l.ymin;
+  std::vector<sp::TruthObject> out;
+  for (const auto& l : f.lidar_labels) {
+    sp::TruthObject o;
+    o.id = l.track_id;
+    o.kind = sp::kind_of_label(l.type);
+    if (o.kind == sp::RoadUserKind::kOther) continue;
+    const auto w = f.sensor_to_world.apply({l.x, l.y, l.z});
+    o.x = w[0], o.y = w[1];
+    o.range_m = std::hypot(l.x, l.y);
+    const auto h = heights.find(l.track_id);
+    o.scored = h != heights.end() && h->second > min_height;
+    out.push_back(std::move(o));
+  }
+  return out;
+}
+
+// One frame through the tracker (a new sequence starts a new one) and the track score.
+void track_frame(const ss::SpdFrame& f, const std::vector<sp::Detection>& dets, double min_height,
+                 Tracking& tr) {
+  if (f.sequence_id != tr.sequence) {
+    tr.tracker = sp::Tracker();
+    tr.score.start_sequence();
+    tr.sequence = f.sequence_id;
+  }
+  const double t_s = static_cast<double>(f.image_timestamp_us) * 1e-6;
+  const auto& tracks =
+      tr.tracker.update(t_s, sp::measurements(sp::suppress_duplicates(dets), ground_camera(f)));
+  tr.score.add_frame(t_s, tracks, truth_objects(f, min_height));
+  tr.last.clear();
+  for (const auto& k : tracks)
+    if (k.confirmed) tr.last.push_back(k);
+}
+
+json tracks_json(const std::vector<sp::Track>& tracks) {
+  json a = json::array();
+  for (const auto& k : tracks)
+    a.push_back({{"id", k.id},
+                 {"kind", sp::kind_name(sp::kind_of_track_class(k.class_id))},
+                 {"x", k.x},
+                 {"y", k.y},
+                 {"vx", k.vx},
+                 {"vy", k.vy},
+                 {"heading", k.heading},
+                 {"hits", k.hits}});
+  return a;
+}
+
+json tracking_json(const sp::TrackScore& s) {
+  json bins = json::object();
+  for (const auto& [bin, e] : s.position_errors())
+    bins[bin] = {
+        {"n", e.size()}, {"median_m", sp::quantile(e, 0.5)}, {"p90_m", sp::quantile(e, 0.9)}};
+  const auto& r = s.recall();
+  return {
+      {"position_error_by_range_m", bins},
+      {"speed_error_mps",
+       {{"n", s.speed_errors().size()},
+        {"median", sp::quantile(s.speed_errors(), 0.5)},
+        {"p90", sp::quantile(s.speed_errors(), 0.9)}}},
+      {"recall",
+       {{"hits", r.hits}, {"total", r.total}, {"value", r.value()}, {"ci95", {r.low(), r.high()}}}},
+      {"confirmed_tracks", s.confirmed_tracks()},
+      {"false_tracks", s.false_tracks()}};
+}
+
+void print_tracking(const sp::TrackScore& s) {
+  const auto& r = s.recall();
+  std::printf(
+      "\ntracks: %lld road users taller than the minimum have a confirmed track of %lld "
+      "(%.3f [%.3f, %.3f]); %lld of %lld confirmed track-frames match no road user\n",
+      r.hits, r.total, r.value(), r.low(), r.high(), s.false_tracks(), s.confirmed_tracks());
+  std::printf("| range [m] | track-frames | position error median / p90 [m] |\n|---|---|---|\n");
+  for (const auto& [bin, e] : s.position_errors())
+    std::printf("| %s | %zu | %.2f / %.2f |\n", bin.c_str(), e.size(), sp::quantile(e, 0.5),
+                sp::quantile(e, 0.9));
+  std::printf("speed error (tracks with >= 5 measurements): median %.2f m/s, p90 %.2f m/s (%zu)\n",
+              sp::quantile(s.speed_errors(), 0.5), sp::quantile(s.speed_errors(), 0.9),
+              s.speed_errors().size());
 }
 
 // Detects, matches and tallies one frame; returns its JSON line.
@@ -211,10 +324,15 @@ json perceive_frame(const Cli& c, const sp::Detector& det, const ss::SpdReader& 
   ++t.frames;
   if (!c.out.empty() && t.frames <= c.draw)
     draw_frame(img.image, boxes, dets, m, fs::path(c.out) / "frames" / (f.frame_id + ".png"));
-  return {{"frame_id", f.frame_id},
-          {"sequence_id", f.sequence_id},
-          {"weather", weather},
-          {"detections", detections_json(dets, m, f)}};
+  json line{{"frame_id", f.frame_id},
+            {"sequence_id", f.sequence_id},
+            {"weather", weather},
+            {"detections", detections_json(dets, m, f)}};
+  if (t.tracking) {
+    track_frame(f, dets, c.min_height, *t.tracking);
+    line["tracks"] = tracks_json(t.tracking->last);
+  }
+  return line;
 }
 
 int run(const Cli& c) {
@@ -236,6 +354,7 @@ int run(const Cli& c) {
       c.max_frames > 0 ? std::min<std::size_t>(index.size(), c.max_frames) : index.size();
   if (n == 0) throw std::invalid_argument(c.data + ": no " + c.side + " frames");
   Tally t;
+  if (c.tracks) t.tracking.emplace();
   for (std::size_t i = 0; i < n && !g_stop; ++i) {
     const auto w = weather.find(index[i].sequence_id);
     const json line = perceive_frame(c, det, reader, side, index[i],
@@ -248,6 +367,7 @@ int run(const Cli& c) {
     seal::common::write_file_atomic(fs::path(c.out) / "summary.json",
                                     summary_json(c, t, complete).dump(2) + "\n");
   print_summary(c, t);
+  if (t.tracking) print_tracking(t.tracking->score);
   if (!complete) std::fprintf(stderr, "seal-perceive: interrupted after %lld frames\n", t.frames);
   return complete ? 0 : 130;
 }
@@ -280,6 +400,10 @@ int main(int argc, char** argv) {
   app.add_option("--max-frames", c.max_frames, "At most this many frames (0: all)")
       ->check(CLI::NonNegativeNumber);
   app.add_option("--threads", c.threads, "LibTorch threads")->check(CLI::Range(1, 64));
+  app.add_flag("--tracks", c.tracks,
+               "Also track: detections onto the ground through each frame's calibration, tracked "
+               "per sequence (constant-velocity Kalman filter), scored against the LiDAR labels "
+               "(position error by range, speed error, track recall, false tracks)");
   if (const auto code = seal::common::parse_cli(app, argc, argv, "seal-perceive")) return *code;
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
