@@ -207,6 +207,7 @@ struct AgentSpawner {
         // Its rear at s0 (the 160 m arm leaves room: vdes * t_arr stays well under it).
         const double s0 = c.s_other - 2.5 - vdes * t_arr - 2.5;
         hazard_placed = add_vehicle(c.other, s0, cls, vdes, vdes, &hr);
+        if (hazard_placed) hazard_id = agents.back().id;
       }
     }
     if (twin && agents.size() == agents_before_hazard) ++next_id;  // both members' later ids agree
@@ -337,6 +338,7 @@ struct AgentSpawner {
   double ref_stop = 0;  // [m] arc length of the ego's stop line (straight roads: road end)
   Agent ego;            // as placed (agents[0])
   int next_id = 1;
+  int hazard_id = -1;       // the hidden hazard vehicle, when placed
   double truck_front = -1;  // [m] front of the occluder on the ego approach, -1: none
   std::vector<int> vpaths;  // vehicle paths
 };
@@ -354,6 +356,7 @@ void World::spawn_agents(std::mt19937_64& rng) {
   s.cyclists();
   s.pedestrians();
   s.jaywalker();
+  hidden_hazard_id_ = s.hazard_id;
   accel_cmd_.assign(agents_.size(), 0.0);
 }
 

@@ -33,7 +33,8 @@ seal_add_test(NAME perception_evaluation_test
   LIBS seal::perception
   LABELS unit TIMEOUT 60)
 
-# seal-perceive on seal-gen worlds drawn as boxes and as detailed road users; bad input.
+# seal-perceive on seal-gen worlds drawn as boxes and as detailed road users, tracks, generated
+# hidden-hazard worlds; bad input.
 find_package(nlohmann_json REQUIRED)
 seal_add_test(NAME perception_perceive_tool_test
   SOURCES perceive_tool_test.cpp

@@ -99,12 +99,38 @@ TEST_F(PerceiveTool, TracksLieWhereTheRoadUsersAre) {
   EXPECT_NE(lines.find("\"tracks\":[{"), std::string::npos);
 }
 
+// Generated hidden-hazard worlds: seed 5's first three are worlds 0, 6 and 8 of its draws; world
+// 8 has its hazard vehicle, which the expert yields to at 9.2 s and the RSU tracks from 0.1 s.
+TEST_F(PerceiveTool, HiddenHazardWorldsReportTheLeadOfTheRsuTracks) {
+  std::string out;
+  const fs::path res = dir_ / "out-hazards";
+  ASSERT_EQ(
+      run_tool("seal-perceive", words("--hazard-worlds 3 --seed 5 --out " + res.string()), &out), 0)
+      << out;
+  const auto s = nlohmann::json::parse(slurp(res / "hazard_lead.json"));
+  EXPECT_EQ(s["hidden_hazard_worlds"], 3);
+  EXPECT_EQ(s["hazard_present"], 1);
+  ASSERT_EQ(s["expert_yields"], 1);
+  EXPECT_EQ(s["lead_ok"]["hits"], 1);
+  const auto& w = s["worlds"][2];
+  EXPECT_EQ(w["world"], 8);
+  EXPECT_NEAR(w["yield_s"].get<double>() - w["first_held_s"].get<double>(),
+              w["lead_s"].get<double>(), 1e-9);
+  EXPECT_GE(w["lead_s"].get<double>(), 1.5);
+  EXPECT_NE(out.find("held by a confirmed RSU track"), std::string::npos) << out;
+}
+
 TEST_F(PerceiveTool, BadInputIsNamed) {
   std::string out;
   EXPECT_EQ(run_tool("seal-perceive", {(dir_ / "nowhere").string()}, &out), 2);
   EXPECT_NE(out.find("nowhere"), std::string::npos) << out;
   EXPECT_EQ(run_tool("seal-perceive", {(dir_ / "boxes").string(), "--draw", "3"}, &out), 2);
   EXPECT_NE(out.find("--draw needs --out"), std::string::npos) << out;
+  EXPECT_EQ(run_tool("seal-perceive", {}, &out), 2);
+  EXPECT_NE(out.find("an SPD folder (or --hazard-worlds N) is needed"), std::string::npos) << out;
+  EXPECT_EQ(run_tool("seal-perceive", {(dir_ / "boxes").string(), "--hazard-worlds", "2"}, &out),
+            2);
+  EXPECT_NE(out.find("takes no SPD folder"), std::string::npos) << out;
   EXPECT_EQ(run_tool("seal-perceive", {(dir_ / "boxes").string(), "--side", "roof"}, &out), 2);
   EXPECT_NE(out.find("--side"), std::string::npos) << out;
   EXPECT_EQ(run_tool("seal-perceive",

@@ -145,12 +145,14 @@ TEST(World, HiddenHazardWorldsMakeTheExpertYieldToTheRightArm) {
     }
     return std::pair<int, int>{-1, 0};
   };
-  int four_way = 0, with_hazard_setup = 0, yielded = 0, rsu_shows_it = 0;
+  int four_way = 0, with_hazard_setup = 0, yielded = 0, rsu_shows_it = 0, hazards = 0,
+      yielded_to_hazard = 0;
   for (std::uint64_t seed = 500; seed < 580; ++seed) {
     std::mt19937_64 r1(seed);
     const WorldConfig c = random_world_config(r1, 1.0);
     if (c.layout != Layout::kFourWay) {
       EXPECT_FALSE(c.hidden_hazard);
+      EXPECT_EQ(World(c, seed).hidden_hazard_id(), -1);
       continue;
     }
     ++four_way;
@@ -169,7 +171,18 @@ TEST(World, HiddenHazardWorldsMakeTheExpertYieldToTheRightArm) {
       if (a.parked && a.x > m.box_half && a.x < m.box_half + 20 && a.y > 0) kerb_occluder = true;
     with_hazard_setup += kerb_occluder;
     EXPECT_DOUBLE_EQ(m.infra_zoom, 2.0);
+    // hidden_hazard_id names a vehicle entering from the right arm, when the world has one.
+    const int hazard = w.hidden_hazard_id();
+    if (hazard >= 0) {
+      ++hazards;
+      bool from_right = false;
+      for (const auto& a : w.agents())
+        if (a.id == hazard)
+          from_right = a.path >= 0 && w.map().paths[static_cast<std::size_t>(a.path)].arm_in == 1;
+      EXPECT_TRUE(from_right) << "seed " << seed;
+    }
     const auto [id, step] = yields_to_right_arm(w);
+    yielded_to_hazard += id >= 0 && id == hazard;
     if (id < 0) continue;
     ++yielded;
     // One second before the expert starts yielding to it, the RSU camera shows that vehicle
@@ -188,8 +201,12 @@ TEST(World, HiddenHazardWorldsMakeTheExpertYieldToTheRightArm) {
   std::printf(
       "four-way worlds %d, parked vehicle at the ego's right kerb %d, expert yields to a right-arm "
       "vehicle %d, "
-      "RSU shows it >= 6 px wide at 112x64 1 s before %d\n",
-      four_way, with_hazard_setup, yielded, rsu_shows_it);
+      "RSU shows it >= 6 px wide at 112x64 1 s before %d; hazard vehicle present %d, the first "
+      "right-arm vehicle yielded to is it %d\n",
+      four_way, with_hazard_setup, yielded, rsu_shows_it, hazards, yielded_to_hazard);
+  // Measured: 16 hazard vehicles in 44 four-way worlds, the expert yields to 7 of them within
+  // 11 s (others pass first or are yielded to later); a wrong id would give about none.
+  EXPECT_GE(yielded_to_hazard, hazards / 3);
   EXPECT_GE(rsu_shows_it, yielded * 3 / 4);
   EXPECT_GE(four_way, 25);
   EXPECT_GE(with_hazard_setup, four_way * 9 / 10);

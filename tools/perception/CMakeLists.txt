@@ -9,7 +9,7 @@ seal_set_warnings(seal-bench-detector)
 # seal-perceive: the detector over an SPD folder, scored against its camera labels.
 find_package(OpenCV REQUIRED COMPONENTS core imgcodecs imgproc)
 find_package(nlohmann_json REQUIRED)
-add_executable(seal-perceive seal_perceive.cpp)
+add_executable(seal-perceive seal_perceive.cpp hazard_lead.cpp)
 target_link_libraries(seal-perceive PRIVATE seal::perception seal::scenarios seal::common
                       CLI11::CLI11 nlohmann_json::nlohmann_json ${OpenCV_LIBS})
 target_include_directories(seal-perceive PRIVATE ${OpenCV_INCLUDE_DIRS})

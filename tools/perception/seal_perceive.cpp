@@ -19,6 +19,7 @@
 #include <string>
 #include <vector>
 
+#include "hazard_lead.hpp"
 #include "seal/common/cli.hpp"
 #include "seal/common/files.hpp"
 #include "seal/perception/detector.hpp"
@@ -50,6 +51,8 @@ struct Cli {
   int max_frames = 0;
   int threads = 1;
   bool tracks = false;
+  int hazard_worlds = 0;
+  std::uint64_t seed = 1;
 };
 
 // Weather of each sequence of the side read ("normal" / "snow" / "fog" from the sidecar's
@@ -335,7 +338,27 @@ json perceive_frame(const Cli& c, const sp::Detector& det, const ss::SpdReader& 
   return line;
 }
 
+// --hazard-worlds: generated hidden-hazard worlds instead of an SPD folder.
+int run_hazard_worlds(const Cli& c) {
+  if (!c.data.empty()) throw std::invalid_argument("--hazard-worlds takes no SPD folder");
+  if (c.tracks || c.draw > 0)
+    throw std::invalid_argument("--hazard-worlds tracks by itself; no --tracks or --draw");
+  if (!c.out.empty()) seal::common::create_folder(c.out, "the --out folder");
+  sp::set_threads(c.threads);
+  const sp::Detector det(sp::ModelFiles::installed(c.model));
+  sp::tools::HazardLeadOptions o;
+  o.worlds = c.hazard_worlds;
+  o.seed = c.seed;
+  const json s = sp::tools::hazard_lead(det, o, &g_stop);
+  if (!c.out.empty())
+    seal::common::write_file_atomic(fs::path(c.out) / "hazard_lead.json", s.dump(2) + "\n");
+  sp::tools::print_hazard_lead(s);
+  return s["complete"].get<bool>() ? 0 : 130;
+}
+
 int run(const Cli& c) {
+  if (c.hazard_worlds > 0) return run_hazard_worlds(c);
+  if (c.data.empty()) throw std::invalid_argument("an SPD folder (or --hazard-worlds N) is needed");
   const ss::Side side = c.side == "vehicle" ? ss::Side::kVehicle : ss::Side::kInfrastructure;
   if (c.draw > 0 && c.out.empty()) throw std::invalid_argument("--draw needs --out");
   const ss::SpdReader reader(c.data);
@@ -381,8 +404,7 @@ int main(int argc, char** argv) {
       "users taller than --min-height by weather, box height, distance and occlusion, precision "
       "by kind, each with a 95 % Wilson interval."};
   Cli c;
-  app.add_option("data", c.data, "SPD folder (seal-gen, seal-weather or real DAIR-V2X)")
-      ->required();
+  app.add_option("data", c.data, "SPD folder (seal-gen, seal-weather or real DAIR-V2X)");
   app.add_option("--side", c.side, "Which camera: infrastructure (the RSU) or vehicle")
       ->check(CLI::IsMember({"infrastructure", "vehicle"}));
   app.add_option("--model", c.model, "Detector folder (centernet.json, centernet.bin)");
@@ -404,6 +426,12 @@ int main(int argc, char** argv) {
                "Also track: detections onto the ground through each frame's calibration, tracked "
                "per sequence (constant-velocity Kalman filter), scored against the LiDAR labels "
                "(position error by range, speed error, track recall, false tracks)");
+  app.add_option("--hazard-worlds", c.hazard_worlds,
+                 "Instead of a folder: N generated hidden-hazard worlds (detailed road users, "
+                 "640x360), the expert driving; reports how long before the expert yields to the "
+                 "vehicle its camera cannot see a confirmed RSU track holds it (hazard_lead.json)")
+      ->check(CLI::Range(1, 100000));
+  app.add_option("--seed", c.seed, "World seed of --hazard-worlds");
   if (const auto code = seal::common::parse_cli(app, argc, argv, "seal-perceive")) return *code;
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);

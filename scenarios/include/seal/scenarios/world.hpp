@@ -226,6 +226,8 @@ class World {
   [[nodiscard]] double ego_route_length() const;
   [[nodiscard]] double ego_route_offset() const;
   [[nodiscard]] bool ego_route_done() const { return !agents_[0].active; }
+  // Id of the hidden hazard vehicle (WorldConfig::hidden_hazard), -1 when the world has none.
+  [[nodiscard]] int hidden_hazard_id() const { return hidden_hazard_id_; }
 
  private:
   void build_map(std::mt19937_64& rng);
@@ -243,6 +245,7 @@ class World {
   double t_ = 0;
   std::mt19937_64 rng_;
   int ego_path_ = -1;
+  int hidden_hazard_id_ = -1;
   double ego_start_s_ = 0;  // [m] the ego's arc length on its path at t = 0
   std::shared_ptr<const WorldConflicts> conflicts_;
 };
