@@ -6,16 +6,12 @@
 
 #include <cmath>
 
+#include "detections.hpp"
+
 namespace seal::perception {
 namespace {
 
-Detection det(int cls, float score, float x0, float y0, float x1, float y1) {
-  Detection d;
-  d.class_id = cls;
-  d.score = score;
-  d.x0 = x0, d.y0 = y0, d.x1 = x1, d.y1 = y1;
-  return d;
-}
+using testing::det;
 
 TEST(Evaluation, IouOfKnownBoxes) {
   // 10x10 boxes overlapping in a 5x10 strip: 50 / (100 + 100 - 50) = 1/3.

@@ -5,16 +5,12 @@
 
 #include <cmath>
 
+#include "detections.hpp"
+
 namespace seal::perception {
 namespace {
 
-Detection det(int cls, float score, float x0, float y0, float x1, float y1) {
-  Detection d;
-  d.class_id = cls;
-  d.score = score;
-  d.x0 = x0, d.y0 = y0, d.x1 = x1, d.y1 = y1;
-  return d;
-}
+using testing::det;
 
 TEST(Objects, DuplicatesOfOneKindAreDroppedOthersKept) {
   // A car seen as car 0.6 and truck 0.5 (IoU 0.9): one kept, the better. A person in the same

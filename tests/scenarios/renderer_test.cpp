@@ -51,17 +51,18 @@ TEST(Camera, InfraCameraProjectsKnownPoint) {
   EXPECT_NEAR((*p)[2], 30.0, 1e-12);
 }
 
+// A world with the ego alone on the road.
+WorldConfig empty_world() {
+  WorldConfig c;
+  c.vehicles = 0;
+  c.cyclists = 0;
+  c.pedestrians = 0;
+  c.occluders = 0;
+  return c;
+}
+
 TEST(Renderer, DepthOfGroundPixelMatchesGeometry) {
-  World w(
-      [] {
-        WorldConfig c;
-        c.vehicles = 0;
-        c.cyclists = 0;
-        c.pedestrians = 0;
-        c.occluders = 0;
-        return c;
-      }(),
-      3);
+  World w(empty_world(), 3);
   const Renderer r(320, 180, 1);
   const auto snap = w.snapshot();
   const auto& ego = snap.agents[0];
@@ -93,15 +94,7 @@ TEST(Renderer, DepthOfGroundPixelMatchesGeometry) {
 // One dark-red car crossing 12 m ahead of the ego's camera, its left side to the camera, drawn
 // in both styles on the same road with the same noise.
 struct CrossingCar {
-  World world{[] {
-                WorldConfig c;
-                c.vehicles = 0;
-                c.cyclists = 0;
-                c.pedestrians = 0;
-                c.occluders = 0;
-                return c;
-              }(),
-              3};
+  World world{empty_world(), 3};
   WorldSnapshot snap = world.snapshot();
   PinholeCamera cam;
   AgentState car{};
