@@ -228,7 +228,7 @@ void replan_tick(const TickDecision& d, const seal::scenarios::Sample& s, const 
   const seal::model::Trajectory traj = planner.plan(s, infra, now);
   // Both plans are scored as published (float waypoints), so identical plans score the same.
   const idl::PlannedTrajectory published = trajectory_message(traj, now.status, "");
-  r.replanned_metrics.record(trajectory_of(published), now);
+  r.replanned_metrics->record(trajectory_of(published), now);
   ReplanTick t;
   t.tick = d.tick;
   t.sequence_id = s.sequence_id;
@@ -246,7 +246,7 @@ void replan_tick(const TickDecision& d, const seal::scenarios::Sample& s, const 
     t.recorded_status = status_name(p.status());
     before.status = t.recorded_status;
     before.infra_used = p.used_infrastructure();
-    r.recorded_metrics.record(trajectory_of(p), before);
+    r.recorded_metrics->record(trajectory_of(p), before);
     for (int h = 0; h < 3; ++h) {
       t.recorded_l2_at[h] = before.m.l2_at[h];
       t.recorded_col_any[h] = before.m.col_any[h];
@@ -292,10 +292,7 @@ void replan_closed_loop(const ReplanOptions& options, const seal::bag::Reader& b
   std::set<std::size_t> done;
   for (seal::bag::Message m; cursor.next(m);) {
     idl::VehicleObservation obs;
-    if (!deserialize_sample(type, m.data, &obs)) {
-      ++r.samples_missing;
-      continue;
-    }
+    if (!deserialize_sample(type, m.data, &obs)) continue;  // its tick counts as missing below
     const auto it = by_tick.find(obs.tick());
     if (it == by_tick.end() || !done.insert(obs.tick()).second) continue;
     const TickDecision& d = *it->second;
@@ -335,7 +332,7 @@ void replan_closed_loop(const ReplanOptions& options, const seal::bag::Reader& b
     r.ticks.push_back(t);
     if (options.progress) options.progress(r.ticks.size(), decisions.size());
   }
-  r.samples_missing += decisions.size() - done.size();  // planned ticks whose observation is gone
+  r.observations_missing = decisions.size() - done.size();
 }
 
 ReplanResult replan_bag(const ReplanOptions& options) {
@@ -365,8 +362,8 @@ ReplanResult replan_bag(const ReplanOptions& options) {
   const RecordedPlans plans = load_plans(bag);
   TickPlanner planner(config, options.model);
   r.model = planner.model_id();
-  r.recorded_metrics = TickMetrics(config.vehicle.staleness_ms);
-  r.replanned_metrics = TickMetrics(config.vehicle.staleness_ms);
+  r.recorded_metrics.emplace(config.vehicle.staleness_ms);
+  r.replanned_metrics.emplace(config.vehicle.staleness_ms);
   const InfraRule rule = InfraRule::from(config);
   Timeline tl{plans.t0_wall_ns, config.rate_hz, config.time_scale};
   for (const auto& d : decisions) {
@@ -401,13 +398,14 @@ std::string replan_json(const ReplanResult& r) {
   j["identical_plans"] = r.identical;
   j["samples_missing"] = r.samples_missing;
   j["closed_loop"] = r.closed_loop;
+  if (r.closed_loop) j["observations_missing"] = r.observations_missing;
   if (r.closed_loop) {
     std::size_t safety = 0;
     for (const auto& t : r.ticks) safety += t.safety ? 1 : 0;
     j["replanned"] = {{"statuses", r.statuses}, {"safety_interventions", safety}};
   } else {
-    j["recorded"] = overall(r.recorded_metrics);
-    j["replanned"] = overall(r.replanned_metrics);
+    j["recorded"] = overall(*r.recorded_metrics);
+    j["replanned"] = overall(*r.replanned_metrics);
   }
   nlohmann::json ticks = nlohmann::json::array();
   for (const auto& t : r.ticks)
@@ -494,8 +492,11 @@ std::string replan_table(const ReplanResult& r) {
   if (r.samples_missing > 0)
     os << "  " << r.samples_missing
        << " ticks chose a sample the bag lacks (the recorder dropped it): planned without it\n";
+  if (r.observations_missing > 0)
+    os << "  " << r.observations_missing
+       << " planned ticks have no readable observation in the bag: not re-planned\n";
   if (r.closed_loop) return os.str() + closed_loop_table(r);
-  const nlohmann::json a = overall(r.recorded_metrics), b = overall(r.replanned_metrics);
+  const nlohmann::json a = overall(*r.recorded_metrics), b = overall(*r.replanned_metrics);
   os << "\n";
   row(os, "", "recorded", "re-planned", "re-planned - recorded [95 % CI over worlds]");
   for (int h = 0; h < 3; ++h) {
@@ -511,8 +512,8 @@ std::string replan_table(const ReplanResult& r) {
         if (!t.scored) return std::nullopt;
         return double(t.col_any[2]) - double(t.recorded_col_any[2]);
       }));
-  row(os, "statuses", statuses_text(r.recorded_metrics.statuses),
-      statuses_text(r.replanned_metrics.statuses), "");
+  row(os, "statuses", statuses_text(r.recorded_metrics->statuses),
+      statuses_text(r.replanned_metrics->statuses), "");
   return os.str();
 }
 

@@ -50,13 +50,8 @@ std::string utc(std::int64_t ns) {
     frac += 1000000000;
     --sec;
   }
-  const std::time_t t = static_cast<std::time_t>(sec);
-  std::tm tm{};
-  gmtime_r(&t, &tm);
-  char day[32];
-  std::strftime(day, sizeof day, "%Y-%m-%d %H:%M:%S", &tm);
-  char out[96];
-  std::snprintf(out, sizeof out, "%s.%09" PRId64 " UTC (%" PRId64 ".%09" PRId64 ")", day, frac, sec,
+  char out[128];
+  std::snprintf(out, sizeof out, "%s (%" PRId64 ".%09" PRId64 ")", utc_time(ns, 9).c_str(), sec,
                 frac);
   return out;
 }
@@ -177,6 +172,28 @@ BagInfo info(const Reader& reader) {
   b.bag_size_bytes = folder_size(reader.folder());
   add_drops(reader, b);
   return b;
+}
+
+std::string utc_time(std::int64_t ns, int digits) {
+  std::int64_t sec = ns / 1000000000, frac = ns % 1000000000;
+  if (frac < 0) {
+    frac += 1000000000;
+    --sec;
+  }
+  digits = std::clamp(digits, 0, 9);
+  const std::time_t t = static_cast<std::time_t>(sec);
+  std::tm tm{};
+  gmtime_r(&t, &tm);
+  char day[32];
+  std::strftime(day, sizeof day, "%Y-%m-%d %H:%M:%S", &tm);
+  std::int64_t scale = 1;
+  for (int k = digits; k < 9; ++k) scale *= 10;
+  char out[64];
+  if (digits == 0)
+    std::snprintf(out, sizeof out, "%s UTC", day);
+  else
+    std::snprintf(out, sizeof out, "%s.%0*" PRId64 " UTC", day, digits, frac / scale);
+  return out;
 }
 
 std::string format_info(const BagInfo& b) {

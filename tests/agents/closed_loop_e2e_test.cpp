@@ -294,6 +294,7 @@ TEST_F(ClosedLoopDds, RecordedRunReplansAndReplaysBitIdentically) {
   EXPECT_EQ(a["ticks_replanned"], plans);
   EXPECT_EQ(a["identical_plans"], plans) << log;
   EXPECT_EQ(a["samples_missing"], 0);
+  EXPECT_EQ(a["observations_missing"], 0);
   EXPECT_EQ(a["replanned"]["safety_interventions"], safety);
   EXPECT_NE(log.find("closed-loop episodes"), std::string::npos) << log;
   // seal-replay plays the bag as world and RSU into a new closed-loop vehicle: the same plans.

@@ -1,10 +1,8 @@
 // seal-bag report, the page: render_html() formats a Report as one self-contained HTML
 // document: tables, and charts drawn here as inline SVG (no scripts, fonts or files besides).
 #include <algorithm>
-#include <cinttypes>
 #include <cmath>
 #include <cstdio>
-#include <ctime>
 #include <utility>
 
 #include "report.hpp"
@@ -20,23 +18,6 @@ std::string fixed(double v, int digits) {
 }
 
 std::string percent(double share) { return fixed(100.0 * share, 1) + " %"; }
-
-// 1704067200123456789 -> "2024-01-01 00:00:00.123 UTC"
-std::string utc(std::int64_t ns) {
-  std::int64_t sec = ns / 1000000000, frac = ns % 1000000000;
-  if (frac < 0) {
-    frac += 1000000000;
-    --sec;
-  }
-  const std::time_t t = static_cast<std::time_t>(sec);
-  std::tm tm{};
-  gmtime_r(&t, &tm);
-  char day[32];
-  std::strftime(day, sizeof day, "%Y-%m-%d %H:%M:%S", &tm);
-  char out[64];
-  std::snprintf(out, sizeof out, "%s.%03" PRId64 " UTC", day, frac / 1000000);
-  return out;
-}
 
 std::string bytes(std::uint64_t n) {
   const double d = static_cast<double>(n);
@@ -251,8 +232,8 @@ std::string info_tables(const BagFigures& b) {
   s += row({"storage", i.storage_identifier + " (schema " + std::to_string(i.schema_version) +
                            ", ros_distro " + i.ros_distro + ")"});
   s += row({"duration", fixed(static_cast<double>(i.duration_ns) / 1e9, 3) + " s"});
-  s += row({"start", utc(i.start_ns)});
-  s += row({"end", utc(i.end_ns)});
+  s += row({"start", seal::bag::utc_time(i.start_ns, 3)});
+  s += row({"end", seal::bag::utc_time(i.end_ns, 3)});
   s += row({"messages", std::to_string(i.message_count)});
   s += "</table>\n<table class=\"grid\">\n";
   s += row({"topic", "type", "count", "first s", "last s", "rate Hz", "total B", "mean B",

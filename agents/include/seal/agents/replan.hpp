@@ -61,10 +61,12 @@ struct ReplanResult {
   std::size_t ticks_in_run = 0;  // the scenario's ticks (closed loop: the ticks planned)
   std::vector<ReplanTick> ticks;
   std::size_t identical = 0, recorded = 0;
-  std::size_t samples_missing =
-      0;  // chosen samples the bag lacks (recorder drops): planned without
-  TickMetrics recorded_metrics{500}, replanned_metrics{500};  // replay runs
-  std::map<std::string, std::size_t> statuses;                // closed loop: the new plans'
+  std::size_t samples_missing = 0;  // chosen RSU samples the bag lacks: planned without them
+  // Closed loop: planned ticks whose observation the bag lacks or cannot decode (not re-planned).
+  std::size_t observations_missing = 0;
+  // Replay runs: the scores of both sets of plans (set once the scenario is read).
+  std::optional<TickMetrics> recorded_metrics, replanned_metrics;
+  std::map<std::string, std::size_t> statuses;  // closed loop: the new plans'
 };
 
 // Re-plans the bag. Throws ReplanError naming the bag and what is missing or wrong (unreadable

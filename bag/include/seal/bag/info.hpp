@@ -58,6 +58,9 @@ inline constexpr const char* kDroppedAttachment = "dropped.json";
 
 // The table seal-bag info prints.
 [[nodiscard]] std::string format_info(const BagInfo& info);
+// A bag stamp as UTC with `digits` (0..9) of the second: utc_time(1704067200123456789, 3) is
+// "2024-01-01 00:00:00.123 UTC".
+[[nodiscard]] std::string utc_time(std::int64_t ns, int digits);
 // The same as JSON (seal-bag info --json).
 [[nodiscard]] std::string info_json(const BagInfo& info);
 
