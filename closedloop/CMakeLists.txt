@@ -16,7 +16,8 @@ endif()
 seal_add_library(closedloop
   SOURCES src/episode.cpp src/planners.cpp src/sightings.cpp src/worlds.cpp src/describe.cpp
           src/evaluation.cpp src/replay.cpp src/safety.cpp
-  PUBLIC seal::closedloop_config seal::control seal::scenarios seal::geometry seal::metrics)
+  PUBLIC seal::closedloop_config seal::control seal::scenarios seal::geometry seal::metrics
+  PRIVATE seal::weather)
 
 seal_add_library(closedloop_model
   SOURCES src/model_planner.cpp

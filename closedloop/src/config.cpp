@@ -62,6 +62,7 @@ ClosedLoopConfig read_config(const YAML::Node& root, const std::string& file,
   if (const YAML::Node n = root["camera"])
     std::sscanf(n.as<std::string>().c_str(), "%dx%d", &c.camera_width, &c.camera_height);
   read(root, "camera_seed", c.camera_seed);
+  read(root, "weather", c.weather);
   read(root, "plan_timeout_s", c.plan_timeout_s);
   read(root, "model", c.model);
   read(root, "threads", c.threads);

@@ -49,7 +49,8 @@ class EpisodeRun {
   EpisodeRun(World& world, const Planner& planner, const EpisodeOptions& options,
              EpisodeResult& result)
       : w_(world), planner_(planner), o_(options), r_(result) {
-    if (o_.visibility) cameras_.emplace(o_.camera_width, o_.camera_height, o_.camera_seed);
+    if (o_.visibility)
+      cameras_.emplace(o_.camera_width, o_.camera_height, o_.camera_seed, o_.weather);
   }
 
   // The expert drives the warmup; false when the episode is over before it starts.
@@ -316,6 +317,7 @@ EpisodeOptions episode_options(const ClosedLoopConfig& c) {
   o.camera_width = c.camera_width;
   o.camera_height = c.camera_height;
   o.camera_seed = c.camera_seed;
+  o.weather = c.weather;
   return o;
 }
 

@@ -242,6 +242,7 @@ nlohmann::json run_json(const ClosedLoopConfig& c, int done) {
           {"duration_s", c.duration_s},
           {"plan_hz", c.plan_hz},
           {"camera", std::to_string(c.camera_width) + "x" + std::to_string(c.camera_height)},
+          {"weather", c.weather},
           {"score_formula",
            "[no collision] * [no red light] * [progress_ratio >= 0.2] * (5 min(1, progress_ratio) "
            "+ 5 [min TTC >= 0.95 s] + 2 [comfortable]) / 12"}};

@@ -23,6 +23,7 @@ const std::string kGood =
     "duration_s: 8\n"
     "plan_hz: 5\n"
     "camera: 320x180\n"
+    "weather: fog-dense\n"
     "arms: [constant-velocity, planner]\n"
     "out_dir: somewhere\n";
 
@@ -39,6 +40,8 @@ TEST(ClosedLoopConfig, ReadsEveryField) {
   EXPECT_EQ(c.plan_hz, 5);
   EXPECT_EQ(c.camera_width, 320);
   EXPECT_EQ(c.camera_height, 180);
+  EXPECT_EQ(c.weather, "fog-dense");
+  EXPECT_EQ(parse_closed_loop_config("episodes: 1\nworld_seed: 1\n", "t.yaml").weather, "clear");
   EXPECT_EQ(c.out_dir, "somewhere");
   // The expert is added as the reference of route progress.
   ASSERT_EQ(c.arms.size(), 3u);
@@ -83,9 +86,10 @@ TEST(ClosedLoopConfig, BadInputsNameFileLineColumnField) {
       {3, "world_seed: abc", "world_seed", 13},
       {7, "plan_hz: 3", "plan_hz", 10},
       {8, "camera: 320", "camera", 9},
-      {9, "arms: [planner, planner]", "arms", 7},
-      {9, "arms: [teleport]", "arms[0]", 8},
-      {10, "out_dri: x", "out_dri", 1},
+      {9, "weather: rain", "weather", 10},
+      {10, "arms: [planner, planner]", "arms", 7},
+      {10, "arms: [teleport]", "arms[0]", 8},
+      {11, "out_dri: x", "out_dri", 1},
   };
   for (const Case& c : cases) {
     const LocatedError e = error_with(c.line, c.text);

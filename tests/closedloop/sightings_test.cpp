@@ -5,9 +5,12 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstdio>
+#include <utility>
 
 #include "seal/closedloop/worlds.hpp"
+#include "seal/common/config.hpp"
 
 namespace seal::closedloop {
 namespace {
@@ -47,6 +50,41 @@ TEST(Sightings, RsuSeesRoadUsersTheVehicleCameraDoesNotInHiddenHazardWorlds) {
       worlds, rsu_only_worlds, truck_seen);
   EXPECT_GE(rsu_only_worlds, worlds / 2);
   EXPECT_EQ(truck_seen, worlds);
+}
+
+// closed_loop.weather: the preset is applied to both images of a capture (snow whitens, dense
+// fog flattens the RSU view's contrast); what the cameras see (the visibility rule) does not
+// change; an unknown preset is refused.
+TEST(Sightings, WeatherChangesTheImagesNotTheSightings) {
+  WorldSetOptions set;
+  set.data_seed = 17;
+  set.hidden_hazard_rate = 1.0;
+  set.hidden_hazard_only = true;
+  const EpisodeWorld ew = episode_world(set, 0);
+  World w(ew.config, ew.world_seed);
+  for (int k = 0; k < 25; ++k) w.step();
+  const Capture clear = Cameras(320, 180, 1).capture(w, 7);
+  const Capture snow = Cameras(320, 180, 1, "snow-heavy").capture(w, 7);
+  const Capture fog = Cameras(320, 180, 1, "fog-dense").capture(w, 7);
+  auto stats = [](const seal::scenarios::RgbImage& im) {
+    double sum = 0, sq = 0;
+    for (const auto v : im.data) sum += v, sq += static_cast<double>(v) * v;
+    const double n = static_cast<double>(im.data.size()), mean = sum / n;
+    return std::pair<double, double>{mean, std::sqrt(sq / n - mean * mean)};
+  };
+  const auto [clear_mean, clear_sd] = stats(clear.rsu);
+  const auto [snow_mean, snow_sd] = stats(snow.rsu);
+  const auto [fog_mean, fog_sd] = stats(fog.rsu);
+  std::printf("RSU image mean / sd: clear %.1f / %.1f, snow %.1f / %.1f, fog %.1f / %.1f\n",
+              clear_mean, clear_sd, snow_mean, snow_sd, fog_mean, fog_sd);
+  EXPECT_GT(snow_mean, clear_mean + 10);
+  EXPECT_LT(fog_sd, clear_sd * 0.7);
+  EXPECT_NE(snow.vehicle.data, clear.vehicle.data);
+  EXPECT_EQ(snow.seen.vehicle, clear.seen.vehicle);
+  EXPECT_EQ(fog.seen.rsu, clear.seen.rsu);
+  // The same frame seed draws the same weather.
+  EXPECT_EQ(Cameras(320, 180, 1, "snow-heavy").capture(w, 7).rsu.data, snow.rsu.data);
+  EXPECT_THROW(Cameras(320, 180, 1, "rain"), seal::common::LocatedError);
 }
 
 }  // namespace

@@ -40,7 +40,8 @@ struct ClosedLoopConfig {
   int plan_hz = 2;
   int camera_width = 640, camera_height = 360;
   std::uint64_t camera_seed = 1;
-  double plan_timeout_s = 30.0;  // seal-launch runs: wall wait for the vehicle's plan
+  std::string weather = "clear";  // or a shipped weather preset's name
+  double plan_timeout_s = 30.0;   // seal-launch runs: wall wait for the vehicle's plan
   std::string model = "models/seal-base.pt";
   int threads = 1;
   std::vector<Arm> arms;  // as listed; the expert is added last when not listed (the reference)

@@ -60,6 +60,7 @@ struct EpisodeOptions {
   bool visibility = true;  // render both cameras at each planning tick (Sightings)
   int camera_width = 320, camera_height = 180;
   std::uint64_t camera_seed = 1;
+  std::string weather = "clear";  // Cameras: a weather preset on both images, or clear
   seal::control::VehicleLimits limits;
   double hard_brake = 4.0;   // [m/s^2] a hard-braking event: deceleration beyond this
   double ttc_horizon = 5.0;  // [s] constant-velocity look-ahead of the time-to-collision

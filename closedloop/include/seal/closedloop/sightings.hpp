@@ -8,9 +8,12 @@
 #pragma once
 
 #include <cstdint>
+#include <optional>
+#include <string>
 #include <vector>
 
 #include "seal/scenarios/renderer.hpp"
+#include "seal/scenarios/weather_preset.hpp"
 #include "seal/scenarios/world.hpp"
 
 namespace seal::closedloop {
@@ -34,8 +37,10 @@ struct Capture {
 class Cameras {
  public:
   // Both cameras render at width x height (the visibility threshold scales with the image);
-  // seed: the renderer's texture and noise fields.
-  Cameras(int width, int height, std::uint64_t seed);
+  // seed: the renderer's texture and noise fields; weather: "clear" or a weather preset name
+  // (find_weather_preset) applied to both images of every capture, frame_seed drawing its
+  // parameters. Throws seal::scenarios::WeatherConfigError for an unknown preset.
+  Cameras(int width, int height, std::uint64_t seed, const std::string& weather = "clear");
   // frame_seed: the per-frame noise offsets (Renderer::render).
   [[nodiscard]] Capture capture(const seal::scenarios::World& world,
                                 std::uint64_t frame_seed) const;
@@ -47,6 +52,7 @@ class Cameras {
 
  private:
   seal::scenarios::Renderer renderer_;
+  std::optional<seal::scenarios::WeatherPreset> weather_;
 };
 
 }  // namespace seal::closedloop
