@@ -1,7 +1,10 @@
 // seal-perceive: runs the RSU's COCO detector over the camera frames of an SPD folder and scores
 // it against the camera labels: recall and precision by weather, box height, distance and
-// occlusion, with 95 % Wilson intervals (docs/perception.md, "Detection quality").
-//   build/bin/seal-perceive DATA [--side infrastructure|vehicle] [--out DIR] [--draw N]
+// occlusion, with 95 % Wilson intervals; with --tracks also its ground tracks against the LiDAR
+// labels; with --hazard-worlds N, generated hidden-hazard worlds instead of a folder
+// (docs/perception.md).
+//   build/bin/seal-perceive DATA [--side infrastructure|vehicle] [--out DIR] [--draw N] [--tracks]
+//   build/bin/seal-perceive --hazard-worlds N [--seed S] [--out DIR]
 #include <algorithm>
 #include <atomic>
 #include <chrono>
@@ -402,7 +405,8 @@ int main(int argc, char** argv) {
       "seal-perceive: runs the RSU's COCO detector (models/detector, from make deps) over the "
       "camera frames of an SPD folder and scores it against the camera labels: recall of road "
       "users taller than --min-height by weather, box height, distance and occlusion, precision "
-      "by kind, each with a 95 % Wilson interval."};
+      "by kind, each with a 95 % Wilson interval. --tracks adds ground tracks scored against the "
+      "LiDAR labels; --hazard-worlds N runs generated hidden-hazard worlds instead of a folder."};
   Cli c;
   app.add_option("data", c.data, "SPD folder (seal-gen, seal-weather or real DAIR-V2X)");
   app.add_option("--side", c.side, "Which camera: infrastructure (the RSU) or vehicle")
