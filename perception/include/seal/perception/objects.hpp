@@ -22,9 +22,9 @@ namespace seal::perception {
 [[nodiscard]] int track_class(RoadUserKind kind);
 [[nodiscard]] RoadUserKind kind_of_track_class(int track_class);
 
-// Half the ground depth of a road user along the camera's view [m]: the bottom centre of its box
-// is its near edge, its centre this much further. Vehicle 1.0 (between half a width and half a
-// length), pedestrian 0.15, cyclist 0.4.
+// How far beyond the bottom centre of its box a road user's centre lies along the camera's view
+// [m]: the box foot is its near edge. Vehicle 2.0 (fitted on seal-gen worlds seen from the pole,
+// docs/perception.md), pedestrian 0.15, cyclist 0.4.
 [[nodiscard]] double half_depth_m(RoadUserKind kind);
 
 // Each detection's ground position: its box's bottom centre through the camera onto the ground,
