@@ -65,11 +65,16 @@ class TypedPlayer final : public TopicPlayer {
 
 // The RSU participant with a writer per topic the bag holds, and a RunControl reader; for a
 // closed-loop bag also an on-board participant standing in for the world (observations,
-// world control).
+// world control) that reads the vehicle's plans: in lockstep it waits for the plan of each
+// observation before the next, as seal-world does, so a slow vehicle skips none.
 struct Player {
   AgentParticipant ap;
   std::unique_ptr<Participant> onboard;
   dds::DataReader* control_r = nullptr;
+  dds::DataReader* plans_r = nullptr;
+  bool lockstep = false;
+  double plan_timeout_s = 30.0;
+  std::size_t plans = 0;                                       // the vehicle's plans taken so far
   std::map<std::string, std::unique_ptr<TopicPlayer>> topics;  // by ROS name
   std::vector<dds::DataWriter*> reliable;
   std::vector<dds::DataWriter*> writers;  // closed loop: each must meet the vehicle's reader
@@ -105,6 +110,11 @@ Player open_player(const ScenarioConfig& c, const ReplayOptions& o,
                                                  in_bag);
     add_topic<idl::RunControlPubSubType>(p, *p.onboard, idl::topics::kWorldControl, control,
                                          in_bag);
+    p.plans_r = p.onboard->make_reader(idl::topics::kTrajectory,
+                                       dds::TypeSupport(new idl::PlannedTrajectoryPubSubType()),
+                                       idl::QosPreset{idl::TopicKind::kReliable, 64});
+    p.lockstep = c.closed_loop->clock == "lockstep";
+    p.plan_timeout_s = c.closed_loop->plan_timeout_s;
     return p;
   }
   add_topic<idl::RunControlPubSubType>(p, v2x, idl::topics::kRunControl, control, in_bag);
@@ -122,7 +132,28 @@ bool wait_for_vehicle_readers(Player& p, double timeout_s, const std::atomic<boo
       if (stop || std::chrono::steady_clock::now() >= deadline) return false;
     }
   }
+  dds::SubscriptionMatchedStatus matched;
+  while (p.plans_r &&
+         (p.plans_r->get_subscription_matched_status(matched), matched.current_count == 0)) {
+    if (stop || std::chrono::steady_clock::now() >= deadline) return false;
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
   return true;
+}
+
+// Lockstep closed loop: waits until the vehicle has sent `n` plans (or plan_timeout_s passes, as
+// the world would give up on the tick).
+void wait_for_plans(Player& p, std::size_t n, const std::atomic<bool>& stop) {
+  const auto deadline = std::chrono::steady_clock::now() +
+                        std::chrono::milliseconds(static_cast<long>(p.plan_timeout_s * 1000));
+  idl::PlannedTrajectory t;
+  dds::SampleInfo info;
+  while (!stop && p.plans < n && std::chrono::steady_clock::now() < deadline) {
+    while (p.plans_r->take_next_sample(&t, &info) == ReturnCode_t::RETCODE_OK)
+      if (info.valid_data) ++p.plans;
+    if (p.plans < n)
+      p.plans_r->wait_for_unread_message(eprosima::fastrtps::Duration_t(0, 10'000'000));
+  }
 }
 
 // Waits for the vehicle's READY (or RUNNING: a vehicle already under way).
@@ -216,6 +247,7 @@ void play_all(const seal::bag::Reader& bag, bool reception, double rate, Player&
   TimeMap map;
   map.rate = rate;
   std::size_t played = 0;
+  const std::string observations = ros_topic_name(idl::topics::kVehicleObservation);
   const auto t0 = std::chrono::steady_clock::now();
   std::int64_t at = 0;
   for (seal::bag::Message m; !stop && order.next(m, at);) {
@@ -227,6 +259,11 @@ void play_all(const seal::bag::Reader& bag, bool reception, double rate, Player&
     if (it == p.topics.end()) {
       ++st.skipped_topics;
       continue;
+    }
+    if (p.lockstep && m.topic == observations && st.written[observations] > 0) {
+      wait_for_plans(p, st.written[observations], stop);
+      const std::int64_t late = wall_now_ns() - map(at);  // the vehicle took longer than recorded
+      if (late > 0) map.replay_first_ns += late;
     }
     const std::int64_t target = map(at);
     sleep_until_wall(target, stop);

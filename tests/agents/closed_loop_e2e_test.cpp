@@ -321,7 +321,9 @@ TEST_F(ClosedLoopDds, RecordedRunReplansAndReplaysBitIdentically) {
   EXPECT_EQ(played["written"]["/seal/world/vehicle_observation"], plans);
   const auto before = plans_of(run / "bag-vehicle"), after = plans_of(again / "bag-vehicle");
   EXPECT_EQ(before.size(), static_cast<std::size_t>(plans));
-  EXPECT_TRUE(after == before) << "the replayed observations gave other plans";
+  EXPECT_TRUE(after == before) << "the replayed observations gave other plans: " << after.size()
+                               << " plans, recorded " << before.size() << "\n"
+                               << seal::common::read_file(again / "vehicle.log");
   std::printf("closed loop: %d plans re-planned and replayed, %d with a safety intervention\n",
               plans, safety);
 }
