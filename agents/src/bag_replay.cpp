@@ -132,9 +132,10 @@ bool wait_for_vehicle_readers(Player& p, double timeout_s, const std::atomic<boo
       if (stop || std::chrono::steady_clock::now() >= deadline) return false;
     }
   }
+  if (!p.plans_r) return true;
   dds::SubscriptionMatchedStatus matched;
-  while (p.plans_r &&
-         (p.plans_r->get_subscription_matched_status(matched), matched.current_count == 0)) {
+  for (p.plans_r->get_subscription_matched_status(matched); matched.current_count == 0;
+       p.plans_r->get_subscription_matched_status(matched)) {
     if (stop || std::chrono::steady_clock::now() >= deadline) return false;
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
   }

@@ -19,7 +19,8 @@ Cameras::Cameras(int width, int height, std::uint64_t seed, const std::string& w
 
 namespace {
 
-// One rendered view (rendered with maps) as the weather transforms take it.
+// One rendered view (rendered with maps) as the weather transforms take it; its semantic mask
+// refers to r's buffer, so r must outlive the view.
 seal::scenarios::WeatherView weather_view(seal::scenarios::RenderResult& r,
                                           const seal::scenarios::PinholeCamera& cam,
                                           double camera_z) {
@@ -28,7 +29,7 @@ seal::scenarios::WeatherView weather_view(seal::scenarios::RenderResult& r,
   cv::cvtColor(rgb, v.bgr, cv::COLOR_RGB2BGR);
   const cv::Mat cm(r.depth.height, r.depth.width, CV_16UC1, r.depth.cm.data());
   v.depth_m = seal::scenarios::depth_from_centimetres(cm);
-  v.semantic = cv::Mat(r.semantic.height, r.semantic.width, CV_8UC1, r.semantic.ids.data()).clone();
+  v.semantic = cv::Mat(r.semantic.height, r.semantic.width, CV_8UC1, r.semantic.ids.data());
   v.intrinsics = {cam.fx, cam.fy, cam.cx, cam.cy};
   const auto& R = cam.local_to_camera.rotation;  // local -> camera; world up is local +z
   v.up_cam = cv::Vec3d(R[2], R[5], R[8]);

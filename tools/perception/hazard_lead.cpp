@@ -119,15 +119,16 @@ json hazard_lead(const Detector& detector, const HazardLeadOptions& o,
           {"hazard_present", hazards},
           {"expert_yields", lead_ok.total},
           {"required_lead_s", o.required_lead_s},
-          {"lead_ok",
-           {{"hits", lead_ok.hits},
-            {"total", lead_ok.total},
-            {"value", lead_ok.value()},
-            {"ci95", {lead_ok.low(), lead_ok.high()}}}},
+          {"lead_ok", proportion_json(lead_ok)},
           {"lead_s_median", quantile(leads, 0.5)},
           {"lead_s_p10", quantile(leads, 0.1)},
           {"complete", with_hazard == o.worlds},
           {"worlds", worlds}};
+}
+
+json proportion_json(const Proportion& p) {
+  return {
+      {"hits", p.hits}, {"total", p.total}, {"value", p.value()}, {"ci95", {p.low(), p.high()}}};
 }
 
 void print_hazard_lead(const json& s) {

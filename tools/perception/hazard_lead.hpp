@@ -9,6 +9,7 @@
 #include <string>
 
 #include "seal/perception/detector.hpp"
+#include "seal/perception/evaluation.hpp"
 
 namespace seal::perception::tools {
 
@@ -30,5 +31,8 @@ struct HazardLeadOptions {
 
 // Prints the summary as a short report.
 void print_hazard_lead(const nlohmann::json& summary);
+
+// A proportion as seal-perceive writes it: {hits, total, value, ci95: [low, high]}.
+[[nodiscard]] nlohmann::json proportion_json(const Proportion& p);
 
 }  // namespace seal::perception::tools

@@ -169,9 +169,7 @@ json tracking_json(const sp::TrackScore& s);
 
 json proportions_json(const std::map<std::string, sp::Proportion>& m) {
   json o = json::object();
-  for (const auto& [k, p] : m)
-    o[k] = {
-        {"hits", p.hits}, {"total", p.total}, {"value", p.value()}, {"ci95", {p.low(), p.high()}}};
+  for (const auto& [k, p] : m) o[k] = sp::tools::proportion_json(p);
   return o;
 }
 
@@ -278,16 +276,14 @@ json tracking_json(const sp::TrackScore& s) {
     bins[bin] = {
         {"n", e.size()}, {"median_m", sp::quantile(e, 0.5)}, {"p90_m", sp::quantile(e, 0.9)}};
   const auto& r = s.recall();
-  return {
-      {"position_error_by_range_m", bins},
-      {"speed_error_mps",
-       {{"n", s.speed_errors().size()},
-        {"median", sp::quantile(s.speed_errors(), 0.5)},
-        {"p90", sp::quantile(s.speed_errors(), 0.9)}}},
-      {"recall",
-       {{"hits", r.hits}, {"total", r.total}, {"value", r.value()}, {"ci95", {r.low(), r.high()}}}},
-      {"confirmed_tracks", s.confirmed_tracks()},
-      {"false_tracks", s.false_tracks()}};
+  return {{"position_error_by_range_m", bins},
+          {"speed_error_mps",
+           {{"n", s.speed_errors().size()},
+            {"median", sp::quantile(s.speed_errors(), 0.5)},
+            {"p90", sp::quantile(s.speed_errors(), 0.9)}}},
+          {"recall", sp::tools::proportion_json(r)},
+          {"confirmed_tracks", s.confirmed_tracks()},
+          {"false_tracks", s.false_tracks()}};
 }
 
 void print_tracking(const sp::TrackScore& s) {
