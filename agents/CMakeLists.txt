@@ -17,7 +17,7 @@ seal_embed_text(seal_agents_config ${PROJECT_SOURCE_DIR}/schemas/scenario.schema
 
 if(SEAL_FUZZ)
   # The vehicle's frame decoding (decode_infra_frame) without the agents' DDS and LibTorch parts.
-  seal_add_library(agents_inbox SOURCES src/infra_inbox.cpp
+  seal_add_library(agents_inbox SOURCES src/infra_inbox.cpp src/cpm_check.cpp
     PUBLIC seal::agents_config seal::idl seal::scenarios)
   return()
 endif()
@@ -26,7 +26,7 @@ seal_add_library(agents
   SOURCES src/participant.cpp src/run.cpp src/infra_inbox.cpp src/rsu_agent.cpp src/vehicle_agent.cpp src/tick_planner.cpp
           src/replan.cpp src/bag_replay.cpp
           src/closed_loop_world.cpp src/closed_loop_vehicle.cpp src/closed_loop_planner.cpp
-          src/closed_loop_rsu.cpp
+          src/closed_loop_rsu.cpp src/cpm_check.cpp
           src/recorder.cpp
   PUBLIC seal::agents_config seal::idl seal::channel seal::scenarios seal::metrics seal::closedloop
          fastrtps

@@ -7,11 +7,13 @@
 #include <fstream>
 #include <map>
 #include <mutex>
+#include <string>
 
 #include "listener.hpp"
 #include "recorder.hpp"
 #include "seal/agents/closed_loop.hpp"
 #include "seal/agents/closed_loop_planner.hpp"
+#include "seal/agents/cpm_check.hpp"
 #include "seal/agents/infra_inbox.hpp"
 #include "seal/agents/plan_fallback.hpp"
 #include "seal/agents/tick_planner.hpp"
@@ -28,13 +30,21 @@ namespace {
 // The RSU's object lists by run tick, as the listener receives them.
 class CpmInbox {
  public:
-  // A list whose checksum does not match is counted and dropped.
+  // A list whose checksum does not match, or whose content the vehicle refuses (cpm_problem),
+  // is counted and dropped; the first few refusals are logged.
   void add(idl::CooperativePerception&& m) {
     const bool damaged = !idl::intact(m);
+    const std::string problem = damaged ? "" : cpm_problem(m);
     {
       std::lock_guard lock(mutex_);
       if (damaged) {
         ++corrupt_;
+        return;
+      }
+      if (!problem.empty()) {
+        if (++refused_ <= 3)
+          std::fprintf(stderr, "seal-vehicle: RSU object list of tick %u dropped: %s\n",
+                       m.frame_index(), problem.c_str());
         return;
       }
       lists_[m.frame_index()] = std::move(m);
@@ -57,12 +67,16 @@ class CpmInbox {
     std::lock_guard lock(mutex_);
     return corrupt_;
   }
+  [[nodiscard]] std::uint64_t refused() {
+    std::lock_guard lock(mutex_);
+    return refused_;
+  }
 
  private:
   std::mutex mutex_;
   std::condition_variable cv_;
   std::map<std::uint32_t, idl::CooperativePerception> lists_;
-  std::uint64_t corrupt_ = 0;
+  std::uint64_t corrupt_ = 0, refused_ = 0;
 };
 
 class Vehicle {
@@ -126,9 +140,10 @@ class Vehicle {
     close_recorder();
     std::fprintf(stderr,
                  "seal-vehicle: %d plans, %d observations skipped, %d safety interventions, "
-                 "%llu damaged RSU samples dropped; %s\n",
+                 "%llu damaged RSU samples dropped, %llu RSU object lists refused; %s\n",
                  planned, queue_.skipped(), planner_.interventions(),
                  static_cast<unsigned long long>(inbox_.corrupt() + cpm_inbox_.corrupt()),
+                 static_cast<unsigned long long>(cpm_inbox_.refused() + cpm_future_),
                  stop_       ? "stopped"
                  : finished_ ? "the world finished"
                              : "the world went away");
@@ -159,6 +174,16 @@ class Vehicle {
     if (c_.vehicle.policy == StalenessPolicy::kWait) until = deadline;
     auto m = cpm_inbox_.choose(obs.tick(), until, stop_);
     if (!m) return std::nullopt;
+    if (cpm_latest_measurement_ns(*m) > tick_ns + kCpmFutureToleranceNs) {
+      if (++cpm_future_ <= 3)
+        std::fprintf(stderr,
+                     "seal-vehicle: RSU object list of tick %u dropped: measured %.3f s after "
+                     "planning tick %u\n",
+                     m->frame_index(),
+                     static_cast<double>(cpm_latest_measurement_ns(*m) - tick_ns) * 1e-9,
+                     obs.tick());
+      return std::nullopt;
+    }
     const double age_ms = static_cast<double>(tick_ns - idl::to_ns(m->header().stamp())) * 1e-6;
     if (age_ms > c_.vehicle.staleness_ms) return std::nullopt;
     return m;
@@ -255,6 +280,7 @@ class Vehicle {
   Latest<idl::VehicleObservation> queue_;
   std::atomic<bool> finished_{false};
   CpmInbox cpm_inbox_;
+  std::uint64_t cpm_future_ = 0;  // lists chosen for a tick but measured after it
   Listener<idl::CooperativePerception> cpm_listener_{
       [this](idl::CooperativePerception&& m) { cpm_inbox_.add(std::move(m)); }};
   Listener<idl::CameraFrame> frame_listener_{

@@ -2,6 +2,7 @@ find_package(nlohmann_json REQUIRED)
 # Agents tests: scenario files, dataset preparation and the vehicle's policies (unit); the vehicle
 # agent driven tick by tick and end-to-end runs through seal-launch (e2e).
 seal_add_test(NAME agents_scenario_test SOURCES scenario_test.cpp LIBS seal::agents LABELS unit)
+seal_add_test(NAME agents_cpm_check_test SOURCES cpm_check_test.cpp LIBS seal::agents LABELS unit)
 target_compile_definitions(agents_scenario_test PRIVATE SEAL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 seal_add_test(NAME agents_vehicle_policy_test SOURCES vehicle_policy_test.cpp LIBS seal::agents seal::model LABELS unit)
 seal_add_test(NAME agents_recorder_test SOURCES recorder_test.cpp LIBS seal::agents seal::bag yaml-cpp LABELS unit)

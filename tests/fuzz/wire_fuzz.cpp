@@ -1,12 +1,14 @@
 // Wire samples as a DataReader hands them to the type supports (seal::idl::Checked over the
 // fastddsgen ones): the first byte picks the topic type, the rest is the serialized payload
 // (encapsulation + CDR). A CameraFrame that deserializes has its CRC checked and is decoded as
-// the vehicle does (decode_infra_frame, 64 x 36 target).
+// the vehicle does (decode_infra_frame, 64 x 36 target); a CooperativePerception is checked as
+// the vehicle checks it (cpm_problem).
 #include <fastdds/rtps/common/SerializedPayload.h>
 
 #include <cstring>
 
 #include "fuzz_util.hpp"
+#include "seal/agents/cpm_check.hpp"
 #include "seal/agents/infra_inbox.hpp"
 #include "seal/idl/integrity.hpp"
 #include "seal/idl/topics.hpp"
@@ -45,6 +47,15 @@ void camera_frame(SerializedPayload_t& payload) {
     __builtin_trap();
 }
 
+// The vehicle checks every list that deserializes (the checksum aside: a sender can seal any
+// content) before acting on it.
+void cooperative_perception(SerializedPayload_t& payload) {
+  idl::CooperativePerception m;
+  if (!round_trip<idl::CooperativePerceptionPubSubType>(payload, m)) return;
+  (void)idl::intact(m);
+  if (seal::agents::cpm_problem(m).empty()) (void)seal::agents::cpm_latest_measurement_ns(m);
+}
+
 }  // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
@@ -58,7 +69,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     case 2: sample_of<idl::VisualTokensPubSubType>(payload); break;
     case 3: sample_of<idl::EgoStatePubSubType>(payload); break;
     case 4: sample_of<idl::PlannedTrajectoryPubSubType>(payload); break;
-    case 5: sample_of<idl::CooperativePerceptionPubSubType>(payload); break;
+    case 5: cooperative_perception(payload); break;
     case 6: sample_of<idl::VehicleObservationPubSubType>(payload); break;
     default: sample_of<idl::RunControlPubSubType>(payload); break;
   }
