@@ -3,6 +3,7 @@
 #include <condition_variable>
 #include <cstdio>
 #include <deque>
+#include <limits>
 #include <mutex>
 
 #include "listener.hpp"
@@ -17,6 +18,27 @@ namespace seal::agents {
 namespace dds = eprosima::fastdds::dds;
 
 namespace {
+
+// faults.absurd_object_lists_every: the k-th absurd list, cycling through five kinds the
+// vehicle must refuse (a NaN position, a 1e30 m length, an unknown class, a reference time 5 s
+// ahead, 200 objects).
+void make_absurd(idl::CooperativePerception& m, int k) {
+  if (m.objects().empty()) {
+    idl::PerceivedObject o;
+    o.x(10.0f);
+    o.length(4.5f);
+    o.width(1.8f);
+    m.objects().push_back(o);
+  }
+  idl::PerceivedObject& o = m.objects().front();
+  switch (k % 5) {
+    case 0: o.x(std::numeric_limits<float>::quiet_NaN()); break;
+    case 1: o.length(1e30f); break;
+    case 2: o.object_class(9); break;
+    case 3: m.header().stamp().sec(m.header().stamp().sec() + 5); break;
+    default: m.objects().resize(200, o); break;
+  }
+}
 
 class Rsu {
  public:
@@ -83,8 +105,10 @@ class Rsu {
     std::this_thread::sleep_for(std::chrono::milliseconds(300));  // the last frame leaves
     write_channel();
     if (recorder_) recorder_->close();
-    std::fprintf(stderr, "seal-rsu: %d frames sent (%s), %d skipped, %d object lists sent\n", sent,
-                 encoding_name(c_.rsu.encoding), queue_.skipped(), cpm_sent_.load());
+    std::fprintf(
+        stderr,
+        "seal-rsu: %d frames sent (%s), %d skipped, %d object lists sent (%d made absurd)\n", sent,
+        encoding_name(c_.rsu.encoding), queue_.skipped(), cpm_sent_.load(), absurd_sent_.load());
     return stop_ ? 130 : 0;
   }
 
@@ -123,6 +147,8 @@ class Rsu {
   // The object list goes out as it comes in (a few hundred bytes: no encoding work).
   Listener<idl::CooperativePerception> cpm_listener_{[this](idl::CooperativePerception&& m) {
     m.header().frame_id("rsu0/perception");
+    const int every = c_.faults.absurd_object_lists_every;
+    if (every > 0 && (cpm_sent_ + 1) % every == 0) make_absurd(m, absurd_sent_++);
     idl::seal(m);
     const std::int64_t sent_ns = host_now_ns();
     if (cpm_w_->write(&m) && recorder_)
@@ -138,6 +164,7 @@ class Rsu {
   dds::DataWriter* camera_w_ = nullptr;
   dds::DataWriter* cpm_w_ = nullptr;
   std::atomic<int> cpm_sent_{0};
+  std::atomic<int> absurd_sent_{0};  // faults.absurd_object_lists_every
   dds::DataReader* control_r_ = nullptr;
   dds::DataReader* raw_r_ = nullptr;
 };

@@ -447,6 +447,7 @@ void read_faults(const Reader& r, const YAML::Node& root, ScenarioConfig& c) {
   if (!block || block.IsNull()) return;
   Reader::get(block, "rsu_start_delay_s", c.faults.rsu_start_delay_s);
   Reader::get(block, "rsu_clock_offset_s", c.faults.rsu_clock_offset_s);
+  Reader::get(block, "absurd_object_lists_every", c.faults.absurd_object_lists_every);
   c.faults.rsu_restarts = read_restarts(r, block, "rsu_restarts");
   c.faults.discovery_server_restarts = read_restarts(r, block, "discovery_server_restarts");
   c.faults.world_stalls = read_restarts(r, block, "world_stalls");
@@ -459,6 +460,10 @@ void read_faults(const Reader& r, const YAML::Node& root, ScenarioConfig& c) {
         "closed loop has world_stalls");
   if (!c.closed_loop && !c.faults.world_stalls.empty())
     refuse("world_stalls need the world process: a closed_loop block");
+  if (c.faults.absurd_object_lists_every > 0 && !(c.closed_loop && c.rsu.objects))
+    refuse(
+        "absurd_object_lists_every needs the RSU's object lists: a closed_loop block with "
+        "rsu.objects true");
   if (!c.faults.world_stalls.empty() && c.closed_loop &&
       c.vehicle.placement.host.kind == HostSpec::Kind::kSsh)
     refuse("seal-launch cannot stop the world on an ssh host (the world runs beside the vehicle)");

@@ -23,8 +23,8 @@ void read(const YAML::Node& root, const char* key, T& out) {
 }
 
 Arm parse_arm(const std::string& s) {
-  for (Arm a : {Arm::kPlanner, Arm::kVehicleOnly, Arm::kVehicleOnlySafety, Arm::kCooperativeSafety,
-                Arm::kConstantVelocity})
+  for (Arm a : {Arm::kPlanner, Arm::kVehicleOnly, Arm::kVehicleOnlySafety, Arm::kObjectsSafety,
+                Arm::kCooperativeSafety, Arm::kConstantVelocity})
     if (s == arm_name(a)) return a;
   return Arm::kExpert;  // the schema's enum admits nothing else
 }
@@ -36,6 +36,7 @@ const char* arm_name(Arm a) {
     case Arm::kPlanner: return "planner";
     case Arm::kVehicleOnly: return "vehicle-only";
     case Arm::kVehicleOnlySafety: return "vehicle-only-safety";
+    case Arm::kObjectsSafety: return "objects-safety";
     case Arm::kCooperativeSafety: return "cooperative-safety";
     case Arm::kConstantVelocity: return "constant-velocity";
     case Arm::kExpert: return "expert";
@@ -56,6 +57,9 @@ ClosedLoopConfig read_config(const YAML::Node& root, const std::string& file,
   read(root, "world_seed", c.world_seed);
   read(root, "hidden_hazards", c.hidden_hazards);
   read(root, "hidden_only", c.hidden_only);
+  read(root, "hazard_present", c.hazard_present);
+  read(root, "hazard_reacts", c.hazard_reacts);
+  read(root, "jaywalkers", c.jaywalkers);
   read(root, "duration_s", c.duration_s);
   read(root, "warmup_s", c.warmup_s);
   read(root, "plan_hz", c.plan_hz);
@@ -63,6 +67,9 @@ ClosedLoopConfig read_config(const YAML::Node& root, const std::string& file,
     std::sscanf(n.as<std::string>().c_str(), "%dx%d", &c.camera_width, &c.camera_height);
   read(root, "camera_seed", c.camera_seed);
   read(root, "weather", c.weather);
+  read(root, "objects_delay_ms", c.objects_delay_ms);
+  read(root, "objects_loss", c.objects_loss);
+  read(root, "objects_staleness_ms", c.objects_staleness_ms);
   read(root, "plan_timeout_s", c.plan_timeout_s);
   read(root, "model", c.model);
   read(root, "threads", c.threads);
@@ -116,6 +123,13 @@ ClosedLoopConfig scenario_closed_loop(const YAML::Node& block, const std::string
       seal::common::fail_at(block[key], file, prefix + key,
                             "not used by seal-launch: the vehicle process is the planner "
                             "(vehicle.*) and the run folder holds the results",
+                            from_set);
+  }
+  for (const char* key : {"objects_delay_ms", "objects_loss", "objects_staleness_ms"}) {
+    if (block[key])
+      seal::common::fail_at(block[key], file, prefix + key,
+                            "not used by seal-launch: the RSU's object lists go through the "
+                            "links (links.rsu_to_vehicle) and vehicle.staleness_ms",
                             from_set);
   }
   ClosedLoopConfig c = read_config(block, file, from_set, prefix);

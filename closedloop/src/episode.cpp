@@ -235,6 +235,7 @@ class EpisodeRun {
     r_.other_id = ids.front();
     r_.other_class = seal::scenarios::dair_type_name(agents[idx].cls);
     r_.other_parked = agents[idx].parked;
+    r_.other_hazard = r_.other_id == w_.hidden_hazard_id();
     r_.collision_time = w_.time();
     who_saw(idx);
     return true;

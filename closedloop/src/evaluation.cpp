@@ -83,6 +83,7 @@ EpisodeMetrics episode_metrics(int episode, const std::string& arm,
   m.collision_time = r.collided ? r.driven_time : -1;
   m.other_class = r.other_class;
   m.other_parked = r.other_parked;
+  m.other_hazard = r.other_hazard;
   m.seen_by = seen_by(r);
   m.route_done = r.route_done;
   m.completion_time = r.completion_time;
@@ -203,6 +204,7 @@ ArmSummary summarise(const std::vector<EpisodeMetrics>& e, int resamples, std::u
     if (!m.collided) continue;
     ++s.collisions_by_class[m.other_class];
     ++s.collisions_seen_by[m.seen_by];
+    s.hazard_collisions += m.other_hazard;
   }
   return s;
 }
@@ -239,10 +241,17 @@ nlohmann::json run_json(const ClosedLoopConfig& c, int done) {
           {"world_seed", c.world_seed},
           {"hidden_hazards", c.hidden_hazards},
           {"hidden_only", c.hidden_only},
+          {"hazard_present", c.hazard_present},
+          {"hazard_reacts", c.hazard_reacts},
+          {"jaywalkers", c.jaywalkers},
           {"duration_s", c.duration_s},
           {"plan_hz", c.plan_hz},
           {"camera", std::to_string(c.camera_width) + "x" + std::to_string(c.camera_height)},
           {"weather", c.weather},
+          {"objects_link",
+           {{"delay_ms", c.objects_delay_ms},
+            {"loss", c.objects_loss},
+            {"staleness_ms", c.objects_staleness_ms}}},
           {"score_formula",
            "[no collision] * [no red light] * [progress_ratio >= 0.2] * (5 min(1, progress_ratio) "
            "+ 5 [min TTC >= 0.95 s] + 2 [comfortable]) / 12"}};
@@ -258,6 +267,7 @@ nlohmann::json to_json(const EpisodeMetrics& m) {
           {"collision_time_s", jnum(m.collision_time)},
           {"other_class", m.other_class},
           {"other_parked", m.other_parked},
+          {"other_hazard", m.other_hazard},
           {"seen_by", m.seen_by},
           {"route_done", m.route_done},
           {"completion_time_s", jnum(m.completion_time)},
@@ -298,7 +308,8 @@ nlohmann::json to_json(const ArmSummary& s) {
           {"invalid_plan_share", interval_json(s.invalid_plans)},
           {"open_loop_l2_3s", interval_json(s.l2_3s)},
           {"collisions_by_class", s.collisions_by_class},
-          {"collisions_seen_by", s.collisions_seen_by}};
+          {"collisions_seen_by", s.collisions_seen_by},
+          {"hazard_collisions", s.hazard_collisions}};
 }
 
 nlohmann::json to_json(const PairedDifference& d) {
@@ -315,7 +326,7 @@ std::string episode_csv_header() {
          "other_parked,seen_by,route_done,completion_time_s,progress_m,expert_progress_m,"
          "progress_ratio,distance_m,red_lights,min_ttc_s,hard_brakes,max_decel,max_accel,"
          "max_abs_jerk,max_lateral_accel,comfortable,plans,invalid_plans,ol_ticks,ol_l2_1s,"
-         "ol_l2_2s,ol_l2_3s,score\n";
+         "ol_l2_2s,ol_l2_3s,score,other_hazard\n";
 }
 
 std::string episode_csv_row(const EpisodeMetrics& m) {
@@ -330,7 +341,7 @@ std::string episode_csv_row(const EpisodeMetrics& m) {
       num(m.max_lateral_accel) + ',' + (m.comfortable ? "1" : "0") + ',' + std::to_string(m.plans) +
       ',' + std::to_string(m.invalid_plans) + ',' + std::to_string(m.open_loop.ticks) + ',' +
       num(m.open_loop.l2_1s) + ',' + num(m.open_loop.l2_2s) + ',' + num(m.open_loop.l2_3s) + ',' +
-      num(m.score);
+      num(m.score) + ',' + (m.other_hazard ? "1" : "0");
   return s + '\n';
 }
 

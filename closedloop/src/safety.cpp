@@ -3,6 +3,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <deque>
+#include <memory>
+#include <optional>
+#include <random>
+#include <utility>
 
 namespace seal::closedloop {
 using seal::geometry::Box2;
@@ -82,34 +87,68 @@ Box2 predicted_box(const PerceivedObject& o, const Pose2& ego, double t, double 
   return {e.x, e.y, o.length + 2 * margin, o.width + 2 * margin, e.yaw, o.cls};
 }
 
+// The first time (o.step apart, up to horizon) at which the ego box at `at(tau)` (pose, arc
+// length) overlaps an object's predicted, inflated box.
+struct Conflict {
+  double tau = 0, s = 0;
+  const PerceivedObject* object = nullptr;
+};
+template <typename PoseAt>
+std::optional<Conflict> first_conflict(const PoseAt& at,
+                                       const std::vector<const PerceivedObject*>& ahead,
+                                       const Pose2& ego, double t, double horizon,
+                                       const SafetyOptions& o) {
+  for (double tau = o.step; tau <= horizon + 1e-9; tau += o.step) {
+    const auto [pose, s] = at(tau);
+    const Box2 eb = seal::geometry::ego_box(pose);
+    for (const PerceivedObject* obj : ahead)
+      if (seal::geometry::boxes_overlap(eb, predicted_box(*obj, ego, t, tau, o.margin)))
+        return Conflict{tau, s, obj};
+  }
+  return std::nullopt;
+}
+
 }  // namespace
 
 SafetyDecision safety_check(const Plan& plan, const Pose2& ego, double speed, double t,
                             const std::vector<PerceivedObject>& objects, const SafetyOptions& o) {
   SafetyDecision d;
   d.plan = plan;
-  if (speed < o.min_speed || plan.waypoints.empty()) return d;
+  if (plan.waypoints.empty()) return d;
   const Path path = plan_path(plan);
   std::vector<const PerceivedObject*> ahead;
   for (const PerceivedObject& obj : objects) {
     if (predicted_box(obj, ego, t, 0.0, 0.0).x >= 0.0) ahead.push_back(&obj);
   }
   const double horizon = path.t.back();
-  for (double tau = o.step; tau <= horizon + 1e-9 && !d.intervened; tau += o.step) {
-    const auto [pose, s] = at_time(path, tau);
-    const Box2 eb = seal::geometry::ego_box(pose);
-    for (const PerceivedObject* obj : ahead) {
-      if (!seal::geometry::boxes_overlap(eb, predicted_box(*obj, ego, t, tau, o.margin))) continue;
-      const double room = s - o.stop_gap;
-      d.intervened = true;
-      d.object_id = obj->id;
-      d.object_from_rsu = obj->from_rsu;
-      d.conflict_time = tau;
-      d.decel =
-          room > 0 ? std::clamp(speed * speed / (2 * room), o.min_decel, o.max_decel) : o.max_decel;
-      d.plan = braking_plan(path, plan, speed, d.decel);
-      break;
-    }
+  std::optional<Conflict> c =
+      first_conflict([&](double tau) { return at_time(path, tau); }, ahead, ego, t, horizon, o);
+  if (!c) return d;
+  d.intervened = true;
+  d.object_id = c->object->id;
+  d.object_from_rsu = c->object->from_rsu;
+  d.conflict_time = c->tau;
+  if (speed < o.min_speed) {  // standing: stay until the plan is clear
+    d.plan.waypoints.assign(plan.waypoints.size(), Pose2{});
+    return d;
+  }
+  // Brake to stop stop_gap before the conflict; while the braking plan itself conflicts (the
+  // stop lies where a crossing road user will pass), stop before that conflict instead.
+  double room = c->s - o.stop_gap;
+  for (int k = 0; k < 8; ++k) {
+    d.decel =
+        room > 0 ? std::clamp(speed * speed / (2 * room), o.min_decel, o.max_decel) : o.max_decel;
+    d.plan = braking_plan(path, plan, speed, d.decel);
+    if (d.decel >= o.max_decel) break;
+    const double t_stop = speed / d.decel;
+    const auto braking_at = [&](double tau) {
+      const double u = std::min(tau, t_stop);
+      const double s_arc = speed * u - 0.5 * d.decel * u * u;
+      return std::pair<Pose2, double>{at_arc(path, s_arc), s_arc};
+    };
+    const std::optional<Conflict> again = first_conflict(braking_at, ahead, ego, t, horizon, o);
+    if (!again) break;
+    room = std::min(room - 0.5, again->s - o.stop_gap);
   }
   return d;
 }
@@ -131,14 +170,43 @@ std::vector<PerceivedObject> perceived_objects(const PlannerInput& in,
   return out;
 }
 
+std::vector<PerceivedObject> RsuObjectChannel::deliver(double t,
+                                                       std::vector<PerceivedObject> measured,
+                                                       SafetyStats* stats) {
+  const bool lost =
+      link_.loss > 0 && std::uniform_real_distribution<double>(0, 1)(rng_) < link_.loss;
+  if (lost && stats) ++stats->rsu_lists_lost;
+  if (!lost) sent_.emplace_back(t, std::move(measured));
+  while (!sent_.empty() && t - sent_.front().first > link_.staleness + 1e-9) sent_.pop_front();
+  for (auto it = sent_.rbegin(); it != sent_.rend(); ++it)
+    if (it->first + link_.delay <= t + 1e-9) return it->second;
+  if (stats) ++stats->rsu_ticks_without_list;
+  return {};
+}
+
 Planner with_safety(Planner inner, SafetyPerception perception, SafetyOptions options,
-                    SafetyStats* stats) {
-  return [inner = std::move(inner), perception, options,
-          stats](const PlannerInput& in) -> std::optional<Plan> {
+                    SafetyStats* stats, RsuObjectLink link) {
+  auto rsu_link = std::make_shared<RsuObjectChannel>(link);
+  return [inner = std::move(inner), perception, options, stats,
+          rsu_link](const PlannerInput& in) -> std::optional<Plan> {
     std::optional<Plan> p = inner(in);
     if (!p) return p;
-    const SafetyDecision d =
-        safety_check(*p, in.ego_pose, in.speed, in.t, perceived_objects(in, perception), options);
+    std::vector<PerceivedObject> objects =
+        perceived_objects(in, {.vehicle = perception.vehicle, .rsu = false});
+    if (perception.rsu) {
+      // The RSU's whole list goes through the link; what the vehicle sees now wins over it.
+      const std::size_t own = objects.size();
+      for (PerceivedObject& o :
+           rsu_link->deliver(in.t, perceived_objects(in, {.vehicle = false, .rsu = true}), stats)) {
+        const auto own_end = objects.begin() + static_cast<std::ptrdiff_t>(own);
+        if (std::none_of(objects.begin(), own_end,
+                         [&](const PerceivedObject& v) { return v.id == o.id; }))
+          objects.push_back(o);
+      }
+      std::sort(objects.begin(), objects.end(),
+                [](const PerceivedObject& a, const PerceivedObject& b) { return a.id < b.id; });
+    }
+    const SafetyDecision d = safety_check(*p, in.ego_pose, in.speed, in.t, objects, options);
     if (stats) {
       ++stats->checks;
       stats->interventions += d.intervened;

@@ -18,8 +18,7 @@ std::uint64_t splitmix(std::uint64_t x) {
   return x ^ (x >> 31);
 }
 
-bool expert_collides(const seal::scenarios::WorldConfig& cfg, std::uint64_t seed, double seconds) {
-  World w(cfg, seed);
+bool expert_collides(World w, double seconds) {
   const int steps = static_cast<int>(std::lround(seconds / World::kDt));
   for (int k = 0; k < steps && !w.ego_route_done(); ++k) {
     w.step();
@@ -33,7 +32,10 @@ bool expert_collides(const seal::scenarios::WorldConfig& cfg, std::uint64_t seed
 WorldSetOptions world_set_options(const ClosedLoopConfig& c) {
   return {.data_seed = c.world_seed,
           .hidden_hazard_rate = c.hidden_hazards,
-          .hidden_hazard_only = c.hidden_only,
+          .hidden_hazard_only = c.hidden_only || c.hazard_present,
+          .hazard_present = c.hazard_present,
+          .hazard_reacts = c.hazard_reacts,
+          .jaywalkers = c.jaywalkers,
           .seconds = c.warmup_s + c.duration_s};
 }
 
@@ -49,7 +51,11 @@ EpisodeWorld episode_world(const WorldSetOptions& o, int index) {
     out.world_seed = splitmix(seed ^ 0xABCDEFull);
     out.redraws = attempt;
     if (o.hidden_hazard_only && !out.config.hidden_hazard) continue;
-    if (!expert_collides(out.config, out.world_seed, o.seconds)) return out;
+    out.config.hazard_reacts = o.hazard_reacts;
+    out.config.jaywalker = out.config.jaywalker || o.jaywalkers;
+    World w(out.config, out.world_seed);
+    if (o.hazard_present && w.hidden_hazard_id() < 0) continue;
+    if (!expert_collides(std::move(w), o.seconds)) return out;
   }
   throw std::runtime_error("closed-loop world " + std::to_string(index) + ": no usable world in " +
                            std::to_string(kMaxDraws) + " draws");

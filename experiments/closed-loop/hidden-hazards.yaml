@@ -16,6 +16,6 @@ camera: 640x360
 camera_seed: 1
 model: models/seal-base.pt
 threads: 1
-arms: [planner, vehicle-only, vehicle-only-safety, cooperative-safety, constant-velocity, expert]
+arms: [planner, vehicle-only, vehicle-only-safety, objects-safety, cooperative-safety, constant-velocity, expert]
 bootstrap: 2000
 out_dir: runs/closed-loop/hidden-hazards

@@ -18,13 +18,15 @@ namespace {
 
 struct VehiclePlan {
   VehiclePlan(const WorldMap& world_map, const std::vector<Agent>& all,
-              const WorldConflicts& tables, const WorldConfig& config, const Agent& agent)
+              const WorldConflicts& tables, const WorldConfig& config, const Agent& agent,
+              bool yields_not_to_ego)
       : map(world_map),
         agents(all),
         conflicts(tables),
         cfg(config),
         a(agent),
-        p(map.paths[a.path]) {
+        p(map.paths[a.path]),
+        no_yield_to_ego(yields_not_to_ego) {
     fo = front_offset(a);
     s_front = a.s + fo;
     // Desired speed reduced ahead of curves (lateral acceleration 2.0 m/s^2, braking 2 m/s^2).
@@ -104,6 +106,7 @@ struct VehiclePlan {
           t_reach(c.s_self + 2.5 + a.length - s_front + fo - a.length / 2, a.v, v0, amax);
       for (const auto& b : agents) {
         if (b.id == a.id || !b.active || b.parked || b.path != c.other) continue;
+        if (no_yield_to_ego && b.id == 0) continue;
         const double fob = front_offset(b);
         const double sbf = b.s + fob;
         if (sbf - b.length > c.s_other + 3.0) continue;  // b passed the conflict
@@ -215,12 +218,16 @@ struct VehiclePlan {
   double v_lead = 0;         // [m/s] speed of what is at the gap
   std::string reason;        // "", "leader", "signal", "vehicle", "pedestrian"
   int yield_to = -1;
+  // WorldConfig::hazard_reacts false, for the hidden hazard vehicle: it does not yield to the ego
+  // at conflicts (it still brakes for the ego in its lane ahead, as for any leader).
+  bool no_yield_to_ego = false;
 };
 
 }  // namespace
 
 void World::plan_vehicle(Agent& a) {
-  VehiclePlan plan(map_, agents_, *conflicts_, cfg_, a);
+  const bool no_yield_to_ego = !cfg_.hazard_reacts && a.id == hidden_hazard_id_ && a.id != 0;
+  VehiclePlan plan(map_, agents_, *conflicts_, cfg_, a, no_yield_to_ego);
   plan.leader();
   const Path& p = plan.p;
   if (map_.signalised && plan.before_stop && p.arm_in >= 0) plan.signal(signal_state(p.arm_in));

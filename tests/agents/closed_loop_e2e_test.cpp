@@ -230,6 +230,46 @@ TEST_F(ClosedLoopDds, CooperativeSafetyReadsTheRsuObjectList) {
             std::string::npos);
 }
 
+// Absurd object lists sealed with a valid checksum (faults.absurd_object_lists_every: a NaN
+// position, a 1e30 m car, an unknown class, a reference time 5 s ahead, 200 objects): the vehicle
+// refuses each one, says why, and plans every tick.
+TEST_F(ClosedLoopDds, AbsurdObjectListsAreRefusedAndCounted) {
+  std::string log;
+  ASSERT_EQ(seal::common::run_capture(
+                command("absurd", 67,
+                        {"closed_loop.episodes=2", "closed_loop.duration_s=6", "rsu.encoding=none",
+                         "rsu.objects=true", "vehicle.safety=cooperative",
+                         "faults.absurd_object_lists_every=2"}),
+                &log),
+            0)
+      << log;
+  const std::string rsu = seal::common::read_file(root_ / "absurd/rsu.log");
+  const std::string vehicle = seal::common::read_file(root_ / "absurd/vehicle.log");
+  const std::size_t at = rsu.find(" made absurd)");
+  ASSERT_NE(at, std::string::npos) << rsu;
+  const int absurd = std::stoi(rsu.substr(rsu.rfind('(', at) + 1));
+  EXPECT_GE(absurd, 10) << rsu;  // 2 x 12 ticks, every second list
+  const std::size_t r = vehicle.find(" RSU object lists refused");
+  ASSERT_NE(r, std::string::npos) << vehicle;
+  // A list from the future is refused when a tick chooses it; one that came too late for its
+  // tick is never chosen (at most one per run under load).
+  const int refused = std::stoi(vehicle.substr(vehicle.rfind(',', r) + 2));
+  EXPECT_LE(refused, absurd) << vehicle;
+  EXPECT_GE(refused, absurd - 1) << vehicle;
+  for (const char* why : {"x nan m", "length 1e+30 m", "class 9", "after planning tick"})
+    EXPECT_NE(vehicle.find(why), std::string::npos) << why << "\n" << vehicle;
+  std::ifstream in(root_ / "absurd/plans.csv");
+  std::string line;
+  std::getline(in, line);
+  int rows = 0, planned = 0;
+  while (std::getline(in, line)) {
+    ++rows;
+    planned += line.find(",planned,") != std::string::npos;
+  }
+  EXPECT_GT(rows, 0);
+  EXPECT_EQ(planned, rows);
+}
+
 // The plans of a vehicle bag by tick: x, y, yaw and status.
 std::map<std::uint32_t, std::vector<float>> plans_of(const fs::path& bag_dir) {
   std::map<std::uint32_t, std::vector<float>> out;

@@ -3,6 +3,7 @@
 #include "seal/closedloop/config.hpp"
 
 #include <gtest/gtest.h>
+#include <yaml-cpp/yaml.h>
 
 #include <cstdlib>
 #include <filesystem>
@@ -50,6 +51,39 @@ TEST(ClosedLoopConfig, ReadsEveryField) {
   EXPECT_EQ(c.arms[2], Arm::kExpert);
   const ClosedLoopConfig s = parse_closed_loop_config(kGood, "t.yaml", {"episodes=3"});
   EXPECT_EQ(s.episodes, 3);
+  // The hazard and the emulated object link: defaults, then given.
+  EXPECT_FALSE(c.hazard_present);
+  EXPECT_TRUE(c.hazard_reacts);
+  EXPECT_DOUBLE_EQ(c.objects_delay_ms, 0.0);
+  EXPECT_DOUBLE_EQ(c.objects_loss, 0.0);
+  EXPECT_DOUBLE_EQ(c.objects_staleness_ms, 500.0);
+  const ClosedLoopConfig h = parse_closed_loop_config(
+      kGood, "t.yaml",
+      {"hazard_present=true", "hazard_reacts=false", "objects_delay_ms=250", "objects_loss=0.1",
+       "objects_staleness_ms=2000", "arms=[objects-safety]"});
+  EXPECT_TRUE(h.hazard_present);
+  EXPECT_FALSE(h.hazard_reacts);
+  EXPECT_DOUBLE_EQ(h.objects_delay_ms, 250.0);
+  EXPECT_DOUBLE_EQ(h.objects_loss, 0.1);
+  EXPECT_DOUBLE_EQ(h.objects_staleness_ms, 2000.0);
+  EXPECT_EQ(h.arms.front(), Arm::kObjectsSafety);
+}
+
+// A scenario's closed_loop block refuses the emulated object link: over DDS the links do that.
+TEST(ClosedLoopConfig, ScenarioBlockRefusesTheEmulatedObjectLink) {
+  const YAML::Node block = YAML::Load("episodes: 2\nworld_seed: 1\nobjects_delay_ms: 200\n");
+  try {
+    (void)scenario_closed_loop(block, "s.yaml", "s", {});
+    ADD_FAILURE() << "accepted objects_delay_ms";
+  } catch (const LocatedError& e) {
+    EXPECT_EQ(e.field(), "closed_loop.objects_delay_ms");
+    EXPECT_EQ(e.line(), 3);
+    EXPECT_NE(std::string(e.what()).find("links.rsu_to_vehicle"), std::string::npos) << e.what();
+  }
+  EXPECT_FALSE(
+      scenario_closed_loop(YAML::Load("episodes: 2\nworld_seed: 1\nhazard_reacts: false\n"),
+                           "s.yaml", "s", {})
+          .hazard_reacts);
 }
 
 // The error for `kGood` with line `line` (1-based) replaced by `text`.
@@ -89,6 +123,7 @@ TEST(ClosedLoopConfig, BadInputsNameFileLineColumnField) {
       {9, "weather: rain", "weather", 10},
       {10, "arms: [planner, planner]", "arms", 7},
       {10, "arms: [teleport]", "arms[0]", 8},
+      {4, "objects_loss: 1.5", "objects_loss", 15},
       {11, "out_dri: x", "out_dri", 1},
   };
   for (const Case& c : cases) {
@@ -112,15 +147,16 @@ TEST(ClosedLoopConfig, ShippedFilesLoad) {
   const char* src = std::getenv("SEAL_SOURCE_DIR");
   ASSERT_NE(src, nullptr);
   int n = 0;
-  for (const auto& e : std::filesystem::directory_iterator(std::filesystem::path(src) /
-                                                           "experiments/closed-loop")) {
-    if (e.path().extension() != ".yaml") continue;
-    const ClosedLoopConfig c = load_closed_loop_config(e.path());
-    EXPECT_GE(c.episodes, 200) << e.path();  // enough worlds for the intervals the docs state
-    EXPECT_EQ(c.arms.back(), Arm::kExpert) << e.path();
-    ++n;
+  for (const char* folder : {"experiments/closed-loop", "experiments/cooperative-safety"}) {
+    for (const auto& e : std::filesystem::directory_iterator(std::filesystem::path(src) / folder)) {
+      if (e.path().extension() != ".yaml") continue;
+      const ClosedLoopConfig c = load_closed_loop_config(e.path());
+      EXPECT_GE(c.episodes, 200) << e.path();  // enough worlds for the intervals the docs state
+      EXPECT_EQ(c.arms.back(), Arm::kExpert) << e.path();
+      ++n;
+    }
   }
-  EXPECT_GE(n, 2);
+  EXPECT_GE(n, 3);
 }
 
 }  // namespace

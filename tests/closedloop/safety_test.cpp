@@ -1,7 +1,7 @@
 // The safety layer by hand: a standing car ahead in the lane (the conflict sample, the braking
 // rate and the braking plan computed by hand), a car in the next lane and one behind (no
-// intervention), a crossing pedestrian (the first conflicting sample), latency compensation and
-// a standing ego.
+// intervention), a crossing pedestrian (the first conflicting sample), a crossing car whose path
+// the first stop would block, latency compensation, the emulated RSU link and a standing ego.
 #include "seal/closedloop/safety.hpp"
 
 #include <gtest/gtest.h>
@@ -72,6 +72,21 @@ TEST(Safety, CrossingPedestrianFirstConflictingSample) {
   EXPECT_FALSE(safety_check(straight(), {}, 10.0, 0.0, {far}).intervened);
 }
 
+TEST(Safety, DoesNotStopWhereACrossingCarWillPass) {
+  // A car crossing from the right at 10 m/s, centre x = 20 m, 25 m to the right (inflated: x in
+  // [18.675, 21.325], y within 2.65 of -25 + 10t, so laterally in the ego's band for t in
+  // (2.1425, 2.8575)); the ego box [10t - 1.542, 10t + 2.542] overlaps it for t < 2.2867: the
+  // first conflict is its side at t = 2.2 s, s = 22 m. Stopping 2 m before (20 m: 2.5 m/s^2)
+  // would put the ego's nose at 10t - 1.25t^2 + 2.542 = 18.93 m at t = 2.3 s, inside the car's
+  // path as it passes; so the stop moves 2 m before that: 16.3875 - 2 = 14.3875 m of room, where
+  // the front (16.93 m) stays clear.
+  const SafetyDecision d = safety_check(straight(), {}, 10.0, 0.0, {car(20, -25, 10, M_PI / 2)});
+  ASSERT_TRUE(d.intervened);
+  EXPECT_NEAR(d.conflict_time, 2.2, 1e-9);
+  EXPECT_NEAR(d.decel, 100.0 / (2 * 14.3875), 1e-9);
+  EXPECT_NEAR(d.plan.waypoints.back().x, 14.3875, 1e-9);
+}
+
 TEST(Safety, PropagatesObjectsToThePlanningTime) {
   // Oncoming in the ego's lane at 5 m/s, reported 1 s ago at x = 40 m: now at 35 m. Its
   // inflated near edge 35 - 2.65 - 5t meets the ego front 10t + 2.542 at t = 1.987 s: sample 2.0.
@@ -92,6 +107,41 @@ TEST(Safety, PropagatesObjectsToThePlanningTime) {
   EXPECT_NEAR(safety_check(straight(), {}, 10.0, 10.0, {stale}).conflict_time, 2.4, 1e-9);
 }
 
+// Lists measured at 2 Hz through a link with 0.7 s delay: a tick gets the newest list that has
+// arrived (the one measured 1.0 s before it: the 0.5 s-old one is still on its way) while it is
+// within the staleness.
+TEST(Safety, RsuObjectChannelDelaysDropsAndAgesLists) {
+  auto list = [](double t) { return std::vector<PerceivedObject>{car(10 * t, 0, 10)}; };
+  SafetyStats stats;
+  RsuObjectChannel slow({.delay = 0.7, .loss = 0, .staleness = 3.0, .seed = 1});
+  EXPECT_TRUE(slow.deliver(0.0, list(0.0), &stats).empty());
+  EXPECT_TRUE(slow.deliver(0.5, list(0.5), &stats).empty());
+  for (double t : {1.0, 1.5, 2.0}) {
+    const auto got = slow.deliver(t, list(t), &stats);
+    ASSERT_EQ(got.size(), 1u) << t;
+    EXPECT_DOUBLE_EQ(got[0].x, 10 * (t - 1.0));  // measured 1.0 s before the tick
+  }
+  EXPECT_EQ(stats.rsu_ticks_without_list, 2);
+  EXPECT_EQ(stats.rsu_lists_lost, 0);
+  // The same lists older than a 0.9 s staleness are never used.
+  RsuObjectChannel stale({.delay = 0.7, .loss = 0, .staleness = 0.9, .seed = 1});
+  for (double t : {0.0, 0.5, 1.0, 1.5}) EXPECT_TRUE(stale.deliver(t, list(t)).empty()) << t;
+  // No delay: the tick's own list. Every list lost: none, each counted.
+  RsuObjectChannel now({});
+  EXPECT_DOUBLE_EQ(now.deliver(3.0, list(3.0))[0].x, 30.0);
+  SafetyStats lost_stats;
+  RsuObjectChannel dead({.delay = 0, .loss = 1.0, .staleness = 3.0, .seed = 1});
+  for (int k = 0; k < 10; ++k)
+    EXPECT_TRUE(dead.deliver(0.5 * k, list(0.5 * k), &lost_stats).empty());
+  EXPECT_EQ(lost_stats.rsu_lists_lost, 10);
+  // Half lost: 1000 draws land within 4.5 standard deviations of 500 (500 +- 71).
+  SafetyStats half_stats;
+  RsuObjectChannel half({.delay = 0, .loss = 0.5, .staleness = 0.0, .seed = 7});
+  for (int k = 0; k < 1000; ++k) (void)half.deliver(0.5 * k, list(0.0), &half_stats);
+  EXPECT_NEAR(half_stats.rsu_lists_lost, 500, 71);
+  EXPECT_EQ(half_stats.rsu_ticks_without_list, half_stats.rsu_lists_lost);
+}
+
 TEST(Safety, EgoPoseAndStandingEgo) {
   // The same scene rotated and moved: the same decision.
   const Pose2 ego{100, 50, M_PI / 2};
@@ -99,8 +149,13 @@ TEST(Safety, EgoPoseAndStandingEgo) {
   const SafetyDecision d = safety_check(straight(), ego, 10.0, 0.0, {c});
   ASSERT_TRUE(d.intervened);
   EXPECT_NEAR(d.conflict_time, 2.5, 1e-9);
-  // Too slow to check, and full braking when the conflict leaves no room.
-  EXPECT_FALSE(safety_check(straight(0.2), {}, 0.2, 0.0, {car(3, 0)}).intervened);
+  // Standing (below min_speed): a plan into a conflict is held at the ego's pose; a clear one is
+  // kept. Full braking when the conflict leaves no room.
+  const SafetyDecision hold = safety_check(straight(0.2), {}, 0.2, 0.0, {car(3, 0)});
+  ASSERT_TRUE(hold.intervened);
+  ASSERT_EQ(hold.plan.waypoints.size(), 10u);
+  for (const Pose2& w : hold.plan.waypoints) EXPECT_EQ(std::hypot(w.x, w.y), 0.0);
+  EXPECT_FALSE(safety_check(straight(0.2), {}, 0.2, 0.0, {car(3, 3.5)}).intervened);
   const SafetyDecision close = safety_check(straight(), {}, 10.0, 0.0, {car(5.5, 0)});
   ASSERT_TRUE(close.intervened);
   EXPECT_DOUBLE_EQ(close.decel, SafetyOptions{}.max_decel);

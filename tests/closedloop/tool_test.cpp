@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <sstream>
 #include <string>
 
 #include "../model/tool_runner.hpp"
@@ -75,6 +76,44 @@ TEST_F(ClosedLoopTool, ReplayWritesThePage) {
   ASSERT_EQ(run(arms.substr(1) + (dir_ / "n").string(), &out), 0) << out;
   EXPECT_TRUE(fs::exists(dir_ / "n/results.json"));
   EXPECT_FALSE(fs::exists(dir_ / "n/replay.html"));
+}
+
+// The objects-safety arm is vehicle-only-safety plus the RSU's object lists: with every list
+// lost on the emulated link it drives exactly as vehicle-only-safety (every lost list counted);
+// with the lists delivered it reads them. Worlds whose non-yielding hazard vehicle is there.
+TEST_F(ClosedLoopTool, ObjectsSafetyWithEveryListLostIsVehicleOnlySafety) {
+  const std::string common =
+      " --set hazard_present=true --set hazard_reacts=false"
+      " --set arms=[vehicle-only-safety,objects-safety] --out ";
+  std::string out;
+  ASSERT_EQ(run("--set objects_loss=1" + common + (dir_ / "lost").string(), &out), 0) << out;
+  ASSERT_EQ(run(common.substr(1) + (dir_ / "kept").string(), &out), 0) << out;
+  auto rows = [&](const std::string& run_dir, const std::string& arm) {
+    std::istringstream csv(slurp(dir_ / run_dir / "episodes.csv"));
+    std::string line, kept;
+    while (std::getline(csv, line)) {
+      const std::size_t a = line.find(',');
+      if (line.compare(a + 1, arm.size() + 1, arm + ",") == 0)
+        kept += line.substr(0, a) + line.substr(a + 1 + arm.size()) + "\n";
+    }
+    return kept;
+  };
+  const std::string own = rows("lost", "vehicle-only-safety");
+  EXPECT_EQ(std::count(own.begin(), own.end(), '\n'), 2);
+  EXPECT_EQ(rows("lost", "objects-safety"), own);
+  const auto arms = [&](const std::string& run_dir) {
+    return nlohmann::json::parse(slurp(dir_ / run_dir / "results.json"))["closed_loop"]["arms"];
+  };
+  const auto lost = arms("lost")[1]["safety"];
+  EXPECT_EQ(lost["rsu_lists_lost"], lost["checks"]);
+  EXPECT_EQ(lost["rsu_interventions"], 0);
+  const auto kept = arms("kept")[1];
+  EXPECT_EQ(kept["arm"], "objects-safety");
+  EXPECT_EQ(kept["safety"]["rsu_lists_lost"], 0);
+  EXPECT_EQ(kept["safety"]["rsu_ticks_without_list"], 0);
+  EXPECT_TRUE(
+      nlohmann::json::parse(slurp(dir_ / "kept/results.json"))["closed_loop"]["hazard_present"]
+          .get<bool>());
 }
 
 TEST_F(ClosedLoopTool, BadInputExitsTwoAndStartsNothing) {

@@ -72,6 +72,56 @@ TEST(ClosedLoopWorld, OtherRoadUsersWaitForAStoppedEgo) {
   EXPECT_GE(worlds_with_waiting, worlds / 4);
 }
 
+// Worlds whose hidden hazard vehicle is there, each played with an ego that stops once its front
+// enters the junction box and with one that keeps its speed and heading. Reacting (seal-gen's
+// worlds) the hazard yields to the ego at the junction in some of them; with
+// WorldConfig::hazard_reacts false it never does (it may still brake for the ego in its lane, as
+// for any leader), and hits it more often.
+TEST(ClosedLoopWorld, ANonYieldingHazardNeverYieldsToTheEgo) {
+  const seal::closedloop::WorldSetOptions o{.data_seed = 17,
+                                            .hidden_hazard_rate = 1.0,
+                                            .hidden_hazard_only = true,
+                                            .hazard_present = true};
+  int waited[2] = {0, 0}, hit[2] = {0, 0};
+  for (int i = 0; i < 12; ++i) {
+    const seal::closedloop::EpisodeWorld ew = seal::closedloop::episode_world(o, i);
+    for (int non_yielding = 0; non_yielding < 2; ++non_yielding) {
+      for (const bool drive_on : {false, true}) {
+        WorldConfig cfg = ew.config;
+        cfg.hazard_reacts = non_yielding == 0;
+        World w(cfg, ew.world_seed);
+        const int hazard = w.hidden_hazard_id();
+        ASSERT_GE(hazard, 0) << "world " << i;
+        const Path& route = w.map().paths[static_cast<std::size_t>(w.agents()[0].path)];
+        bool stopped = false, wait = false, collided = false;
+        for (int k = 0; k < 200 && !w.ego_route_done() && !collided; ++k) {
+          const Agent& e = w.agents()[0];
+          stopped = stopped || (!drive_on && e.s + 3.0 > route.box_enter_s);
+          if (drive_on)
+            w.step(EgoMotion{e.x + e.v * std::cos(e.yaw) * World::kDt,
+                             e.y + e.v * std::sin(e.yaw) * World::kDt, e.yaw, e.v, 0.0, 0.0});
+          else if (stopped)
+            w.step(EgoMotion{e.x, e.y, e.yaw, 0.0, -e.v / World::kDt, 0.0});
+          else
+            w.step();
+          for (const Agent& a : w.agents())
+            if (a.id == hazard) wait = wait || (a.yield_to == 0 && a.yield_reason == "vehicle");
+          const std::vector<int> ids = w.ego_collisions();
+          collided = std::find(ids.begin(), ids.end(), hazard) != ids.end();
+        }
+        waited[non_yielding] += wait;
+        hit[non_yielding] += collided;
+      }
+    }
+  }
+  std::printf(
+      "hazard yielded to the ego: reacting %d, non-yielding %d of 24 episodes; hit it: %d, %d\n",
+      waited[0], waited[1], hit[0], hit[1]);
+  EXPECT_GE(waited[0], 1);
+  EXPECT_EQ(waited[1], 0);
+  EXPECT_GT(hit[1], hit[0]);
+}
+
 // Placing the ego on a parked truck names that truck (and only road users it overlaps); the
 // route's progress follows the ego along its path and ends where the ego leaves the map.
 TEST(ClosedLoopWorld, CollisionsNameTheRoadUserAndTheRouteEnds) {

@@ -387,10 +387,12 @@ void print_dry_run(const LaunchPlan& p, const std::string& scenario_file) {
   std::printf("config     sha256 %s\n", seal::agents::sha256_hex(c.resolved_yaml).c_str());
   if (c.closed_loop) {
     std::printf(
-        "closed loop %d episodes of %.1f s, world seed %llu, hidden hazards %.2f%s, %d Hz\n",
+        "closed loop %d episodes of %.1f s, world seed %llu, hidden hazards %.2f%s%s%s, %d Hz\n",
         c.closed_loop->episodes, c.closed_loop->duration_s,
         static_cast<unsigned long long>(c.closed_loop->world_seed), c.closed_loop->hidden_hazards,
-        c.closed_loop->hidden_only ? " (only)" : "", c.closed_loop->plan_hz);
+        c.closed_loop->hidden_only ? " (only)" : "",
+        c.closed_loop->hazard_present ? ", hazard vehicle always there" : "",
+        c.closed_loop->hazard_reacts ? "" : ", hazard does not yield", c.closed_loop->plan_hz);
   } else {
     std::printf("dataset    %s (%s)\n", c.dataset.path.c_str(),
                 present ? "present" : (c.dataset.generate ? "will be generated" : "MISSING"));

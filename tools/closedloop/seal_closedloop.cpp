@@ -96,19 +96,27 @@ class Evaluation {
  private:
   static bool model_arm(Arm arm) {
     return arm == Arm::kPlanner || arm == Arm::kVehicleOnly || arm == Arm::kVehicleOnlySafety ||
-           arm == Arm::kCooperativeSafety;
+           arm == Arm::kObjectsSafety || arm == Arm::kCooperativeSafety;
   }
 
-  Planner planner_for(Arm arm, ModelPlannerStats* stats, SafetyStats* safety) {
+  Planner planner_for(Arm arm, int episode, ModelPlannerStats* stats, SafetyStats* safety) {
+    const RsuObjectLink link{
+        .delay = c_.objects_delay_ms / 1000,
+        .loss = c_.objects_loss,
+        .staleness = c_.objects_staleness_ms / 1000,
+        .seed = c_.world_seed * 1000003ull + static_cast<std::uint64_t>(episode)};
     switch (arm) {
       case Arm::kPlanner: return model_planner(*model_, {.use_rsu = true}, stats);
       case Arm::kVehicleOnly: return model_planner(*model_, {.use_rsu = false}, stats);
       case Arm::kVehicleOnlySafety:
         return with_safety(model_planner(*model_, {.use_rsu = false}, stats),
                            {.vehicle = true, .rsu = false}, {}, safety);
+      case Arm::kObjectsSafety:
+        return with_safety(model_planner(*model_, {.use_rsu = false}, stats),
+                           {.vehicle = true, .rsu = true}, {}, safety, link);
       case Arm::kCooperativeSafety:
         return with_safety(model_planner(*model_, {.use_rsu = true}, stats),
-                           {.vehicle = true, .rsu = true}, {}, safety);
+                           {.vehicle = true, .rsu = true}, {}, safety, link);
       case Arm::kConstantVelocity: return constant_velocity_planner();
       case Arm::kExpert: return expert_planner();
     }
@@ -128,7 +136,7 @@ class Evaluation {
     if (i < a_.replay) eo.record_scene = eo.record_ticks = true;
     for (Arm arm : order) {
       ModelPlannerStats stats;
-      Planner p = planner_for(arm, &stats, &safety_[arm]);
+      Planner p = planner_for(arm, i, &stats, &safety_[arm]);
       if (model_arm(arm)) p = with_open_loop(std::move(p), &open_loop[arm]);
       const auto t = std::chrono::steady_clock::now();
       results[arm] = run_episode(world, p, eo);
@@ -209,11 +217,15 @@ class Evaluation {
         if (safety_.count(arm) && safety_[arm].checks > 0)
           arms.back()["safety"] = {{"checks", safety_[arm].checks},
                                    {"interventions", safety_[arm].interventions},
-                                   {"rsu_interventions", safety_[arm].rsu_interventions}};
+                                   {"rsu_interventions", safety_[arm].rsu_interventions},
+                                   {"rsu_lists_lost", safety_[arm].rsu_lists_lost},
+                                   {"rsu_ticks_without_list", safety_[arm].rsu_ticks_without_list}};
         for (const auto& m : metrics_[arm]) episodes.push_back(to_json(m));
       }
       for (const auto& [a, b] :
            std::vector<std::pair<Arm, Arm>>{{Arm::kVehicleOnly, Arm::kPlanner},
+                                            {Arm::kVehicleOnlySafety, Arm::kObjectsSafety},
+                                            {Arm::kVehicleOnly, Arm::kObjectsSafety},
                                             {Arm::kVehicleOnlySafety, Arm::kCooperativeSafety},
                                             {Arm::kPlanner, Arm::kCooperativeSafety},
                                             {Arm::kConstantVelocity, Arm::kPlanner},

@@ -174,6 +174,9 @@ struct FaultsConfig {
   std::vector<RsuRestart> world_stalls;
   double rsu_start_delay_s = 0.0;   // [s] wall time after the vehicle's start
   double rsu_clock_offset_s = 0.0;  // [s] added to every wall-clock reading of the RSU
+  // Closed loop, rsu.objects: every Nth object list the RSU sends is absurd (0: none), sealed
+  // with a valid checksum; the vehicle must refuse it (cpm_check.hpp).
+  int absurd_object_lists_every = 0;
   // Faults of the RSU process that seal-launch injects (kills, starts).
   [[nodiscard]] bool rsu_launched() const { return !rsu_restarts.empty() || rsu_start_delay_s > 0; }
   // Faults seal-launch injects; the clock offset the RSU applies itself.
@@ -181,7 +184,9 @@ struct FaultsConfig {
     return rsu_launched() || !discovery_server_restarts.empty() || !world_stalls.empty();
   }
   [[nodiscard]] bool rsu_any() const { return rsu_launched() || rsu_clock_offset_s != 0.0; }
-  [[nodiscard]] bool any() const { return launched() || rsu_clock_offset_s != 0.0; }
+  [[nodiscard]] bool any() const {
+    return launched() || rsu_clock_offset_s != 0.0 || absurd_object_lists_every > 0;
+  }
 };
 
 // record: the agents record their DDS traffic into ROS 2 bags (docs/bag.md, "Recording a run").

@@ -17,11 +17,14 @@ namespace seal::closedloop {
 
 // The model with and without the RSU view, each also with the safety layer (safety.hpp) on
 // what its side perceives (vehicle-only-safety: the vehicle camera's road users;
-// cooperative-safety: those and the RSU camera's, the RSU's object list), and the references.
+// objects-safety: the model without the RSU view, the safety layer on those and the RSU's
+// object list; cooperative-safety: the model with the RSU view and the safety layer on both),
+// and the references.
 enum class Arm {
   kPlanner,
   kVehicleOnly,
   kVehicleOnlySafety,
+  kObjectsSafety,
   kCooperativeSafety,
   kConstantVelocity,
   kExpert
@@ -36,12 +39,19 @@ struct ClosedLoopConfig {
   std::uint64_t world_seed = 0;
   double hidden_hazards = 0.7;
   bool hidden_only = false;
+  bool hazard_present = false;  // re-draw until the hidden hazard vehicle is in the world
+  bool hazard_reacts = true;    // false: it does not yield to the ego (world.hpp)
+  bool jaywalkers = false;      // every world gets the jaywalker (WorldConfig::jaywalker)
   double duration_s = 20.0, warmup_s = 2.5;
   int plan_hz = 2;
   int camera_width = 640, camera_height = 360;
   std::uint64_t camera_seed = 1;
   std::string weather = "clear";  // or a shipped weather preset's name
-  double plan_timeout_s = 30.0;   // seal-launch runs: wall wait for the vehicle's plan
+  // The objects-safety and cooperative-safety arms' RSU object lists through an emulated link
+  // (RsuObjectLink; the RSU image the cooperative-safety model reads is not delayed);
+  // seal-launch runs have the shim and vehicle.staleness_ms instead.
+  double objects_delay_ms = 0, objects_loss = 0, objects_staleness_ms = 500;
+  double plan_timeout_s = 30.0;  // seal-launch runs: wall wait for the vehicle's plan
   std::string model = "models/seal-base.pt";
   int threads = 1;
   std::vector<Arm> arms;  // as listed; the expert is added last when not listed (the reference)

@@ -94,6 +94,7 @@ struct EpisodeResult {
   int other_id = -1;        // the road user hit (the lowest id when several)
   std::string other_class;  // its DAIR type name ("Car", "Pedestrian", ...)
   bool other_parked = false;
+  bool other_hazard = false;   // the hidden hazard vehicle (World::hidden_hazard_id)
   double collision_time = -1;  // [s] scenario time
   // The last planning tick from which full braking (max_decel) would have stopped the ego
   // before the point where it collided, and whether each camera saw the other party then;

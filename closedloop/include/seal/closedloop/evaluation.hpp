@@ -31,6 +31,7 @@ struct EpisodeMetrics {
   double collision_time = -1;  // [s] closed-loop time
   std::string other_class;     // "" without collision
   bool other_parked = false;
+  bool other_hazard = false;  // the hidden hazard vehicle
   // Which camera saw the other party at the last avoidable tick: "vehicle", "rsu", "both",
   // "neither" ("" without collision).
   std::string seen_by;
@@ -84,6 +85,7 @@ struct ArmSummary {
       red_light_rate, hard_brakes, ttc_below_bound, comfortable, invalid_plans, l2_3s;
   std::map<std::string, int> collisions_by_class;
   std::map<std::string, int> collisions_seen_by;  // "vehicle", "rsu", "both", "neither"
+  int hazard_collisions = 0;                      // with the hidden hazard vehicle
 };
 
 // `episodes`: one arm's episodes (non-empty). seed: the bootstrap's.

@@ -5,8 +5,12 @@
 // path to stop `stop_gap` before the first conflict. Otherwise the plan is kept. Pure functions.
 #pragma once
 
+#include <cstdint>
+#include <deque>
 #include <optional>
+#include <random>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "seal/closedloop/episode.hpp"
@@ -54,6 +58,8 @@ struct SafetyDecision {
 // Counted over an episode by with_safety.
 struct SafetyStats {
   int checks = 0, interventions = 0, rsu_interventions = 0;  // rsu: the object came from the RSU
+  // RsuObjectLink: lists lost, and ticks with no arrived list within the staleness.
+  int rsu_lists_lost = 0, rsu_ticks_without_list = 0;
 };
 
 // What the safety layer perceives: the road users each camera sees (oracle perception: their
@@ -64,12 +70,44 @@ struct SafetyPerception {
   bool rsu = false;
 };
 
+// The RSU's object lists as an impaired link delivers them to an in-process arm (over DDS the
+// shim and the vehicle's staleness_ms do this): the list measured at each planning tick arrives
+// `delay` later unless it is lost (independently, with probability `loss`); a tick uses the
+// newest list that has arrived by then and is at most `staleness` old, its objects stamped with
+// their measurement time (safety_check moves them on to the planning time). The defaults
+// deliver every list at once.
+struct RsuObjectLink {
+  double delay = 0;        // [s]
+  double loss = 0;         // probability per list
+  double staleness = 0.5;  // [s] (seal-vehicle's staleness_ms default)
+  std::uint64_t seed = 1;  // loss draws
+};
+
 // The objects `perception` gives at this planning tick (needs PlannerInput::capture).
 [[nodiscard]] std::vector<PerceivedObject> perceived_objects(const PlannerInput& in,
                                                              const SafetyPerception& perception);
 
-// `inner` with the safety layer on its plans.
+// The RSU's lists of past planning ticks as an RsuObjectLink delivers them.
+class RsuObjectChannel {
+ public:
+  explicit RsuObjectChannel(const RsuObjectLink& link) : link_(link), rng_(link.seed) {}
+  // Sends the list measured at scenario time t (lost with probability link.loss) and returns the
+  // newest list that has arrived by t and is at most link.staleness old (empty when none; then
+  // stats->rsu_ticks_without_list is counted, and each lost list in stats->rsu_lists_lost).
+  [[nodiscard]] std::vector<PerceivedObject> deliver(double t,
+                                                     std::vector<PerceivedObject> measured,
+                                                     SafetyStats* stats = nullptr);
+
+ private:
+  RsuObjectLink link_;
+  std::mt19937_64 rng_;
+  std::deque<std::pair<double, std::vector<PerceivedObject>>> sent_;
+};
+
+// `inner` with the safety layer on its plans; with perception.rsu the RSU's lists come through
+// `link` (one link state per returned planner: make one per episode).
 [[nodiscard]] Planner with_safety(Planner inner, SafetyPerception perception,
-                                  SafetyOptions options = {}, SafetyStats* stats = nullptr);
+                                  SafetyOptions options = {}, SafetyStats* stats = nullptr,
+                                  RsuObjectLink link = {});
 
 }  // namespace seal::closedloop

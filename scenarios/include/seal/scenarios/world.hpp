@@ -156,6 +156,10 @@ struct WorldConfig {
   // every other draw: the same map, occluder, ego and background traffic (up to interactions
   // with the hazard vehicle), i.e. the same vehicle view until the hazard shows in it.
   int hazard_twin = 0;
+  // false: the hidden hazard vehicle does not yield to the ego at the junction (a driver who
+  // does not see it and keeps its priority); it still brakes for the ego in its lane ahead, as
+  // for any leader. true (seal-gen's worlds): it yields to the ego as every other vehicle does.
+  bool hazard_reacts = true;
 };
 
 // Draws a diverse configuration (layout, intention, densities, speeds) from rng. With
