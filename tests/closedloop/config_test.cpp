@@ -60,7 +60,9 @@ TEST(ClosedLoopConfig, ReadsEveryField) {
   const ClosedLoopConfig h = parse_closed_loop_config(
       kGood, "t.yaml",
       {"hazard_present=true", "hazard_reacts=false", "objects_delay_ms=250", "objects_loss=0.1",
-       "objects_staleness_ms=2000", "arms=[objects-safety]"});
+       "objects_staleness_ms=2000", "arms=[objects-safety]", "jaywalkers=true"});
+  EXPECT_FALSE(c.jaywalkers);
+  EXPECT_TRUE(h.jaywalkers);
   EXPECT_TRUE(h.hazard_present);
   EXPECT_FALSE(h.hazard_reacts);
   EXPECT_DOUBLE_EQ(h.objects_delay_ms, 250.0);

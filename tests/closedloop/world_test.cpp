@@ -122,6 +122,24 @@ TEST(ClosedLoopWorld, ANonYieldingHazardNeverYieldsToTheEgo) {
   EXPECT_GT(hit[1], hit[0]);
 }
 
+// jaywalkers: every world gets the jaywalker; the worlds that had it anyway are unchanged.
+TEST(ClosedLoopWorld, JaywalkersInEveryWorld) {
+  seal::closedloop::WorldSetOptions o{.data_seed = 17};
+  int had = 0;
+  for (int i = 0; i < 20; ++i) {
+    const seal::closedloop::EpisodeWorld plain = seal::closedloop::episode_world(o, i);
+    o.jaywalkers = true;
+    const seal::closedloop::EpisodeWorld forced = seal::closedloop::episode_world(o, i);
+    o.jaywalkers = false;
+    EXPECT_TRUE(forced.config.jaywalker) << i;
+    if (plain.config.jaywalker) {
+      ++had;
+      EXPECT_EQ(forced.world_seed, plain.world_seed) << i;
+    }
+  }
+  EXPECT_GE(had, 2);  // 30 % of the worlds draw it
+}
+
 // Placing the ego on a parked truck names that truck (and only road users it overlaps); the
 // route's progress follows the ego along its path and ends where the ego leaves the map.
 TEST(ClosedLoopWorld, CollisionsNameTheRoadUserAndTheRouteEnds) {

@@ -2,7 +2,9 @@
 // list reports: pose, speed, size, measurement time) are propagated to the planning time and
 // predicted at constant velocity over the plan's horizon; when the ego box along the plan (its
 // own timing) overlaps an object's inflated box, the plan is replaced by braking along the same
-// path to stop `stop_gap` before the first conflict. Otherwise the plan is kept. Pure functions.
+// path to stop `stop_gap` before the first conflict (earlier when the braking plan itself would
+// stand in a crossing road user's way); a standing ego whose plan conflicts stays where it is.
+// Otherwise the plan is kept. Pure functions, but for RsuObjectChannel's link state.
 #pragma once
 
 #include <cstdint>
@@ -35,7 +37,7 @@ struct SafetyOptions {
   double step = 0.1;       // [s] conflict check resolution
   double min_decel = 1.0;  // [m/s^2] the gentlest braking plan
   double max_decel = 8.0;  // [m/s^2] full braking (seal::control's limit)
-  double min_speed = 0.3;  // [m/s] below this the ego counts as standing (no check)
+  double min_speed = 0.3;  // [m/s] below this the ego counts as standing (held on a conflict)
 };
 
 struct SafetyDecision {
@@ -49,7 +51,8 @@ struct SafetyDecision {
 
 // `plan` in the ego frame of `ego` (world frame) at scenario time `t`, the ego moving at `speed`.
 // Objects behind the ego's rear axle at planning time are left out (a follower is its own
-// business); so is everything while the ego stands.
+// business). A standing ego (speed < min_speed) with a conflicting plan gets a plan that stays
+// at its pose (decel 0).
 [[nodiscard]] SafetyDecision safety_check(const Plan& plan, const seal::geometry::Pose2& ego,
                                           double speed, double t,
                                           const std::vector<PerceivedObject>& objects,
