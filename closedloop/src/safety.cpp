@@ -81,9 +81,7 @@ Plan braking_plan(const Path& p, const Plan& plan, double speed, double decel) {
 // Object o's box at planning time + tau, in the ego frame, inflated by `margin` on every side.
 Box2 predicted_box(const PerceivedObject& o, const Pose2& ego, double t, double tau,
                    double margin) {
-  const double dt = t + tau - o.stamp;
-  const Pose2 w{o.x + o.speed * std::cos(o.yaw) * dt, o.y + o.speed * std::sin(o.yaw) * dt, o.yaw};
-  const Pose2 e = seal::geometry::relative_pose(ego, w);
+  const Pose2 e = seal::geometry::relative_pose(ego, propagated_pose(o, t + tau));
   return {e.x, e.y, o.length + 2 * margin, o.width + 2 * margin, e.yaw, o.cls};
 }
 
@@ -109,6 +107,11 @@ std::optional<Conflict> first_conflict(const PoseAt& at,
 }
 
 }  // namespace
+
+Pose2 propagated_pose(const PerceivedObject& o, double t) {
+  const double dt = t - o.stamp;
+  return {o.x + o.speed * std::cos(o.yaw) * dt, o.y + o.speed * std::sin(o.yaw) * dt, o.yaw};
+}
 
 SafetyDecision safety_check(const Plan& plan, const Pose2& ego, double speed, double t,
                             const std::vector<PerceivedObject>& objects, const SafetyOptions& o) {

@@ -142,6 +142,34 @@ TEST(Safety, RsuObjectChannelDelaysDropsAndAgesLists) {
   EXPECT_EQ(half_stats.rsu_ticks_without_list, half_stats.rsu_lists_lost);
 }
 
+// An object at 12 m/s heading 30 deg, measured at t = 10.0 s and delivered 350 ms late through
+// the emulated link: the tick at 10.5 s gets the list measured at 10.0 s (the one of 10.5 s is on
+// its way) and places the object where it truly is at 10.5 s: 6 m on along its heading.
+TEST(Safety, LateObjectIsPlacedWhereItIsAtPlanTime) {
+  const double yaw = M_PI / 6, v = 12.0;
+  auto truth = [&](double t) {
+    return PerceivedObject{5,
+                           ObstacleClass::kCar,
+                           3.0 + v * std::cos(yaw) * (t - 8.0),
+                           -2.0 + v * std::sin(yaw) * (t - 8.0),
+                           yaw,
+                           v,
+                           4.5,
+                           1.85,
+                           t,
+                           true};
+  };
+  RsuObjectChannel link({.delay = 0.35, .loss = 0, .staleness = 1.0, .seed = 1});
+  (void)link.deliver(10.0, {truth(10.0)});
+  const auto got = link.deliver(10.5, {truth(10.5)});
+  ASSERT_EQ(got.size(), 1u);
+  EXPECT_DOUBLE_EQ(got[0].stamp, 10.0);
+  const Pose2 p = propagated_pose(got[0], 10.5);
+  const PerceivedObject now = truth(10.5);
+  EXPECT_LT(std::hypot(p.x - now.x, p.y - now.y), 0.2);
+  EXPECT_NEAR(std::hypot(p.x - got[0].x, p.y - got[0].y), 6.0, 1e-9);
+}
+
 TEST(Safety, EgoPoseAndStandingEgo) {
   // The same scene rotated and moved: the same decision.
   const Pose2 ego{100, 50, M_PI / 2};

@@ -49,6 +49,10 @@ struct SafetyDecision {
   Plan plan;                  // the plan to follow (the input when not intervening)
 };
 
+// Latency compensation: where object `o` is at scenario time t (world frame), moved on from its
+// measurement time at its speed along its heading.
+[[nodiscard]] seal::geometry::Pose2 propagated_pose(const PerceivedObject& o, double t);
+
 // `plan` in the ego frame of `ego` (world frame) at scenario time `t`, the ego moving at `speed`.
 // Objects behind the ego's rear axle at planning time are left out (a follower is its own
 // business). A standing ego (speed < min_speed) with a conflicting plan gets a plan that stays
