@@ -6,5 +6,5 @@ find_package(nlohmann_json REQUIRED)
 seal_add_library(sweep
   SOURCES src/sweep_spec.cpp src/analysis.cpp src/results.cpp src/report.cpp src/runner.cpp
   PUBLIC seal::agents_config seal::channel seal::common nlohmann_json::nlohmann_json
-  PRIVATE yaml-cpp)
+  PRIVATE seal::metrics yaml-cpp)
 seal_embed_text(seal_sweep ${PROJECT_SOURCE_DIR}/schemas/sweep.schema.json sweep_schema)

@@ -72,7 +72,10 @@ std::string num(double v, int prec = 3) {
   if (std::isnan(v)) return "-";
   if (std::isinf(v)) return "unlimited";
   char buf[64];
-  std::snprintf(buf, sizeof buf, "%.*g", prec, v);
+  if (std::abs(v) >= 1000 && std::abs(v) < 1e5 && v == std::round(v))
+    std::snprintf(buf, sizeof buf, "%.0f", v);  // 2000 ms, not 2e+03 ms
+  else
+    std::snprintf(buf, sizeof buf, "%.*g", prec, v);
   return buf;
 }
 
@@ -81,6 +84,12 @@ std::string fixed(double v, int prec) {
   char buf[64];
   std::snprintf(buf, sizeof buf, "%.*f", prec, v);
   return buf;
+}
+
+// A difference: "+0.070", "-0.010", "0.000".
+std::string signed_fixed(double v, int prec) {
+  const std::string s = fixed(v, prec);
+  return std::isfinite(v) && v > 0 && s.find_first_not_of("0.") != std::string::npos ? "+" + s : s;
 }
 
 std::string html_escape(const std::string& s) {
@@ -137,10 +146,19 @@ std::optional<XAxis> pick_x(const SweepSpec& spec, const std::vector<PointRecord
   for (const auto& a : spec.axes) {
     if (a.find('.') != std::string::npos || a == "seed") order.push_back(a);
   }
+  // The numeric axis with the most distinct values (at least 2); ties go to the earlier one.
+  std::string best;
+  std::set<double> v;
   for (const auto& a : order) {
     if (std::find(spec.axes.begin(), spec.axes.end(), a) == spec.axes.end()) continue;
-    const auto v = distinct(a);
-    if (v.size() < 2) continue;
+    std::set<double> d = distinct(a);
+    if (d.size() >= 2 && d.size() > v.size()) {
+      best = a;
+      v = std::move(d);
+    }
+  }
+  if (!best.empty()) {
+    const std::string& a = best;
     XAxis x;
     x.axis = a;
     if (a == "bandwidth_mbps") {
@@ -867,7 +885,6 @@ std::string paper_reference_sentence(const std::vector<PointRecord>& rows) {
 
 // ---- Closed-loop sweeps: rows with a results.json closed_loop block (cl.* columns) ----
 
-const char* const kClArms[] = {"planner", "vehicle-only"};
 constexpr double kInfraShare = 0.9;  // the infra_used_share the summary looks for per series
 
 bool is_closed_loop(const std::vector<PointRecord>& rows) {
@@ -878,13 +895,26 @@ bool is_closed_loop(const std::vector<PointRecord>& rows) {
   return false;
 }
 
-// The vehicle's arm of a row ("planner", or "vehicle-only" when it used no RSU data); "" when
-// the row has no closed-loop figures.
+// The vehicle's arm of a row: the arm other than the expert with closed-loop figures
+// ("planner", "vehicle-only", or either with "+safety" / "+cooperative-safety"; not the paired
+// differences cl.paired.* or cl.diff.*); "" when none.
 std::string vehicle_arm(const PointRecord& r) {
-  for (const char* a : kClArms) {
-    if (r.metrics.count(std::string("cl.") + a + ".collision_rate.mean")) return a;
+  const std::string suffix = ".collision_rate.mean";
+  for (auto it = r.metrics.lower_bound("cl."); it != r.metrics.end(); ++it) {
+    const std::string& k = it->first;
+    if (k.rfind("cl.", 0) != 0) break;
+    if (k.size() <= 3 + suffix.size() || k.compare(k.size() - suffix.size(), suffix.size(), suffix))
+      continue;
+    const std::string arm = k.substr(3, k.size() - 3 - suffix.size());
+    if (arm != "expert" && arm != "paired" && arm.find('.') == std::string::npos) return arm;
   }
   return "";
+}
+
+// Whether any measured row planned with RSU object lists (cl.objects_used > 0).
+bool uses_objects(const std::vector<PointRecord>& rows) {
+  return std::any_of(rows.begin(), rows.end(),
+                     [](const PointRecord& r) { return r.metric("cl.objects_used") > 0; });
 }
 
 // A closed-loop figure with its 95 % bootstrap interval.
@@ -1016,13 +1046,19 @@ void add_cl_interval_plot(const ClContext& c, const std::string& metric, const s
     add_hline(p, 1, ex.mean, "expert (mean over the points) " + ex.str(), "#cc6666");
     top = std::max(top, ex.mean);
   }
+  // Off-axis points of another arm than the curves' (vehicle-only beside the planner, the
+  // vehicle's own safety layer beside the cooperative one) are reference lines.
+  std::set<std::string> curve_arms;
+  for (const auto& s : c.series)
+    for (std::size_t i : s.rows) curve_arms.insert(vehicle_arm(c.in.rows[i]));
   int label = 2;
   for (std::size_t i : c.off_axis) {
     const PointRecord& r = c.in.rows[i];
-    if (vehicle_arm(r) != "vehicle-only") continue;
-    const Estimate e = estimate(r, "vehicle-only", metric);
+    const std::string arm = vehicle_arm(r);
+    if (curve_arms.count(arm)) continue;
+    const Estimate e = estimate(r, arm, metric);
     if (!e.valid()) continue;
-    add_hline(p, label++, e.mean, "vehicle-only (" + r.id + ") " + e.str(), "#228833");
+    add_hline(p, label++, e.mean, arm + " (" + r.id + ") " + e.str(), "#228833");
     top = std::max(top, e.mean);
   }
   const double ymax = std::max(0.05, top * 1.15);
@@ -1030,35 +1066,37 @@ void add_cl_interval_plot(const ClContext& c, const std::string& metric, const s
   b.plots.push_back(p);
 }
 
-// Share of plans made with an RSU frame vs x, per series.
-void add_cl_infra_plot(const ClContext& c, Built& b) {
+// Share of plans made with an RSU frame (cl.infra_used_share) or object list
+// (cl.objects_used_share) vs x, per series.
+void add_cl_share_plot(const ClContext& c, const std::string& column, const std::string& name,
+                       const std::string& what, Built& b) {
   const XAxis& x = *c.x;
   PlotDef p;
-  p.name = std::string("cl-infra-used-vs-") + (x.bandwidth ? "bandwidth" : x.axis);
-  p.title = "Share of plans made with an RSU frame (cl.infra_used_share) vs " +
+  p.name = name + "-vs-" + (x.bandwidth ? std::string("bandwidth") : x.axis);
+  p.title = "Share of plans made with " + what + " (" + column + ") vs " +
             (x.bandwidth ? std::string("link cap") : x.axis);
   p.xlabel = x.title;
-  p.ylabel = "infra_used_share";
+  p.ylabel = column.substr(3);
   p.logx = x.log;
   p.xrange = c.xr;
   p.yrange = std::make_pair(-0.05, 1.05);
   std::size_t k = 0;
   for (const auto& s : c.series)
-    p.series.push_back(
-        series_from(curve_of(c.in.rows, s, x.axis, "cl.infra_used_share"), s.label, style(k++)));
+    p.series.push_back(series_from(curve_of(c.in.rows, s, x.axis, column), s.label, style(k++)));
   b.plots.push_back(p);
 }
 
 // "... the smallest cap at which infra_used_share >= 0.9 is 2 Mbit/s (0.95) ..." per series.
-std::string infra_share_sentence(const ClContext& c, const Series& s) {
+std::string infra_share_sentence(const ClContext& c, const Series& s, const std::string& column,
+                                 const std::string& what) {
   const XAxis& x = *c.x;
-  const Curve cv = curve_of(c.in.rows, s, x.axis, "cl.infra_used_share");
+  const Curve cv = curve_of(c.in.rows, s, x.axis, column);
   if (cv.x.empty()) return "";
   std::vector<std::pair<double, double>> pts;
   for (std::size_t i = 0; i < cv.x.size(); ++i) pts.emplace_back(cv.x[i], cv.y[i]);
   std::sort(pts.begin(), pts.end());
   const std::string xw = x.bandwidth ? "cap" : x.axis;
-  std::string out = "Plans made with an RSU frame (infra_used_share" +
+  std::string out = "Plans made with " + what + " (" + column.substr(3) +
                     (c.series.size() > 1 ? ", " + s.label : std::string()) +
                     "): " + fixed(pts.front().second, 2) + " at " + num(pts.front().first) +
                     x.unit + " to " + fixed(pts.back().second, 2) + " at " + num(pts.back().first) +
@@ -1114,6 +1152,29 @@ std::string interval_sentence(const ClContext& c, const std::string& metric,
   return s + ".";
 }
 
+// "Paired over the same worlds, minus <baseline>: ..." with the points whose interval excludes 0.
+std::string paired_sentence(const ClContext& c) {
+  if (c.in.paired_baseline.empty()) return "";
+  std::string s = "Collision rate minus " + c.in.paired_baseline +
+                  "'s, paired over the worlds both played (95 % bootstrap over episodes)";
+  std::vector<std::string> beyond;
+  bool first = true;
+  for (std::size_t i : c.all) {
+    const PointRecord& r = c.in.rows[i];
+    if (r.id == c.in.paired_baseline) continue;
+    const Estimate e = estimate(r, "paired", "collision_rate");
+    if (!e.valid()) continue;
+    s += (first ? ": " : "; ") + r.id + " " + signed_fixed(e.mean, 3) + " [" +
+         signed_fixed(e.lo, 3) + ", " + signed_fixed(e.hi, 3) + "]";
+    first = false;
+    if (e.lo > 0 || e.hi < 0) beyond.push_back(r.id);
+  }
+  if (first) return "";
+  s += beyond.empty() ? "; no interval excludes 0" : "; excluding 0: ";
+  for (std::size_t k = 0; k < beyond.size(); ++k) s += (k ? ", " : "") + beyond[k];
+  return s + ".";
+}
+
 // "N points: ...; each plays E episodes of D s ...": the first sentence of a closed-loop report.
 std::string cl_count_sentence(const ClContext& c) {
   const auto& rows = c.in.rows;
@@ -1148,6 +1209,8 @@ std::string off_axis_sentence(const ClContext& c) {
     s += (k ? "; " : ": ") + r.id + " (" + arm + "): collision rate " +
          estimate(r, arm, "collision_rate").str() + ", score " + estimate(r, arm, "score").str() +
          ", RSU frame in " + fixed(r.metric("cl.infra_used_share"), 2) + " of plans";
+    if (r.metric("cl.objects_used") > 0)
+      s += ", RSU object list in " + fixed(r.metric("cl.objects_used_share"), 2);
   }
   return s + ".";
 }
@@ -1197,11 +1260,23 @@ Built build_closed_loop(const ReportInput& in) {
   if (c.x && !c.series.empty()) {
     add_cl_interval_plot(c, "collision_rate", "collision rate", "cl-collision", b);
     add_cl_interval_plot(c, "score", "score", "cl-score", b);
-    add_cl_infra_plot(c, b);
-    for (const auto& s : c.series) b.sentences.push_back(infra_share_sentence(c, s));
+    add_cl_share_plot(c, "cl.infra_used_share", "cl-infra-used", "an RSU frame", b);
+    if (uses_objects(in.rows))
+      add_cl_share_plot(c, "cl.objects_used_share", "cl-objects-used", "an RSU object list", b);
+    // With object lists, a series that never used an RSU frame says only how many had a list.
+    const bool objects = uses_objects(in.rows);
+    for (const auto& s : c.series) {
+      const Curve frames = curve_of(in.rows, s, c.x->axis, "cl.infra_used_share");
+      if (!objects || std::any_of(frames.y.begin(), frames.y.end(), [](double v) { return v > 0; }))
+        b.sentences.push_back(infra_share_sentence(c, s, "cl.infra_used_share", "an RSU frame"));
+      if (objects)
+        b.sentences.push_back(
+            infra_share_sentence(c, s, "cl.objects_used_share", "an RSU object list"));
+    }
   }
   b.sentences.push_back(interval_sentence(c, "collision_rate", "Collision rate"));
   b.sentences.push_back(interval_sentence(c, "score", "Score"));
+  b.sentences.push_back(paired_sentence(c));
   b.sentences.push_back(off_axis_sentence(c));
   cl_reference_sentences(c, b);
   return b;
@@ -1215,10 +1290,15 @@ std::string cl_table(const ReportInput& in) {
     t += " " + a + " |";
     sep += "---|";
   }
+  const bool objects = uses_objects(in.rows);
   t += " arm | episodes | collision rate [95 %] | score [95 %] | progress ratio [95 %] | infra "
-       "used share | infra age mean [ms] | timeouts | expert collision rate | expert score | "
-       "closed-loop wall [s] | status |\n";
-  t += sep + "---|---|---|---|---|---|---|---|---|---|---|---|\n";
+       "used share | infra age mean [ms] |";
+  if (objects) t += " objects used share | objects age mean [ms] |";
+  const bool paired = !in.paired_baseline.empty();
+  if (paired) t += " collision rate minus " + in.paired_baseline + " (paired) [95 %] |";
+  t += " timeouts | expert collision rate | expert score | closed-loop wall [s] | status |\n";
+  t += sep + "---|---|---|---|---|---|---|---|---|---|---|---|" + (objects ? "---|---|" : "") +
+       (paired ? "---|" : "") + "\n";
   for (const auto& r : in.rows) {
     const std::string arm = vehicle_arm(r);
     t += "| " + r.id + " |";
@@ -1232,8 +1312,20 @@ std::string cl_table(const ReportInput& in) {
       t += " |";
     }
     t += " " + fixed(r.metric("cl.infra_used_share"), 2) + " | " +
-         fixed(r.metric("cl.infra_age_ms_mean"), 0) + " | " + fixed(r.metric("cl.timeouts"), 0) +
-         " | " + fixed(r.metric("cl.expert.collision_rate.mean"), 2) + " | " +
+         fixed(r.metric("cl.infra_age_ms_mean"), 0) + " |";
+    if (objects)
+      t += " " + fixed(r.metric("cl.objects_used_share"), 2) + " | " +
+           fixed(r.metric("cl.objects_age_ms_mean"), 0) + " |";
+    if (paired) {
+      const Estimate d = estimate(r, "paired", "collision_rate");
+      t += ' ';
+      t += d.valid() ? signed_fixed(d.mean, 3) + " [" + signed_fixed(d.lo, 3) + ", " +
+                           signed_fixed(d.hi, 3) + "]"
+                     : std::string("-");
+      t += " |";
+    }
+    t += " " + fixed(r.metric("cl.timeouts"), 0) + " | " +
+         fixed(r.metric("cl.expert.collision_rate.mean"), 2) + " | " +
          fixed(r.metric("cl.expert.score.mean"), 2) + " | " +
          fixed(r.metric("cl.timing.wall_s"), 1) + " | " + r.status +
          (r.exit_code > 0 ? " (exit " + std::to_string(r.exit_code) + ")" : "") + " |\n";
@@ -1252,12 +1344,21 @@ std::string cl_details(const ReportInput& in) {
        "generated worlds at every point (same world_seed) with seal-vehicle as the planner and "
        "seal-rsu sending the RSU camera through the shim on the RSU->vehicle link; the expert "
        "drives the same worlds in the world process, without the network.\n";
-  d += "- figures are the vehicle's arm (`planner`, or `vehicle-only` when it used no RSU data) "
-       "with 95 % percentile-bootstrap intervals over episodes; infra used share = plans made "
-       "with an RSU frame / plans (results.json closed_loop.wire).\n";
-  d += "- lockstep clock: the world waits for each plan, so a cap or a delay costs wall time; a "
-       "frame is late when it arrives more than vehicle.wait_ms of wall time after the "
-       "observation, stale when older than vehicle.staleness_ms of scenario time.\n";
+  d += "- figures are the vehicle's arm (`planner`, or `vehicle-only` when it used no RSU view; "
+       "`+safety` / `+cooperative-safety` with the safety layer on its own / also the RSU's "
+       "objects) with 95 % percentile-bootstrap intervals over episodes; infra used share = plans "
+       "made with an RSU frame / plans (results.json closed_loop.wire); objects used share = "
+       "plans made with an RSU object list / plans (the vehicle's plans.csv).\n";
+  const auto& cl = spec.base.closed_loop;
+  if (cl && cl->clock == "realtime")
+    d += "- realtime clock: the world steps at time_scale and never waits; caps, delays and loss "
+         "act in scenario time, a plan that comes back late is followed late, and the vehicle "
+         "uses an RSU frame or object list no older than vehicle.staleness_ms of scenario time; "
+         "realtime runs depend on the machine's timing.\n";
+  else
+    d += "- lockstep clock: the world waits for each plan, so a cap or a delay costs wall time; a "
+         "frame is late when it arrives more than vehicle.wait_ms of wall time after the "
+         "observation, stale when older than vehicle.staleness_ms of scenario time.\n";
   d += "- every point's run folder (results.json, episodes.csv, plans.csv, logs, resolved.yaml) "
        "is under `runs/<point>/`; all columns (cl.*) are in `points.csv` / `points.json`.\n";
   return d;

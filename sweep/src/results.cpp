@@ -2,11 +2,14 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
+#include <fstream>
 #include <limits>
 #include <set>
 #include <sstream>
 
 #include "seal/channel/bandwidth_model.hpp"
+#include "seal/metrics/compare.hpp"
 
 namespace seal::sweep {
 
@@ -172,6 +175,92 @@ std::map<std::string, double> flatten_results(const nlohmann::json& r) {
     out["channel.dropped_datagrams"] = dropped;
   }
   return out;
+}
+
+namespace {
+
+std::vector<std::string> split_csv_line(const std::string& line) {
+  std::vector<std::string> cells;
+  std::stringstream ss(line);
+  for (std::string c; std::getline(ss, c, ',');) cells.push_back(c);
+  return cells;
+}
+
+std::ptrdiff_t column_of(const std::vector<std::string>& header, const std::string& name) {
+  const auto it = std::find(header.begin(), header.end(), name);
+  return it == header.end() ? -1 : it - header.begin();
+}
+
+}  // namespace
+
+std::map<int, double> read_episode_collisions(const std::filesystem::path& csv) {
+  std::map<int, double> out;
+  std::ifstream f(csv);
+  std::string line;
+  if (!f || !std::getline(f, line)) return out;
+  const std::vector<std::string> header = split_csv_line(line);
+  const std::ptrdiff_t ep = column_of(header, "episode"), arm = column_of(header, "arm"),
+                       hit = column_of(header, "collided");
+  if (ep < 0 || hit < 0) return out;
+  while (std::getline(f, line)) {
+    const std::vector<std::string> cells = split_csv_line(line);
+    if (cells.size() != header.size()) continue;
+    if (arm >= 0 && cells[static_cast<std::size_t>(arm)] == "expert") continue;
+    try {
+      out[std::stoi(cells[static_cast<std::size_t>(ep)])] =
+          std::stod(cells[static_cast<std::size_t>(hit)]) != 0.0 ? 1.0 : 0.0;
+    } catch (const std::exception&) {  // not a number: not an episode row
+    }
+  }
+  return out;
+}
+
+std::string add_paired_columns(std::vector<PointRecord>& rows) {
+  const auto base = std::find_if(rows.begin(), rows.end(), [](const PointRecord& r) {
+    return r.status == "ok" && !r.collided.empty();
+  });
+  if (base == rows.end()) return "";
+  const std::map<int, double> first = base->collided;
+  for (PointRecord& r : rows) {
+    if (r.status != "ok" || r.collided.empty()) continue;
+    std::vector<std::vector<double>> d;  // one episode per cluster: a bootstrap over episodes
+    for (const auto& [episode, hit] : r.collided) {
+      const auto it = first.find(episode);
+      if (it != first.end()) d.push_back({hit - it->second});
+    }
+    if (d.empty()) continue;
+    const auto b = seal::metrics::cluster_bootstrap(d, 2000, 0.95, 1);
+    r.metrics["cl.paired.collision_rate.mean"] = b.mean;
+    r.metrics["cl.paired.collision_rate.lo"] = b.lo;
+    r.metrics["cl.paired.collision_rate.hi"] = b.hi;
+    r.metrics["cl.paired.episodes"] = static_cast<double>(d.size());
+  }
+  return base->id;
+}
+
+void add_plans_csv_columns(const std::filesystem::path& plans_csv,
+                           std::map<std::string, double>& m) {
+  std::ifstream f(plans_csv);
+  std::string line;
+  if (!f || !std::getline(f, line)) return;
+  const std::vector<std::string> header = split_csv_line(line);
+  const std::ptrdiff_t col = column_of(header, "cpm_age_ms");
+  if (col < 0) return;
+  const auto k = static_cast<std::size_t>(col);
+  double plans = 0, used = 0, age_sum = 0;
+  while (std::getline(f, line)) {
+    const std::vector<std::string> cells = split_csv_line(line);
+    if (cells.size() != header.size()) continue;  // a row cut short by a killed vehicle
+    ++plans;
+    char* end = nullptr;
+    const double age = std::strtod(cells[k].c_str(), &end);
+    if (end == cells[k].c_str() || !std::isfinite(age) || age < 0) continue;
+    ++used;
+    age_sum += age;
+  }
+  m["cl.objects_used"] = used;
+  if (plans > 0) m["cl.objects_used_share"] = used / plans;
+  if (used > 0) m["cl.objects_age_ms_mean"] = age_sum / used;
 }
 
 void add_scenario_time_columns(const seal::agents::ScenarioConfig& c,

@@ -360,6 +360,8 @@ PointRecord point_row(const Point& p, const nlohmann::json& points, const std::s
     if (!j.is_discarded()) {
       r.metrics = flatten_results(j);
       add_scenario_time_columns(config, r.metrics);
+      add_plans_csv_columns(out_dir / r.run_dir / "plans.csv", r.metrics);
+      r.collided = read_episode_collisions(out_dir / r.run_dir / "episodes.csv");
       const double offered = offered_bytes_per_tick(j);
       if (!std::isnan(offered)) r.metrics["channel.offered_bytes_per_tick"] = offered;
       const double received = received_bytes_per_tick(r.metrics);
@@ -462,6 +464,7 @@ int run_sweep(const SweepSpec& spec, const RunOptions& o) {
         point_row(p, manifest["points"], sha[p.index], configs[p.index], o.out_dir, in.elapsed_s));
   }
   add_predictions(spec, configs, in.rows);
+  in.paired_baseline = add_paired_columns(in.rows);
   in.configs = configs;
   write_outputs(spec, o, in);
   if (interrupted) return 130;

@@ -305,4 +305,69 @@ TEST_F(ClosedLoopReportTest, CollisionAndScorePlotsWithIntervalsAndReferenceLine
   EXPECT_EQ(md.find("The paper's figures"), std::string::npos);
 }
 
+// A cooperative-safety sweep: the vehicle's arm carries its safety layer in its name, the x axis
+// is the object lists' delay, the vehicle camera's own safety layer is the off-axis reference.
+TEST_F(ClosedLoopReportTest, SafetyArmsObjectListsAndTheirReference) {
+  spec_.axes = {"delay_ms", "vehicle.safety"};
+  in_.rows.clear();
+  const double delay[] = {0, 1000, 2000};
+  const Fig col[] = {{0.12, 0.06, 0.19}, {0.16, 0.09, 0.23}, {0.30, 0.21, 0.39}};
+  for (int i = 0; i < 3; ++i) {
+    const std::string id = "delay" + std::to_string(static_cast<int>(delay[i]));
+    auto r = row(id, "vehicle-only+cooperative-safety", col[i], {0.5, 0.4, 0.6}, 0.0);
+    r.axes = {{"delay_ms", id.substr(5)}};
+    r.axis_numbers = {{"delay_ms", delay[i]}};
+    r.metrics["cl.objects_used"] = 800;
+    r.metrics["cl.objects_used_share"] = 1.0;
+    r.metrics["cl.objects_age_ms_mean"] = delay[i];
+    in_.rows.push_back(r);
+  }
+  auto ref = row("safety-vehicle", "vehicle-only+safety", {0.22, 0.14, 0.30}, {0.5, 0.4, 0.6}, 0);
+  ref.axes = {{"vehicle.safety", "vehicle"}};
+  ref.metrics["cl.objects_used"] = 0;
+  in_.rows.push_back(ref);
+  const std::string s = joined();
+  EXPECT_NE(s.find("from 0.12 [0.06, 0.19] (delay0) to 0.30 [0.21, 0.39] (delay2000); disjoint "
+                   "intervals (1 pair): delay0 0.12 [0.06, 0.19] vs delay2000 0.30 [0.21, 0.39]."),
+            std::string::npos)
+      << s;
+  EXPECT_NE(s.find("safety-vehicle (vehicle-only+safety): collision rate 0.22 [0.14, 0.30]"),
+            std::string::npos)
+      << s;
+  EXPECT_NE(s.find("Plans made with an RSU object list (objects_used_share): 1.00 at 0 ms to 1.00 "
+                   "at 2000 ms; the smallest delay_ms at which it is >= 0.9 is 0 ms (1.00)."),
+            std::string::npos)
+      << s;
+  EXPECT_EQ(s.find("Plans made with an RSU frame"), std::string::npos) << s;  // none used one
+  EXPECT_EQ(s.find("paired over the worlds"), std::string::npos) << s;        // no baseline given
+  in_.paired_baseline = "delay0";
+  put(in_.rows[1], "paired", "collision_rate", {0.04, -0.02, 0.10});
+  put(in_.rows[2], "paired", "collision_rate", {0.18, 0.10, 0.26});
+  put(in_.rows[3], "paired", "collision_rate", {0.10, 0.03, 0.17});
+  EXPECT_NE(joined().find("Collision rate minus delay0's, paired over the worlds both played (95 % "
+                          "bootstrap over episodes): delay1000 +0.040 [-0.020, +0.100]; delay2000 "
+                          "+0.180 [+0.100, +0.260]; safety-vehicle +0.100 [+0.030, +0.170]; "
+                          "excluding 0: delay2000, safety-vehicle."),
+            std::string::npos)
+      << joined();
+  const auto out = seal::sweep::write_report(in_, dir_, "");
+  const fs::path plots = dir_ / "plots";
+  EXPECT_NE(slurp(dir_ / "report.md").find("| 1.00 | 2000 | +0.180 [+0.100, +0.260] | 0 |"),
+            std::string::npos);
+  const std::string gp = slurp(plots / "cl-collision-vs-delay_ms.gp");
+  EXPECT_NE(gp.find("vehicle-only+safety (safety-vehicle) 0.22 [0.14, 0.30]"), std::string::npos)
+      << gp;
+  EXPECT_EQ(gp.find("(delay0)"), std::string::npos) << gp;  // on-axis points are not lines
+  EXPECT_NE(slurp(plots / "cl-objects-used-vs-delay_ms.dat").find("0 1\n1000 1\n2000 1\n"),
+            std::string::npos);
+  const std::string md = slurp(dir_ / "report.md");
+  EXPECT_NE(md.find("objects used share | objects age mean [ms] |"), std::string::npos) << md;
+  EXPECT_NE(
+      md.find("| delay1000 | 1000 | - | vehicle-only+cooperative-safety | 20 | 0.16 [0.09, "
+              "0.23] | 0.50 [0.40, 0.60] | - [-, -] | 0.00 | - | 1.00 | 1000 | +0.040 [-0.020, "
+              "+0.100] | 0 |"),
+      std::string::npos)
+      << md;
+}
+
 }  // namespace

@@ -2,8 +2,11 @@
 #include "seal/sweep/results.hpp"
 
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <cmath>
+#include <filesystem>
+#include <fstream>
 #include <sstream>
 
 namespace {
@@ -110,6 +113,77 @@ seal::agents::ScenarioConfig config(double rate_bps, double time_scale) {
   c.rsu_to_vehicle.profile.name = "cap";
   c.rsu_to_vehicle.profile.rate.rate_bps = rate_bps;
   return c;
+}
+
+// The vehicle's plans.csv of a closed-loop run: plans made with an RSU object list
+// (cpm_age_ms >= 0), their share and mean age; a row cut short is not a plan.
+TEST(PlansCsvColumns, ObjectListsUsedAndTheirAge) {
+  const auto dir =
+      std::filesystem::temp_directory_path() / ("seal-plans-csv-" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  {
+    std::ofstream f(dir / "plans.csv");
+    f << "tick,episode,status,cpm_age_ms\n0,0,planned,0\n1,0,planned,500\n2,0,planned,-1\n"
+         "3,0,planned,1000\n4,0,plan\n";
+  }
+  std::map<std::string, double> m;
+  seal::sweep::add_plans_csv_columns(dir / "plans.csv", m);
+  EXPECT_DOUBLE_EQ(m.at("cl.objects_used"), 3);
+  EXPECT_DOUBLE_EQ(m.at("cl.objects_used_share"), 0.75);
+  EXPECT_DOUBLE_EQ(m.at("cl.objects_age_ms_mean"), 500);
+  {
+    std::ofstream f(dir / "open-loop.csv");
+    f << "tick,status,infra_age_ms\n0,planned,20\n";
+  }
+  std::map<std::string, double> none;
+  seal::sweep::add_plans_csv_columns(dir / "open-loop.csv", none);
+  seal::sweep::add_plans_csv_columns(dir / "missing.csv", none);
+  EXPECT_TRUE(none.empty());
+  std::filesystem::remove_all(dir);
+}
+
+// episodes.csv of two closed-loop points over the same four worlds: the second collides in two
+// worlds the first did not, so its paired difference is +0.5; the first's own is 0.
+TEST(PairedColumns, CollisionRateMinusTheFirstPointOverTheSameWorlds) {
+  const auto dir =
+      std::filesystem::temp_directory_path() / ("seal-paired-" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  {
+    std::ofstream f(dir / "episodes.csv");
+    f << "episode,arm,layout,collided\n0,planner,4way,0\n0,expert,4way,1\n1,planner,4way,1\n"
+         "2,planner,4way,0\n3,planner,4way,0\n4,planner\n";
+  }
+  const std::map<int, double> base = seal::sweep::read_episode_collisions(dir / "episodes.csv");
+  // the expert's row and the row cut short are not the vehicle's episodes
+  EXPECT_EQ(base, (std::map<int, double>{{0, 0}, {1, 1}, {2, 0}, {3, 0}}));
+  EXPECT_TRUE(seal::sweep::read_episode_collisions(dir / "missing.csv").empty());
+  std::filesystem::remove_all(dir);
+
+  std::vector<seal::sweep::PointRecord> rows(4);
+  rows[0].id = "pending";  // not measured: not the baseline
+  rows[0].collided = {{0, 1}};
+  rows[1].id = "a";
+  rows[1].status = "ok";
+  rows[1].collided = base;
+  rows[2].id = "b";
+  rows[2].status = "ok";
+  rows[2].collided = {{0, 1}, {1, 1}, {2, 1}, {3, 0}, {9, 1}};  // world 9: a did not play it
+  rows[3].id = "all";
+  rows[3].status = "ok";
+  rows[3].collided = {{0, 1}, {1, 1}, {2, 1}, {3, 1}};
+  EXPECT_EQ(seal::sweep::add_paired_columns(rows), "a");
+  EXPECT_FALSE(rows[0].metrics.count("cl.paired.collision_rate.mean"));
+  EXPECT_DOUBLE_EQ(rows[1].metrics.at("cl.paired.collision_rate.mean"), 0.0);
+  EXPECT_DOUBLE_EQ(rows[1].metrics.at("cl.paired.collision_rate.hi"), 0.0);
+  EXPECT_DOUBLE_EQ(rows[2].metrics.at("cl.paired.collision_rate.mean"), 0.5);
+  EXPECT_DOUBLE_EQ(rows[2].metrics.at("cl.paired.episodes"), 4);
+  EXPECT_GE(rows[2].metrics.at("cl.paired.collision_rate.lo"), 0.0);
+  EXPECT_LE(rows[2].metrics.at("cl.paired.collision_rate.hi"), 1.0);
+  EXPECT_LT(rows[2].metrics.at("cl.paired.collision_rate.lo"),
+            rows[2].metrics.at("cl.paired.collision_rate.hi"));
+  // differences 1, 0, 1, 1: mean 0.75, and no resample can fall below 0
+  EXPECT_DOUBLE_EQ(rows[3].metrics.at("cl.paired.collision_rate.mean"), 0.75);
+  EXPECT_GE(rows[3].metrics.at("cl.paired.collision_rate.lo"), 0.0);
 }
 
 TEST(ScenarioTimeColumns, DivideWallRatesByTheTimeScale) {

@@ -41,6 +41,8 @@ struct ReportInput {
   // For the predicted line: each row's resolved scenario (same order as rows; may be empty).
   std::vector<seal::agents::ScenarioConfig> configs;
   double elapsed_s = 0.0;  // sum of the points' seal-launch wall times
+  // Closed loop: the point the cl.paired.* columns are measured against ("" when none).
+  std::string paired_baseline;
 };
 
 struct ReportOutput {

@@ -24,8 +24,14 @@
 //   cl.infra_used_share   cl.infra_used / cl.plans: share of plans made with an RSU frame
 //   cl.infra_age_ms_mean  mean age of the RSU frames used (episode means weighted by infra_used)
 //   cl.timing.<key>       the closed-loop timing block (wall_s, real_time_factor, shares)
+//   cl.objects_used, cl.objects_used_share, cl.objects_age_ms_mean   plans made with an RSU object
+//                         list, their share and mean age (the vehicle's plans.csv)
+//   cl.paired.collision_rate.mean / .lo / .hi, cl.paired.episodes   the point's collision rate
+//                         minus the first measured point's, paired over the episodes both played
+//                         (every point plays the same worlds), 95 % bootstrap over episodes
 #pragma once
 
+#include <filesystem>
 #include <map>
 #include <nlohmann/json.hpp>
 #include <string>
@@ -45,11 +51,29 @@ struct PointRecord {
   std::map<std::string, std::string> axes;     // axis -> label
   std::map<std::string, double> axis_numbers;  // axis -> numeric value where it has one
   std::map<std::string, double> metrics;       // column -> value (absent = not measured)
+  std::map<int, double> collided;  // closed loop: episode -> 1 collided / 0 (episodes.csv)
   [[nodiscard]] double metric(const std::string& key) const;  // NaN when absent
 };
 
 // Every numeric leaf of results.json under the column names above (booleans as 0 / 1).
 [[nodiscard]] std::map<std::string, double> flatten_results(const nlohmann::json& results);
+
+// Closed-loop runs: from the vehicle's plans.csv (a row per plan; cpm_age_ms -1 when the plan
+// used no RSU object list), cl.objects_used (plans made with an object list),
+// cl.objects_used_share (of the plans) and cl.objects_age_ms_mean (scenario ms, over those plans).
+// Nothing is added when the file is missing or has no cpm_age_ms column.
+void add_plans_csv_columns(const std::filesystem::path& plans_csv,
+                           std::map<std::string, double>& metrics);
+
+// episode -> collided (0 / 1) of the vehicle's arm (every arm but the expert) in a closed-loop
+// run's episodes.csv; empty when the file is missing or has no episode / collided column.
+[[nodiscard]] std::map<int, double> read_episode_collisions(const std::filesystem::path& csv);
+
+// cl.paired.* columns of every row with episodes, against the first such row (its own
+// difference is 0): mean of collided - baseline collided over the shared episodes, 95 %
+// percentile bootstrap over episodes (2000 resamples, seed 1). Returns the baseline's id ("" when
+// no row has episodes).
+std::string add_paired_columns(std::vector<PointRecord>& rows);
 
 // Scenario-time columns (cap_mbps, wire_mbps, payload_mbps, paper_mbps) from the flattened
 // metrics and the point's resolved scenario (its link profile and time scale).
