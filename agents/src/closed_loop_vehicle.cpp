@@ -174,13 +174,13 @@ class Vehicle {
     if (c_.vehicle.policy == StalenessPolicy::kWait) until = deadline;
     auto m = cpm_inbox_.choose(obs.tick(), until, stop_);
     if (!m) return std::nullopt;
-    if (cpm_latest_measurement_ns(*m) > tick_ns + kCpmFutureToleranceNs) {
+    const std::int64_t measured_ns = cpm_latest_measurement_ns(*m);
+    if (measured_ns > tick_ns + kCpmFutureToleranceNs) {
       if (++cpm_future_ <= 3)
         std::fprintf(stderr,
                      "seal-vehicle: RSU object list of tick %u dropped: measured %.3f s after "
                      "planning tick %u\n",
-                     m->frame_index(),
-                     static_cast<double>(cpm_latest_measurement_ns(*m) - tick_ns) * 1e-9,
+                     m->frame_index(), static_cast<double>(measured_ns - tick_ns) * 1e-9,
                      obs.tick());
       return std::nullopt;
     }

@@ -5,6 +5,9 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <string>
+#include <utility>
+#include <vector>
 
 #include "seal/common/config.hpp"
 #include "seal_embedded/closed_loop_schema.hpp"
@@ -118,19 +121,19 @@ ClosedLoopConfig scenario_closed_loop(const YAML::Node& block, const std::string
                                      seal::common::join_field("closed_loop", e.field()),
                                      e.message());
   }
-  for (const char* key : {"arms", "model", "threads", "out_dir"}) {
-    if (block[key])
-      seal::common::fail_at(block[key], file, prefix + key,
-                            "not used by seal-launch: the vehicle process is the planner "
-                            "(vehicle.*) and the run folder holds the results",
-                            from_set);
-  }
-  for (const char* key : {"objects_delay_ms", "objects_loss", "objects_staleness_ms"}) {
-    if (block[key])
-      seal::common::fail_at(block[key], file, prefix + key,
-                            "not used by seal-launch: the RSU's object lists go through the "
-                            "links (links.rsu_to_vehicle) and vehicle.staleness_ms",
-                            from_set);
+  // Fields of an evaluation file that a scenario's block has elsewhere.
+  const std::pair<std::vector<const char*>, const char*> refused[] = {
+      {{"arms", "model", "threads", "out_dir"},
+       "the vehicle process is the planner (vehicle.*) and the run folder holds the results"},
+      {{"objects_delay_ms", "objects_loss", "objects_staleness_ms"},
+       "the RSU's object lists go through the links (links.rsu_to_vehicle) and "
+       "vehicle.staleness_ms"}};
+  for (const auto& [keys, why] : refused) {
+    for (const char* key : keys) {
+      if (block[key])
+        seal::common::fail_at(block[key], file, prefix + key,
+                              std::string("not used by seal-launch: ") + why, from_set);
+    }
   }
   ClosedLoopConfig c = read_config(block, file, from_set, prefix);
   c.arms.clear();
