@@ -24,12 +24,13 @@ struct Shipped {
 
 const std::vector<Shipped> kShipped = {
     {"scenarios", "scenario", 5},
-    {"sweeps", "sweep", 3},
+    {"sweeps", "sweep", 6},
     {"channel/profiles", "link-profile", 6},
     {"scenarios/presets/weather", "weather-preset", 4},
     {"models", "train-config", 10},
     {"experiments/rsu-view/configs", "train-config", 5},
     {"experiments/closed-loop", "closed-loop", 2},
+    {"experiments/cooperative-safety", "closed-loop", 2},
 };
 
 TEST(ShippedFiles, ValidateAgainstTheirSchemaAndNameIt) {

@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <string>
 
 #include "seal/common/config.hpp"
@@ -251,18 +252,24 @@ TEST_F(SweepSpecTest, ErrorsCarryTheColumn) {
                "out of range (0, 1)");
 }
 
+// Every sweep file the repository ships loads, each point a valid scenario.
 TEST_F(SweepSpecTest, ShippedSweepsParse) {
   const fs::path src = SEAL_SOURCE_DIR_FOR_TESTS;
-  for (const char* f : {"smoke.yaml", "bandwidth.yaml", "encodings.yaml"}) {
-    seal::sweep::LoadOptions o;
-    o.base_dir = src;
-    const auto s = seal::sweep::load_sweep(src / "sweeps" / f, o);
-    EXPECT_FALSE(s.points.empty()) << f;
-  }
   seal::sweep::LoadOptions o;
   o.base_dir = src;
-  EXPECT_EQ(seal::sweep::load_sweep(src / "sweeps" / "bandwidth.yaml", o).points.size(), 7u);
-  EXPECT_EQ(seal::sweep::load_sweep(src / "sweeps" / "smoke.yaml", o).points.size(), 3u);
+  std::map<std::string, std::size_t> points;
+  for (const auto& e : fs::directory_iterator(src / "sweeps")) {
+    if (e.path().extension() != ".yaml") continue;
+    EXPECT_NO_THROW(points[e.path().filename().string()] =
+                        seal::sweep::load_sweep(e.path(), o).points.size())
+        << e.path();
+  }
+  EXPECT_EQ(points["bandwidth.yaml"], 7u);
+  EXPECT_EQ(points["smoke.yaml"], 3u);
+  EXPECT_EQ(points["closed-loop-bandwidth.yaml"], 10u);
+  EXPECT_EQ(points["closed-loop-objects-link.yaml"], 7u);
+  EXPECT_EQ(points["closed-loop-objects-caps.yaml"], 8u);
+  EXPECT_GE(points.size(), 6u);
 }
 
 }  // namespace
