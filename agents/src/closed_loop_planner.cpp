@@ -16,21 +16,18 @@ namespace seal::agents {
 namespace {
 
 // A CPM's objects as the safety layer reads them (world frame, scenario seconds).
-void add_objects(const idl::CooperativePerception& m, bool from_rsu,
-                 std::vector<seal::closedloop::PerceivedObject>& out) {
+std::vector<seal::closedloop::PerceivedObject> objects_of(const idl::CooperativePerception& m,
+                                                          bool from_rsu) {
+  std::vector<seal::closedloop::PerceivedObject> out;
   const double ref_t = static_cast<double>(idl::to_ns(m.header().stamp())) * 1e-9;
   for (const idl::PerceivedObject& o : m.objects()) {
-    if (from_rsu) {  // the vehicle's own report of the same road user wins
-      bool known = false;
-      for (const auto& k : out) known = known || k.id == static_cast<int>(o.object_id());
-      if (known) continue;
-    }
     out.push_back({static_cast<int>(o.object_id()),
                    static_cast<seal::geometry::ObstacleClass>(o.object_class()),
                    m.reference_x() + o.x(), m.reference_y() + o.y(), o.heading(),
                    std::hypot(o.vx(), o.vy()), o.length(), o.width(),
                    ref_t + o.time_offset_ms() * 1e-3, from_rsu});
   }
+  return out;
 }
 
 }  // namespace
@@ -85,10 +82,10 @@ seal::model::Trajectory ClosedLoopPlanner::Impl::safe(const idl::VehicleObservat
                                                       const seal::model::Trajectory& traj,
                                                       const idl::CooperativePerception* cpm,
                                                       ClosedLoopRecord& rec) {
-  std::vector<seal::closedloop::PerceivedObject> objects;
-  add_objects(obs.perception(), false, objects);
+  std::vector<seal::closedloop::PerceivedObject> objects = objects_of(obs.perception(), false);
   const std::int64_t tick_ns = idl::to_ns(obs.header().stamp());
-  if (cpm && c.vehicle.safety == SafetySetting::kCooperative) add_objects(*cpm, true, objects);
+  if (cpm && c.vehicle.safety == SafetySetting::kCooperative)
+    seal::closedloop::add_rsu_objects(objects, objects_of(*cpm, true));
   seal::closedloop::Plan plan;
   for (const auto& wp : traj) plan.waypoints.push_back({wp.x, wp.y, wp.yaw});
   const seal::closedloop::SafetyDecision d =

@@ -173,6 +173,15 @@ std::vector<PerceivedObject> perceived_objects(const PlannerInput& in,
   return out;
 }
 
+void add_rsu_objects(std::vector<PerceivedObject>& objects,
+                     const std::vector<PerceivedObject>& rsu) {
+  for (const PerceivedObject& o : rsu) {
+    if (std::none_of(objects.begin(), objects.end(),
+                     [&](const PerceivedObject& v) { return v.id == o.id; }))
+      objects.push_back(o);
+  }
+}
+
 std::vector<PerceivedObject> RsuObjectChannel::deliver(double t,
                                                        std::vector<PerceivedObject> measured,
                                                        SafetyStats* stats) {
@@ -196,16 +205,10 @@ Planner with_safety(Planner inner, SafetyPerception perception, SafetyOptions op
     if (!p) return p;
     std::vector<PerceivedObject> objects =
         perceived_objects(in, {.vehicle = perception.vehicle, .rsu = false});
-    if (perception.rsu) {
-      // The RSU's whole list goes through the link; what the vehicle sees now wins over it.
-      const std::size_t own = objects.size();
-      for (PerceivedObject& o :
-           rsu_link->deliver(in.t, perceived_objects(in, {.vehicle = false, .rsu = true}), stats)) {
-        const auto own_end = objects.begin() + static_cast<std::ptrdiff_t>(own);
-        if (std::none_of(objects.begin(), own_end,
-                         [&](const PerceivedObject& v) { return v.id == o.id; }))
-          objects.push_back(o);
-      }
+    if (perception.rsu) {  // the RSU's whole list goes through the link
+      add_rsu_objects(
+          objects,
+          rsu_link->deliver(in.t, perceived_objects(in, {.vehicle = false, .rsu = true}), stats));
       std::sort(objects.begin(), objects.end(),
                 [](const PerceivedObject& a, const PerceivedObject& b) { return a.id < b.id; });
     }

@@ -94,6 +94,11 @@ struct RsuObjectLink {
 [[nodiscard]] std::vector<PerceivedObject> perceived_objects(const PlannerInput& in,
                                                              const SafetyPerception& perception);
 
+// Adds the RSU's objects to `objects` (the vehicle's own first) but those whose id is already
+// there: what the vehicle sees now wins over the RSU's report of the same road user.
+void add_rsu_objects(std::vector<PerceivedObject>& objects,
+                     const std::vector<PerceivedObject>& rsu);
+
 // The RSU's lists of past planning ticks as an RsuObjectLink delivers them.
 class RsuObjectChannel {
  public:
